@@ -1,0 +1,144 @@
+"""The ``tsm-analysis`` command line.
+
+Each subcommand lives in a function ``add_<name>(subparsers)`` that builds its
+parser and sets ``func``; :data:`COMMANDS` lists them in the order of
+``--help``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import pandas as pd
+
+from tsm_analysis.metrics import METRIC_KEYS
+
+
+def _print_frame(frame: pd.DataFrame) -> None:
+    with pd.option_context("display.width", 200, "display.max_columns", 50, "display.float_format", "{:.6g}".format):
+        print(frame.to_string())
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from tsm_analysis.scenario import load_scenario
+    from tsm_analysis.simulate import simulate
+
+    scenario = load_scenario(args.scenario)
+    result = simulate(scenario)
+    _print_frame(result.metrics_frame())
+    if args.json:
+        doc = {
+            "scenario": scenario.name,
+            "robots": [{"name": name, **{k: result.metrics[name][k] for k in METRIC_KEYS}} for name in scenario.robot_names],
+        }
+        Path(args.json).write_text(json.dumps(doc, indent=2) + "\n")
+        print(f"wrote {args.json}")
+    return 0
+
+
+def add_simulate(sub: argparse._SubParsersAction) -> None:
+    """Register ``simulate SCENARIO [--json FILE]``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the main parser.
+
+    Returns
+    -------
+    None
+        The parser is added to `sub`.
+    """
+    p = sub.add_parser(
+        "simulate",
+        help="simulate a scenario and print each robot's metrics",
+        description="Simulate a scenario through the python-control closed loop and print each robot's metrics.",
+        epilog="example: tsm-analysis simulate disc --json disc.json",
+    )
+    p.add_argument("scenario", help="a built-in name (directionless, disc, ...) or a TOML path")
+    p.add_argument("--json", metavar="FILE", help="also write the metrics as JSON to FILE")
+    p.set_defaults(func=_cmd_simulate)
+
+
+def _cmd_verify(args: argparse.Namespace) -> int:
+    from tsm_analysis.verification import run_checks
+
+    table = run_checks()
+    _print_frame(table)
+    failed = int((~table["passed"]).sum())
+    print(f"{len(table) - failed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+def add_verify(sub: argparse._SubParsersAction) -> None:
+    """Register ``verify``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the main parser.
+
+    Returns
+    -------
+    None
+        The parser is added to `sub`.
+    """
+    p = sub.add_parser(
+        "verify",
+        help="check simulation against the paper's theory; exit 1 on any failure",
+        description="Run the theory checks (convergence and reaching times) and print case, theory, measured, "
+        "relative error. Exits 1 if any check fails.",
+        epilog="example: tsm-analysis verify",
+    )
+    p.set_defaults(func=_cmd_verify)
+
+
+COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [add_simulate, add_verify]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The main parser with every subcommand.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``tsm-analysis`` parser.
+    """
+    parser = argparse.ArgumentParser(
+        prog="tsm-analysis",
+        description="Finite-time tracking with obstacle avoidance by terminal sliding modes (Stonier & Stonier 2004).",
+        epilog="example: tsm-analysis simulate directionless",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for add in COMMANDS:
+        add(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status.
+    """
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

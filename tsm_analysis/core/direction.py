@@ -1,0 +1,193 @@
+"""Direction fields: where the sliding parameters ``beta_r, beta_theta`` come from.
+
+A direction field maps the configuration to ``(beta_r, beta_theta)`` and their
+time derivatives, which the control law needs (SPEC section 4):
+
+    l = -g / |g| = l_r e_r + l_theta e_theta,  beta_r = -l_r,  beta_theta = l_theta
+    l' = -(I - l l^T) g' / |g|
+    beta_r'     = -(l' . e_r + theta' l_theta)
+    beta_theta' =   l' . e_theta - theta' l_r
+
+:class:`Directionless` is the paper's section 4 (constant ``beta_r``,
+``beta_theta = 0``); :class:`SteepestDescent` is section 5 on any
+:class:`~tsm_analysis.core.potential.Potential`. A user's own field subclasses
+:class:`DirectionField`; the controller only calls it.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from tsm_analysis.core.polar import PolarState
+from tsm_analysis.core.potential import Potential, gradient_rate
+
+
+class Direction(NamedTuple):
+    """Sliding parameters and what they came from.
+
+    Attributes
+    ----------
+    beta_r, beta_theta, beta_r_dot, beta_theta_dot : ndarray
+        Sliding parameters and their time derivatives, shape ``(...)``.
+    potential : ndarray
+        ``L`` at the robot (0 for a field without one).
+    grad_norm : ndarray
+        ``|grad L|`` (0 for a field without a potential).
+    """
+
+    beta_r: NDArray
+    beta_theta: NDArray
+    beta_r_dot: NDArray
+    beta_theta_dot: NDArray
+    potential: NDArray
+    grad_norm: NDArray
+
+
+class DirectionField(ABC):
+    """Interface: the map from a configuration to :class:`Direction`."""
+
+    @abstractmethod
+    def __call__(
+        self,
+        polar: PolarState,
+        position: NDArray,
+        velocity: NDArray,
+        target_position: NDArray,
+        target_velocity: NDArray,
+        mobile_centres: NDArray,
+        mobile_velocities: NDArray,
+    ) -> Direction:
+        """Evaluate the field.
+
+        Parameters
+        ----------
+        polar : PolarState
+            Relative polar state of the robot about its target.
+        position, velocity, target_position, target_velocity : ndarray
+            Cartesian states, ``(..., 2)``.
+        mobile_centres, mobile_velocities : ndarray
+            Mobile obstacles, ``(..., nm, 2)``.
+
+        Returns
+        -------
+        Direction
+            The sliding parameters and their rates.
+        """
+
+
+class Directionless(DirectionField):
+    """Directionless tracking (paper section 4): ``beta_r`` constant, ``beta_theta = 0``.
+
+    Parameters
+    ----------
+    beta_r : float
+        Terminal sliding parameter, > 0.
+    """
+
+    def __init__(self, beta_r: float = 1.0) -> None:
+        self.beta_r = float(beta_r)
+
+    def __call__(self, polar, position, velocity, target_position, target_velocity, mobile_centres, mobile_velocities):
+        """Return constant parameters with zero rates.
+
+        Parameters
+        ----------
+        polar : PolarState
+            Relative polar state (sets the output shape).
+        position, velocity, target_position, target_velocity : ndarray
+            Unused.
+        mobile_centres, mobile_velocities : ndarray
+            Unused.
+
+        Returns
+        -------
+        Direction
+            ``(beta_r, 0, 0, 0)``; potential and ``grad_norm`` 0 (no potential).
+        """
+        zero = np.zeros_like(polar.r)
+        return Direction(zero + self.beta_r, zero, zero, zero, zero, zero)
+
+
+def steepest_descent_direction(
+    gradient: ArrayLike,
+    gradient_dot: ArrayLike,
+    polar: PolarState,
+    grad_tolerance: float = 1e-12,
+) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """``beta_r, beta_theta`` and their rates from ``g`` and ``g'`` (SPEC 4).
+
+    Parameters
+    ----------
+    gradient, gradient_dot : array_like
+        ``g = grad L`` and its time derivative, ``(..., 2)``.
+    polar : PolarState
+        Relative polar state of the robot about its target.
+    grad_tolerance : float
+        Where ``|g| <= grad_tolerance`` the direction is undefined (a critical
+        point of L): all four outputs are 0 there, so the law brakes the robot
+        (``S1 = r'``, ``S2 = theta'``) instead of returning NaN.
+
+    Returns
+    -------
+    beta_r, beta_theta, beta_r_dot, beta_theta_dot : ndarray
+        Shape ``(...)``; ``beta_r, beta_theta`` lie in ``[-1, 1]``.
+    """
+    g = np.asarray(gradient, dtype=float)
+    gd = np.asarray(gradient_dot, dtype=float)
+    gnorm = np.hypot(g[..., 0], g[..., 1])
+    defined = gnorm > grad_tolerance
+    inv = np.where(defined, 1.0 / np.where(defined, gnorm, 1.0), 0.0)
+    l_vec = -g * inv[..., None]
+    # (I - l l^T) g' removes the component of g' along l: |l| stays 1.
+    l_dot = -(gd - l_vec * np.sum(l_vec * gd, axis=-1)[..., None]) * inv[..., None]
+    l_r = np.sum(l_vec * polar.e_r, axis=-1)
+    l_th = np.sum(l_vec * polar.e_theta, axis=-1)
+    beta_r_dot = -(np.sum(l_dot * polar.e_r, axis=-1) + polar.theta_dot * l_th)
+    beta_theta_dot = np.sum(l_dot * polar.e_theta, axis=-1) - polar.theta_dot * l_r
+    beta_r_dot = np.where(defined, beta_r_dot, 0.0)
+    beta_theta_dot = np.where(defined, beta_theta_dot, 0.0)
+    return -l_r, l_th, beta_r_dot, beta_theta_dot
+
+
+class SteepestDescent(DirectionField):
+    """Steepest descent of a potential (paper section 5, eqs. 13-15).
+
+    Parameters
+    ----------
+    potential : Potential
+        The terrain's Liapunov function ``L``.
+    grad_tolerance : float
+        Below this ``|grad L|`` the direction is undefined; see
+        :func:`steepest_descent_direction`.
+    """
+
+    def __init__(self, potential: Potential, grad_tolerance: float = 1e-12) -> None:
+        self.potential = potential
+        self.grad_tolerance = float(grad_tolerance)
+
+    def __call__(self, polar, position, velocity, target_position, target_velocity, mobile_centres, mobile_velocities):
+        """Evaluate the steepest-descent direction and its rate.
+
+        Parameters
+        ----------
+        polar : PolarState
+            Relative polar state of the robot about its target.
+        position, velocity, target_position, target_velocity : ndarray
+            Cartesian states, ``(..., 2)``.
+        mobile_centres, mobile_velocities : ndarray
+            Mobile obstacles, ``(..., nm, 2)``.
+
+        Returns
+        -------
+        Direction
+            ``beta`` from ``l = -grad L / |grad L|`` and the analytic rates.
+        """
+        ev = self.potential.evaluate(position, target_position, mobile_centres)
+        g_dot = gradient_rate(ev, velocity, target_velocity, mobile_velocities)
+        b_r, b_th, b_r_dot, b_th_dot = steepest_descent_direction(ev.gradient, g_dot, polar, self.grad_tolerance)
+        grad_norm = np.hypot(ev.gradient[..., 0], ev.gradient[..., 1])
+        return Direction(b_r, b_th, b_r_dot, b_th_dot, ev.value, grad_norm)

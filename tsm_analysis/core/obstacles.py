@@ -1,0 +1,277 @@
+"""Obstacle distance functions ``V_i`` with analytic gradients and Hessians.
+
+The paper (section 5, eqs. 10-12) uses, for a robot at ``p``:
+
+* a straight wall through ``q`` with inward unit normal ``n``, signed
+  distance ``s = (p - q) . n``: ``V = |s|`` (``power=1``) or ``V = s^2``
+  (``power=2``);
+* a disc with centre ``c`` and radius ``rho``: ``V = |p - c| - rho``;
+* a mobile disc: the same with a moving centre (the other robots).
+
+Geometry is in configuration space: a robot of radius ``a`` sees walls moved
+in by ``a`` and discs grown by ``a``, so ``V = 0`` is physical contact and a
+point robot (``a = 0``) is the paper's model.
+
+Everything broadcasts over leading axes: ``p`` is ``(..., 2)``, wall arrays
+``(..., nw, 2)``, disc arrays ``(..., nd, 2)``, mobile centres ``(..., nm, 2)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+#: Smallest distance used inside ``1/V``; below it the robot is in collision
+#: and the controller no longer uses the potential (see ``core.tsm``).
+V_FLOOR = 1e-9
+
+#: Clearance reported when there is no obstacle at all. It is finite on
+#: purpose: python-control multiplies outputs by a 0/1 connection map, and
+#: ``inf * 0`` would turn into NaN there.
+CLEARANCE_FAR = 1e9
+
+
+def _arr(x: ArrayLike, shape_tail: tuple[int, ...]) -> NDArray:
+    a = np.asarray(x, dtype=float)
+    if a.size == 0:
+        return np.zeros((0, *shape_tail[1:]))
+    return a
+
+
+@dataclass(frozen=True)
+class Obstacles:
+    """The obstacles one robot sees, in configuration space.
+
+    Parameters
+    ----------
+    wall_points, wall_normals : array_like
+        A point on each wall and its inward unit normal, ``(..., nw, 2)``.
+    wall_power : array_like
+        1 for ``V = |s|``, 2 for ``V = s^2``, broadcast to ``(..., nw)``.
+    disc_centres : array_like
+        Stationary disc centres, ``(..., nd, 2)``.
+    disc_radii : array_like
+        Their (already inflated) radii, ``(..., nd)``.
+    mobile_radii : array_like
+        Radii of the mobile discs (the other robots, inflated), ``(..., nm)``;
+        their centres arrive at run time.
+    wall_lambda, disc_lambda, mobile_lambda : array_like
+        Penalty multipliers ``lambda_i``, broadcast to each family's shape.
+    """
+
+    wall_points: NDArray = field(default_factory=lambda: np.zeros((0, 2)))
+    wall_normals: NDArray = field(default_factory=lambda: np.zeros((0, 2)))
+    wall_power: NDArray = field(default_factory=lambda: np.ones(0))
+    disc_centres: NDArray = field(default_factory=lambda: np.zeros((0, 2)))
+    disc_radii: NDArray = field(default_factory=lambda: np.zeros(0))
+    mobile_radii: NDArray = field(default_factory=lambda: np.zeros(0))
+    wall_lambda: NDArray = field(default_factory=lambda: np.zeros(0))
+    disc_lambda: NDArray = field(default_factory=lambda: np.zeros(0))
+    mobile_lambda: NDArray = field(default_factory=lambda: np.zeros(0))
+
+    def __post_init__(self) -> None:
+        for name, tail in (
+            ("wall_points", (0, 2)),
+            ("wall_normals", (0, 2)),
+            ("disc_centres", (0, 2)),
+            ("wall_power", (0,)),
+            ("disc_radii", (0,)),
+            ("mobile_radii", (0,)),
+            ("wall_lambda", (0,)),
+            ("disc_lambda", (0,)),
+            ("mobile_lambda", (0,)),
+        ):
+            object.__setattr__(self, name, _arr(getattr(self, name), tail))
+
+    @property
+    def n_mobile(self) -> int:
+        """Number of mobile discs (their centres are run-time inputs)."""
+        return int(self.mobile_radii.shape[-1])
+
+    @property
+    def n_terms(self) -> int:
+        """Total number of obstacle terms ``V_i``."""
+        return int(self.wall_points.shape[-2] + self.disc_centres.shape[-2] + self.n_mobile)
+
+
+class ObstacleTerms(NamedTuple):
+    """Every obstacle term at one position, stacked walls, discs, mobiles.
+
+    Attributes
+    ----------
+    distance : ndarray
+        Signed clearance to each obstacle, ``(..., J)``; ``<= 0`` is contact.
+    V, grad, hess : ndarray
+        ``V_i``, its gradient ``(..., J, 2)`` and Hessian ``(..., J, 2, 2)`` in p.
+    lam : ndarray
+        Penalty multipliers, ``(..., J)``.
+    n_mobile : int
+        The last `n_mobile` terms are the mobile discs.
+    """
+
+    distance: NDArray
+    V: NDArray
+    grad: NDArray
+    hess: NDArray
+    lam: NDArray
+    n_mobile: int
+
+
+def _disc_terms(p: NDArray, centres: NDArray, radii: NDArray) -> tuple[NDArray, ...]:
+    delta = p[..., None, :] - centres
+    rho = np.hypot(delta[..., 0], delta[..., 1])
+    rho_safe = np.maximum(rho, V_FLOOR)
+    u = delta / rho_safe[..., None]
+    dist = rho - radii
+    eye = np.eye(2)
+    hess = (eye - u[..., :, None] * u[..., None, :]) / rho_safe[..., None, None]
+    return dist, dist, u, hess
+
+
+def _wall_terms(p: NDArray, points: NDArray, normals: NDArray, power: NDArray) -> tuple[NDArray, ...]:
+    s = np.sum((p[..., None, :] - points) * normals, axis=-1)
+    power = np.broadcast_to(power, s.shape)
+    a = np.abs(s)
+    V = a**power
+    dV = power * a ** (power - 1.0) * np.sign(s)
+    grad = dV[..., None] * normals
+    d2V = np.where(power == 2.0, 2.0, 0.0)
+    hess = d2V[..., None, None] * normals[..., :, None] * normals[..., None, :]
+    return s, V, grad, hess
+
+
+def obstacle_terms(p: ArrayLike, mobile_centres: ArrayLike, obstacles: Obstacles) -> ObstacleTerms:
+    """Evaluate every obstacle distance function at position `p`.
+
+    Parameters
+    ----------
+    p : array_like
+        Robot position, ``(..., 2)``.
+    mobile_centres : array_like
+        Centres of the mobile discs, ``(..., nm, 2)``.
+    obstacles : Obstacles
+        The obstacle set.
+
+    Returns
+    -------
+    ObstacleTerms
+        Stacked walls, then discs, then mobile discs.
+    """
+    p = np.asarray(p, dtype=float)
+    mobile_centres = np.asarray(mobile_centres, dtype=float).reshape(
+        np.shape(mobile_centres)[:-2] + (obstacles.n_mobile, 2)
+    )
+    parts, lams = [], []
+    if obstacles.wall_points.shape[-2]:
+        parts.append(_wall_terms(p, obstacles.wall_points, obstacles.wall_normals, obstacles.wall_power))
+        lams.append(obstacles.wall_lambda)
+    if obstacles.disc_centres.shape[-2]:
+        parts.append(_disc_terms(p, obstacles.disc_centres, obstacles.disc_radii))
+        lams.append(obstacles.disc_lambda)
+    if obstacles.n_mobile:
+        parts.append(_disc_terms(p, mobile_centres, obstacles.mobile_radii))
+        lams.append(obstacles.mobile_lambda)
+    if not parts:
+        lead = p.shape[:-1]
+        return ObstacleTerms(
+            np.zeros(lead + (0,)), np.zeros(lead + (0,)), np.zeros(lead + (0, 2)), np.zeros(lead + (0, 2, 2)),
+            np.zeros(lead + (0,)), 0,
+        )
+    lead = np.broadcast_shapes(*(part[0].shape[:-1] for part in parts), *(lam.shape[:-1] for lam in lams))
+
+    def cat(items: list[NDArray], tail: int) -> NDArray:
+        if len(items) == 1 and items[0].shape[: len(lead)] == lead:
+            return items[0]
+        shaped = [np.broadcast_to(x, lead + x.shape[x.ndim - 1 - tail :]) for x in items]
+        return np.concatenate(shaped, axis=len(lead))
+
+    lam = cat([np.broadcast_to(lm, np.broadcast_shapes(lm.shape, part[0].shape)) for lm, part in zip(lams, parts)], 0)
+    return ObstacleTerms(
+        distance=cat([part[0] for part in parts], 0),
+        V=cat([part[1] for part in parts], 0),
+        grad=cat([part[2] for part in parts], 1),
+        hess=cat([part[3] for part in parts], 2),
+        lam=lam,
+        n_mobile=obstacles.n_mobile,
+    )
+
+
+def clearance(terms: ObstacleTerms) -> NDArray:
+    """Smallest signed clearance over all obstacles.
+
+    Parameters
+    ----------
+    terms : ObstacleTerms
+        From :func:`obstacle_terms`.
+
+    Returns
+    -------
+    ndarray
+        Shape ``(...)``; ``<= 0`` means the robot touches an obstacle;
+        :data:`CLEARANCE_FAR` when there are no obstacles.
+    """
+    if terms.distance.shape[-1] == 0:
+        return np.full(terms.distance.shape[:-1], CLEARANCE_FAR)
+    return np.min(terms.distance, axis=-1)
+
+
+class Repulsion(NamedTuple):
+    """``R = sum_i lambda_i / V_i`` with its derivatives.
+
+    Attributes
+    ----------
+    value : ndarray
+        ``R``, shape ``(...)``.
+    grad, hess : ndarray
+        Gradient ``(..., 2)`` and Hessian ``(..., 2, 2)`` of R in p.
+    term_grad, term_hess : ndarray
+        Per-term gradient ``(..., J, 2)`` and Hessian ``(..., J, 2, 2)`` of
+        ``lambda_i / V_i``: a mobile disc's term depends on ``p - c_i``, so its
+        derivative in ``c_i`` is minus these.
+    """
+
+    value: NDArray
+    grad: NDArray
+    hess: NDArray
+    term_grad: NDArray
+    term_hess: NDArray
+
+
+def repulsion(terms: ObstacleTerms) -> Repulsion:
+    """Sum the penalty terms ``lambda_i / V_i`` and differentiate them.
+
+    ``grad(lambda/V) = -lambda grad V / V^2`` and
+    ``hess(lambda/V) = lambda (2 grad V grad V^T / V^3 - hess V / V^2)``.
+
+    Parameters
+    ----------
+    terms : ObstacleTerms
+        From :func:`obstacle_terms`.
+
+    Returns
+    -------
+    Repulsion
+        The summed value, gradient, Hessian and the per-term parts.
+
+    Notes
+    -----
+    ``V`` is floored at ``V_FLOOR`` so contact gives large but finite values;
+    the controller stops using the potential once clearance reaches 0.
+    """
+    V = np.maximum(terms.V, V_FLOOR)
+    lam = terms.lam
+    g = terms.grad
+    term_grad = -(lam / V**2)[..., None] * g
+    term_hess = lam[..., None, None] * (
+        2.0 * g[..., :, None] * g[..., None, :] / (V**3)[..., None, None] - terms.hess / (V**2)[..., None, None]
+    )
+    return Repulsion(
+        value=np.sum(lam / V, axis=-1),
+        grad=np.sum(term_grad, axis=-2),
+        hess=np.sum(term_hess, axis=-3),
+        term_grad=term_grad,
+        term_hess=term_hess,
+    )

@@ -1,0 +1,200 @@
+"""Relative polar coordinates of a robot about its target (SPEC section 1).
+
+All functions are pure and vectorised: Cartesian vectors carry their two
+components on the last axis and any leading axes broadcast, so the same call
+serves one robot or a batch of ten thousand.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+#: Radius below which the polar frame is treated as degenerate. The angle of
+#: a zero vector is undefined, so ``atan2(0, 0) = 0`` fixes ``e_r = (1, 0)``
+#: and rates that divide by ``r`` divide by this floor instead.
+R_FLOOR = 1e-9
+
+
+class PolarState(NamedTuple):
+    """Relative state of a robot about its target in polar form.
+
+    Attributes
+    ----------
+    r, theta, r_dot, theta_dot : ndarray
+        Range, bearing (rad), range rate and bearing rate, shape ``(...)``.
+    e_r, e_theta : ndarray
+        Radial and tangential unit vectors, shape ``(..., 2)``.
+    """
+
+    r: NDArray
+    theta: NDArray
+    r_dot: NDArray
+    theta_dot: NDArray
+    e_r: NDArray
+    e_theta: NDArray
+
+
+def polar_basis(theta: ArrayLike) -> tuple[NDArray, NDArray]:
+    """Return the polar unit vectors ``e_r``, ``e_theta`` at bearing `theta`.
+
+    Parameters
+    ----------
+    theta : array_like
+        Bearing in radians, shape ``(...)``.
+
+    Returns
+    -------
+    e_r, e_theta : ndarray
+        ``e_r = (cos th, sin th)`` and ``e_theta = (-sin th, cos th)``, each of
+        shape ``(..., 2)``.
+    """
+    theta = np.asarray(theta, dtype=float)
+    c, s = np.cos(theta), np.sin(theta)
+    return np.stack([c, s], axis=-1), np.stack([-s, c], axis=-1)
+
+
+def polar_state(
+    position: ArrayLike,
+    velocity: ArrayLike,
+    target_position: ArrayLike,
+    target_velocity: ArrayLike,
+) -> PolarState:
+    """Relative polar state of a robot about its target.
+
+    With ``d = p - t`` and ``w = v - t'``::
+
+        r = |d|,  theta = atan2(d_y, d_x),
+        r' = w . e_r,  theta' = (w . e_theta) / r
+
+    Parameters
+    ----------
+    position, velocity : array_like
+        Robot position and velocity, shape ``(..., 2)``.
+    target_position, target_velocity : array_like
+        Target position and velocity, shape ``(..., 2)``.
+
+    Returns
+    -------
+    PolarState
+        ``(r, theta, r_dot, theta_dot, e_r, e_theta)``.
+
+    Notes
+    -----
+    At ``r = 0`` the bearing is undefined: ``atan2(0, 0) = 0`` gives
+    ``e_r = (1, 0)``, and ``theta'`` divides by ``max(r, R_FLOOR)`` so that the
+    state stays finite (python-control's first evaluation pass feeds zeros).
+    """
+    d = np.asarray(position, dtype=float) - np.asarray(target_position, dtype=float)
+    w = np.asarray(velocity, dtype=float) - np.asarray(target_velocity, dtype=float)
+    r = np.hypot(d[..., 0], d[..., 1])
+    theta = np.arctan2(d[..., 1], d[..., 0])
+    e_r, e_theta = polar_basis(theta)
+    r_dot = np.sum(w * e_r, axis=-1)
+    theta_dot = np.sum(w * e_theta, axis=-1) / np.maximum(r, R_FLOOR)
+    return PolarState(r, theta, r_dot, theta_dot, e_r, e_theta)
+
+
+def cartesian_state(
+    r: ArrayLike,
+    theta: ArrayLike,
+    r_dot: ArrayLike,
+    theta_dot: ArrayLike,
+    target_position: ArrayLike,
+    target_velocity: ArrayLike,
+) -> tuple[NDArray, NDArray]:
+    """Inverse of :func:`polar_state`: robot position and velocity.
+
+    Parameters
+    ----------
+    r, theta, r_dot, theta_dot : array_like
+        Relative polar state, shape ``(...)``.
+    target_position, target_velocity : array_like
+        Target position and velocity, shape ``(..., 2)``.
+
+    Returns
+    -------
+    position, velocity : ndarray
+        ``p = t + r e_r`` and ``v = t' + r' e_r + r theta' e_theta``, shape
+        ``(..., 2)``.
+    """
+    r = np.asarray(r, dtype=float)[..., None]
+    e_r, e_theta = polar_basis(theta)
+    r_dot = np.asarray(r_dot, dtype=float)[..., None]
+    theta_dot = np.asarray(theta_dot, dtype=float)[..., None]
+    position = np.asarray(target_position, dtype=float) + r * e_r
+    velocity = np.asarray(target_velocity, dtype=float) + r_dot * e_r + r * theta_dot * e_theta
+    return position, velocity
+
+
+def cartesian_acceleration(
+    u_r: ArrayLike,
+    u_theta: ArrayLike,
+    polar: PolarState,
+    target_acceleration: ArrayLike = 0.0,
+) -> NDArray:
+    """Map the polar controls back to the robot's Cartesian acceleration.
+
+    From the polar kinematics of ``d = r e_r`` (SPEC section 1)::
+
+        a = t'' + (u_r - r theta'^2) e_r + (r u_theta + 2 r' theta') e_theta
+
+    so that ``r'' = u_r`` and ``theta'' = u_theta`` hold exactly.
+
+    Parameters
+    ----------
+    u_r, u_theta : array_like
+        Radial and angular relative accelerations, shape ``(...)``.
+    polar : PolarState
+        The current relative state, from :func:`polar_state`.
+    target_acceleration : array_like, optional
+        The target's acceleration ``t''`` (feed-forward), shape ``(..., 2)``;
+        0 when it is not known, in which case it acts as a matched
+        disturbance.
+
+    Returns
+    -------
+    ndarray
+        Cartesian acceleration, shape ``(..., 2)``.
+    """
+    u_r = np.asarray(u_r, dtype=float)
+    u_theta = np.asarray(u_theta, dtype=float)
+    radial = u_r - polar.r * polar.theta_dot**2
+    tangential = polar.r * u_theta + 2.0 * polar.r_dot * polar.theta_dot
+    return (
+        np.asarray(target_acceleration, dtype=float)
+        + radial[..., None] * polar.e_r
+        + tangential[..., None] * polar.e_theta
+    )
+
+
+def polar_acceleration(
+    acceleration: ArrayLike,
+    polar: PolarState,
+    target_acceleration: ArrayLike = 0.0,
+) -> tuple[NDArray, NDArray]:
+    """Inverse of :func:`cartesian_acceleration`: ``(r'', theta'')``.
+
+    Parameters
+    ----------
+    acceleration : array_like
+        Robot's Cartesian acceleration, shape ``(..., 2)``.
+    polar : PolarState
+        The current relative state.
+    target_acceleration : array_like, optional
+        The target's acceleration, shape ``(..., 2)``.
+
+    Returns
+    -------
+    r_ddot, theta_ddot : ndarray
+        ``r'' = (a - t'') . e_r + r theta'^2`` and
+        ``theta'' = ((a - t'') . e_theta - 2 r' theta') / r``.
+    """
+    rel = np.asarray(acceleration, dtype=float) - np.asarray(target_acceleration, dtype=float)
+    r_ddot = np.sum(rel * polar.e_r, axis=-1) + polar.r * polar.theta_dot**2
+    theta_ddot = (np.sum(rel * polar.e_theta, axis=-1) - 2.0 * polar.r_dot * polar.theta_dot) / np.maximum(
+        polar.r, R_FLOOR
+    )
+    return r_ddot, theta_ddot

@@ -1,0 +1,237 @@
+"""The terrain's Liapunov function ``L`` with analytic derivatives (SPEC 4, 6).
+
+Two potentials, chosen by name (:func:`make_potential`):
+
+``paper``
+    ``L = |p - t|^2 / 2 + R``, ``R = sum_i lambda_i / V_i`` (paper section 5).
+    Its minimum is *not* at the target: ``grad L(t) = grad R(t) != 0``.
+``corrected``
+    ``L = q (1 + R)`` with ``q = |p - t|^2 / 2``: the repulsion is scaled by
+    the squared range (after Ge & Cui 2000), so ``grad L(t) = 0`` and the
+    target is the minimum.
+
+A potential is any object with an :meth:`Potential.evaluate` method returning
+:class:`PotentialEval`: the value, the gradient in ``p`` and the three
+Hessian blocks the time derivative of the gradient needs,
+
+    g' = H_pp v + H_pt t' + sum_i H_pc_i c_i'
+
+(``t`` the target, ``c_i`` the mobile obstacle centres). Users may supply
+their own; :class:`~tsm_analysis.core.direction.SteepestDescent` only calls
+``evaluate``.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from tsm_analysis.core.obstacles import Obstacles, obstacle_terms, repulsion
+
+POTENTIALS: tuple[str, ...] = ("paper", "corrected")
+
+
+class PotentialEval(NamedTuple):
+    """A potential and its derivatives at one configuration.
+
+    Attributes
+    ----------
+    value : ndarray
+        ``L``, shape ``(...)``.
+    gradient : ndarray
+        ``g = dL/dp``, shape ``(..., 2)``.
+    hess_p : ndarray
+        ``dg/dp``, shape ``(..., 2, 2)``.
+    hess_t : ndarray
+        ``dg/dt`` (target position), shape ``(..., 2, 2)``.
+    hess_c : ndarray
+        ``dg/dc_i`` for each mobile obstacle, shape ``(..., nm, 2, 2)``.
+    """
+
+    value: NDArray
+    gradient: NDArray
+    hess_p: NDArray
+    hess_t: NDArray
+    hess_c: NDArray
+
+
+def gradient_rate(
+    ev: PotentialEval,
+    velocity: ArrayLike,
+    target_velocity: ArrayLike,
+    mobile_velocities: ArrayLike,
+) -> NDArray:
+    """Total time derivative of the gradient along the motion.
+
+    ``g' = H_pp v + H_pt t' + sum_i H_pc_i c_i'`` (SPEC section 4).
+
+    Parameters
+    ----------
+    ev : PotentialEval
+        The potential's derivatives at the current configuration.
+    velocity, target_velocity : array_like
+        Robot and target velocities, ``(..., 2)``.
+    mobile_velocities : array_like
+        Mobile obstacle velocities, ``(..., nm, 2)``.
+
+    Returns
+    -------
+    ndarray
+        ``g'``, shape ``(..., 2)``.
+    """
+    v = np.asarray(velocity, dtype=float)
+    tv = np.asarray(target_velocity, dtype=float)
+    cv = np.asarray(mobile_velocities, dtype=float)
+    rate = np.einsum("...ij,...j->...i", ev.hess_p, v) + np.einsum("...ij,...j->...i", ev.hess_t, tv)
+    if ev.hess_c.shape[-3] > 0:
+        rate = rate + np.einsum("...kij,...kj->...i", ev.hess_c, cv)
+    return rate
+
+
+class Potential(ABC):
+    """Interface of a potential: implement :meth:`evaluate`."""
+
+    @abstractmethod
+    def evaluate(self, position: ArrayLike, target: ArrayLike, mobile_centres: ArrayLike) -> PotentialEval:
+        """Evaluate ``L`` and its derivatives.
+
+        Parameters
+        ----------
+        position, target : array_like
+            Robot and target positions, ``(..., 2)``.
+        mobile_centres : array_like
+            Mobile obstacle centres, ``(..., nm, 2)``.
+
+        Returns
+        -------
+        PotentialEval
+            Value, gradient and Hessian blocks.
+        """
+
+
+def _outer(a: NDArray, b: NDArray) -> NDArray:
+    return a[..., :, None] * b[..., None, :]
+
+
+class PaperPotential(Potential):
+    """``L = |p - t|^2 / 2 + sum_i lambda_i / V_i`` (paper section 5).
+
+    Parameters
+    ----------
+    obstacles : Obstacles
+        The obstacles the robot sees.
+    """
+
+    def __init__(self, obstacles: Obstacles) -> None:
+        self.obstacles = obstacles
+
+    def evaluate(self, position: ArrayLike, target: ArrayLike, mobile_centres: ArrayLike) -> PotentialEval:
+        """Evaluate ``L``, ``g = d + grad R``, ``H_pp = I + hess R``, ``H_pt = -I``,
+        ``H_pc_i = -hess(lambda_i/V_i)``.
+
+        Parameters
+        ----------
+        position, target : array_like
+            Robot and target positions, ``(..., 2)``.
+        mobile_centres : array_like
+            Mobile obstacle centres, ``(..., nm, 2)``.
+
+        Returns
+        -------
+        PotentialEval
+            Value, gradient and Hessian blocks.
+        """
+        p = np.asarray(position, dtype=float)
+        d = p - np.asarray(target, dtype=float)
+        rep = repulsion(obstacle_terms(p, mobile_centres, self.obstacles))
+        eye = np.eye(2)
+        nm = self.obstacles.n_mobile
+        d, rep_grad = np.broadcast_arrays(d, rep.grad)
+        return PotentialEval(
+            value=0.5 * np.sum(d * d, axis=-1) + rep.value,
+            gradient=d + rep_grad,
+            hess_p=eye + rep.hess,
+            hess_t=np.broadcast_to(-eye, rep.hess.shape),
+            hess_c=-rep.term_hess[..., rep.term_hess.shape[-3] - nm :, :, :],
+        )
+
+
+class CorrectedPotential(Potential):
+    """``L = q (1 + R)``, ``q = |p - t|^2 / 2``: minimum exactly at the target.
+
+    Parameters
+    ----------
+    obstacles : Obstacles
+        The obstacles the robot sees.
+
+    Notes
+    -----
+    ``g = d (1 + R) + q grad R``;
+    ``H_pp = (1 + R) I + d grad R^T + grad R d^T + q hess R``;
+    ``H_pt = -(1 + R) I - grad R d^T``;
+    ``H_pc_i = -(d grad R_i^T + q hess R_i)`` with ``R_i = lambda_i / V_i``.
+    """
+
+    def __init__(self, obstacles: Obstacles) -> None:
+        self.obstacles = obstacles
+
+    def evaluate(self, position: ArrayLike, target: ArrayLike, mobile_centres: ArrayLike) -> PotentialEval:
+        """Evaluate ``L = q (1 + R)`` and its derivatives.
+
+        Parameters
+        ----------
+        position, target : array_like
+            Robot and target positions, ``(..., 2)``.
+        mobile_centres : array_like
+            Mobile obstacle centres, ``(..., nm, 2)``.
+
+        Returns
+        -------
+        PotentialEval
+            Value, gradient and Hessian blocks.
+        """
+        p = np.asarray(position, dtype=float)
+        d = p - np.asarray(target, dtype=float)
+        rep = repulsion(obstacle_terms(p, mobile_centres, self.obstacles))
+        d, rep_grad = np.broadcast_arrays(d, rep.grad)
+        q = 0.5 * np.sum(d * d, axis=-1)
+        one_r = 1.0 + rep.value
+        eye = np.eye(2)
+        nm = self.obstacles.n_mobile
+        mob_grad = rep.term_grad[..., rep.term_grad.shape[-2] - nm :, :]
+        mob_hess = rep.term_hess[..., rep.term_hess.shape[-3] - nm :, :, :]
+        return PotentialEval(
+            value=q * one_r,
+            gradient=d * one_r[..., None] + q[..., None] * rep_grad,
+            hess_p=one_r[..., None, None] * eye
+            + _outer(d, rep_grad)
+            + _outer(rep_grad, d)
+            + q[..., None, None] * rep.hess,
+            hess_t=-one_r[..., None, None] * eye - _outer(rep_grad, d),
+            hess_c=-(_outer(d[..., None, :], mob_grad) + q[..., None, None, None] * mob_hess),
+        )
+
+
+def make_potential(name: str, obstacles: Obstacles) -> Potential:
+    """Build a potential by name.
+
+    Parameters
+    ----------
+    name : {'paper', 'corrected'}
+        Which potential.
+    obstacles : Obstacles
+        The obstacles the robot sees.
+
+    Returns
+    -------
+    Potential
+        The potential object.
+    """
+    if name == "paper":
+        return PaperPotential(obstacles)
+    if name == "corrected":
+        return CorrectedPotential(obstacles)
+    raise ValueError(f"potential: expected one of {POTENTIALS}, got {name!r}")

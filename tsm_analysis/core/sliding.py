@@ -1,0 +1,164 @@
+"""Terminal sliding surface and the TSM control law (SPEC section 2).
+
+Notation of the paper (eqs. 1-5)::
+
+    S1 = r' + beta_r r^(m/n)          terminal sliding component
+    S2 = theta' - beta_theta          angular tracking component
+    S  = (S1^2 + S2^2) / 2            sliding Liapunov function
+
+    u_r     = -K sw(S1) - beta_r' r^(m/n) - beta_r (m/n) r^((m-n)/n) r'
+    u_theta = -K sw(S2) + beta_theta'
+
+The extracted text prints ``- beta_theta`` in ``u_theta``; ``S2' = u_theta -
+beta_theta'`` shows the term is ``+ beta_theta'`` (SPEC section 2).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from tsm_analysis.core.polar import R_FLOOR
+
+SwitchingLaw = Literal["sign", "sat", "tanh"]
+SWITCHING_LAWS: tuple[str, ...] = ("sign", "sat", "tanh")
+
+
+def switching_function(s: ArrayLike, law: SwitchingLaw = "sign", phi: float = 0.0) -> NDArray:
+    """The switching function that replaces ``sgn`` in the reaching law.
+
+    Parameters
+    ----------
+    s : array_like
+        Sliding variable.
+    law : {'sign', 'sat', 'tanh'}
+        ``sign``: ``sgn(s)``; ``sat``: ``clip(s / phi, -1, 1)`` (boundary layer
+        of half-width `phi`); ``tanh``: ``tanh(s / phi)``.
+    phi : float
+        Boundary-layer width, used by ``sat`` and ``tanh`` (must be > 0 there).
+
+    Returns
+    -------
+    ndarray
+        Values in ``[-1, 1]``.
+    """
+    s = np.asarray(s, dtype=float)
+    if law == "sign":
+        return np.sign(s)
+    if law == "sat":
+        return np.clip(s / phi, -1.0, 1.0)
+    if law == "tanh":
+        return np.tanh(s / phi)
+    raise ValueError(f"law: expected one of {SWITCHING_LAWS}, got {law!r}")
+
+
+def sliding_surface(
+    r: ArrayLike,
+    r_dot: ArrayLike,
+    theta_dot: ArrayLike,
+    beta_r: ArrayLike,
+    beta_theta: ArrayLike,
+    m: int = 3,
+    n: int = 5,
+) -> tuple[NDArray, NDArray]:
+    """Sliding components ``S1 = r' + beta_r r^(m/n)``, ``S2 = theta' - beta_theta``.
+
+    Parameters
+    ----------
+    r, r_dot, theta_dot : array_like
+        Relative polar state.
+    beta_r, beta_theta : array_like
+        Terminal sliding and angular tracking parameters.
+    m, n : int
+        Exponent ``m/n`` of the terminal attractor, ``n > m >= 1``.
+
+    Returns
+    -------
+    S1, S2 : ndarray
+        The terminal sliding and angular tracking components.
+    """
+    r = np.asarray(r, dtype=float)
+    s1 = np.asarray(r_dot, dtype=float) + np.asarray(beta_r, dtype=float) * r ** (m / n)
+    s2 = np.asarray(theta_dot, dtype=float) - np.asarray(beta_theta, dtype=float)
+    return s1, s2
+
+
+def sliding_lyapunov(s1: ArrayLike, s2: ArrayLike) -> NDArray:
+    """Sliding Liapunov function ``S = (S1^2 + S2^2) / 2`` (paper eq. 2).
+
+    Parameters
+    ----------
+    s1, s2 : array_like
+        Sliding components from :func:`sliding_surface`.
+
+    Returns
+    -------
+    ndarray
+        ``S >= 0``; zero exactly in tracking mode.
+    """
+    s1 = np.asarray(s1, dtype=float)
+    s2 = np.asarray(s2, dtype=float)
+    return 0.5 * (s1**2 + s2**2)
+
+
+def tsm_control(
+    r: ArrayLike,
+    r_dot: ArrayLike,
+    s1: ArrayLike,
+    s2: ArrayLike,
+    beta_r: ArrayLike,
+    beta_r_dot: ArrayLike,
+    beta_theta_dot: ArrayLike,
+    K: float = 1.0,
+    m: int = 3,
+    n: int = 5,
+    law: SwitchingLaw = "sign",
+    phi: float = 0.0,
+) -> tuple[NDArray, NDArray]:
+    """The terminal sliding mode control law (paper eq. 4, SPEC section 2).
+
+    Parameters
+    ----------
+    r, r_dot : array_like
+        Range and range rate to the target.
+    s1, s2 : array_like
+        Sliding components.
+    beta_r, beta_r_dot : array_like
+        Terminal sliding parameter and its time derivative.
+    beta_theta_dot : array_like
+        Time derivative of the angular tracking parameter.
+    K : float
+        Reaching gain, ``K > 0``.
+    m, n : int
+        Terminal exponent ``m/n``.
+    law : {'sign', 'sat', 'tanh'}
+        Switching function, see :func:`switching_function`.
+    phi : float
+        Boundary-layer width for ``sat`` and ``tanh``.
+
+    Returns
+    -------
+    u_r, u_theta : ndarray
+        Radial and angular relative accelerations. With ``law='sign'``,
+        ``S1' = -K sgn(S1)`` and ``S2' = -K sgn(S2)``.
+
+    Notes
+    -----
+    The term ``beta_r (m/n) r^((m-n)/n) r'`` is singular at ``r = 0``; it is
+    evaluated with ``r`` floored at ``R_FLOOR`` so that the law stays finite.
+    On the sliding surface it behaves like ``r^((2m-n)/n)`` (bounded only for
+    ``2m >= n``); off the surface it grows like ``r^((m-n)/n)`` whatever
+    ``m, n`` (SPEC section 6).
+    """
+    r = np.asarray(r, dtype=float)
+    beta_r = np.asarray(beta_r, dtype=float)
+    r_safe = np.maximum(r, R_FLOOR)
+    u_r = (
+        -K * switching_function(s1, law, phi)
+        - np.asarray(beta_r_dot, dtype=float) * r ** (m / n)
+        - beta_r * (m / n) * r_safe ** ((m - n) / n) * np.asarray(r_dot, dtype=float)
+    )
+    u_theta = -K * switching_function(s2, law, phi) + np.asarray(beta_theta_dot, dtype=float)
+    return u_r, u_theta

@@ -1,0 +1,201 @@
+"""One evaluation of a robot's TSM controller: the whole law in one function.
+
+This is the single source of truth for the control law: the python-control
+controller block and the batch engine both call :func:`tsm_controller`.
+Pipeline (SPEC sections 1, 2, 4): polar state -> direction field ``beta`` ->
+sliding surface -> control law -> Cartesian acceleration with feed-forward.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from tsm_analysis.core.direction import DirectionField
+from tsm_analysis.core.obstacles import Obstacles, clearance, obstacle_terms
+from tsm_analysis.core.polar import cartesian_acceleration, polar_state
+from tsm_analysis.core.sliding import sliding_surface, switching_function, tsm_control
+
+
+@dataclass(frozen=True)
+class TSMGains:
+    """Gains and options of the TSM law.
+
+    Parameters
+    ----------
+    K : float
+        Reaching gain.
+    m, n : int
+        Terminal exponent ``m/n``.
+    switching : {'sign', 'sat', 'tanh'}
+        Switching function.
+    phi : float
+        Boundary-layer width for ``sat`` and ``tanh``.
+    feedforward : bool
+        Add the target's acceleration to the command (SPEC section 1).
+    hold_radius : float
+        Range below which the polar law gives way to the hold law
+        (:func:`hold_acceleration`), because the polar frame is singular at
+        ``r = 0``.
+    """
+
+    K: float = 1.0
+    m: int = 3
+    n: int = 5
+    switching: str = "sign"
+    phi: float = 0.0
+    feedforward: bool = True
+    hold_radius: float = 1e-6
+
+
+class ControlOutput(NamedTuple):
+    """What the controller computes in one evaluation (all ``(...)`` unless noted).
+
+    Attributes
+    ----------
+    acceleration : ndarray
+        Cartesian command, ``(..., 2)``; zero once in contact with an obstacle.
+    r, S1, S2, u_r, u_theta, beta_r, beta_theta : ndarray
+        Range, sliding components, polar controls and sliding parameters.
+    potential, grad_norm : ndarray
+        ``L`` and ``|grad L|`` at the robot (from the direction field).
+    clearance : ndarray
+        Smallest clearance to an obstacle (``CLEARANCE_FAR`` with none).
+    """
+
+    acceleration: NDArray
+    r: NDArray
+    S1: NDArray
+    S2: NDArray
+    u_r: NDArray
+    u_theta: NDArray
+    beta_r: NDArray
+    beta_theta: NDArray
+    potential: NDArray
+    grad_norm: NDArray
+    clearance: NDArray
+
+
+def hold_acceleration(
+    relative_position: ArrayLike,
+    relative_velocity: ArrayLike,
+    beta_r: ArrayLike,
+    gains: TSMGains,
+) -> NDArray:
+    """Relative acceleration that holds a captured robot on its moving target.
+
+    Inside ``r < hold_radius`` the polar frame degenerates (``theta'`` and the
+    Coriolis terms divide by ``r``), so each Cartesian axis ``j`` slides on
+    the linear surface ``s_j = w_j + c d_j`` whose speed matches the terminal
+    surface at the hold radius, ``c = |beta_r| hold_radius^(m/n - 1)``::
+
+        d''_j = -c w_j - K sw(s_j)
+
+    so ``s_j' = -K sw(s_j)`` and ``d -> 0`` again; it is finite at ``r = 0``.
+
+    Parameters
+    ----------
+    relative_position, relative_velocity : array_like
+        ``d = p - t`` and ``w = v - t'``, ``(..., 2)``.
+    beta_r : array_like
+        Current terminal sliding parameter (its magnitude sets ``c``).
+    gains : TSMGains
+        Gains of the law.
+
+    Returns
+    -------
+    ndarray
+        ``d''`` (add ``t''`` for the command), ``(..., 2)``.
+    """
+    d = np.asarray(relative_position, dtype=float)
+    w = np.asarray(relative_velocity, dtype=float)
+    c = np.maximum(np.abs(np.asarray(beta_r, dtype=float)), 1e-3) * gains.hold_radius ** (gains.m / gains.n - 1.0)
+    s = w + c[..., None] * d
+    return -c[..., None] * w - gains.K * switching_function(s, gains.switching, gains.phi)
+
+
+def tsm_controller(
+    position: ArrayLike,
+    velocity: ArrayLike,
+    target_position: ArrayLike,
+    target_velocity: ArrayLike,
+    target_acceleration: ArrayLike,
+    mobile_centres: ArrayLike,
+    mobile_velocities: ArrayLike,
+    field: DirectionField,
+    obstacles: Obstacles,
+    gains: TSMGains,
+) -> ControlOutput:
+    """Evaluate the TSM controller of one robot (or a batch).
+
+    Parameters
+    ----------
+    position, velocity : array_like
+        Robot state, ``(..., 2)``.
+    target_position, target_velocity, target_acceleration : array_like
+        The target's motion (true or estimated), ``(..., 2)``.
+    mobile_centres, mobile_velocities : array_like
+        The other robots, ``(..., nm, 2)``.
+    field : DirectionField
+        Source of ``beta_r, beta_theta`` and their rates.
+    obstacles : Obstacles
+        The obstacles, for the clearance (the field has its own copy).
+    gains : TSMGains
+        Gains of the law.
+
+    Returns
+    -------
+    ControlOutput
+        The command and every diagnostic.
+
+    Notes
+    -----
+    Defined outcomes of the singular cases: below ``gains.hold_radius`` the
+    hold law of :func:`hold_acceleration` replaces the polar law, so a
+    captured robot keeps tracking its moving target with finite commands
+    (there ``u_r`` reports the radial part of the hold command and ``u_theta``
+    is 0); at a critical point of ``L`` the direction is zero
+    (``core.direction``); in contact with an obstacle (clearance ``<= 0``) the
+    command is zero, so the robot coasts.
+    """
+    p = np.asarray(position, dtype=float)
+    v = np.asarray(velocity, dtype=float)
+    tp = np.asarray(target_position, dtype=float)
+    tv = np.asarray(target_velocity, dtype=float)
+    centres = np.asarray(mobile_centres, dtype=float)
+    cvel = np.asarray(mobile_velocities, dtype=float)
+    polar = polar_state(p, v, tp, tv)
+    direction = field(polar, p, v, tp, tv, centres, cvel)
+    s1, s2 = sliding_surface(
+        polar.r, polar.r_dot, polar.theta_dot, direction.beta_r, direction.beta_theta, gains.m, gains.n
+    )
+    u_r, u_theta = tsm_control(
+        polar.r,
+        polar.r_dot,
+        s1,
+        s2,
+        direction.beta_r,
+        direction.beta_r_dot,
+        direction.beta_theta_dot,
+        gains.K,
+        gains.m,
+        gains.n,
+        gains.switching,
+        gains.phi,
+    )
+    ff = np.asarray(target_acceleration, dtype=float) if gains.feedforward else 0.0
+    polar_accel = cartesian_acceleration(u_r, u_theta, polar, ff)
+    held = polar.r < gains.hold_radius
+    hold_rel = hold_acceleration(p - tp, v - tv, direction.beta_r, gains)
+    accel = np.where(held[..., None], ff + hold_rel, polar_accel)
+    u_r = np.where(held, np.sum(hold_rel * polar.e_r, axis=-1), u_r)
+    u_theta = np.where(held, 0.0, u_theta)
+    gap = clearance(obstacle_terms(p, centres, obstacles))
+    accel = np.where((gap > 0.0)[..., None], accel, 0.0)
+    return ControlOutput(
+        accel, polar.r, s1, s2, u_r, u_theta, direction.beta_r, direction.beta_theta,
+        direction.potential, direction.grad_norm, gap,
+    )

@@ -1,0 +1,164 @@
+"""The closed loop as a python-control interconnect, and its simulation."""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+
+from tsm_analysis.blocks.controller import tsm_controller_block
+from tsm_analysis.blocks.plant import point_mass
+from tsm_analysis.blocks.targets import target_generator
+from tsm_analysis.results import SimulationResult, robot_signal_labels
+from tsm_analysis.scenario import Scenario
+
+
+def time_base(scenario: Scenario) -> float:
+    """The loop's ``dt``: the sample time ``h`` (sampled) or 0 (continuous).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    float
+        ``dt`` for every block.
+    """
+    return scenario.simulation.h if scenario.simulation.mode == "sampled" else 0.0
+
+
+def time_grid(scenario: Scenario) -> np.ndarray:
+    """Sample times ``0, h, 2h, ...`` up to the horizon.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    ndarray
+        Times stepping by exactly ``h`` (a discrete simulation requires it).
+    """
+    sim = scenario.simulation
+    steps = int(round(sim.horizon / sim.h))
+    return np.arange(steps + 1) * sim.h
+
+
+def _others(scenario: Scenario, index: int) -> list[str]:
+    return [r.name for j, r in enumerate(scenario.robots) if j != index]
+
+
+def closed_loop(scenario: Scenario) -> ct.InterconnectedSystem:
+    """Build the closed loop of every robot, target and controller.
+
+    For robot ``i`` (1-based) with name ``R``: the plant ``R`` (a point
+    mass), the target generator ``target{i}`` and the controller ``ctrl{i}``,
+    wired by signal name::
+
+        ctrl{i}.p, ctrl{i}.v        <- R.p, R.v
+        ctrl{i}.tp, .tv, .ta        <- target{i}.p, .v, .a
+        ctrl{i}.obs{k}_p, _v        <- (k-th other robot).p, .v
+        R.a                         <- ctrl{i}.a
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    control.InterconnectedSystem
+        No external inputs; outputs labelled as
+        :func:`~tsm_analysis.results.robot_signal_labels` gives, robot by robot.
+    """
+    dt = time_base(scenario)
+    gains = scenario.gains()
+    systems, connections, outlist, outputs = [], [], [], []
+    for i, rob in enumerate(scenario.robots):
+        k = i + 1
+        plant, tgt, ctrl = rob.name, f"target{k}", f"ctrl{k}"
+        systems += [
+            point_mass(plant, dt),
+            target_generator(rob.target, tgt, dt),
+            tsm_controller_block(
+                scenario.direction_field_for(i), scenario.obstacles_for(i), gains, name=ctrl, dt=dt
+            ),
+        ]
+        connections += [
+            [f"{plant}.a", f"{ctrl}.a"],
+            [f"{ctrl}.p", f"{plant}.p"],
+            [f"{ctrl}.v", f"{plant}.v"],
+            [f"{ctrl}.tp", f"{tgt}.p"],
+            [f"{ctrl}.tv", f"{tgt}.v"],
+            [f"{ctrl}.ta", f"{tgt}.a"],
+        ]
+        for j, other in enumerate(_others(scenario, i), start=1):
+            connections += [[f"{ctrl}.obs{j}_p", f"{other}.p"], [f"{ctrl}.obs{j}_v", f"{other}.v"]]
+        outlist += [f"{plant}.p", f"{plant}.v", f"{tgt}.p", f"{tgt}.v", f"{tgt}.a", f"{ctrl}.a"]
+        outlist += [f"{ctrl}.{d}" for d in ("r", "S1", "S2", "u_r", "u_th", "b_r", "b_th", "L", "grad_L", "clearance")]
+        outputs += robot_signal_labels(rob.name)
+    return ct.interconnect(
+        systems,
+        connections=connections,
+        inplist=[],
+        outlist=outlist,
+        outputs=outputs,
+        dt=dt,
+        name=f"closed_loop_{scenario.name}".replace("-", "_").replace(".", "_"),
+    )
+
+
+def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.ndarray:
+    """The closed loop's initial state vector, placed by state name.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene (robot positions and velocities).
+    system : control.InterconnectedSystem
+        From :func:`closed_loop`.
+
+    Returns
+    -------
+    ndarray
+        ``X0`` in the order of ``system.state_labels``.
+    """
+    values = {}
+    for rob in scenario.robots:
+        for i in (0, 1):
+            values[f"{rob.name}_p[{i}]"] = rob.position[i]
+            values[f"{rob.name}_v[{i}]"] = rob.velocity[i]
+    return np.array([values[label] for label in system.state_labels], dtype=float)
+
+
+def simulate(scenario: Scenario) -> SimulationResult:
+    """Simulate a scenario with ``ct.input_output_response``.
+
+    Sampled mode (default) steps the discrete loop on the grid of
+    :func:`time_grid`, the plant integrating exactly under the held command;
+    continuous mode integrates with solve_ivp (an explicit Runge-Kutta
+    method, ``max_step = h``) and reports on the same grid.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    SimulationResult
+        Time, signals, per-robot traces and metrics.
+    """
+    system = closed_loop(scenario)
+    T = time_grid(scenario)
+    x0 = initial_state(scenario, system)
+    sim = scenario.simulation
+    if sim.mode == "sampled":
+        resp = ct.input_output_response(system, T, 0, X0=x0)
+    else:
+        resp = ct.input_output_response(
+            system, T, 0, X0=x0, t_eval=T, solve_ivp_method=sim.solver, solve_ivp_kwargs={"max_step": sim.h}
+        )
+    return SimulationResult(scenario, resp.time, resp.outputs, system.output_labels, response=resp)

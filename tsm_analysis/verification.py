@@ -1,0 +1,194 @@
+"""Theory against simulation: the checks behind ``tsm-analysis verify``.
+
+Each case simulates a scene through the python-control closed loop and
+compares a measured time with the closed form of :mod:`tsm_analysis.theory`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from tsm_analysis import theory
+from tsm_analysis.core.targets import LineTarget, StationaryTarget, Target
+from tsm_analysis.scenario import ControllerSpec, FieldSpec, RobotSpec, Scenario, SimulationSpec
+from tsm_analysis.simulate import simulate
+
+
+def sliding_scenario(
+    r0: float,
+    beta_r: float = 1.0,
+    m: int = 3,
+    n: int = 5,
+    K: float = 1.0,
+    h: float = 1e-3,
+    capture_radius: float = 1e-3,
+    target: Target | None = None,
+    on_surface: bool = True,
+    bearing: float = 0.6,
+    horizon: float | None = None,
+) -> Scenario:
+    """A directionless scene that starts on (or at rest off) the sliding surface.
+
+    Parameters
+    ----------
+    r0 : float
+        Initial range to the target.
+    beta_r : float
+        Constant terminal sliding parameter.
+    m, n : int
+        Terminal exponent.
+    K : float
+        Reaching gain.
+    h : float
+        Sample time.
+    capture_radius : float
+        Range that counts as converged.
+    target : Target, optional
+        Target motion (default: stationary at the origin).
+    on_surface : bool
+        Start with ``r' = -beta_r r0^(m/n)`` relative to the target (``S = 0``)
+        or at rest relative to the ground.
+    bearing : float
+        Angle of the robot seen from the target at ``t = 0`` (rad).
+    horizon : float, optional
+        Simulated time; default the theory's reaching plus sliding time, plus 10 %.
+
+    Returns
+    -------
+    Scenario
+        A validated one-robot scenario.
+    """
+    target = target or StationaryTarget((0.0, 0.0))
+    state = target(0.0)
+    e_r = np.array([np.cos(bearing), np.sin(bearing)])
+    position = state.position + r0 * e_r
+    if on_surface:
+        velocity = state.velocity - beta_r * r0 ** (m / n) * e_r
+        reach = 0.0
+    else:
+        velocity = np.zeros(2)
+        w = -state.velocity
+        s1 = w @ e_r + beta_r * r0 ** (m / n)
+        s2 = (w @ np.array([-e_r[1], e_r[0]])) / r0
+        reach = theory.reaching_time(s1, s2, K)
+    if horizon is None:
+        horizon = 1.1 * (reach + theory.convergence_time(r0, beta_r, m, n)) + 0.2
+    return Scenario(
+        name="sliding",
+        robots=(RobotSpec("robot1", tuple(position), tuple(velocity), target),),
+        controller=ControllerSpec(K=K, m=m, n=n, allow_singular=2 * m <= n),
+        field=FieldSpec(kind="directionless", beta_r=beta_r),
+        simulation=SimulationSpec(h=h, horizon=horizon, capture_radius=capture_radius),
+    )
+
+
+@dataclass(frozen=True)
+class Check:
+    """One theory check.
+
+    Parameters
+    ----------
+    case : str
+        What is checked.
+    theory : float
+        The closed-form value.
+    measure : callable
+        Runs the simulation and returns the measured value.
+    tolerance : float
+        Largest relative error that passes.
+    bound : bool
+        If True the check passes when measured <= theory (an upper bound).
+    """
+
+    case: str
+    theory: float
+    measure: Callable[[], float]
+    tolerance: float
+    bound: bool = False
+
+
+def _conv_time(sc: Scenario) -> float:
+    t = simulate(sc).metrics["robot1"]["convergence_time"]
+    return float("inf") if t is None else t
+
+
+def _reach_time(sc: Scenario) -> float:
+    t = simulate(sc).metrics["robot1"]["reaching_time"]
+    return float("inf") if t is None else t
+
+
+def theory_checks(h: float = 1e-3) -> list[Check]:
+    """The cases of ``tsm-analysis verify``.
+
+    Parameters
+    ----------
+    h : float
+        Sample time of every simulation.
+
+    Returns
+    -------
+    list of Check
+        Convergence time from the surface (stationary and moving targets,
+        two exponents), and reaching time against its exact value and bound.
+    """
+    eps = 1e-3
+    moving = LineTarget((0.0, 0.0), (0.3, 0.2))
+    checks = []
+    for r0, beta, m, n in ((5.0, 1.0, 3, 5), (2.0, 0.5, 3, 5), (3.0, 1.0, 2, 3)):
+        sc = sliding_scenario(r0, beta, m, n, h=h, capture_radius=eps)
+        checks.append(
+            Check(
+                f"t_f stationary r0={r0:g} beta_r={beta:g} m/n={m}/{n}",
+                theory.convergence_time(r0, beta, m, n, eps),
+                lambda sc=sc: _conv_time(sc),
+                1e-2,
+            )
+        )
+    sc = sliding_scenario(5.0, 1.0, h=h, capture_radius=eps, target=moving)
+    checks.append(
+        Check("t_f moving target r0=5", theory.convergence_time(5.0, 1.0, eps=eps), lambda: _conv_time(sc), 1e-2)
+    )
+    # A target crossing the robot's bearing gives both S1(0) and S2(0) weight.
+    crossing = LineTarget((0.0, 0.0), (1.2, -0.9))
+    off = sliding_scenario(4.0, 1.0, h=h, capture_radius=eps, target=crossing, on_surface=False, bearing=0.6)
+    e_r = np.array([np.cos(0.6), np.sin(0.6)])
+    e_th = np.array([-e_r[1], e_r[0]])
+    w = -np.asarray(crossing.velocity)
+    s1 = w @ e_r + 4.0**0.6
+    s2 = (w @ e_th) / 4.0
+    checks.append(Check("reaching time (exact)", theory.reaching_time(s1, s2, 1.0), lambda: _reach_time(off), 1e-2))
+    S0 = 0.5 * (s1**2 + s2**2)
+    checks.append(
+        Check("reaching time <= Liapunov bound", theory.reaching_time_bound(S0, 1.0), lambda: _reach_time(off), 0.0,
+              bound=True)
+    )
+    return checks
+
+
+def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
+    """Run theory checks and tabulate them.
+
+    Parameters
+    ----------
+    checks : list of Check, optional
+        Default :func:`theory_checks`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``case, theory, measured, relative_error, tolerance, passed``.
+    """
+    rows = []
+    for chk in checks if checks is not None else theory_checks():
+        measured = chk.measure()
+        rel = abs(measured - chk.theory) / abs(chk.theory)
+        passed = measured <= chk.theory * (1 + chk.tolerance) if chk.bound else rel <= chk.tolerance
+        rows.append(
+            {"case": chk.case, "theory": chk.theory, "measured": measured, "relative_error": rel,
+             "tolerance": chk.tolerance, "passed": bool(passed)}
+        )
+    return pd.DataFrame(rows)
