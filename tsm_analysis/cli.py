@@ -97,7 +97,47 @@ def add_verify(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_cmd_verify)
 
 
-COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [add_simulate, add_verify]
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from tsm_analysis.sweeps import get_study, run_study, write_outputs
+
+    study = get_study(args.study)
+    table = run_study(study, quick=args.quick, engine=args.engine)
+    _print_frame(table)
+    for path in write_outputs(study, table, Path(args.out)):
+        print(f"wrote {path}")
+    return 0
+
+
+def add_sweep(sub: argparse._SubParsersAction) -> None:
+    """Register ``sweep STUDY [--quick] [--out DIR] [--engine ENGINE]``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the main parser.
+
+    Returns
+    -------
+    None
+        The parser is added to `sub`.
+    """
+    from tsm_analysis.sweeps import ENGINES, studies
+
+    names = ", ".join(studies()) or "none registered"
+    p = sub.add_parser(
+        "sweep",
+        help="run a parameter study and write its table (CSV, JSON) and figure (PNG)",
+        description=f"Run a registered parameter study. Studies: {names}.",
+        epilog="example: tsm-analysis sweep convergence --quick --out out/sweeps",
+    )
+    p.add_argument("study", help="study name")
+    p.add_argument("--quick", action="store_true", help="the small size the tests use")
+    p.add_argument("--out", default="out/sweeps", metavar="DIR", help="output folder (default out/sweeps)")
+    p.add_argument("--engine", choices=ENGINES, default="batch", help="simulation engine (default batch)")
+    p.set_defaults(func=_cmd_sweep)
+
+
+COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [add_simulate, add_verify, add_sweep]
 
 
 def build_parser() -> argparse.ArgumentParser:
