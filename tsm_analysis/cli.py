@@ -33,7 +33,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     if args.json:
         doc = {
             "scenario": scenario.name,
-            "robots": [{"name": name, **{k: result.metrics[name][k] for k in METRIC_KEYS}} for name in scenario.robot_names],
+            "robots": [
+                {"name": name, **{k: result.metrics[name][k] for k in METRIC_KEYS}} for name in scenario.robot_names
+            ],
         }
         Path(args.json).write_text(json.dumps(doc, indent=2) + "\n")
         print(f"wrote {args.json}")

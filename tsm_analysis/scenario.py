@@ -313,7 +313,9 @@ class Scenario:
         others = [r for j, r in enumerate(self.robots) if j != index]
         power = WALL_DISTANCES[self.field.wall_distance]
         return Obstacles(
-            wall_points=np.array([np.add(w.point, me.radius * np.asarray(w.normal)) for w in self.walls]).reshape(-1, 2),
+            wall_points=np.array([np.add(w.point, me.radius * np.asarray(w.normal)) for w in self.walls]).reshape(
+                -1, 2
+            ),
             wall_normals=np.array([w.normal for w in self.walls]).reshape(-1, 2),
             wall_power=np.full(len(self.walls), power),
             disc_centres=np.array([d.centre for d in self.discs]).reshape(-1, 2),
@@ -459,8 +461,7 @@ def _validate(sc: Scenario) -> None:
         gap = sc.initial_clearance(i)
         if gap <= 0.0:
             raise ValueError(
-                f"robots[{i}].position: {r.name} starts inside an obstacle or outside the walls "
-                f"(clearance {gap:.3g})"
+                f"robots[{i}].position: {r.name} starts inside an obstacle or outside the walls (clearance {gap:.3g})"
             )
 
 

@@ -82,9 +82,7 @@ def closed_loop(scenario: Scenario) -> ct.InterconnectedSystem:
         systems += [
             point_mass(plant, dt),
             target_generator(rob.target, tgt, dt),
-            tsm_controller_block(
-                scenario.direction_field_for(i), scenario.obstacles_for(i), gains, name=ctrl, dt=dt
-            ),
+            tsm_controller_block(scenario.direction_field_for(i), scenario.obstacles_for(i), gains, name=ctrl, dt=dt),
         ]
         connections += [
             [f"{plant}.a", f"{ctrl}.a"],

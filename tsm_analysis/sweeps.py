@@ -20,10 +20,10 @@ from typing import Any
 
 import pandas as pd
 
+from tsm_analysis.engines import ENGINES
+
 #: Modules that register studies when imported.
 STUDY_MODULES: list[str] = []
-
-ENGINES = ("batch", "control")
 
 
 @dataclass(frozen=True)

@@ -163,8 +163,13 @@ def theory_checks(h: float = 1e-3) -> list[Check]:
     checks.append(Check("reaching time (exact)", theory.reaching_time(s1, s2, 1.0), lambda: _reach_time(off), 1e-2))
     S0 = 0.5 * (s1**2 + s2**2)
     checks.append(
-        Check("reaching time <= Liapunov bound", theory.reaching_time_bound(S0, 1.0), lambda: _reach_time(off), 0.0,
-              bound=True)
+        Check(
+            "reaching time <= Liapunov bound",
+            theory.reaching_time_bound(S0, 1.0),
+            lambda: _reach_time(off),
+            0.0,
+            bound=True,
+        )
     )
     return checks
 
@@ -188,7 +193,13 @@ def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
         rel = abs(measured - chk.theory) / abs(chk.theory)
         passed = measured <= chk.theory * (1 + chk.tolerance) if chk.bound else rel <= chk.tolerance
         rows.append(
-            {"case": chk.case, "theory": chk.theory, "measured": measured, "relative_error": rel,
-             "tolerance": chk.tolerance, "passed": bool(passed)}
+            {
+                "case": chk.case,
+                "theory": chk.theory,
+                "measured": measured,
+                "relative_error": rel,
+                "tolerance": chk.tolerance,
+                "passed": bool(passed),
+            }
         )
     return pd.DataFrame(rows)

@@ -28,7 +28,6 @@ def target_generator(target: Target, name: str = "target", dt: float = 0.0) -> c
         Outputs ``p[0], p[1], v[0], v[1], a[0], a[1]`` at time t (memoised
         for the last t evaluated).
     """
-
     # python-control evaluates each block several times per step at the same t.
     memo: dict[float, np.ndarray] = {}
 

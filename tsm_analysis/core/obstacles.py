@@ -177,8 +177,12 @@ def obstacle_terms(p: ArrayLike, mobile_centres: ArrayLike, obstacles: Obstacles
     if not parts:
         lead = p.shape[:-1]
         return ObstacleTerms(
-            np.zeros(lead + (0,)), np.zeros(lead + (0,)), np.zeros(lead + (0, 2)), np.zeros(lead + (0, 2, 2)),
-            np.zeros(lead + (0,)), 0,
+            np.zeros(lead + (0,)),
+            np.zeros(lead + (0,)),
+            np.zeros(lead + (0, 2)),
+            np.zeros(lead + (0, 2, 2)),
+            np.zeros(lead + (0,)),
+            0,
         )
     lead = np.broadcast_shapes(*(part[0].shape[:-1] for part in parts), *(lam.shape[:-1] for lam in lams))
 
@@ -188,7 +192,13 @@ def obstacle_terms(p: ArrayLike, mobile_centres: ArrayLike, obstacles: Obstacles
         shaped = [np.broadcast_to(x, lead + x.shape[x.ndim - 1 - tail :]) for x in items]
         return np.concatenate(shaped, axis=len(lead))
 
-    lam = cat([np.broadcast_to(lm, np.broadcast_shapes(lm.shape, part[0].shape)) for lm, part in zip(lams, parts)], 0)
+    lam = cat(
+        [
+            np.broadcast_to(lm, np.broadcast_shapes(lm.shape, part[0].shape))
+            for lm, part in zip(lams, parts, strict=True)
+        ],
+        0,
+    )
     return ObstacleTerms(
         distance=cat([part[0] for part in parts], 0),
         V=cat([part[1] for part in parts], 0),

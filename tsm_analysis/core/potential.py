@@ -129,8 +129,10 @@ class PaperPotential(Potential):
         self.obstacles = obstacles
 
     def evaluate(self, position: ArrayLike, target: ArrayLike, mobile_centres: ArrayLike) -> PotentialEval:
-        """Evaluate ``L``, ``g = d + grad R``, ``H_pp = I + hess R``, ``H_pt = -I``,
-        ``H_pc_i = -hess(lambda_i/V_i)``.
+        """Evaluate ``L`` and its derivatives.
+
+        ``g = d + grad R``, ``H_pp = I + hess R``, ``H_pt = -I`` and
+        ``H_pc_i = -hess(lambda_i / V_i)``.
 
         Parameters
         ----------

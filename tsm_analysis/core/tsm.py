@@ -196,6 +196,15 @@ def tsm_controller(
     gap = clearance(obstacle_terms(p, centres, obstacles))
     accel = np.where((gap > 0.0)[..., None], accel, 0.0)
     return ControlOutput(
-        accel, polar.r, s1, s2, u_r, u_theta, direction.beta_r, direction.beta_theta,
-        direction.potential, direction.grad_norm, gap,
+        accel,
+        polar.r,
+        s1,
+        s2,
+        u_r,
+        u_theta,
+        direction.beta_r,
+        direction.beta_theta,
+        direction.potential,
+        direction.grad_norm,
+        gap,
     )
