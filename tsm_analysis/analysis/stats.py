@@ -1,0 +1,75 @@
+"""Small statistics shared by the studies: power-law fits and binomial intervals."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy import stats
+
+
+def loglog_fit(x: ArrayLike, y: ArrayLike) -> tuple[float, float]:
+    """Least-squares fit of ``log y = slope log x + intercept``.
+
+    Parameters
+    ----------
+    x, y : array_like
+        Positive samples of equal length (at least two distinct ``x``).
+
+    Returns
+    -------
+    slope, intercept : float
+        The power-law exponent and ``log`` of its prefactor.
+
+    Raises
+    ------
+    ValueError
+        If the samples are not positive, finite and at least two distinct ``x``.
+    """
+    x = np.asarray(x, dtype=float).ravel()
+    y = np.asarray(y, dtype=float).ravel()
+    if x.shape != y.shape:
+        raise ValueError(f"y: expected as many samples as x ({x.size}), got {y.size}")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y)) and np.all(x > 0) and np.all(y > 0)):
+        raise ValueError("x, y: expected positive finite samples for a log-log fit")
+    if np.unique(x).size < 2:
+        raise ValueError("x: expected at least two distinct abscissae for a log-log fit")
+    slope, intercept = np.polyfit(np.log(x), np.log(y), 1)
+    return float(slope), float(intercept)
+
+
+def wilson_interval(successes: ArrayLike, trials: ArrayLike, confidence: float = 0.95) -> tuple[np.ndarray, np.ndarray]:
+    """Wilson score interval for a binomial success probability.
+
+    With ``p = k / N`` and ``z`` the two-sided normal quantile::
+
+        centre = (p + z^2 / 2N) / (1 + z^2 / N)
+        half   = z sqrt(p (1 - p) / N + z^2 / 4N^2) / (1 + z^2 / N)
+
+    Parameters
+    ----------
+    successes : array_like
+        Successes ``k``, ``0 <= k <= N``.
+    trials : array_like
+        Trials ``N >= 1``.
+    confidence : float
+        Coverage, in ``(0, 1)``.
+
+    Returns
+    -------
+    low, high : ndarray
+        Interval bounds in ``[0, 1]``.
+    """
+    k = np.asarray(successes, dtype=float)
+    N = np.asarray(trials, dtype=float)
+    if np.any(N < 1):
+        raise ValueError(f"trials: expected at least one trial, got {trials!r}")
+    if np.any((k < 0) | (k > N)):
+        raise ValueError(f"successes: expected 0 <= successes <= trials, got {successes!r}")
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f"confidence: expected a level in (0, 1), got {confidence!r}")
+    z = stats.norm.ppf(0.5 + confidence / 2.0)
+    p = k / N
+    denom = 1.0 + z**2 / N
+    centre = (p + z**2 / (2 * N)) / denom
+    half = z * np.sqrt(p * (1 - p) / N + z**2 / (4 * N**2)) / denom
+    return np.clip(centre - half, 0.0, 1.0), np.clip(centre + half, 0.0, 1.0)
