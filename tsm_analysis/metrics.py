@@ -12,8 +12,9 @@ Rules
     Range reached ``capture_radius``; ``convergence_time`` is interpolated
     linearly between the two samples that straddle it.
 ``trapped``
-    Not converged and the median ``|grad L|`` over the last 10 % of the
-    horizon is at most ``trap_tolerance``: the robot sits at (or, for a
+    Not converged and the median of ``|grad L| / r`` over the last 10 % of
+    the horizon is at most ``trap_tolerance`` (``|grad L| ~ r`` in open
+    space, so the ratio is scale-free): the robot sits at (or, for a
     moving target, chases) a critical point of L away from the target: a
     local minimum, a saddle, or the paper potential's offset minimum (SPEC
     section 6). The median, because a sampled law chatters about the point.
@@ -30,6 +31,8 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+
+from tsm_analysis.core.polar import R_FLOOR
 
 STATUSES = ("converged", "collision", "trapped", "timeout")
 METRIC_KEYS = (
@@ -107,7 +110,7 @@ def robot_metrics(
     band : float
         Sliding band for the reaching time (:func:`sliding_band`).
     trap_tolerance : float
-        ``|grad L|`` threshold for ``trapped``.
+        ``|grad L| / r`` threshold for ``trapped``.
     sampled : bool
         Whether the command is held over each step (effort is then the exact
         zero-order-hold integral ``sum h |a_k|^2``) or continuous (trapezoid).
@@ -140,7 +143,7 @@ def robot_metrics(
         status = "collision"
     elif conv_time is not None:
         status = "converged"
-    elif np.median(grad_norm[tail]) <= trap_tolerance:
+    elif np.median(grad_norm[tail] / np.maximum(r[tail], R_FLOOR)) <= trap_tolerance:
         status = "trapped"
     else:
         status = "timeout"

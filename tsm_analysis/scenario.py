@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from tsm_analysis.core.direction import DirectionField, Directionless, SteepestDescent
+from tsm_analysis.core.kalman import KF_MODELS, initial_covariance, line_of_sight_blocked, state_dim
 from tsm_analysis.core.obstacles import Obstacles, clearance, obstacle_terms
 from tsm_analysis.core.potential import POTENTIALS, make_potential
 from tsm_analysis.core.sliding import SWITCHING_LAWS
@@ -62,6 +63,84 @@ def _positive(name: str, value: Any, allow_zero: bool = False) -> None:
         raise ValueError(f"{name}: expected a number {'>= 0' if allow_zero else '> 0'}, got {value!r}")
 
 
+#: Estimator kinds: the true target signals, or a Kalman filter on noisy positions.
+ESTIMATOR_KINDS = ("oracle", *KF_MODELS)
+
+
+@dataclass(frozen=True)
+class EstimatorSpec:
+    """Where a robot's controller gets its target's position, velocity and acceleration.
+
+    TOML: the sub-table ``[robots.estimator]``.
+
+    Parameters
+    ----------
+    kind : {'oracle', 'kf-cv', 'kf-ca'}
+        ``oracle``: the true target signals (the paper's assumption);
+        ``kf-cv`` / ``kf-ca``: a constant-velocity / constant-acceleration
+        Kalman filter on noisy position measurements (``core.kalman``).
+    process_noise : float
+        Intensity ``q`` of the white noise on the model's highest derivative
+        (m^2/s^3 for cv, m^2/s^5 for ca), >= 0.
+    measurement_std : float
+        Standard deviation of each measured coordinate, > 0 for a filter.
+    seed : int
+        Seed of the measurement noise sequence, >= 0 (give robots distinct seeds).
+    dropout_windows : tuple of (start, stop)
+        Times ``[start, stop)`` without measurements.
+    line_of_sight : bool
+        Also drop the measurement while a stationary disc lies between the
+        robot and its target.
+    velocity_std, acceleration_std : float
+        Prior spread of the unmeasured velocity and acceleration at
+        initialisation, > 0 (used when `initial_covariance` is None).
+    initial_covariance : tuple or None
+        Covariance after initialisation from the first measurement:
+        ``n x n`` symmetric positive definite, or ``n`` positive variances
+        (the diagonal); ``n = 4`` (cv) or 6 (ca). None:
+        ``diag(measurement_std^2, velocity_std^2, acceleration_std^2)`` per axis.
+    h : float or None
+        Filter sample time; must equal ``simulation.h`` (None takes it).
+    """
+
+    kind: str = "oracle"
+    process_noise: float = 1.0
+    measurement_std: float = 0.01
+    seed: int = 0
+    dropout_windows: tuple[tuple[float, float], ...] = ()
+    line_of_sight: bool = False
+    velocity_std: float = 1.0
+    acceleration_std: float = 1.0
+    initial_covariance: tuple | None = None
+    h: float | None = None
+
+    def __post_init__(self) -> None:
+        def tup(v: Any) -> Any:
+            return tuple(tup(e) for e in v) if isinstance(v, (list, tuple, np.ndarray)) else v
+
+        object.__setattr__(self, "dropout_windows", tup(self.dropout_windows))
+        if self.initial_covariance is not None:
+            object.__setattr__(self, "initial_covariance", tup(self.initial_covariance))
+
+    @property
+    def is_filter(self) -> bool:
+        """Whether this is a Kalman filter (not the oracle)."""
+        return self.kind != "oracle"
+
+    def covariance(self) -> np.ndarray:
+        """The covariance ``P0`` at initialisation, ``(n, n)``.
+
+        Returns
+        -------
+        ndarray
+            `initial_covariance` as a matrix, or the default diagonal.
+        """
+        if self.initial_covariance is None:
+            return initial_covariance(self.kind, self.measurement_std, self.velocity_std, self.acceleration_std)
+        P = np.asarray(self.initial_covariance, dtype=float)
+        return np.diag(P) if P.ndim == 1 else P
+
+
 @dataclass(frozen=True)
 class RobotSpec:
     """One robot: initial state, size and target.
@@ -76,6 +155,8 @@ class RobotSpec:
         The target's motion (a ``core.targets`` object).
     radius : float
         Physical radius; 0 is the paper's point robot.
+    estimator : EstimatorSpec
+        How the controller learns the target's motion (default: oracle).
     """
 
     name: str
@@ -83,6 +164,7 @@ class RobotSpec:
     velocity: tuple[float, float]
     target: Target
     radius: float = 0.0
+    estimator: EstimatorSpec = dataclasses.field(default_factory=EstimatorSpec)
 
 
 @dataclass(frozen=True)
@@ -173,14 +255,16 @@ class FieldSpec:
     wall_distance : {'abs', 'square'}
         Wall distance function ``|s|`` (eq. 10) or ``s^2`` (eq. 11).
     grad_tolerance : float
-        ``|grad L|`` below which the direction is undefined (critical point).
+        ``|grad L| / r`` at or below which the robot counts as at a critical
+        point of L and is held still relative to its target
+        (``core.direction.steepest_descent_direction``).
     """
 
     kind: str = "paper"
     beta_r: float = 1.0
     lam: float = 0.1
     wall_distance: str = "abs"
-    grad_tolerance: float = 1e-12
+    grad_tolerance: float = 0.05
 
 
 @dataclass(frozen=True)
@@ -198,8 +282,8 @@ class SimulationSpec:
     capture_radius : float
         Range at which a robot counts as converged, > 0.
     trap_tolerance : float
-        A robot not converged whose median ``|grad L|`` over the last 10 % of
-        the horizon is at most this is ``trapped`` (see ``metrics``).
+        A robot not converged whose median ``|grad L| / r`` over the last 10 %
+        of the horizon is at most this is ``trapped`` (see ``metrics``).
     solver : {'RK45', 'RK23', 'DOP853'}
         solve_ivp method in continuous mode.
     """
@@ -448,6 +532,7 @@ def _validate(sc: Scenario) -> None:
         _vec2(f"robots[{i}].velocity", r.velocity)
         _positive(f"robots[{i}].radius", r.radius, allow_zero=True)
         _validate_target(f"robots[{i}].target", r.target)
+        _validate_estimator(sc, i)
     for i, d in enumerate(sc.discs):
         _vec2(f"discs[{i}].centre", d.centre)
         _positive(f"discs[{i}].radius", d.radius)
@@ -462,6 +547,67 @@ def _validate(sc: Scenario) -> None:
         if gap <= 0.0:
             raise ValueError(
                 f"robots[{i}].position: {r.name} starts inside an obstacle or outside the walls (clearance {gap:.3g})"
+            )
+
+
+def _validate_estimator(sc: Scenario, i: int) -> None:
+    e, where, sim = sc.robots[i].estimator, f"robots[{i}].estimator", sc.simulation
+    if not isinstance(e, EstimatorSpec):
+        raise ValueError(f"{where}: expected an EstimatorSpec, got {e!r}")
+    if e.kind not in ESTIMATOR_KINDS:
+        raise ValueError(f"{where}.kind: expected one of {ESTIMATOR_KINDS}, got {e.kind!r}")
+    if not e.is_filter:
+        return
+    if sim.mode != "sampled":
+        raise ValueError(
+            f"{where}.kind: a Kalman filter is a discrete block (dt = h); "
+            "use simulation.mode = 'sampled' or estimator kind 'oracle'"
+        )
+    _positive(f"{where}.process_noise", e.process_noise, allow_zero=True)
+    _positive(f"{where}.measurement_std", e.measurement_std)
+    _positive(f"{where}.velocity_std", e.velocity_std)
+    _positive(f"{where}.acceleration_std", e.acceleration_std)
+    if isinstance(e.seed, bool) or not isinstance(e.seed, (int, np.integer)) or e.seed < 0:
+        raise ValueError(f"{where}.seed: expected an integer >= 0, got {e.seed!r}")
+    if not isinstance(e.line_of_sight, bool):
+        raise ValueError(f"{where}.line_of_sight: expected true or false, got {e.line_of_sight!r}")
+    if e.h is not None:
+        _positive(f"{where}.h", e.h)
+        if not np.isclose(e.h, sim.h, rtol=1e-12, atol=0.0):
+            raise ValueError(f"{where}.h: the filter's sample time {e.h} differs from the loop's simulation.h={sim.h}")
+    for k, w in enumerate(e.dropout_windows):
+        start, stop = _vec2(f"{where}.dropout_windows[{k}]", w)
+        if not start < stop:
+            raise ValueError(f"{where}.dropout_windows[{k}]: expected start < stop, got {w!r}")
+        if start <= 0.0:
+            raise ValueError(
+                f"{where}.dropout_windows[{k}]: the filter initialises from the measurement at t = 0, "
+                f"so a window must start after 0, got {w!r}"
+            )
+    if e.initial_covariance is not None:
+        n = state_dim(e.kind)
+        try:
+            P = np.asarray(e.initial_covariance, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"{where}.initial_covariance: expected numbers, got {e.initial_covariance!r}") from None
+        if P.shape not in ((n,), (n, n)):
+            raise ValueError(
+                f"{where}.initial_covariance: expected shape ({n}, {n}) or ({n},) for {e.kind}, got {P.shape}"
+            )
+        _finite(f"{where}.initial_covariance", P)
+        P = np.diag(P) if P.ndim == 1 else P
+        if not np.allclose(P, P.T, rtol=1e-12, atol=1e-12 * np.max(np.abs(P))):
+            raise ValueError(f"{where}.initial_covariance: expected a symmetric matrix")
+        if np.min(np.linalg.eigvalsh(0.5 * (P + P.T))) <= 0.0:
+            raise ValueError(f"{where}.initial_covariance: expected a positive definite matrix")
+    if e.line_of_sight and sc.discs:
+        r = sc.robots[i]
+        centres = np.array([d.centre for d in sc.discs])
+        radii = np.array([d.radius for d in sc.discs])
+        if line_of_sight_blocked(np.asarray(r.position), r.target(0.0).position, centres, radii):
+            raise ValueError(
+                f"{where}.line_of_sight: a disc hides the target at t = 0, and the filter initialises "
+                "from that first measurement"
             )
 
 
@@ -533,7 +679,7 @@ def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:
     robots = []
     for i, rob in enumerate(data.get("robots", [])):
         where = f"robots[{i}]"
-        _check_keys(where, rob, {"name", "position", "velocity", "radius", "target"})
+        _check_keys(where, rob, {"name", "position", "velocity", "radius", "target", "estimator"})
         if "target" not in rob:
             raise ValueError(f"{where}.target: every robot needs a target table")
         robots.append(
@@ -543,6 +689,7 @@ def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:
                 velocity=_vec2(f"{where}.velocity", rob.get("velocity", [0.0, 0.0])),
                 target=_target_from_dict(f"{where}.target", rob["target"]),
                 radius=rob.get("radius", 0.0),
+                estimator=_section(EstimatorSpec, f"{where}.estimator", rob.get("estimator", {})),
             )
         )
     discs = [_section(DiscSpec, f"discs[{i}]", d) for i, d in enumerate(data.get("discs", []))]
@@ -611,6 +758,7 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
 __all__ = [
     "ControllerSpec",
     "DiscSpec",
+    "EstimatorSpec",
     "FieldSpec",
     "RobotSpec",
     "Scenario",

@@ -116,7 +116,7 @@ def steepest_descent_direction(
     gradient: ArrayLike,
     gradient_dot: ArrayLike,
     polar: PolarState,
-    grad_tolerance: float = 1e-12,
+    grad_tolerance: float = 0.0,
 ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """``beta_r, beta_theta`` and their rates from ``g`` and ``g'`` (SPEC 4).
 
@@ -127,9 +127,14 @@ def steepest_descent_direction(
     polar : PolarState
         Relative polar state of the robot about its target.
     grad_tolerance : float
-        Where ``|g| <= grad_tolerance`` the direction is undefined (a critical
-        point of L): all four outputs are 0 there, so the law brakes the robot
-        (``S1 = r'``, ``S2 = theta'``) instead of returning NaN.
+        Where ``|g| <= grad_tolerance * r`` the robot is taken to be at a
+        critical point of L away from the target (a minimum, saddle or the
+        paper potential's offset minimum): there all four outputs are 0, so
+        the law holds the robot still relative to its target (``S1 = r'``,
+        ``S2 = theta'``) instead of chasing a direction that turns without
+        bound (``l'`` grows like ``1/|g|``). Relative to the range ``r``
+        because near the target a potential whose minimum is the target has
+        ``|g| ~ r``, which must not count as critical.
 
     Returns
     -------
@@ -139,7 +144,7 @@ def steepest_descent_direction(
     g = np.asarray(gradient, dtype=float)
     gd = np.asarray(gradient_dot, dtype=float)
     gnorm = np.hypot(g[..., 0], g[..., 1])
-    defined = gnorm > grad_tolerance
+    defined = gnorm > grad_tolerance * polar.r
     inv = np.where(defined, 1.0 / np.where(defined, gnorm, 1.0), 0.0)
     l_vec = -g * inv[..., None]
     # (I - l l^T) g' removes the component of g' along l: |l| stays 1.
@@ -161,11 +166,11 @@ class SteepestDescent(DirectionField):
     potential : Potential
         The terrain's Liapunov function ``L``.
     grad_tolerance : float
-        Below this ``|grad L|`` the direction is undefined; see
-        :func:`steepest_descent_direction`.
+        ``|grad L| / r`` at or below which the robot counts as at a critical
+        point and is held; see :func:`steepest_descent_direction`.
     """
 
-    def __init__(self, potential: Potential, grad_tolerance: float = 1e-12) -> None:
+    def __init__(self, potential: Potential, grad_tolerance: float = 0.0) -> None:
         self.potential = potential
         self.grad_tolerance = float(grad_tolerance)
 

@@ -114,7 +114,11 @@ def hold_acceleration(
     w = np.asarray(relative_velocity, dtype=float)
     c = np.maximum(np.abs(np.asarray(beta_r, dtype=float)), 1e-3) * gains.hold_radius ** (gains.m / gains.n - 1.0)
     s = w + c[..., None] * d
-    return -c[..., None] * w - gains.K * switching_function(s, gains.switching, gains.phi)
+    # K and phi may be arrays over the leading axes (the batch engine's (N, 1)):
+    # give them the vector axis so they broadcast like c.
+    K = np.asarray(gains.K, dtype=float)[..., None]
+    phi = np.asarray(gains.phi, dtype=float)[..., None]
+    return -c[..., None] * w - K * switching_function(s, gains.switching, phi)
 
 
 def tsm_controller(

@@ -1,0 +1,394 @@
+"""The batch engine: many sampled-data closed loops advanced together.
+
+python-control steps one scenario at a time through Python; this engine
+advances ``N`` scenarios of the same *shape* at once, with a leading batch
+axis on every array: positions and velocities are ``(N, R, 2)`` for ``R``
+robots, obstacle arrays ``(N, R, ...)`` (each robot sees its own
+configuration-space obstacles). Each step calls the very functions the
+python-control blocks call, so there is one control law in the project:
+
+* :func:`tsm_analysis.core.tsm.tsm_controller` on the stacked states, with a
+  stacked :class:`~tsm_analysis.core.obstacles.Obstacles`, the same direction
+  field classes and :class:`~tsm_analysis.core.tsm.TSMGains` whose ``K`` and
+  ``phi`` are arrays where scenarios differ;
+* :func:`tsm_analysis.blocks.plant.zoh_step` for the plant.
+
+The discrete semantics are python-control's (``input_output_response`` on a
+``dt = h`` loop): at step ``k`` the controller sees the plant state ``x_k`` and
+the target at ``t_k = k h``; ``x_{k+1} = zoh_step(x_k, a_k)``; signals are
+recorded at every grid point, the last one included. Target motions are
+evaluated on the whole time grid before stepping (vectorised over time, one
+call per robot), so a step has no Python loop over scenarios or robots.
+
+Scenarios are grouped by :func:`shape_key` (robot, wall and disc counts,
+field kind, switching law, feed-forward, ``m``, ``n``, hold radius, ``h`` and
+the number of steps); everything else (initial states, targets, geometry,
+radii, ``lambda``, wall distance, ``K``, ``phi``, ``beta_r``, gradient
+tolerance) varies freely inside a group. Results come back as
+:class:`~tsm_analysis.results.SimulationResult`, whose metrics are computed by
+the same code as for :func:`tsm_analysis.simulate`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from tsm_analysis.blocks.plant import zoh_step
+from tsm_analysis.core.direction import DirectionField, Directionless, SteepestDescent
+from tsm_analysis.core.obstacles import Obstacles
+from tsm_analysis.core.potential import make_potential
+from tsm_analysis.core.tsm import TSMGains, tsm_controller
+from tsm_analysis.results import SimulationResult, robot_signal_labels
+from tsm_analysis.scenario import Scenario
+from tsm_analysis.simulate import simulate, time_grid
+
+#: Signals recorded per robot, in the order of ``robot_signal_labels``:
+#: p, v, target p, v, a (2 each), command a (2), then 10 diagnostics.
+SIGNALS_PER_ROBOT = 22
+
+_OBSTACLE_FIELDS = (
+    "wall_points",
+    "wall_normals",
+    "wall_power",
+    "disc_centres",
+    "disc_radii",
+    "mobile_radii",
+    "wall_lambda",
+    "disc_lambda",
+    "mobile_lambda",
+)
+
+
+def shape_key(scenario: Scenario) -> tuple:
+    """What scenarios must share to be advanced together.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A sampled-mode scene.
+
+    Returns
+    -------
+    tuple
+        ``(robots, walls, discs, field kind, switching, feedforward, m, n,
+        hold_radius, h, steps)``.
+
+    Notes
+    -----
+    ``m``, ``n`` and the hold radius stay scalars, because numpy evaluates a
+    power of a Python float differently (to the last bit) from the same power
+    of an array, and the equivalence with python-control is bit-level.
+    """
+    c, f, s = scenario.controller, scenario.field, scenario.simulation
+    steps = len(time_grid(scenario))
+    return (
+        len(scenario.robots),
+        len(scenario.walls),
+        len(scenario.discs),
+        f.kind,
+        c.switching,
+        c.feedforward,
+        c.m,
+        c.n,
+        c.hold_radius,
+        s.h,
+        steps,
+    )
+
+
+def group_by_shape(scenarios: Sequence[Scenario]) -> dict[tuple, list[int]]:
+    """Indices of the scenarios of each shape, in first-seen order.
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario
+        Sampled-mode scenes.
+
+    Returns
+    -------
+    dict
+        :func:`shape_key` -> list of indices into `scenarios`.
+    """
+    groups: dict[tuple, list[int]] = {}
+    for i, sc in enumerate(scenarios):
+        groups.setdefault(shape_key(sc), []).append(i)
+    return groups
+
+
+@dataclass(frozen=True)
+class BatchLoop:
+    """``N`` closed loops of one shape, stacked and ready to step.
+
+    Attributes
+    ----------
+    scenarios : tuple of Scenario
+        The scenes, in batch order.
+    time : ndarray
+        The common time grid, ``(T,)``.
+    h : float
+        Sample time.
+    position, velocity : ndarray
+        Initial robot states, ``(N, R, 2)``.
+    target_position, target_velocity, target_acceleration : ndarray
+        Every target's motion on the grid, ``(T, N, R, 2)``.
+    others : ndarray
+        ``others[i]`` lists the robots that are robot ``i``'s mobile obstacles,
+        ``(R, R - 1)`` integer indices.
+    obstacles : Obstacles
+        Stacked obstacles, every array with leading axes ``(N, R)``.
+    field : DirectionField
+        The direction field on the stacked obstacles.
+    gains : TSMGains
+        Gains; ``K`` and ``phi`` are ``(N, 1)`` arrays.
+    """
+
+    scenarios: tuple[Scenario, ...]
+    time: np.ndarray
+    h: float
+    position: np.ndarray
+    velocity: np.ndarray
+    target_position: np.ndarray
+    target_velocity: np.ndarray
+    target_acceleration: np.ndarray
+    others: np.ndarray
+    obstacles: Obstacles
+    field: DirectionField
+    gains: TSMGains
+
+    @property
+    def n_scenarios(self) -> int:
+        """Batch size ``N``."""
+        return int(self.position.shape[0])
+
+    @property
+    def n_robots(self) -> int:
+        """Robots per scenario ``R``."""
+        return int(self.position.shape[1])
+
+
+def _column(values: list[float]) -> np.ndarray:
+    return np.asarray(values, dtype=float).reshape(-1, 1)
+
+
+def stack_obstacles(scenarios: Sequence[Scenario]) -> Obstacles:
+    """Stack what every robot of every scenario sees into one Obstacles.
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario
+        Scenes of one shape (:func:`shape_key`).
+
+    Returns
+    -------
+    Obstacles
+        Each array of :meth:`Scenario.obstacles_for` stacked to leading axes
+        ``(N, R)``: e.g. ``wall_points`` ``(N, R, nw, 2)``.
+    """
+    per = [[sc.obstacles_for(j) for j in range(len(sc.robots))] for sc in scenarios]
+    return Obstacles(
+        **{
+            name: np.stack([np.stack([getattr(ob, name) for ob in row]) for row in per])
+            for name in _OBSTACLE_FIELDS
+        }
+    )
+
+
+def _direction_field(scenarios: Sequence[Scenario], obstacles: Obstacles) -> DirectionField:
+    kind = scenarios[0].field.kind
+    if kind == "directionless":
+        field = Directionless()
+        # The field adds beta_r to an (N, R) zero: an (N, 1) column broadcasts.
+        field.beta_r = _column([sc.field.beta_r for sc in scenarios])
+        return field
+    field = SteepestDescent(make_potential(kind, obstacles))
+    field.grad_tolerance = _column([sc.field.grad_tolerance for sc in scenarios])
+    return field
+
+
+def _gains(scenarios: Sequence[Scenario]) -> TSMGains:
+    c = scenarios[0].controller
+    return TSMGains(
+        K=_column([sc.controller.K for sc in scenarios]),
+        m=c.m,
+        n=c.n,
+        switching=c.switching,
+        phi=_column([sc.controller.phi for sc in scenarios]),
+        feedforward=c.feedforward,
+        hold_radius=c.hold_radius,
+    )
+
+
+def _target_motion(scenarios: Sequence[Scenario], time: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # One vectorised call per robot over the whole grid: (T, 2) each.
+    states = [[rob.target(time) for rob in sc.robots] for sc in scenarios]
+    stacked = [
+        np.stack([np.stack([st[part] for st in row], axis=1) for row in states], axis=1) for part in range(3)
+    ]
+    return stacked[0], stacked[1], stacked[2]
+
+
+def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
+    """Stack scenarios of one shape into a :class:`BatchLoop`.
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario
+        At least one sampled-mode scene, all with the same :func:`shape_key`.
+
+    Returns
+    -------
+    BatchLoop
+        Initial states, target motions on the grid, obstacles, field, gains.
+
+    Raises
+    ------
+    ValueError
+        If `scenarios` is empty, not all sampled, or of different shapes.
+    """
+    scenarios = tuple(scenarios)
+    if not scenarios:
+        raise ValueError("scenarios: expected at least one scenario")
+    if any(sc.simulation.mode != "sampled" for sc in scenarios):
+        raise ValueError("scenarios: the batch engine steps sampled-mode scenarios only")
+    key = shape_key(scenarios[0])
+    for i, sc in enumerate(scenarios):
+        if shape_key(sc) != key:
+            raise ValueError(f"scenarios[{i}]: shape {shape_key(sc)} differs from {key}; see group_by_shape")
+    n_robots = key[0]
+    time = time_grid(scenarios[0])
+    obstacles = stack_obstacles(scenarios)
+    tp, tv, ta = _target_motion(scenarios, time)
+    others = np.array([[j for j in range(n_robots) if j != i] for i in range(n_robots)], dtype=int).reshape(
+        n_robots, n_robots - 1
+    )
+    return BatchLoop(
+        scenarios=scenarios,
+        time=time,
+        h=scenarios[0].simulation.h,
+        position=np.array([[rob.position for rob in sc.robots] for sc in scenarios], dtype=float),
+        velocity=np.array([[rob.velocity for rob in sc.robots] for sc in scenarios], dtype=float),
+        target_position=tp,
+        target_velocity=tv,
+        target_acceleration=ta,
+        others=others,
+        obstacles=obstacles,
+        field=_direction_field(scenarios, obstacles),
+        gains=_gains(scenarios),
+    )
+
+
+def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
+    """Step every closed loop of the batch over the grid and record its signals.
+
+    At grid point ``k``: ``out = tsm_controller(x_k, target(t_k), others_k)``,
+    record, then ``x_{k+1} = zoh_step(x_k, out.acceleration, h)`` (not after
+    the last point), exactly as python-control's discrete simulation does.
+
+    Parameters
+    ----------
+    loop : BatchLoop
+        From :func:`prepare`.
+    steps : int, optional
+        Record only the first `steps` grid points (benchmarks); default all.
+
+    Returns
+    -------
+    ndarray
+        ``(T, N, R, SIGNALS_PER_ROBOT)``: per robot p, v, target p, v, a, the
+        command a and the diagnostics, in ``robot_signal_labels`` order.
+    """
+    n_t = len(loop.time) if steps is None else int(steps)
+    if not 1 <= n_t <= len(loop.time):
+        raise ValueError(f"steps: expected 1..{len(loop.time)}, got {steps}")
+    N, R = loop.n_scenarios, loop.n_robots
+    rec = np.empty((n_t, N, R, SIGNALS_PER_ROBOT))
+    rec[:, :, :, 4:6] = loop.target_position[:n_t]
+    rec[:, :, :, 6:8] = loop.target_velocity[:n_t]
+    rec[:, :, :, 8:10] = loop.target_acceleration[:n_t]
+    p, v = loop.position, loop.velocity
+    others = loop.others
+    for k in range(n_t):
+        out = tsm_controller(
+            p,
+            v,
+            loop.target_position[k],
+            loop.target_velocity[k],
+            loop.target_acceleration[k],
+            p[:, others],
+            v[:, others],
+            loop.field,
+            loop.obstacles,
+            loop.gains,
+        )
+        rec[k, :, :, 0:2] = p
+        rec[k, :, :, 2:4] = v
+        rec[k, :, :, 10:12] = out.acceleration
+        rec[k, :, :, 12:] = np.stack(out[1:], axis=-1)
+        if k + 1 < n_t:
+            p, v = zoh_step(p, v, out.acceleration, loop.h)
+    return rec
+
+
+def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResult]:
+    """Wrap recorded signals as one :class:`SimulationResult` per scenario.
+
+    Parameters
+    ----------
+    loop : BatchLoop
+        The batch that produced `rec`.
+    rec : ndarray
+        From :func:`advance`, ``(T, N, R, SIGNALS_PER_ROBOT)``.
+
+    Returns
+    -------
+    list of SimulationResult
+        In batch order, with metrics.
+    """
+    n_t = rec.shape[0]
+    results = []
+    for i, sc in enumerate(loop.scenarios):
+        outputs = rec[:, i].reshape(n_t, -1).T
+        labels = [label for rob in sc.robots for label in robot_signal_labels(rob.name)]
+        results.append(SimulationResult(sc, loop.time[:n_t], np.ascontiguousarray(outputs), labels))
+    return results
+
+
+def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
+    """Simulate many scenarios, advancing those of one shape together.
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario
+        Any scenes. Sampled-mode ones are grouped by :func:`shape_key` and
+        each group is advanced as one batch; continuous-mode ones (which the
+        batch engine does not integrate) go through :func:`tsm_analysis.simulate`.
+
+    Returns
+    -------
+    list of SimulationResult
+        One per scenario, in input order; signals and metrics equal those
+        of :func:`tsm_analysis.simulate`.
+
+    Raises
+    ------
+    ValueError
+        If an item is not a :class:`~tsm_analysis.scenario.Scenario`.
+    """
+    scenarios = list(scenarios)
+    for i, sc in enumerate(scenarios):
+        if not isinstance(sc, Scenario):
+            raise ValueError(f"scenarios[{i}]: expected a Scenario, got {type(sc).__name__}")
+    results: list[SimulationResult | None] = [None] * len(scenarios)
+    sampled = [i for i, sc in enumerate(scenarios) if sc.simulation.mode == "sampled"]
+    for i, sc in enumerate(scenarios):
+        if sc.simulation.mode != "sampled":
+            results[i] = simulate(sc)
+    for indices in group_by_shape([scenarios[i] for i in sampled]).values():
+        members = [sampled[j] for j in indices]
+        loop = prepare([scenarios[i] for i in members])
+        for i, res in zip(members, results_from_record(loop, advance(loop)), strict=True):
+            results[i] = res
+    return results  # type: ignore[return-value]

@@ -1,0 +1,161 @@
+"""The target Kalman filter as a discrete-time python-control block.
+
+The block *is* filterpy's filter: its state is the filter's mean and
+covariance, and its update function calls ``filterpy.kalman.update`` and
+``filterpy.kalman.predict`` on them (models from
+:func:`tsm_analysis.core.kalman.motion_model`). The vectorised
+``core.kalman`` functions compute the same numbers for the batch engine.
+
+Timing, at each sample ``t_k``: the state holds the *prior* for ``t_k``
+(given ``z_0 .. z_{k-1}``); the output is the *posterior* at ``t_k`` (the
+prior updated with ``z_k`` when ``z_k`` is valid), which the controller uses
+at the same instant; the update function returns the prior for ``t_{k+1}``
+(posterior predicted one step). During a drop-out the posterior is the prior:
+the filter coasts on its model and its covariance grows.
+
+Initialisation from the first valid measurement ``z``: mean ``(z, 0, ...)``
+(position measured, velocity and acceleration zero) and covariance ``P0``
+(by default ``diag(sigma_z^2, sigma_v^2, sigma_a^2)`` per axis, see
+:func:`tsm_analysis.core.kalman.initial_covariance`). Until then a state
+flag ``init`` is 0 and the block outputs its zero mean and ``P0``; the
+scenario refuses set-ups whose measurement at ``t = 0`` is a drop-out, so in
+a run this happens only on python-control's first pass with zero inputs.
+"""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+from filterpy.kalman import predict, update
+from numpy.typing import ArrayLike
+
+from tsm_analysis.core.kalman import initial_mean, motion_model, state_dim
+
+ESTIMATE_OUTPUTS = [f"{s}[{i}]" for s in ("p", "v", "a", "var_p", "var_v", "var_a") for i in (0, 1)]
+ESTIMATOR_INPUTS = ["z[0]", "z[1]", "valid"]
+
+
+def estimator_states(kind: str) -> list[str]:
+    """State names of the estimator block of model `kind`.
+
+    Parameters
+    ----------
+    kind : {'kf-cv', 'kf-ca'}
+        Filter model.
+
+    Returns
+    -------
+    list of str
+        ``mean[i]`` (n), ``P_i_j`` (n^2, row-major), then ``init``.
+    """
+    n = state_dim(kind)
+    return [f"mean[{i}]" for i in range(n)] + [f"P_{i}_{j}" for i in range(n) for j in range(n)] + ["init"]
+
+
+def estimator_initial_state(kind: str, P0: ArrayLike) -> np.ndarray:
+    """The block's state before any measurement: zero mean, ``P0``, ``init = 0``.
+
+    Parameters
+    ----------
+    kind : {'kf-cv', 'kf-ca'}
+        Filter model.
+    P0 : array_like
+        Covariance after initialisation, ``(n, n)``.
+
+    Returns
+    -------
+    ndarray
+        In the order of :func:`estimator_states`.
+    """
+    n = state_dim(kind)
+    return np.concatenate([np.zeros(n), np.asarray(P0, dtype=float).reshape(n * n), [0.0]])
+
+
+def kalman_estimator(
+    kind: str,
+    h: float,
+    process_noise: float,
+    measurement_std: float,
+    P0: ArrayLike,
+    name: str = "est",
+) -> ct.NonlinearIOSystem:
+    """A constant-velocity or constant-acceleration Kalman filter block.
+
+    Parameters
+    ----------
+    kind : {'kf-cv', 'kf-ca'}
+        Filter model.
+    h : float
+        Sample time (the block's ``dt``), > 0.
+    process_noise : float
+        Process-noise intensity ``q`` (see ``core.kalman``), >= 0.
+    measurement_std : float
+        Measurement noise standard deviation ``sigma_z``, > 0.
+    P0 : array_like
+        Covariance at initialisation, ``(n, n)`` symmetric positive definite.
+    name : str
+        System name.
+
+    Returns
+    -------
+    control.NonlinearIOSystem
+        Inputs ``z[0], z[1], valid``; states :func:`estimator_states`;
+        outputs ``p, v, a`` (estimated target position, velocity and
+        acceleration, ``a = 0`` for cv) and ``var_p, var_v, var_a`` (the
+        covariance diagonal, ``var_a = 0`` for cv), each ``[0], [1]``.
+
+    Notes
+    -----
+    Both functions are pure; the output function is safe on
+    python-control's first pass (inputs 0, so ``valid = 0``: no update).
+    """
+    n = state_dim(kind)
+    if not measurement_std > 0:
+        raise ValueError(f"measurement_std: expected > 0 (R must be invertible), got {measurement_std!r}")
+    model = motion_model(kind, h, process_noise, measurement_std)
+    P0 = np.asarray(P0, dtype=float)
+    if P0.shape != (n, n):
+        raise ValueError(f"P0: expected shape {(n, n)}, got {P0.shape}")
+    memo: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+
+    def posterior(x: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        key = x.tobytes() + u.tobytes()
+        hit = memo.get(key)
+        if hit is not None:
+            return hit
+        mean, P = x[:n], x[n : n + n * n].reshape(n, n)
+        valid = u[2] > 0.5
+        if valid and x[-1] > 0.5:
+            mean, P = update(mean, P, u[:2], model.R, model.H)
+        elif valid:
+            mean, P = initial_mean(u[:2], n), P0
+        if len(memo) >= 4:
+            memo.pop(next(iter(memo)))
+        memo[key] = (mean, P)
+        return mean, P
+
+    def updfcn(t, x, u, params):
+        x, u = np.asarray(x, dtype=float), np.asarray(u, dtype=float)
+        if x[-1] < 0.5 and u[2] < 0.5:
+            return x.copy()
+        mean, P = posterior(x, u)
+        mean, P = predict(mean, P, model.F, model.Q)
+        return np.concatenate([mean, P.reshape(n * n), [1.0]])
+
+    def outfcn(t, x, u, params):
+        mean, P = posterior(np.asarray(x, dtype=float), np.asarray(u, dtype=float))
+        var = np.diag(P)
+        y = np.zeros(12)
+        y[:n] = mean
+        y[6 : 6 + n] = var
+        return y
+
+    return ct.nlsys(
+        updfcn,
+        outfcn,
+        inputs=ESTIMATOR_INPUTS,
+        states=estimator_states(kind),
+        outputs=ESTIMATE_OUTPUTS,
+        dt=h,
+        name=name,
+    )

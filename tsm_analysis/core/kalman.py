@@ -1,0 +1,463 @@
+"""Kalman-filter math for target estimation: models, steps, drop-outs, noise.
+
+Pure, vectorised functions (no python-control): the estimator block
+(:mod:`tsm_analysis.blocks.estimator`) checks itself against them, and the
+batch engine calls them directly on stacks of filters.
+
+State layout, per target in the plane (``order_by_dim=False``)::
+
+    kf-cv:  x = (p_x, p_y, v_x, v_y)                 n = 4
+    kf-ca:  x = (p_x, p_y, v_x, v_y, a_x, a_y)       n = 6
+
+Measurement ``z = H x + nu``, ``H = [I_2 0]``, ``nu ~ N(0, sigma_z^2 I_2)``.
+
+Process noise, built with ``filterpy.common.Q_discrete_white_noise``: the
+highest derivative is driven by white noise of *intensity* (power spectral
+density) ``q``, discretised so that the highest-derivative block of ``Q`` is
+``q h`` on each axis, as the continuous model gives to first order in ``h``:
+
+* ``kf-cv`` (piecewise-constant white acceleration): ``var = q / h``,
+  ``Q = var G G^T`` with ``G = (h^2/2, h)``; ``q`` in m^2/s^3;
+* ``kf-ca`` (discrete Wiener-process acceleration): ``var = q h``,
+  ``G = (h^2/2, h, 1)``; ``q`` in m^2/s^5.
+
+So a given ``q`` means the same target motion whatever the sample time.
+
+Shapes: means are ``(..., n)``, covariances ``(..., n, n)``, measurements
+``(..., 2)``; every leading axis broadcasts (one filter or ten thousand).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+from filterpy.common import Q_discrete_white_noise
+from numpy.typing import ArrayLike, NDArray
+
+#: Filter model names, as the scenario's ``estimator.kind`` spells them.
+KF_MODELS = ("kf-cv", "kf-ca")
+#: Derivatives per axis: position and velocity (cv), plus acceleration (ca).
+MODEL_ORDER = {"kf-cv": 2, "kf-ca": 3}
+
+
+class KalmanModel(NamedTuple):
+    """A linear-Gaussian target model sampled at ``h``.
+
+    Attributes
+    ----------
+    F : ndarray
+        State transition, ``(n, n)``.
+    H : ndarray
+        Measurement matrix (position), ``(2, n)``.
+    Q : ndarray
+        Process-noise covariance per step, ``(n, n)``.
+    R : ndarray
+        Measurement-noise covariance, ``(2, 2)``.
+    """
+
+    F: NDArray
+    H: NDArray
+    Q: NDArray
+    R: NDArray
+
+
+def state_dim(kind: str) -> int:
+    """Length of the filter state of model `kind`.
+
+    Parameters
+    ----------
+    kind : {'kf-cv', 'kf-ca'}
+        Model name.
+
+    Returns
+    -------
+    int
+        4 (cv) or 6 (ca).
+    """
+    if kind not in MODEL_ORDER:
+        raise ValueError(f"kind: expected one of {KF_MODELS}, got {kind!r}")
+    return 2 * MODEL_ORDER[kind]
+
+
+def motion_model(kind: str, h: float, process_noise: float, measurement_std: float) -> KalmanModel:
+    """Constant-velocity or constant-acceleration model of a planar target.
+
+    Per axis ``F`` is the exact discretisation of a chain of integrators,
+    ``F = [[1, h, h^2/2], [0, 1, h], [0, 0, 1]]`` (cv: the top-left 2x2),
+    laid out as in the module docstring; ``Q`` is
+    ``Q_discrete_white_noise(order, h, var, block_size=2, order_by_dim=False)``
+    with ``var = q/h`` (cv) or ``q h`` (ca); ``R = sigma_z^2 I_2``.
+
+    Parameters
+    ----------
+    kind : {'kf-cv', 'kf-ca'}
+        Model name.
+    h : float
+        Sample time, > 0.
+    process_noise : float
+        Intensity ``q`` of the white noise on the highest derivative, >= 0.
+    measurement_std : float
+        Standard deviation ``sigma_z`` of each position coordinate, >= 0.
+
+    Returns
+    -------
+    KalmanModel
+        ``F, H, Q, R``.
+    """
+    n = state_dim(kind)
+    order = MODEL_ORDER[kind]
+    if not h > 0:
+        raise ValueError(f"h: expected a sample time > 0, got {h!r}")
+    if not process_noise >= 0:
+        raise ValueError(f"process_noise: expected an intensity >= 0, got {process_noise!r}")
+    if not measurement_std >= 0:
+        raise ValueError(f"measurement_std: expected a standard deviation >= 0, got {measurement_std!r}")
+    axis = np.array([[1.0, h, 0.5 * h * h], [0.0, 1.0, h], [0.0, 0.0, 1.0]])[:order, :order]
+    F = np.kron(axis, np.eye(2))
+    H = np.zeros((2, n))
+    H[:, :2] = np.eye(2)
+    var = process_noise / h if order == 2 else process_noise * h
+    Q = np.asarray(Q_discrete_white_noise(order, dt=h, var=var, block_size=2, order_by_dim=False), dtype=float)
+    return KalmanModel(F, H, Q, measurement_std**2 * np.eye(2))
+
+
+def initial_covariance(kind: str, measurement_std: float, velocity_std: float, acceleration_std: float) -> NDArray:
+    """Posterior covariance right after initialising from one measurement.
+
+    ``P0 = diag(sigma_z^2, sigma_z^2, sigma_v^2, sigma_v^2[, sigma_a^2, sigma_a^2])``:
+    the position is the measurement (error ``-nu``), the unmeasured velocity
+    and acceleration take zero mean and the stated prior spreads.
+
+    Parameters
+    ----------
+    kind : {'kf-cv', 'kf-ca'}
+        Model name.
+    measurement_std, velocity_std, acceleration_std : float
+        ``sigma_z``, ``sigma_v``, ``sigma_a`` (the last unused by cv).
+
+    Returns
+    -------
+    ndarray
+        ``(n, n)`` diagonal covariance.
+    """
+    order = state_dim(kind) // 2
+    stds = [measurement_std, velocity_std, acceleration_std][:order]
+    return np.diag(np.repeat(np.square(stds), 2))
+
+
+def initial_mean(z: ArrayLike, n: int) -> NDArray:
+    """Mean after initialising from the first valid measurement `z`.
+
+    Parameters
+    ----------
+    z : array_like
+        Measured position, ``(..., 2)``.
+    n : int
+        State length (4 or 6).
+
+    Returns
+    -------
+    ndarray
+        ``(z, 0, ...)``, shape ``(..., n)``: position measured, rest zero.
+    """
+    z = np.asarray(z, dtype=float)
+    x = np.zeros(z.shape[:-1] + (n,))
+    x[..., :2] = z
+    return x
+
+
+def kf_predict(x: ArrayLike, P: ArrayLike, F: ArrayLike, Q: ArrayLike) -> tuple[NDArray, NDArray]:
+    """Kalman prediction ``x- = F x``, ``P- = F P F^T + Q``.
+
+    Parameters
+    ----------
+    x : array_like
+        Means, ``(..., n)``.
+    P : array_like
+        Covariances, ``(..., n, n)``.
+    F, Q : array_like
+        Transition and process noise, ``(..., n, n)`` (usually ``(n, n)``).
+
+    Returns
+    -------
+    x, P : ndarray
+        The prior one step later.
+    """
+    x, P, F, Q = (np.asarray(a, dtype=float) for a in (x, P, F, Q))
+    return (
+        np.einsum("...ij,...j->...i", F, x),
+        np.einsum("...ij,...jk,...lk->...il", F, P, F) + Q,
+    )
+
+
+def innovation(x: ArrayLike, P: ArrayLike, z: ArrayLike, H: ArrayLike, R: ArrayLike) -> tuple[NDArray, NDArray]:
+    """Innovation ``y = z - H x`` and its covariance ``S = H P H^T + R``.
+
+    Parameters
+    ----------
+    x, P : array_like
+        Prior mean ``(..., n)`` and covariance ``(..., n, n)``.
+    z : array_like
+        Measurement, ``(..., m)``.
+    H, R : array_like
+        Measurement matrix ``(..., m, n)`` and noise ``(..., m, m)``.
+
+    Returns
+    -------
+    y, S : ndarray
+        ``(..., m)`` and ``(..., m, m)``.
+    """
+    x, P, z, H, R = (np.asarray(a, dtype=float) for a in (x, P, z, H, R))
+    y = z - np.einsum("...ij,...j->...i", H, x)
+    S = np.einsum("...ij,...jk,...lk->...il", H, P, H) + R
+    return y, S
+
+
+def kf_update(
+    x: ArrayLike,
+    P: ArrayLike,
+    z: ArrayLike,
+    H: ArrayLike,
+    R: ArrayLike,
+    valid: ArrayLike | None = None,
+) -> tuple[NDArray, NDArray]:
+    """Kalman measurement update, Joseph form (as ``filterpy.kalman.update``).
+
+    ``K = P H^T S^-1``, ``x+ = x + K y``,
+    ``P+ = (I - K H) P (I - K H)^T + K R K^T``. Where the measurement is a
+    drop-out (``valid`` false, or any NaN in ``z``) the prior passes
+    through unchanged: the filter only predicts.
+
+    Parameters
+    ----------
+    x, P : array_like
+        Prior mean ``(..., n)`` and covariance ``(..., n, n)``.
+    z : array_like
+        Measurement, ``(..., m)``; NaN marks a drop-out.
+    H, R : array_like
+        Measurement matrix ``(..., m, n)`` and noise ``(..., m, m)``.
+    valid : array_like of bool, optional
+        ``(...)``; False marks a drop-out. Default: all valid (NaN aside).
+
+    Returns
+    -------
+    x, P : ndarray
+        The posterior.
+    """
+    x, P, z, H, R = (np.asarray(a, dtype=float) for a in (x, P, z, H, R))
+    ok = ~np.any(np.isnan(z), axis=-1)
+    if valid is not None:
+        ok = ok & np.asarray(valid, dtype=bool)
+    z_safe = np.where(ok[..., None], z, 0.0)
+    y, S = innovation(x, P, z_safe, H, R)
+    K = np.einsum("...ij,...kj,...kl->...il", P, H, np.linalg.inv(S))
+    x_post = x + np.einsum("...ij,...j->...i", K, y)
+    n = x.shape[-1]
+    I_KH = np.eye(n) - np.einsum("...ij,...jk->...ik", K, H)
+    P_post = np.einsum("...ij,...jk,...lk->...il", I_KH, P, I_KH) + np.einsum("...ij,...jk,...lk->...il", K, R, K)
+    return np.where(ok[..., None], x_post, x), np.where(ok[..., None, None], P_post, P)
+
+
+def normalised_error(error: ArrayLike, covariance: ArrayLike) -> NDArray:
+    """Squared Mahalanobis norm ``e^T C^-1 e`` (NEES of states, NIS of innovations).
+
+    Parameters
+    ----------
+    error : array_like
+        ``(..., n)``: estimation error ``x_true - x_hat`` or innovation ``y``.
+    covariance : array_like
+        ``(..., n, n)``: ``P`` or ``S``.
+
+    Returns
+    -------
+    ndarray
+        ``(...)``; chi-square with ``n`` degrees of freedom for a consistent filter.
+    """
+    e = np.asarray(error, dtype=float)
+    return np.einsum("...i,...i->...", e, np.linalg.solve(covariance, e[..., None])[..., 0])
+
+
+# ------------------------------------------------------------ drop-outs ----
+
+
+def in_windows(t: ArrayLike, windows: ArrayLike) -> NDArray:
+    """Whether time `t` lies in any drop-out window ``[start, stop)``.
+
+    Parameters
+    ----------
+    t : array_like
+        Times, ``(...)``.
+    windows : array_like
+        ``(w, 2)`` rows ``(start, stop)``; ``w = 0`` for none.
+
+    Returns
+    -------
+    ndarray of bool
+        ``(...)``.
+    """
+    t = np.asarray(t, dtype=float)
+    win = np.asarray(windows, dtype=float).reshape(-1, 2)
+    return np.any((t[..., None] >= win[:, 0]) & (t[..., None] < win[:, 1]), axis=-1)
+
+
+def line_of_sight_blocked(
+    observer: ArrayLike, target: ArrayLike, disc_centres: ArrayLike, disc_radii: ArrayLike
+) -> NDArray:
+    """Whether the segment observer -> target passes through a disc.
+
+    Blocked when the closest point of the segment to some centre ``c`` lies
+    strictly inside its disc: ``|o + s (t - o) - c| < rho`` at
+    ``s = clip(((c - o) . (t - o)) / |t - o|^2, 0, 1)``.
+
+    Parameters
+    ----------
+    observer, target : array_like
+        Robot and target positions, ``(..., 2)``.
+    disc_centres : array_like
+        ``(d, 2)`` (or ``(..., d, 2)``).
+    disc_radii : array_like
+        ``(d,)`` physical radii (not grown by the robot's size).
+
+    Returns
+    -------
+    ndarray of bool
+        ``(...)``; False when there are no discs.
+    """
+    o = np.asarray(observer, dtype=float)[..., None, :]
+    seg = np.asarray(target, dtype=float)[..., None, :] - o
+    c = np.asarray(disc_centres, dtype=float)
+    if c.size == 0:
+        return np.zeros(seg.shape[:-2], dtype=bool)
+    rho = np.asarray(disc_radii, dtype=float)
+    length2 = np.sum(seg * seg, axis=-1)
+    s = np.clip(np.sum((c - o) * seg, axis=-1) / np.maximum(length2, 1e-300), 0.0, 1.0)
+    gap = o + s[..., None] * seg - c
+    return np.any(np.sum(gap * gap, axis=-1) < rho**2, axis=-1)
+
+
+def is_dropout(
+    t: ArrayLike,
+    z: ArrayLike,
+    windows: ArrayLike = (),
+    blocked: ArrayLike | None = None,
+) -> NDArray:
+    """Whether a measurement is a drop-out.
+
+    A drop-out is any of: a NaN coordinate in `z`; `t` inside a drop-out
+    window; the line of sight `blocked` (from :func:`line_of_sight_blocked`).
+
+    Parameters
+    ----------
+    t : array_like
+        Measurement times, ``(...)``.
+    z : array_like
+        Measurements, ``(..., 2)``.
+    windows : array_like
+        ``(w, 2)`` windows ``[start, stop)``.
+    blocked : array_like of bool, optional
+        ``(...)`` line-of-sight flags.
+
+    Returns
+    -------
+    ndarray of bool
+        ``(...)``; True means: do not update, only predict.
+    """
+    out = np.any(np.isnan(np.asarray(z, dtype=float)), axis=-1) | in_windows(t, windows)
+    if blocked is not None:
+        out = out | np.asarray(blocked, dtype=bool)
+    return out
+
+
+# ---------------------------------------------------------- measurements ----
+
+
+def noise_sequence(seed: int, n_steps: int) -> NDArray:
+    """Standard-normal measurement noise on the time grid, reproducible from `seed`.
+
+    ``np.random.default_rng(seed).standard_normal((n_steps + 1, 2))``: row
+    ``k`` is the noise of the measurement at ``t_k = k h``; scale it by
+    ``sigma_z``. Any engine that draws it this way gets the same numbers.
+
+    Parameters
+    ----------
+    seed : int
+        Seed of the generator.
+    n_steps : int
+        Steps on the grid (``n_steps + 1`` samples), >= 0.
+
+    Returns
+    -------
+    ndarray
+        ``(n_steps + 1, 2)``.
+    """
+    if n_steps < 0:
+        raise ValueError(f"n_steps: expected >= 0, got {n_steps}")
+    return np.random.default_rng(seed).standard_normal((n_steps + 1, 2))
+
+
+def step_index(t: ArrayLike, h: float, n_steps: int) -> NDArray:
+    """Grid index ``k = round(t / h)``, clipped to ``[0, n_steps]``.
+
+    Parameters
+    ----------
+    t : array_like
+        Times, ``(...)``.
+    h : float
+        Sample time.
+    n_steps : int
+        Last index.
+
+    Returns
+    -------
+    ndarray of int
+        ``(...)``.
+    """
+    return np.clip(np.rint(np.asarray(t, dtype=float) / h).astype(int), 0, n_steps)
+
+
+def measure(
+    true_position: ArrayLike,
+    noise: ArrayLike,
+    std: float,
+    dropout: ArrayLike,
+) -> NDArray:
+    """Noisy position measurement, NaN on drop-outs.
+
+    ``z = t_true + sigma_z * noise`` where valid, ``(NaN, NaN)`` where `dropout`.
+
+    Parameters
+    ----------
+    true_position : array_like
+        True target position, ``(..., 2)``.
+    noise : array_like
+        Standard-normal draws, ``(..., 2)`` (rows of :func:`noise_sequence`).
+    std : float
+        ``sigma_z``.
+    dropout : array_like of bool
+        ``(...)``.
+
+    Returns
+    -------
+    ndarray
+        ``(..., 2)``.
+    """
+    z = np.asarray(true_position, dtype=float) + std * np.asarray(noise, dtype=float)
+    return np.where(np.asarray(dropout, dtype=bool)[..., None], np.nan, z)
+
+
+def windows_array(windows: Sequence[Sequence[float]]) -> NDArray:
+    """Drop-out windows as a ``(w, 2)`` float array (``(0, 2)`` for none).
+
+    Parameters
+    ----------
+    windows : sequence of (start, stop)
+        Windows.
+
+    Returns
+    -------
+    ndarray
+        ``(w, 2)``.
+    """
+    return np.asarray(windows, dtype=float).reshape(-1, 2)
