@@ -81,11 +81,24 @@ def tsm_controller_block(
         hit = memo.get(key)
         if hit is not None:
             return hit.copy()
-        obs = u[10:].reshape(n_others, 2, 2)
+        # Evaluate as a batch of one: numpy computes powers of a 0-d scalar
+        # and of an array differently in the last bit, and the batch engine
+        # (tsm_analysis.batch) must reproduce this block exactly.
+        u1 = u[None, :]
+        obs = u1[:, 10:].reshape(1, n_others, 2, 2)
         out = tsm_controller(
-            u[0:2], u[2:4], u[4:6], u[6:8], u[8:10], obs[:, 0, :], obs[:, 1, :], field, obstacles, gains
+            u1[:, 0:2],
+            u1[:, 2:4],
+            u1[:, 4:6],
+            u1[:, 6:8],
+            u1[:, 8:10],
+            obs[:, :, 0, :],
+            obs[:, :, 1, :],
+            field,
+            obstacles,
+            gains,
         )
-        y = np.concatenate([out.acceleration, np.array(out[1:], dtype=float)])
+        y = np.concatenate([out.acceleration[0], np.array([item[0] for item in out[1:]], dtype=float)])
         if len(memo) >= 2:
             memo.pop(next(iter(memo)))
         memo[key] = y
