@@ -18,8 +18,30 @@ from tsm_analysis.metrics import METRIC_KEYS, robot_metrics, sliding_band
 from tsm_analysis.scenario import Scenario
 
 
-def robot_signal_labels(name: str) -> list[str]:
+def robot_signal_labels(name: str, estimator: bool = False) -> list[str]:
     """Closed-loop output labels of robot `name`, in output order.
+
+    Parameters
+    ----------
+    name : str
+        Robot name.
+    estimator : bool
+        Whether the robot has a Kalman filter (``estimator.kind`` not oracle);
+        only then are the estimator labels appended.
+
+    Returns
+    -------
+    list of str
+        ``{name}_p[i]``, ``{name}_v[i]``, ``{name}_target_{p,v,a}[i]`` (the
+        true target), ``{name}_a[i]`` and ``{name}_{diagnostic}``; with an
+        estimator also :func:`estimator_signal_labels`.
+    """
+    vec = [f"{name}_{s}[{i}]" for s in ("p", "v", "target_p", "target_v", "target_a", "a") for i in (0, 1)]
+    return vec + [f"{name}_{d}" for d in DIAGNOSTICS] + (estimator_signal_labels(name) if estimator else [])
+
+
+def estimator_signal_labels(name: str) -> list[str]:
+    """Closed-loop output labels of robot `name`'s Kalman filter and sensor.
 
     Parameters
     ----------
@@ -29,11 +51,13 @@ def robot_signal_labels(name: str) -> list[str]:
     Returns
     -------
     list of str
-        ``{name}_p[i]``, ``{name}_v[i]``, ``{name}_target_{p,v,a}[i]``,
-        ``{name}_a[i]`` and ``{name}_{diagnostic}``.
+        ``{name}_est_{p,v,a}[i]`` (estimated target motion),
+        ``{name}_est_var_{p,v,a}[i]`` (covariance diagonal),
+        ``{name}_meas_z[i]`` (measured position, 0 during drop-outs) and
+        ``{name}_meas_valid`` (1 measured, 0 drop-out).
     """
-    vec = [f"{name}_{s}[{i}]" for s in ("p", "v", "target_p", "target_v", "target_a", "a") for i in (0, 1)]
-    return vec + [f"{name}_{d}" for d in DIAGNOSTICS]
+    vec = ("est_p", "est_v", "est_a", "est_var_p", "est_var_v", "est_var_a", "meas_z")
+    return [f"{name}_{s}[{i}]" for s in vec for i in (0, 1)] + [f"{name}_meas_valid"]
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ import numpy as np
 from tsm_analysis.blocks.controller import tsm_controller_block
 from tsm_analysis.blocks.plant import point_mass
 from tsm_analysis.blocks.targets import target_generator
+from tsm_analysis.estimation import estimator_initial_values, estimator_wiring
 from tsm_analysis.results import SimulationResult, robot_signal_labels
 from tsm_analysis.scenario import Scenario
 
@@ -62,6 +63,11 @@ def closed_loop(scenario: Scenario) -> ct.InterconnectedSystem:
         ctrl{i}.obs{k}_p, _v        <- (k-th other robot).p, .v
         R.a                         <- ctrl{i}.a
 
+    A robot whose ``estimator.kind`` is a Kalman filter gets blocks
+    ``measurement{i}`` and ``estimator{i}`` between ``target{i}`` and
+    ``ctrl{i}`` (see :mod:`tsm_analysis.estimation`); oracle robots are
+    wired exactly as above.
+
     Parameters
     ----------
     scenario : Scenario
@@ -84,19 +90,26 @@ def closed_loop(scenario: Scenario) -> ct.InterconnectedSystem:
             target_generator(rob.target, tgt, dt),
             tsm_controller_block(scenario.direction_field_for(i), scenario.obstacles_for(i), gains, name=ctrl, dt=dt),
         ]
+        sources = {"tp": f"{tgt}.p", "tv": f"{tgt}.v", "ta": f"{tgt}.a"}
+        wiring = estimator_wiring(scenario, i) if rob.estimator.is_filter else None
+        if wiring is not None:
+            systems += wiring.systems
+            connections += wiring.connections
+            sources = wiring.sources
         connections += [
             [f"{plant}.a", f"{ctrl}.a"],
             [f"{ctrl}.p", f"{plant}.p"],
             [f"{ctrl}.v", f"{plant}.v"],
-            [f"{ctrl}.tp", f"{tgt}.p"],
-            [f"{ctrl}.tv", f"{tgt}.v"],
-            [f"{ctrl}.ta", f"{tgt}.a"],
+            [f"{ctrl}.tp", sources["tp"]],
+            [f"{ctrl}.tv", sources["tv"]],
+            [f"{ctrl}.ta", sources["ta"]],
         ]
         for j, other in enumerate(_others(scenario, i), start=1):
             connections += [[f"{ctrl}.obs{j}_p", f"{other}.p"], [f"{ctrl}.obs{j}_v", f"{other}.v"]]
         outlist += [f"{plant}.p", f"{plant}.v", f"{tgt}.p", f"{tgt}.v", f"{tgt}.a", f"{ctrl}.a"]
         outlist += [f"{ctrl}.{d}" for d in ("r", "S1", "S2", "u_r", "u_th", "b_r", "b_th", "L", "grad_L", "clearance")]
-        outputs += robot_signal_labels(rob.name)
+        outlist += [] if wiring is None else wiring.outlist
+        outputs += robot_signal_labels(rob.name, estimator=wiring is not None)
     return ct.interconnect(
         systems,
         connections=connections,
@@ -128,6 +141,7 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.nda
         for i in (0, 1):
             values[f"{rob.name}_p[{i}]"] = rob.position[i]
             values[f"{rob.name}_v[{i}]"] = rob.velocity[i]
+    values.update(estimator_initial_values(scenario))
     return np.array([values[label] for label in system.state_labels], dtype=float)
 
 

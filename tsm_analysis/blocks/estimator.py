@@ -6,20 +6,23 @@ covariance, and its update function calls ``filterpy.kalman.update`` and
 :func:`tsm_analysis.core.kalman.motion_model`). The vectorised
 ``core.kalman`` functions compute the same numbers for the batch engine.
 
-Timing, at each sample ``t_k``: the state holds the *prior* for ``t_k``
-(given ``z_0 .. z_{k-1}``); the output is the *posterior* at ``t_k`` (the
-prior updated with ``z_k`` when ``z_k`` is valid), which the controller uses
-at the same instant; the update function returns the prior for ``t_{k+1}``
-(posterior predicted one step). During a drop-out the posterior is the prior:
-the filter coasts on its model and its covariance grows.
+Timing (a *prediction* estimator, one sample of measurement-to-control
+latency): at sample ``t_k`` the state holds the prior for ``t_k`` given
+``z_0 .. z_{k-1}``, and that prior is the output the controller uses at
+``t_k``; the update function corrects it with ``z_k`` (``filterpy`` update,
+skipped on a drop-out, so the filter coasts and its covariance grows) and
+predicts to ``t_{k+1}``. The output therefore depends on the state alone
+(except before initialisation), which keeps python-control's settling
+passes, and the controller's evaluations, as few as in the oracle loop.
 
 Initialisation from the first valid measurement ``z``: mean ``(z, 0, ...)``
 (position measured, velocity and acceleration zero) and covariance ``P0``
 (by default ``diag(sigma_z^2, sigma_v^2, sigma_a^2)`` per axis, see
 :func:`tsm_analysis.core.kalman.initial_covariance`). Until then a state
-flag ``init`` is 0 and the block outputs its zero mean and ``P0``; the
-scenario refuses set-ups whose measurement at ``t = 0`` is a drop-out, so in
-a run this happens only on python-control's first pass with zero inputs.
+flag ``init`` is 0 and the output passes the measurement through as that
+initial estimate (zero mean and ``P0`` while there is none). The scenario
+refuses set-ups whose measurement at ``t = 0`` is a drop-out, so the filter
+initialises at ``t = 0`` and its output at ``t_0`` is ``(z_0, 0, ...)``.
 """
 
 from __future__ import annotations
@@ -108,6 +111,7 @@ def kalman_estimator(
     -----
     Both functions are pure; the output function is safe on
     python-control's first pass (inputs 0, so ``valid = 0``: no update).
+    The output is the prior (see the module docstring for the timing).
     """
     n = state_dim(kind)
     if not measurement_std > 0:
@@ -116,35 +120,29 @@ def kalman_estimator(
     P0 = np.asarray(P0, dtype=float)
     if P0.shape != (n, n):
         raise ValueError(f"P0: expected shape {(n, n)}, got {P0.shape}")
-    memo: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
     def posterior(x: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        key = x.tobytes() + u.tobytes()
-        hit = memo.get(key)
-        if hit is not None:
-            return hit
         mean, P = x[:n], x[n : n + n * n].reshape(n, n)
-        valid = u[2] > 0.5
-        if valid and x[-1] > 0.5:
-            mean, P = update(mean, P, u[:2], model.R, model.H)
-        elif valid:
-            mean, P = initial_mean(u[:2], n), P0
-        if len(memo) >= 4:
-            memo.pop(next(iter(memo)))
-        memo[key] = (mean, P)
+        if u[2] > 0.5:
+            if x[-1] > 0.5:
+                return update(mean, P, u[:2], model.R, model.H)
+            return initial_mean(u[:2], n), P0
         return mean, P
 
     def updfcn(t, x, u, params):
         x, u = np.asarray(x, dtype=float), np.asarray(u, dtype=float)
         if x[-1] < 0.5 and u[2] < 0.5:
             return x.copy()
-        mean, P = posterior(x, u)
-        mean, P = predict(mean, P, model.F, model.Q)
+        mean, P = predict(*posterior(x, u), model.F, model.Q)
         return np.concatenate([mean, P.reshape(n * n), [1.0]])
 
     def outfcn(t, x, u, params):
-        mean, P = posterior(np.asarray(x, dtype=float), np.asarray(u, dtype=float))
-        var = np.diag(P)
+        x = np.asarray(x, dtype=float)
+        if x[-1] > 0.5:
+            mean, var = x[:n], x[n : n + n * n : n + 1]
+        else:
+            mean, P = posterior(x, np.asarray(u, dtype=float))
+            var = np.diag(P)
         y = np.zeros(12)
         y[:n] = mean
         y[6 : 6 + n] = var

@@ -27,7 +27,6 @@ from tsm_analysis.core.kalman import (
     line_of_sight_blocked,
     measure,
     noise_sequence,
-    step_index,
     windows_array,
 )
 
@@ -86,13 +85,12 @@ def measurement_block(
 
     def output(t, x, u, params):
         u = np.asarray(u, dtype=float)
-        k = step_index(t, h, n_steps)
-        drop = in_windows(k * h, win)
+        k = min(max(int(round(float(t) / h)), 0), n_steps)
+        drop = bool(win.size) and bool(in_windows(k * h, win))
         if los:
             drop = drop | line_of_sight_blocked(u[2:4], u[0:2], centres, radii)
         z = measure(u[0:2], noise[k], std, drop)
-        ok = not bool(drop)
-        return np.array([z[0], z[1], 1.0]) if ok else np.zeros(3)
+        return np.zeros(3) if drop else np.array([z[0], z[1], 1.0])
 
     inputs = ["tp[0]", "tp[1]"] + (["p[0]", "p[1]"] if los else [])
     return ct.nlsys(None, output, inputs=inputs, outputs=MEASUREMENT_OUTPUTS, dt=h, name=name)
