@@ -99,6 +99,25 @@ def shape_key(scenario: Scenario) -> tuple:
     )
 
 
+def batchable(scenario: Scenario) -> bool:
+    """Whether the batch engine steps this scenario itself.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A scene.
+
+    Returns
+    -------
+    bool
+        True for sampled mode with every robot's target signals known
+        (``oracle``); other scenes go through :func:`tsm_analysis.simulate`.
+    """
+    if scenario.simulation.mode != "sampled":
+        return False
+    return not any(getattr(getattr(rob, "estimator", None), "is_filter", False) for rob in scenario.robots)
+
+
 def group_by_shape(scenarios: Sequence[Scenario]) -> dict[tuple, list[int]]:
     """Indices of the scenarios of each shape, in first-seen order.
 
@@ -189,10 +208,7 @@ def stack_obstacles(scenarios: Sequence[Scenario]) -> Obstacles:
     """
     per = [[sc.obstacles_for(j) for j in range(len(sc.robots))] for sc in scenarios]
     return Obstacles(
-        **{
-            name: np.stack([np.stack([getattr(ob, name) for ob in row]) for row in per])
-            for name in _OBSTACLE_FIELDS
-        }
+        **{name: np.stack([np.stack([getattr(ob, name) for ob in row]) for row in per]) for name in _OBSTACLE_FIELDS}
     )
 
 
@@ -224,9 +240,7 @@ def _gains(scenarios: Sequence[Scenario]) -> TSMGains:
 def _target_motion(scenarios: Sequence[Scenario], time: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     # One vectorised call per robot over the whole grid: (T, 2) each.
     states = [[rob.target(time) for rob in sc.robots] for sc in scenarios]
-    stacked = [
-        np.stack([np.stack([st[part] for st in row], axis=1) for row in states], axis=1) for part in range(3)
-    ]
+    stacked = [np.stack([np.stack([st[part] for st in row], axis=1) for row in states], axis=1) for part in range(3)]
     return stacked[0], stacked[1], stacked[2]
 
 
@@ -251,8 +265,8 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
     scenarios = tuple(scenarios)
     if not scenarios:
         raise ValueError("scenarios: expected at least one scenario")
-    if any(sc.simulation.mode != "sampled" for sc in scenarios):
-        raise ValueError("scenarios: the batch engine steps sampled-mode scenarios only")
+    if not all(batchable(sc) for sc in scenarios):
+        raise ValueError("scenarios: the batch engine steps sampled-mode scenarios with oracle targets only")
     key = shape_key(scenarios[0])
     for i, sc in enumerate(scenarios):
         if shape_key(sc) != key:
@@ -362,9 +376,10 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
     Parameters
     ----------
     scenarios : sequence of Scenario
-        Any scenes. Sampled-mode ones are grouped by :func:`shape_key` and
-        each group is advanced as one batch; continuous-mode ones (which the
-        batch engine does not integrate) go through :func:`tsm_analysis.simulate`.
+        Any scenes. Those :func:`batchable` are grouped by :func:`shape_key`
+        and each group is advanced as one batch; the others (continuous mode,
+        which the batch engine does not integrate) go through
+        :func:`tsm_analysis.simulate`.
 
     Returns
     -------
@@ -382,9 +397,9 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
         if not isinstance(sc, Scenario):
             raise ValueError(f"scenarios[{i}]: expected a Scenario, got {type(sc).__name__}")
     results: list[SimulationResult | None] = [None] * len(scenarios)
-    sampled = [i for i, sc in enumerate(scenarios) if sc.simulation.mode == "sampled"]
+    sampled = [i for i, sc in enumerate(scenarios) if batchable(sc)]
     for i, sc in enumerate(scenarios):
-        if sc.simulation.mode != "sampled":
+        if not batchable(sc):
             results[i] = simulate(sc)
     for indices in group_by_shape([scenarios[i] for i in sampled]).values():
         members = [sampled[j] for j in indices]

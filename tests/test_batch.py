@@ -1,0 +1,194 @@
+"""The batch engine against the python-control closed loop (the contract)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from tsm_analysis.batch import advance, group_by_shape, prepare, shape_key, simulate_batch
+from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
+from tsm_analysis.scenario import (
+    ControllerSpec,
+    DiscSpec,
+    FieldSpec,
+    RobotSpec,
+    Scenario,
+    SimulationSpec,
+    WallSpec,
+    load_scenario,
+)
+from tsm_analysis.simulate import simulate
+
+H = 1e-3
+
+
+def _window(half: float) -> tuple[WallSpec, ...]:
+    return (
+        WallSpec((half, 0.0), (-1.0, 0.0)),
+        WallSpec((-half, 0.0), (1.0, 0.0)),
+        WallSpec((0.0, half), (0.0, -1.0)),
+        WallSpec((0.0, -half), (0.0, 1.0)),
+    )
+
+
+coord = st.floats(-3.0, 3.0, allow_nan=False)
+speed = st.floats(-1.5, 1.5, allow_nan=False)
+
+
+@st.composite
+def targets(draw):
+    kind = draw(st.sampled_from(["stationary", "circle", "line", "waypoints"]))
+    c = (draw(coord), draw(coord))
+    if kind == "stationary":
+        return StationaryTarget(c)
+    if kind == "circle":
+        return CircleTarget((0.0, 0.0), draw(st.floats(0.5, 2.5)), draw(st.floats(-0.6, 0.6)), draw(st.floats(-3, 3)))
+    if kind == "line":
+        return LineTarget(c, (draw(speed) / 3, draw(speed) / 3))
+    return WaypointTarget((c, (draw(coord), draw(coord))), (0.0, draw(st.floats(0.3, 3.0))))
+
+
+@st.composite
+def scenes(draw, horizon: float = 0.8):
+    """A random scene: walls on a square window, 0-2 discs, two robots, moving targets."""
+    half = draw(st.floats(4.0, 6.0))
+    n_discs = draw(st.integers(0, 2))
+    discs = tuple(
+        DiscSpec((draw(st.floats(-1.0, 1.0)), draw(st.floats(-1.0, 1.0))), draw(st.floats(0.2, 0.6)))
+        for _ in range(n_discs)
+    )
+    robots = []
+    for k, sx in enumerate((1.0, -1.0)):
+        # Each robot starts in its own half, outside the central discs' region.
+        pos = (sx * draw(st.floats(2.0, half - 0.7)), draw(st.floats(-half + 0.7, half - 0.7)))
+        robots.append(
+            RobotSpec(
+                f"robot{k + 1}",
+                pos,
+                (draw(speed), draw(speed)),
+                draw(targets()),
+                radius=draw(st.sampled_from([0.0, 0.2])),
+            )
+        )
+    switching = draw(st.sampled_from(["sign", "sat", "tanh"]))
+    controller = ControllerSpec(K=draw(st.floats(0.5, 3.0)), switching=switching, phi=draw(st.floats(0.02, 0.2)))
+    field = FieldSpec(
+        kind=draw(st.sampled_from(["paper", "corrected", "directionless"])),
+        lam=draw(st.floats(0.05, 0.3)),
+        wall_distance=draw(st.sampled_from(["abs", "square"])),
+        beta_r=draw(st.floats(0.5, 1.5)),
+    )
+    try:
+        return Scenario(
+            "random",
+            tuple(robots),
+            discs=discs,
+            walls=_window(half),
+            controller=controller,
+            field=field,
+            simulation=SimulationSpec(h=H, horizon=horizon, capture_radius=0.05),
+        )
+    except ValueError:
+        assume(False)
+
+
+def _assert_equivalent(ref, got) -> None:
+    assert got.output_labels == ref.output_labels
+    np.testing.assert_array_equal(got.time, ref.time)
+    for name in ref.scenario.robot_names:
+        a, b = ref.robot(name), got.robot(name)
+        assert np.max(np.abs(a.position - b.position)) <= 1e-9
+        assert np.max(np.abs(a.velocity - b.velocity)) <= 1e-9
+    assert got.metrics == ref.metrics
+
+
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(scenes(), min_size=2, max_size=3))
+def test_batch_equals_python_control_on_random_scenes(batch):
+    """Several random scenes advanced together match python-control one by one."""
+    results = simulate_batch(batch)
+    assert [r.scenario for r in results] == batch
+    for sc, got in zip(batch, results, strict=True):
+        _assert_equivalent(simulate(sc), got)
+
+
+def test_paper_scene_with_collision_and_capture_outcomes():
+    """Outcomes other than timeout agree too: a robot driven into a wall, one captured."""
+    base = load_scenario("paper-7.1")
+    fast = base.replace(
+        simulation=dataclasses.replace(base.simulation, horizon=0.6),
+        robots=(dataclasses.replace(base.robots[0], velocity=(0.0, -9.0)), base.robots[1]),
+    )
+    near = load_scenario("directionless")
+    near = near.replace(
+        simulation=dataclasses.replace(near.simulation, horizon=2.0, capture_radius=0.05),
+        robots=(dataclasses.replace(near.robots[0], position=(0.3, 0.2)),),
+    )
+    got = simulate_batch([fast, near])
+    assert got[0].metrics["robot1"]["status"] == "collision"
+    assert got[1].metrics["robot1"]["status"] == "converged"
+    for sc, res in zip([fast, near], got, strict=True):
+        _assert_equivalent(simulate(sc), res)
+
+
+def test_gains_vary_inside_one_group():
+    """K, phi, beta_r and lambda differ per scenario yet share one batch, same as alone."""
+    base = load_scenario("disc").replace(simulation=SimulationSpec(h=H, horizon=0.4))
+    variants = [
+        base.replace(controller=ControllerSpec(K=k, switching="sat", phi=phi), field=FieldSpec(lam=lam))
+        for k, phi, lam in [(0.5, 0.05, 0.1), (2.0, 0.2, 0.3), (1.0, 0.1, 0.05)]
+    ]
+    assert len(group_by_shape(variants)) == 1
+    together = simulate_batch(variants)
+    for sc, res in zip(variants, together, strict=True):
+        alone = simulate_batch([sc])[0]
+        np.testing.assert_array_equal(res.outputs, alone.outputs)
+    assert len({float(r.robot("robot1").position[-1, 0]) for r in together}) == 3
+
+
+def test_mixed_shapes_keep_input_order():
+    """Scenes of different shapes are grouped but come back in input order."""
+    short = SimulationSpec(h=H, horizon=0.2)
+    a = load_scenario("disc").replace(simulation=short)
+    b = load_scenario("directionless").replace(simulation=short)
+    c = load_scenario("paper-7.1").replace(simulation=short)
+    scenes_in = [a, b, c, b.replace(name="b2"), a.replace(name="a2")]
+    assert len(group_by_shape(scenes_in)) == 3
+    out = simulate_batch(scenes_in)
+    assert [r.scenario.name for r in out] == [sc.name for sc in scenes_in]
+    np.testing.assert_array_equal(out[0].outputs, out[4].outputs)
+    assert out[2].outputs.shape[0] == 44
+
+
+def test_record_layout_and_validation():
+    sc = load_scenario("paper-7.1").replace(simulation=SimulationSpec(h=H, horizon=0.01))
+    loop = prepare([sc, sc])
+    rec = advance(loop)
+    assert rec.shape == (11, 2, 2, 22)
+    np.testing.assert_array_equal(rec[0, 0, :, 0:2], [rob.position for rob in sc.robots])
+    assert advance(loop, steps=3).shape == (3, 2, 2, 22)
+    with pytest.raises(ValueError, match="steps"):
+        advance(loop, steps=0)
+    with pytest.raises(ValueError, match="scenarios"):
+        prepare([])
+    other = load_scenario("disc").replace(simulation=SimulationSpec(h=H, horizon=0.01))
+    assert shape_key(other) != shape_key(sc)
+    with pytest.raises(ValueError, match=r"scenarios\[1\]"):
+        prepare([sc, other])
+    with pytest.raises(ValueError, match=r"scenarios\[0\]"):
+        simulate_batch(["disc"])
+    assert simulate_batch([]) == []
+
+
+def test_continuous_scenes_fall_back_to_python_control():
+    sc = load_scenario("directionless").replace(
+        controller=ControllerSpec(switching="tanh", phi=0.05),
+        simulation=SimulationSpec(mode="continuous", h=1e-2, horizon=0.2),
+    )
+    (res,) = simulate_batch([sc])
+    assert res.response is not None
+    assert res.metrics == simulate(sc).metrics
