@@ -24,6 +24,7 @@ from tsm_analysis.core.direction import DirectionField, Directionless, SteepestD
 from tsm_analysis.core.kalman import KF_MODELS, initial_covariance, line_of_sight_blocked, state_dim
 from tsm_analysis.core.obstacles import Obstacles, clearance, obstacle_terms
 from tsm_analysis.core.potential import POTENTIALS, make_potential
+from tsm_analysis.core.scaling import SCALING_RULES, ClearanceScaling
 from tsm_analysis.core.sliding import SWITCHING_LAWS
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, Target, WaypointTarget
 from tsm_analysis.core.tsm import TSMGains
@@ -34,6 +35,11 @@ MODES = ("sampled", "continuous")
 #: success=True on these switching laws (PYTHON_CONTROL_NOTES.md).
 SOLVERS = ("RK45", "RK23", "DOP853")
 WALL_DISTANCES = {"abs": 1.0, "square": 2.0}
+#: Default hold radius in units of ``K h^2``, the distance a sampled sgn law
+#: moves the robot in one step. Below ~10 a robot chattering into the target
+#: can cross the hold region in one step and leave it with a large bearing
+#: rate, which the polar law turns into a spiral; 30 leaves margin.
+HOLD_FACTOR = 30.0
 
 
 class SingularExponentWarning(UserWarning):
@@ -223,10 +229,13 @@ class ControllerSpec:
         Feed the target's acceleration forward.
     allow_singular : bool
         Accept ``2m <= n`` (singular ``u_r``), with a warning.
-    hold_radius : float
+    hold_radius : float or None
         Range below which a captured robot is held on its target by the
         Cartesian hold law (``core.tsm.hold_acceleration``); > 0 and below
-        ``simulation.capture_radius``.
+        ``simulation.capture_radius``. None (the default) takes
+        ``HOLD_FACTOR * K * h^2``: a sampled ``sgn`` law moves the robot by
+        about ``K h^2`` per step, and the polar frame needs several steps to
+        resolve the approach (see :attr:`Scenario.hold_radius`).
     """
 
     K: float = 1.0
@@ -236,7 +245,7 @@ class ControllerSpec:
     phi: float = 0.05
     feedforward: bool = True
     allow_singular: bool = False
-    hold_radius: float = 1e-6
+    hold_radius: float | None = None
 
 
 @dataclass(frozen=True)
@@ -258,6 +267,12 @@ class FieldSpec:
         ``|grad L| / r`` at or below which the robot counts as at a critical
         point of L and is held still relative to its target
         (``core.direction.steepest_descent_direction``).
+    b_scaling : {'none', 'clearance'}
+        Scale ``beta_r, beta_theta`` down near obstacles (the remedy of paper
+        section 6, ``core.scaling.ClearanceScaling``) or not.
+    scaling_distance : float
+        Clearance beyond which ``clearance`` scaling leaves the field
+        unchanged, > 0.
     """
 
     kind: str = "paper"
@@ -265,6 +280,8 @@ class FieldSpec:
     lam: float = 0.1
     wall_distance: str = "abs"
     grad_tolerance: float = 0.05
+    b_scaling: str = "none"
+    scaling_distance: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -376,7 +393,15 @@ class Scenario:
             K, m, n, switching, phi, feed-forward and hold radius.
         """
         c = self.controller
-        return TSMGains(c.K, c.m, c.n, c.switching, c.phi, c.feedforward, c.hold_radius)
+        return TSMGains(c.K, c.m, c.n, c.switching, c.phi, c.feedforward, self.hold_radius)
+
+    @property
+    def hold_radius(self) -> float:
+        """The hold radius in force: ``controller.hold_radius`` or ``HOLD_FACTOR K h^2``."""
+        c = self.controller
+        if c.hold_radius is not None:
+            return float(c.hold_radius)
+        return HOLD_FACTOR * c.K * self.simulation.h**2
 
     def obstacles_for(self, index: int) -> Obstacles:
         """The obstacles robot `index` sees, in its configuration space.
@@ -421,12 +446,18 @@ class Scenario:
         Returns
         -------
         DirectionField
-            :class:`Directionless` or :class:`SteepestDescent` on the named potential.
+            :class:`Directionless` or :class:`SteepestDescent` on the named potential,
+            wrapped in :class:`~tsm_analysis.core.scaling.ClearanceScaling` when
+            ``field.b_scaling == 'clearance'``.
         """
         f = self.field
         if f.kind == "directionless":
-            return Directionless(f.beta_r)
-        return SteepestDescent(make_potential(f.kind, self.obstacles_for(index)), f.grad_tolerance)
+            field: DirectionField = Directionless(f.beta_r)
+        else:
+            field = SteepestDescent(make_potential(f.kind, self.obstacles_for(index)), f.grad_tolerance)
+        if f.b_scaling == "clearance":
+            field = ClearanceScaling(field, self.obstacles_for(index), f.scaling_distance)
+        return field
 
     def initial_clearance(self, index: int) -> float:
         """Clearance of robot `index` at ``t = 0``.
@@ -499,6 +530,9 @@ def _validate(sc: Scenario) -> None:
     if f.wall_distance not in WALL_DISTANCES:
         raise ValueError(f"field.wall_distance: expected one of {tuple(WALL_DISTANCES)}, got {f.wall_distance!r}")
     _positive("field.grad_tolerance", f.grad_tolerance, allow_zero=True)
+    if f.b_scaling not in SCALING_RULES:
+        raise ValueError(f"field.b_scaling: expected one of {SCALING_RULES}, got {f.b_scaling!r}")
+    _positive("field.scaling_distance", f.scaling_distance)
     if s.mode not in MODES:
         raise ValueError(f"simulation.mode: expected one of {MODES}, got {s.mode!r}")
     if s.solver not in SOLVERS:
@@ -513,11 +547,18 @@ def _validate(sc: Scenario) -> None:
     if s.horizon < s.h:
         raise ValueError(f"simulation.horizon: expected at least one step h={s.h}, got {s.horizon}")
     _positive("simulation.capture_radius", s.capture_radius)
-    _positive("controller.hold_radius", c.hold_radius)
-    if c.hold_radius >= s.capture_radius:
+    if c.hold_radius is not None:
+        _positive("controller.hold_radius", c.hold_radius)
+        if c.hold_radius >= s.capture_radius:
+            raise ValueError(
+                f"controller.hold_radius: expected a radius below simulation.capture_radius={s.capture_radius}, "
+                f"got {c.hold_radius}"
+            )
+    elif sc.hold_radius >= s.capture_radius:
         raise ValueError(
-            f"controller.hold_radius: expected a radius below simulation.capture_radius={s.capture_radius}, "
-            f"got {c.hold_radius}"
+            f"simulation.capture_radius: {s.capture_radius} is inside the hold radius "
+            f"{HOLD_FACTOR:g} K h^2 = {sc.hold_radius:.3g}, which a sampled law cannot resolve; "
+            "lower simulation.h or raise the capture radius"
         )
     _positive("simulation.trap_tolerance", s.trap_tolerance, allow_zero=True)
     if not sc.robots:
