@@ -192,3 +192,21 @@ def test_continuous_scenes_fall_back_to_python_control():
     (res,) = simulate_batch([sc])
     assert res.response is not None
     assert res.metrics == simulate(sc).metrics
+
+
+def test_hold_law_with_gains_that_differ_inside_one_batch():
+    """Captured robots on the hold law, hold radius K-dependent, one batch, equal to python-control."""
+    near = load_scenario("directionless")
+    scenes_in = [
+        near.replace(
+            name=f"K{K}",
+            controller=ControllerSpec(K=K),
+            simulation=SimulationSpec(h=H, horizon=1.2, capture_radius=0.05),
+            robots=(dataclasses.replace(near.robots[0], position=(0.05, 0.02)),),
+        )
+        for K in (1.0, 2.5)
+    ]
+    assert len(group_by_shape(scenes_in)) == 1
+    for sc, res in zip(scenes_in, simulate_batch(scenes_in), strict=True):
+        assert np.sum(res.robot("robot1").r < sc.hold_radius) > 100
+        _assert_equivalent(simulate(sc), res)

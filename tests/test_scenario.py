@@ -149,13 +149,24 @@ def test_configuration_space_inflation():
         discs=(DiscSpec((0.0, 3.0), 1.0),),
         walls=(WallSpec((6.0, 0.0), (-1.0, 0.0)),),
         controller=ControllerSpec(),
-        simulation=SimulationSpec(h=1e-2, horizon=1.0),
+        simulation=SimulationSpec(h=1e-3, horizon=1.0),
     )
     obs = sc.obstacles_for(0)
     np.testing.assert_allclose(obs.disc_radii, [1.25])
     np.testing.assert_allclose(obs.mobile_radii, [0.75])
     np.testing.assert_allclose(obs.wall_points, [[5.75, 0.0]])
     assert sc.initial_clearance(0) == pytest.approx(2.75)
+
+
+def test_hold_radius_defaults_to_the_sampling_scale_and_must_sit_inside_capture():
+    sc = scenario_from_dict(doc())
+    assert sc.hold_radius == pytest.approx(30 * 1.0 * 1e-3**2)
+    assert sc.gains().hold_radius == sc.hold_radius
+    with pytest.raises(ValueError, match="simulation.capture_radius"):
+        scenario_from_dict(doc(simulation__h=0.01))
+    with pytest.raises(ValueError, match="controller.hold_radius"):
+        scenario_from_dict(doc(controller__hold_radius=0.01))
+    assert scenario_from_dict(doc(controller__hold_radius=1e-4)).hold_radius == 1e-4
 
 
 def test_unknown_builtin():

@@ -21,9 +21,9 @@ evaluated on the whole time grid before stepping (vectorised over time, one
 call per robot), so a step has no Python loop over scenarios or robots.
 
 Scenarios are grouped by :func:`shape_key` (robot, wall and disc counts,
-field kind, switching law, feed-forward, ``m``, ``n``, hold radius, ``h`` and
-the number of steps); everything else (initial states, targets, geometry,
-radii, ``lambda``, wall distance, ``K``, ``phi``, ``beta_r``, gradient
+field kind, switching law, feed-forward, ``m``, ``n``, ``h`` and the number of
+steps); everything else (initial states, targets, geometry, radii,
+``lambda``, wall distance, ``K``, ``phi``, hold radius, ``beta_r``, gradient
 tolerance) varies freely inside a group. Results come back as
 :class:`~tsm_analysis.results.SimulationResult`, whose metrics are computed by
 the same code as for :func:`tsm_analysis.simulate`.
@@ -74,13 +74,14 @@ def shape_key(scenario: Scenario) -> tuple:
     -------
     tuple
         ``(robots, walls, discs, field kind, switching, feedforward, m, n,
-        hold_radius, h, steps)``.
+        h, steps)``.
 
     Notes
     -----
-    ``m``, ``n`` and the hold radius stay scalars, because numpy evaluates a
-    power of a Python float differently (to the last bit) from the same power
-    of an array, and the equivalence with python-control is bit-level.
+    ``m`` and ``n`` stay scalars, because numpy evaluates a power with a
+    Python-float exponent as the controller block does only when the exponent
+    is the same Python float; the equivalence with python-control is
+    bit-level.
     """
     c, f, s = scenario.controller, scenario.field, scenario.simulation
     steps = len(time_grid(scenario))
@@ -93,7 +94,6 @@ def shape_key(scenario: Scenario) -> tuple:
         c.feedforward,
         c.m,
         c.n,
-        c.hold_radius,
         s.h,
         steps,
     )
@@ -161,7 +161,7 @@ class BatchLoop:
     field : DirectionField
         The direction field on the stacked obstacles.
     gains : TSMGains
-        Gains; ``K`` and ``phi`` are ``(N, 1)`` arrays.
+        Gains; ``K``, ``phi`` and ``hold_radius`` are ``(N, 1)`` arrays.
     """
 
     scenarios: tuple[Scenario, ...]
@@ -233,7 +233,7 @@ def _gains(scenarios: Sequence[Scenario]) -> TSMGains:
         switching=c.switching,
         phi=_column([sc.controller.phi for sc in scenarios]),
         feedforward=c.feedforward,
-        hold_radius=c.hold_radius,
+        hold_radius=_column([sc.hold_radius for sc in scenarios]),
     )
 
 
