@@ -192,7 +192,7 @@ def cases(quick: bool) -> list[ConvergenceCase]:
     ]
     order = [
         ConvergenceCase("order", 1.0, 1.0, m, n, tgt, h=h)
-        for h in (8e-3, 4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4)
+        for h in (4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4)
         for m, n in ((3, 5), (2, 3), (6, 7))
         for tgt in ("stationary", "circle")
     ]

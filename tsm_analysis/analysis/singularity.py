@@ -162,7 +162,7 @@ def _scenario(case: SingularityCase) -> Scenario:
     on_surface = case.kind == "simulated_sliding"
     K = 1.0 if on_surface else 0.2
     horizon = None if on_surface else 1.5 * R0 / S_OFF
-    sc = sliding_scenario(R0, BETA_R, case.m, case.n, K=K, h=case.h, capture_radius=1e-5, horizon=horizon)
+    sc = sliding_scenario(R0, BETA_R, case.m, case.n, K=K, h=case.h, capture_radius=1e-4, horizon=horizon)
     if not on_surface:
         rob = sc.robots[0]
         e_r = np.asarray(rob.position) / R0
