@@ -96,6 +96,10 @@ def scenes(draw, horizon: float = 0.8):
         assume(False)
 
 
+def _short(sc: Scenario, horizon: float) -> Scenario:
+    return sc.replace(simulation=dataclasses.replace(sc.simulation, h=H, horizon=horizon))
+
+
 def _assert_equivalent(ref, got) -> None:
     assert got.output_labels == ref.output_labels
     np.testing.assert_array_equal(got.time, ref.time)
@@ -137,7 +141,7 @@ def test_paper_scene_with_collision_and_capture_outcomes():
 
 def test_gains_vary_inside_one_group():
     """K, phi, beta_r and lambda differ per scenario yet share one batch, same as alone."""
-    base = load_scenario("disc").replace(simulation=SimulationSpec(h=H, horizon=0.4))
+    base = _short(load_scenario("disc"), 0.4)
     variants = [
         base.replace(controller=ControllerSpec(K=k, switching="sat", phi=phi), field=FieldSpec(lam=lam))
         for k, phi, lam in [(0.5, 0.05, 0.1), (2.0, 0.2, 0.3), (1.0, 0.1, 0.05)]
@@ -152,10 +156,9 @@ def test_gains_vary_inside_one_group():
 
 def test_mixed_shapes_keep_input_order():
     """Scenes of different shapes are grouped but come back in input order."""
-    short = SimulationSpec(h=H, horizon=0.2)
-    a = load_scenario("disc").replace(simulation=short)
-    b = load_scenario("directionless").replace(simulation=short)
-    c = load_scenario("paper-7.1").replace(simulation=short)
+    a = _short(load_scenario("disc"), 0.2)
+    b = _short(load_scenario("directionless"), 0.2)
+    c = _short(load_scenario("paper-7.1"), 0.2)
     scenes_in = [a, b, c, b.replace(name="b2"), a.replace(name="a2")]
     assert len(group_by_shape(scenes_in)) == 3
     out = simulate_batch(scenes_in)
@@ -165,7 +168,7 @@ def test_mixed_shapes_keep_input_order():
 
 
 def test_record_layout_and_validation():
-    sc = load_scenario("paper-7.1").replace(simulation=SimulationSpec(h=H, horizon=0.01))
+    sc = _short(load_scenario("paper-7.1"), 0.01)
     loop = prepare([sc, sc])
     rec = advance(loop)
     assert rec.shape == (11, 2, 2, 22)
@@ -175,7 +178,7 @@ def test_record_layout_and_validation():
         advance(loop, steps=0)
     with pytest.raises(ValueError, match="scenarios"):
         prepare([])
-    other = load_scenario("disc").replace(simulation=SimulationSpec(h=H, horizon=0.01))
+    other = _short(load_scenario("disc"), 0.01)
     assert shape_key(other) != shape_key(sc)
     with pytest.raises(ValueError, match=r"scenarios\[1\]"):
         prepare([sc, other])
@@ -187,7 +190,7 @@ def test_record_layout_and_validation():
 def test_continuous_scenes_fall_back_to_python_control():
     sc = load_scenario("directionless").replace(
         controller=ControllerSpec(switching="tanh", phi=0.05),
-        simulation=SimulationSpec(mode="continuous", h=1e-2, horizon=0.2),
+        simulation=SimulationSpec(mode="continuous", h=1e-2, horizon=0.2, capture_radius=0.05),
     )
     (res,) = simulate_batch([sc])
     assert res.response is not None

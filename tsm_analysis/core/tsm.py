@@ -112,9 +112,12 @@ def hold_acceleration(
     """
     d = np.asarray(relative_position, dtype=float)
     w = np.asarray(relative_velocity, dtype=float)
-    c = np.maximum(np.abs(np.asarray(beta_r, dtype=float)), 1e-3) * gains.hold_radius ** (gains.m / gains.n - 1.0)
+    # The power of an array, not of a Python float: numpy's array power can
+    # differ in the last bit, and the batch engine passes hold_radius as one.
+    hold = np.asarray(gains.hold_radius, dtype=float)
+    c = np.maximum(np.abs(np.asarray(beta_r, dtype=float)), 1e-3) * hold ** (gains.m / gains.n - 1.0)
     s = w + c[..., None] * d
-    # K and phi may be arrays over the leading axes (the batch engine's (N, 1)):
+    # K, phi (and hold_radius) may be arrays over the leading axes (the batch engine's (N, 1)):
     # give them the vector axis so they broadcast like c.
     K = np.asarray(gains.K, dtype=float)[..., None]
     phi = np.asarray(gains.phi, dtype=float)[..., None]
