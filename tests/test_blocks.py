@@ -19,7 +19,9 @@ def test_zoh_plant_is_exact_for_constant_acceleration():
     a = np.array([0.3, -0.7])
     resp = ct.input_output_response(plant, T, np.tile(a[:, None], (1, 101)), X0=[1.0, 2.0, 0.5, 0.0])
     t = T[-1]
-    np.testing.assert_allclose(resp.outputs[:2, -1], [1.0, 2.0] + np.array([0.5, 0.0]) * t + 0.5 * a * t * t, atol=1e-12)
+    np.testing.assert_allclose(
+        resp.outputs[:2, -1], [1.0, 2.0] + np.array([0.5, 0.0]) * t + 0.5 * a * t * t, atol=1e-12
+    )
     np.testing.assert_allclose(resp.outputs[2:, -1], [0.5, 0.0] + a * t, atol=1e-12)
 
 
@@ -92,12 +94,14 @@ def test_closed_loop_is_made_of_named_blocks():
 
 
 def test_two_robot_loop_wires_each_as_the_others_obstacle():
-    from tsm_analysis.core.targets import StationaryTarget as ST
     from tsm_analysis.scenario import RobotSpec, Scenario, SimulationSpec
 
     sc = Scenario(
         "pair",
-        (RobotSpec("r1", (3.0, 0.0), (0.0, 0.0), ST((-3.0, 0.0))), RobotSpec("r2", (-3.0, 0.5), (0.0, 0.0), ST((3.0, 0.0)))),
+        (
+            RobotSpec("r1", (3.0, 0.0), (0.0, 0.0), StationaryTarget((-3.0, 0.0))),
+            RobotSpec("r2", (-3.0, 0.5), (0.0, 0.0), StationaryTarget((3.0, 0.0))),
+        ),
         simulation=SimulationSpec(h=1e-2, horizon=0.1),
     )
     with warnings.catch_warnings():

@@ -53,7 +53,9 @@ def test_gradient_and_hessians_match_finite_differences(name, power, data):
     ev = pot.evaluate(p, t, c)
     h = 1e-6
     eye = np.eye(2)
-    grad_fd = np.array([(pot.evaluate(p + h * e, t, c).value - pot.evaluate(p - h * e, t, c).value) / (2 * h) for e in eye])
+    grad_fd = np.array(
+        [(pot.evaluate(p + h * e, t, c).value - pot.evaluate(p - h * e, t, c).value) / (2 * h) for e in eye]
+    )
     scale = 1 + np.abs(ev.gradient).max()
     np.testing.assert_allclose(ev.gradient, grad_fd, atol=1e-5 * scale)
     # Columns of the Hessian blocks: derivative of g along each coordinate.
@@ -117,7 +119,10 @@ def test_gradient_rate_combines_all_motions():
     p, t, c = np.array([1.0, 2.0]), np.array([-1.0, 0.5]), np.array([[3.0, -2.0], [-3.0, 3.0]])
     v, tv, cv = np.array([0.2, -0.1]), np.array([0.3, 0.4]), np.array([[0.1, 0.0], [0.0, -0.2]])
     h = 1e-6
-    fd = (pot.evaluate(p + h * v, t + h * tv, c + h * cv).gradient - pot.evaluate(p - h * v, t - h * tv, c - h * cv).gradient) / (2 * h)
+    fd = (
+        pot.evaluate(p + h * v, t + h * tv, c + h * cv).gradient
+        - pot.evaluate(p - h * v, t - h * tv, c - h * cv).gradient
+    ) / (2 * h)
     np.testing.assert_allclose(gradient_rate(pot.evaluate(p, t, c), v, tv, cv), fd, atol=1e-6)
 
 

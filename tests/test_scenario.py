@@ -132,7 +132,9 @@ def test_singular_exponents_need_opt_in_and_warn():
 def test_robots_overlapping_each_other_are_refused():
     target = StationaryTarget((0.0, 0.0))
     with pytest.raises(ValueError, match=r"robots\[0\].position"):
-        Scenario("two", (RobotSpec("a", (1.0, 1.0), (0, 0), target, 0.5), RobotSpec("b", (1.5, 1.0), (0, 0), target, 0.5)))
+        Scenario(
+            "two", (RobotSpec("a", (1.0, 1.0), (0, 0), target, 0.5), RobotSpec("b", (1.5, 1.0), (0, 0), target, 0.5))
+        )
 
 
 def test_replace_revalidates():

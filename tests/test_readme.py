@@ -1,0 +1,31 @@
+"""The README cannot drift from the code: its Python runs, its TOML loads."""
+
+import re
+import tomllib
+from pathlib import Path
+
+from tsm_analysis.scenario import scenario_from_dict
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def blocks(lang: str) -> list[str]:
+    return re.findall(rf"```{lang}\n(.*?)```", README.read_text(), flags=re.S)
+
+
+def test_python_blocks_run():
+    code = blocks("python")
+    assert code
+    for block in code:
+        exec(compile(block, "README.md", "exec"), {})
+
+
+def test_toml_example_is_a_valid_scenario():
+    (example,) = blocks("toml")
+    sc = scenario_from_dict(tomllib.loads(example))
+    assert sc.name == "disc"
+
+
+def test_ci_runs_the_readme_test_command():
+    ci = (README.parent / ".ci" / "run").read_text()
+    assert "<!-- test-command -->" in ci and "<!-- test-command -->" in README.read_text()
