@@ -172,3 +172,29 @@ def test_two_robots_avoid_each_other():
     for name in ("r1", "r2"):
         assert result.metrics[name]["status"] == "converged", result.metrics[name]
         assert result.metrics[name]["min_clearance"] > 0
+
+
+def test_a_users_own_potential_drives_the_unchanged_controller():
+    """The direction field is an interface: supply a potential, keep the controller."""
+    from tsm_analysis.core.direction import SteepestDescent
+    from tsm_analysis.core.potential import PaperPotential, Potential, PotentialEval
+
+    class Doubled(Potential):
+        """2 L: the same descent direction, so the same trajectory as L."""
+
+        def __init__(self, inner):
+            self.inner = inner
+
+        def evaluate(self, position, target, mobile_centres):
+            ev = self.inner.evaluate(position, target, mobile_centres)
+            return PotentialEval(*(2.0 * np.asarray(x) for x in ev))
+
+    base = load_scenario("disc")
+    sc = base.replace(simulation=dataclasses.replace(base.simulation, horizon=3.0))
+    own = SteepestDescent(Doubled(PaperPotential(sc.obstacles_for(0))), grad_tolerance=2 * sc.field.grad_tolerance)
+    mine = simulate(sc, fields={"robot1": own})
+    reference = simulate(sc)
+    np.testing.assert_allclose(mine.robot("robot1").position, reference.robot("robot1").position, atol=1e-9)
+    np.testing.assert_allclose(mine.robot("robot1").potential, 2 * reference.robot("robot1").potential, rtol=1e-12)
+    with pytest.raises(ValueError, match="fields"):
+        closed_loop(sc, fields={"nobody": own})

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import control as ct
 import numpy as np
 
 from tsm_analysis.blocks.controller import tsm_controller_block
 from tsm_analysis.blocks.plant import point_mass
 from tsm_analysis.blocks.targets import target_generator
+from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.estimation import estimator_initial_values, estimator_wiring
 from tsm_analysis.results import SimulationResult, robot_signal_labels
 from tsm_analysis.scenario import Scenario
@@ -51,7 +54,7 @@ def _others(scenario: Scenario, index: int) -> list[str]:
     return [r.name for j, r in enumerate(scenario.robots) if j != index]
 
 
-def closed_loop(scenario: Scenario) -> ct.InterconnectedSystem:
+def closed_loop(scenario: Scenario, fields: Mapping[str, DirectionField] | None = None) -> ct.InterconnectedSystem:
     """Build the closed loop of every robot, target and controller.
 
     For robot ``i`` (1-based) with name ``R``: the plant ``R`` (a point
@@ -72,6 +75,11 @@ def closed_loop(scenario: Scenario) -> ct.InterconnectedSystem:
     ----------
     scenario : Scenario
         The scene.
+    fields : mapping of str to DirectionField, optional
+        A direction field of your own for some robots, by robot name (for
+        example :class:`~tsm_analysis.core.direction.SteepestDescent` on your
+        own :class:`~tsm_analysis.core.potential.Potential`); the others use
+        the scenario's ``field``. The controller is unchanged.
 
     Returns
     -------
@@ -81,6 +89,10 @@ def closed_loop(scenario: Scenario) -> ct.InterconnectedSystem:
     """
     dt = time_base(scenario)
     gains = scenario.gains()
+    fields = dict(fields or {})
+    unknown = set(fields) - set(scenario.robot_names)
+    if unknown:
+        raise ValueError(f"fields: no robot named {sorted(unknown)}; robots are {scenario.robot_names}")
     systems, connections, outlist, outputs = [], [], [], []
     for i, rob in enumerate(scenario.robots):
         k = i + 1
@@ -88,7 +100,9 @@ def closed_loop(scenario: Scenario) -> ct.InterconnectedSystem:
         systems += [
             point_mass(plant, dt),
             target_generator(rob.target, tgt, dt),
-            tsm_controller_block(scenario.direction_field_for(i), scenario.obstacles_for(i), gains, name=ctrl, dt=dt),
+            tsm_controller_block(
+                fields.get(rob.name) or scenario.direction_field_for(i), scenario.obstacles_for(i), gains, ctrl, dt
+            ),
         ]
         sources = {"tp": f"{tgt}.p", "tv": f"{tgt}.v", "ta": f"{tgt}.a"}
         wiring = estimator_wiring(scenario, i) if rob.estimator.is_filter else None
@@ -145,7 +159,7 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.nda
     return np.array([values[label] for label in system.state_labels], dtype=float)
 
 
-def simulate(scenario: Scenario) -> SimulationResult:
+def simulate(scenario: Scenario, fields: Mapping[str, DirectionField] | None = None) -> SimulationResult:
     """Simulate a scenario with ``ct.input_output_response``.
 
     Sampled mode (default) steps the discrete loop on the grid of
@@ -157,13 +171,15 @@ def simulate(scenario: Scenario) -> SimulationResult:
     ----------
     scenario : Scenario
         The scene.
+    fields : mapping of str to DirectionField, optional
+        Your own direction fields by robot name, as for :func:`closed_loop`.
 
     Returns
     -------
     SimulationResult
         Time, signals, per-robot traces and metrics.
     """
-    system = closed_loop(scenario)
+    system = closed_loop(scenario, fields)
     T = time_grid(scenario)
     x0 = initial_state(scenario, system)
     sim = scenario.simulation
