@@ -100,10 +100,20 @@ def add_verify(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from tsm_analysis.sweeps import get_study, run_study, write_outputs
+    from tsm_analysis.runner import make_executor, run_study_chunked
+    from tsm_analysis.sweeps import get_study, write_outputs
 
     study = get_study(args.study)
-    table = run_study(study, quick=args.quick, engine=args.engine)
+    with make_executor(args.workers, args.dask) as executor:
+        table = run_study_chunked(
+            study,
+            quick=args.quick,
+            engine=args.engine,
+            chunk_size=args.chunk_size,
+            executor=executor,
+            out=Path(args.out),
+            resume=args.resume,
+        )
     _print_frame(table)
     for path in write_outputs(study, table, Path(args.out)):
         print(f"wrote {path}")
@@ -111,7 +121,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def add_sweep(sub: argparse._SubParsersAction) -> None:
-    """Register ``sweep STUDY [--quick] [--out DIR] [--engine ENGINE]``.
+    """Register ``sweep STUDY [--quick] [--out DIR] [--engine ENGINE] [--workers N] [--dask ADDRESS] [--resume]``.
 
     Parameters
     ----------
@@ -136,10 +146,103 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quick", action="store_true", help="the small size the tests use")
     p.add_argument("--out", default="out/sweeps", metavar="DIR", help="output folder (default out/sweeps)")
     p.add_argument("--engine", choices=ENGINES, default="batch", help="simulation engine (default batch)")
+    p.add_argument("--workers", type=int, default=1, metavar="N", help="local worker processes (default 1: this one)")
+    p.add_argument(
+        "--dask",
+        metavar="ADDRESS",
+        help="run chunks on a dask.distributed scheduler at ADDRESS, or 'local' to start a 2-worker LocalCluster",
+    )
+    p.add_argument("--resume", action="store_true", help="skip the chunks already written under DIR/chunks")
+    p.add_argument("--chunk-size", type=int, default=64, metavar="K", help="cases per chunk (default 64)")
     p.set_defaults(func=_cmd_sweep)
 
 
-COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [add_simulate, add_verify, add_sweep]
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from tsm_analysis.bench import print_report, run_bench, write_json
+
+    report = run_bench(quick=args.quick)
+    print_report(report)
+    if args.json:
+        write_json(report, Path(args.json))
+        print(f"wrote {args.json}")
+    return 0
+
+
+def add_bench(sub: argparse._SubParsersAction) -> None:
+    """Register ``bench [--quick] [--json FILE]``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the main parser.
+
+    Returns
+    -------
+    None
+        The parser is added to `sub`.
+    """
+    p = sub.add_parser(
+        "bench",
+        help="time the python-control loop, the batch engine and a numpy loop on the same scenes",
+        description="Time, in this process and on the same scenes, the python-control interconnect, the batch "
+        "engine at N = 1, 100, 1000, 10000, a per-scenario numpy loop and (if numba is installed) a compiled "
+        "floor; print scenario-steps per second, ratios to python-control, cost against N and obstacles, memory.",
+        epilog="example: tsm-analysis bench --quick --json bench.json",
+    )
+    p.add_argument("--quick", action="store_true", help="small N and few steps (seconds, for tests)")
+    p.add_argument("--json", metavar="FILE", help="also write the rows as JSON to FILE")
+    p.set_defaults(func=_cmd_bench)
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    import time
+
+    from tsm_analysis.reproduce import FULL, QUICK, reproduce, summary
+
+    start = time.perf_counter()
+    reproduce(Path(args.out), QUICK if args.quick else FULL, animate=args.animate, engine=args.engine)
+    print(summary(Path(args.out)))
+    print(f"claims table: {Path(args.out) / 'claims.md'}; took {time.perf_counter() - start:.1f} s")
+    return 0
+
+
+def add_reproduce(sub: argparse._SubParsersAction) -> None:
+    """Register ``reproduce [--out DIR] [--quick] [--animate] [--engine ENGINE]``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the main parser.
+
+    Returns
+    -------
+    None
+        The parser is added to `sub`.
+    """
+    from tsm_analysis.engines import ENGINES
+
+    p = sub.add_parser(
+        "reproduce",
+        help="reproduce the paper's section 7: figures, claims table, per-run data",
+        description="Run paper-7.1, 7.2, 7.3 with the paper's and the corrected potential (plus the gain and "
+        "flaw runs) and write the figures (PNG, PDF), claims.md, claims.json and each run's metrics and time "
+        "series to DIR.",
+        epilog="example: tsm-analysis reproduce --out paper/figures",
+    )
+    p.add_argument("--out", default="out", metavar="DIR", help="output folder (default out)")
+    p.add_argument("--quick", action="store_true", help="h = 2e-3, 8 s horizon, fewer flaw runs (under a minute)")
+    p.add_argument("--animate", action="store_true", help="also write the 7.3 animation (GIF)")
+    p.add_argument("--engine", choices=ENGINES, default="batch", help="simulation engine (default batch)")
+    p.set_defaults(func=_cmd_reproduce)
+
+
+COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
+    add_simulate,
+    add_verify,
+    add_sweep,
+    add_bench,
+    add_reproduce,
+]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -370,11 +370,11 @@ def write_run_data(result: SimulationResult, stem: Path) -> list[Path]:
 
 FIGURE_NUMBER = {"7.1": "figure2", "7.2": "figure3"}
 TITLES = {
-    "7.1": "Figure 2: boundary avoidance",
-    "7.2": "Figure 3: avoidance of a stationary obstacle",
-    "mobile": "Figure 4: accelerating round the mobile obstacle",
-    "stationary": "Figure 5: confronted by the stationary obstacle",
-    "final": "Figure 6: final convergence to the target",
+    "7.1": "Fig. 2: boundary avoidance",
+    "7.2": "Fig. 3: stationary obstacle",
+    "mobile": "Fig. 4: round the mobile obstacle",
+    "stationary": "Fig. 5: the stationary obstacle",
+    "final": "Fig. 6: final convergence",
 }
 
 
@@ -399,11 +399,11 @@ def example_figures(results: dict[tuple[str, str], SimulationResult], out: Path)
     for (ex, pot), res in results.items():
         tag = f"paper-{ex}-{pot}"
         if ex in FIGURE_NUMBER:
-            fig = scene_figure(res, title=f"{TITLES[ex]} ({pot} potential)")
+            fig = scene_figure(res, title=f"{TITLES[ex]} ({pot} L)")
             paths += save_figure(fig, out / f"{FIGURE_NUMBER[ex]}-{tag}")
         else:
             for number, (event, t) in zip((4, 5, 6), snapshot_times(res).items(), strict=True):
-                fig = scene_figure(res, t=t, title=f"{TITLES[event]} ({pot}, t = {t:.2f} s)")
+                fig = scene_figure(res, t=t, title=f"{TITLES[event]} ({pot} L, t = {t:.2f} s)")
                 paths += save_figure(fig, out / f"figure{number}-{tag}")
         paths += save_figure(
             control_figure(res, title=f"paper {ex}, {pot} potential: controls"), out / f"controls-{tag}"

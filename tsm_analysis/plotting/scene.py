@@ -179,14 +179,6 @@ def scene_figure(result: SimulationResult, t: float | None = None, title: str | 
         draw_paths(ax, result, t_snap)
         draw_state(ax, result, t_snap)
         ax.set_title(title or f"{result.scenario.name}, t = {t_snap:.2f} s")
-        ax.text(
-            0.01,
-            0.01,
-            "robots black (R1 solid, R2 dashed), targets blue",
-            transform=ax.transAxes,
-            fontsize=7,
-            va="bottom",
-        )
     return fig
 
 
