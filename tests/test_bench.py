@@ -1,0 +1,65 @@
+"""The benchmark command: JSON structure on tiny sizes (no timing asserted)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from tsm_analysis.batch import advance, prepare
+from tsm_analysis.bench import ENGINES, ROW_KEYS, BenchConfig, bench_scene, numpy_loop, run_bench
+from tsm_analysis.cli import main
+
+TINY = BenchConfig(
+    control_steps=5,
+    loop_n=2,
+    loop_steps=5,
+    batch_n=(1, 3),
+    batch_steps=5,
+    discs=1,
+    obstacle_discs=(0, 3),
+    obstacle_n=2,
+)
+
+
+def test_bench_quick_json_structure(tmp_path, capsys):
+    path = tmp_path / "bench.json"
+    assert main(["bench", "--quick", "--json", str(path)]) == 0
+    doc = json.loads(path.read_text())
+    assert set(doc) == {"machine", "rows"}
+    assert {"cpu", "cores", "python", "numpy", "control"} <= set(doc["machine"])
+    rows = doc["rows"]
+    assert all(tuple(row) == ROW_KEYS for row in rows)
+    assert {row["engine"] for row in rows} <= set(ENGINES)
+    assert {"control", "batch", "numpy-loop"} <= {row["engine"] for row in rows}
+    control = [row for row in rows if row["engine"] == "control"]
+    assert len(control) == 1 and control[0]["ratio_to_control"] == 1.0
+    for row in rows:
+        assert isinstance(row["N"], int) and row["N"] >= 1
+        assert isinstance(row["obstacles"], int) and row["obstacles"] >= 4
+        assert row["scenario_steps_per_s"] > 0 and row["peak_rss_mb"] > 0
+        assert row["ratio_to_control"] == pytest.approx(
+            row["scenario_steps_per_s"] / control[0]["scenario_steps_per_s"]
+        )
+    batch = [row for row in rows if row["engine"] == "batch"]
+    assert len({row["N"] for row in batch}) >= 3
+    assert len({row["obstacles"] for row in batch}) >= 2
+    printed = capsys.readouterr().out
+    assert "scen-steps/s" in printed and "machine:" in printed
+
+
+def test_run_bench_rows_follow_the_config():
+    report = run_bench(config=TINY)
+    got = [(r["engine"], r["N"], r["obstacles"]) for r in report["rows"]]
+    assert got[:5] == [("control", 1, 5), ("numpy-loop", 2, 5), ("batch", 1, 5), ("batch", 3, 5), ("batch", 2, 4)]
+    assert got[5] == ("batch", 2, 7)
+    assert len(report["notes"]["traced_peak_mb"]) == len(report["rows"])
+
+
+def test_numpy_loop_steps_the_same_scenes_as_the_batch():
+    scenes = [bench_scene(s, 2, 30) for s in range(2)]
+    rec = advance(prepare(scenes), steps=30)
+    np.testing.assert_allclose(numpy_loop(scenes, 30), rec[-1, :, :, 0:2], rtol=0, atol=1e-12)
+    with pytest.raises(ValueError, match="n_discs"):
+        bench_scene(0, -1)
