@@ -23,7 +23,7 @@ import pandas as pd
 from tsm_analysis.engines import ENGINES
 
 #: Modules that register studies when imported.
-STUDY_MODULES: list[str] = ["tsm_analysis.analysis", "tsm_analysis.kalman_studies"]
+STUDY_MODULES: list[str] = ["tsm_analysis.analysis", "tsm_analysis.kalman_studies", "tsm_analysis.sensitivity"]
 
 
 @dataclass(frozen=True)
