@@ -10,6 +10,6 @@ Each module defines a table function, a figure function and registers a
 * :mod:`.robustness`: success rates against ``K`` and the ``beta`` scaling rule.
 """
 
-from tsm_analysis.analysis import chattering, convergence, lyapunov, singularity
+from tsm_analysis.analysis import chattering, convergence, lyapunov, robustness, singularity
 
-__all__ = ["chattering", "convergence", "lyapunov", "singularity"]
+__all__ = ["chattering", "convergence", "lyapunov", "robustness", "singularity"]
