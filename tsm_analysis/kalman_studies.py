@@ -424,7 +424,9 @@ def acceleration_disturbance(result: SimulationResult, name: str) -> dict:
     dict
         ``peak_d_r`` (max ``|delta . e_r|``), ``peak_d_theta`` (max
         ``|delta . e_theta| / r`` while ``r`` is at least the capture radius)
-        and ``median_d_theta`` (its median there).
+        and ``median_d_theta`` (its median there), all after
+        :data:`SETTLE_TIME` (the filter's start-up, when its acceleration
+        estimate is still 0, is left out).
     """
     sc = result.scenario
     index = sc.robot_names.index(name)
@@ -442,10 +444,11 @@ def acceleration_disturbance(result: SimulationResult, name: str) -> dict:
     r = np.hypot(d[:, 0], d[:, 1])
     e_r = d / np.maximum(r, 1e-12)[:, None]
     e_th = np.stack([-e_r[:, 1], e_r[:, 0]], axis=-1)
-    far = r >= sc.simulation.capture_radius
+    settled = result.time >= SETTLE_TIME
+    far = settled & (r >= sc.simulation.capture_radius)
     d_th = np.abs(np.sum(delta * e_th, axis=-1))[far] / r[far]
     return {
-        "peak_d_r": float(np.max(np.abs(np.sum(delta * e_r, axis=-1)))),
+        "peak_d_r": float(np.max(np.abs(np.sum(delta * e_r, axis=-1))[settled])),
         "peak_d_theta": float(np.max(d_th)) if d_th.size else 0.0,
         "median_d_theta": float(np.median(d_th)) if d_th.size else 0.0,
     }
