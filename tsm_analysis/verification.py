@@ -102,6 +102,9 @@ class Check:
         Largest relative error that passes.
     bound : bool
         If True the check passes when measured <= theory (an upper bound).
+    absolute : bool
+        If True `tolerance` bounds the absolute error ``|measured - theory|``
+        (for a theory value of 0, e.g. an exponent or a count).
     """
 
     case: str
@@ -109,6 +112,7 @@ class Check:
     measure: Callable[[], float]
     tolerance: float
     bound: bool = False
+    absolute: bool = False
 
 
 def _conv_time(sc: Scenario) -> float:
@@ -174,23 +178,156 @@ def theory_checks(h: float = 1e-3) -> list[Check]:
     return checks
 
 
+def _value(x: object) -> Callable[[], float]:
+    return lambda: float(x)  # type: ignore[arg-type]
+
+
+def study_checks(engine: str = "batch") -> list[Check]:
+    """Checks from the quick form of the analysis studies 1-3.
+
+    Runs :mod:`tsm_analysis.analysis` ``convergence``, ``singularity`` and
+    ``lyapunov`` at their quick sizes (this takes a few seconds) and states
+    each comparison with its tolerance:
+
+    * convergence: every ``t_f`` within 1 % of theory at ``h <= 1e-3``; every
+      reaching time within 1 % of ``max |S_i(0)| / K`` and at most the
+      Liapunov bound; the fitted order of the error in ``h`` within 10 % of 1;
+    * singularity: fitted exponents of the range term of ``u_r`` within 0.01
+      of theory for the pure law (on and off the surface), 0.02 for the
+      simulation on the surface and 0.06 off it (the fit window there cannot
+      reach ``r^(m/n) << |S1|``); every numerical verdict (vanishing,
+      bounded, unbounded) equal to the theory's;
+    * lyapunov: on the paper's scenes, ``sqrt(2 S)`` never above
+      ``sqrt(2 S0) - K t`` by more than the sliding band during reaching,
+      every reaching time at most ``sqrt(2 S0)/K``, and no tracking-mode
+      sample where the relative term of ``L'`` is positive beyond the band's
+      tolerance.
+
+    Parameters
+    ----------
+    engine : {'batch', 'control'}
+        Simulation engine of the studies.
+
+    Returns
+    -------
+    list of Check
+        The checks, their measured values already computed.
+    """
+    from tsm_analysis.analysis import convergence, lyapunov, singularity
+
+    checks: list[Check] = []
+    conv = convergence.run(quick=True, engine=engine)
+    tf = conv[(conv["kind"] != "reaching") & (conv["h"] <= 1e-3)]
+    checks.append(
+        Check(
+            "convergence study: max relative error of t_f (h <= 1e-3)",
+            0.0,
+            _value(tf["relative_error"].max()),
+            1e-2,
+            absolute=True,
+        )
+    )
+    for _, row in conv[conv["kind"] == "reaching"].iterrows():
+        where = f"r0={row['r0']:g} K={row['K']:g} {row['target']}"
+        checks.append(Check(f"convergence study: reaching time {where}", row["theory"], _value(row["measured"]), 1e-2))
+        checks.append(
+            Check(
+                f"convergence study: reaching time <= bound {where}",
+                row["bound"],
+                _value(row["measured"]),
+                0.0,
+                bound=True,
+            )
+        )
+    for _, fit in convergence.convergence_order(conv).iterrows():
+        checks.append(
+            Check(
+                f"convergence study: order in h, m/n={fit['m']}/{fit['n']} {fit['target']}",
+                1.0,
+                _value(fit["order"]),
+                0.1,
+            )
+        )
+    sing = singularity.run(quick=True, engine=engine)
+    tolerances = {
+        "ideal_sliding": 0.01,
+        "ideal_off_surface": 0.01,
+        "simulated_sliding": 0.02,
+        "simulated_off_surface": 0.06,
+    }
+    for kind, tol in tolerances.items():
+        sub = sing[sing["kind"] == kind]
+        if len(sub):
+            err = (sub["fitted_exponent"] - sub["theory_exponent"]).abs().max()
+            checks.append(
+                Check(
+                    f"singularity study: max exponent error, {kind} ({len(sub)} m/n)",
+                    0.0,
+                    _value(err),
+                    tol,
+                    absolute=True,
+                )
+            )
+    checks.append(
+        Check(
+            "singularity study: verdicts disagreeing with theory",
+            0.0,
+            _value((~sing["agrees"]).sum()),
+            0.0,
+            absolute=True,
+        )
+    )
+    lyap = lyapunov.run(quick=True, engine=engine)
+    checks.append(
+        Check(
+            "lyapunov study: max excess of sqrt(2S) over sqrt(2S0) - K t, in bands",
+            0.0,
+            _value((lyap["max_bound_excess"] / lyap["band"]).max()),
+            1.0,
+            absolute=True,
+        )
+    )
+    for _, row in lyap[lyap["reaching_time"].notna()].iterrows():
+        checks.append(
+            Check(
+                f"lyapunov study: reaching time <= sqrt(2 S0)/K, {row['scene']} {row['robot']}",
+                row["reaching_bound"],
+                _value(row["reaching_time"]),
+                0.0,
+                bound=True,
+            )
+        )
+    checks.append(
+        Check(
+            "lyapunov study: tracking-mode samples with L' relative term > 0",
+            0.0,
+            _value(lyap["tracking_relative_violations"].sum()),
+            0.0,
+            absolute=True,
+        )
+    )
+    return checks
+
+
 def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
     """Run theory checks and tabulate them.
 
     Parameters
     ----------
     checks : list of Check, optional
-        Default :func:`theory_checks`.
+        Default :func:`theory_checks` and :func:`study_checks`.
 
     Returns
     -------
     pandas.DataFrame
-        Columns ``case, theory, measured, relative_error, tolerance, passed``.
+        Columns ``case, theory, measured, relative_error, tolerance, passed``
+        (``relative_error`` is the absolute error for an ``absolute`` check).
     """
     rows = []
-    for chk in checks if checks is not None else theory_checks():
+    for chk in checks if checks is not None else theory_checks() + study_checks():
         measured = chk.measure()
-        rel = abs(measured - chk.theory) / abs(chk.theory)
+        err = abs(measured - chk.theory)
+        rel = err if chk.absolute else err / abs(chk.theory)
         passed = measured <= chk.theory * (1 + chk.tolerance) if chk.bound else rel <= chk.tolerance
         rows.append(
             {
