@@ -17,10 +17,15 @@ other two are not controlled. Every sample where ``L`` rises by more than
 the sliding band allows (``L' > |g| band (1 + r)``: ``w`` is off the surface by
 at most ``band`` in ``r'`` and ``r band`` across) gets one cause, in order:
 ``captured`` (within the capture radius), ``reaching`` (before the tracking
-mode), ``off surface`` (left the band after reaching it), ``offset minimum``
-(``beta_r <= 0``: closer than the paper potential's offset minimum, SPEC 6),
-then whichever term of ``L'`` is largest: ``mobile obstacle``, ``target
-motion`` or ``discretisation`` (the relative term).
+mode), ``offset minimum`` (after reaching, at the paper potential's offset
+minimum, SPEC 6: within ``OFFSET_FACTOR`` offsets of the target, the offset
+being ``|grad L(t)|`` at the target, or ``beta_r <= 0``, or held at a critical
+point, ``|g| <= grad_tolerance r``), ``off surface`` (left the band
+after reaching it), then whichever term of ``L'`` is largest: ``mobile
+obstacle``, ``target motion`` or ``discretisation`` (the relative term).
+
+The study sets the capture radius to ``CAPTURE_RADIUS`` (the paper scenes'
+0.1 hides the offset minimum) and the hold radius to its default.
 """
 
 from __future__ import annotations
@@ -44,14 +49,17 @@ SCENES = ("paper-7.1", "paper-7.2", "paper-7.3")
 CAUSES = (
     "captured",
     "reaching",
-    "off surface",
     "offset minimum",
+    "off surface",
     "mobile obstacle",
     "target motion",
     "discretisation",
 )
 #: Samples kept per series in the table (for the figure).
 SERIES_POINTS = 150
+CAPTURE_RADIUS = 1e-3
+#: Within this many offsets ``|grad L(t)|`` of the target counts as at the offset minimum.
+OFFSET_FACTOR = 3.0
 
 
 @dataclass(frozen=True)
@@ -91,8 +99,9 @@ def scenario_for(case: LyapunovCase) -> Scenario:
     """
     sc = load_scenario(case.scene)
     return sc.replace(
+        controller=dataclasses.replace(sc.controller, hold_radius=None),
         field=dataclasses.replace(sc.field, kind=case.potential),
-        simulation=dataclasses.replace(sc.simulation, h=case.h, horizon=case.horizon),
+        simulation=dataclasses.replace(sc.simulation, h=case.h, horizon=case.horizon, capture_radius=CAPTURE_RADIUS),
     )
 
 
@@ -173,7 +182,7 @@ def classify_increase(
     terms: dict[str, np.ndarray],
     r: np.ndarray,
     in_band: np.ndarray,
-    beta_r: np.ndarray,
+    critical: np.ndarray,
     band: float,
     capture_radius: float,
 ) -> np.ndarray:
@@ -187,8 +196,8 @@ def classify_increase(
         Range to the target, ``(T,)``.
     in_band : ndarray
         Whether ``max(|S1|, |S2|) <= band`` (tracking mode), ``(T,)``.
-    beta_r : ndarray
-        The field's ``beta_r``, ``(T,)``.
+    critical : ndarray
+        At the offset minimum: ``beta_r <= 0`` or held at a critical point, ``(T,)``.
     band : float
         Sliding band.
     capture_radius : float
@@ -204,8 +213,8 @@ def classify_increase(
     reached = np.maximum.accumulate(in_band)
     largest = np.argmax(np.stack([terms["mobile"], terms["target"], terms["relative"]]), axis=0)
     cause = np.array(["mobile obstacle", "target motion", "discretisation"])[largest]
-    cause = np.where(beta_r <= 0.0, "offset minimum", cause)
     cause = np.where(~in_band, "off surface", cause)
+    cause = np.where(critical, "offset minimum", cause)
     cause = np.where(~reached, "reaching", cause)
     cause = np.where(r <= capture_radius, "captured", cause)
     return np.where(rising, cause, "")
@@ -244,13 +253,17 @@ def robot_rows(case: LyapunovCase, result: SimulationResult) -> list[dict]:
             _potential(sc, i), tr.position, tr.velocity, tr.target_position, tr.target_velocity, centres, cvel
         )
         in_band = np.maximum(np.abs(tr.S1), np.abs(tr.S2)) <= band
-        cause = classify_increase(terms, tr.r, in_band, tr.beta_r, band, sc.simulation.capture_radius)
+        pot = _potential(sc, i)
+        offset = np.hypot(*pot.evaluate(tr.target_position, tr.target_position, centres).gradient.T)
+        held = terms["grad_norm"] <= sc.field.grad_tolerance * tr.r
+        critical = (tr.beta_r <= 0) | held | (tr.r <= OFFSET_FACTOR * offset)
+        cause = classify_increase(terms, tr.r, in_band, critical, band, sc.simulation.capture_radius)
         root2S = np.hypot(tr.S1, tr.S2)
         bound_line = np.maximum(root2S[0] - K * tr.time, 0.0)
         reached = np.maximum.accumulate(in_band)
         reaching = ~reached
         excess = float(np.max(root2S[reaching] - bound_line[reaching])) if np.any(reaching) else 0.0
-        tracking = in_band & (tr.r > sc.simulation.capture_radius) & (tr.beta_r > 0)
+        tracking = in_band & (tr.r > sc.simulation.capture_radius) & ~critical
         tol = terms["grad_norm"] * band * (1.0 + tr.r)
         rel_excess = terms["relative"] - tol
         k_reach = int(np.argmax(reached)) if np.any(reached) else None
