@@ -102,7 +102,7 @@ def test_two_robot_loop_wires_each_as_the_others_obstacle():
             RobotSpec("r1", (3.0, 0.0), (0.0, 0.0), StationaryTarget((-3.0, 0.0))),
             RobotSpec("r2", (-3.0, 0.5), (0.0, 0.0), StationaryTarget((3.0, 0.0))),
         ),
-        simulation=SimulationSpec(h=1e-2, horizon=0.1),
+        simulation=SimulationSpec(h=1e-3, horizon=0.1),
     )
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # an unused-signal warning is a wiring bug

@@ -161,7 +161,7 @@ def run_study(
     pandas.DataFrame
         The study's table.
     """
-    from tqdm.auto import tqdm
+    from tqdm import tqdm
 
     if engine not in ENGINES:
         raise ValueError(f"engine: expected one of {ENGINES}, got {engine!r}")
