@@ -76,8 +76,8 @@ def test_classify_increase_orders_the_causes():
     }
     r = np.array([1.0, 1.0, 1.0, 0.01, 1.0, 1.0, 1.0])
     in_band = np.array([False, True, False, True, True, True, True])
-    beta_r = np.array([1.0, -0.1, 1.0, 1.0, 1.0, 1.0, 1.0])
-    cause = lyapunov.classify_increase(terms, r, in_band, beta_r, band=1e-3, capture_radius=0.05)
+    critical = np.array([False, True, False, False, False, False, False])
+    cause = lyapunov.classify_increase(terms, r, in_band, critical, band=1e-3, capture_radius=0.05)
     assert list(cause) == [
         "reaching",
         "offset minimum",
