@@ -28,7 +28,7 @@ from tsm_analysis.sweeps import get_study, studies, write_outputs
 @pytest.fixture(scope="module")
 def paper_rows():
     """Scene 7.1 with both filters at sigma = 0.01 (10 s at h = 0.01)."""
-    cases = [NoiseCase("kf-cv", 0.01, ROBUST_HOLD), NoiseCase("kf-ca", 0.01, ROBUST_HOLD)]
+    cases = [NoiseCase("kf-cv", 0.01, "robust"), NoiseCase("kf-ca", 0.01, "robust")]
     return evaluate_noise(cases, "control")
 
 
@@ -39,8 +39,10 @@ def test_studies_are_registered():
     for kind in ("kf-cv", "kf-ca"):
         assert len({c.sigma for c in full if c.kind == kind}) == len(NOISE_LEVELS) >= 5
     assert any(c.kind == "oracle" for c in full)
+    assert {c.hold for c in full} == {"default", "robust"}
     sc = noise_scenario(full[-1])
     assert sc.field.kind == "corrected" and all(r.estimator.kind == full[-1].kind for r in sc.robots)
+    assert sc.hold_radius == ROBUST_HOLD
     assert len({r.estimator.seed for r in sc.robots}) == len(sc.robots)
 
 

@@ -9,7 +9,9 @@ Three studies, each registered for ``tsm-analysis sweep NAME``:
     estimate's RMS error against the true target. The field is the
     corrected potential, so the steady error measures the estimate and not
     the paper potential's offset minimum (SPEC 6); ``h = 0.01`` (a 100 Hz
-    sensor and filter).
+    sensor and filter), capture radius 0.05. Two hold radii: the toolkit's
+    default ``HOLD_FACTOR K h^2``, enough for true target signals, and
+    :data:`ROBUST_HOLD`, a few noise levels wide (see there why it matters).
 ``kf-feedforward``
     One robot, no obstacles (directionless field, so the target's
     acceleration is the only disturbance), a target circling fast enough
@@ -61,11 +63,16 @@ STEADY_FRACTION = 0.3
 #: Time after which estimation errors are averaged (the filter's settling).
 SETTLE_TIME = 1.0
 #: A hold radius of a few noise levels: below it the Cartesian hold law
-#: (``core.tsm.hold_acceleration``) replaces the polar law. With the paper
-#: scenes' 1e-6 a noisy estimate makes ``theta' ~ noise / r`` near the target;
-#: once ``|theta'| h`` is of order 1 the sampled polar law no longer cancels
-#: ``r theta'^2`` and ``2 r' theta'`` and the robot spirals out.
+#: (``core.tsm.hold_acceleration``) replaces the polar law. With the toolkit's
+#: default ``HOLD_FACTOR K h^2`` (enough for true target signals) a noisy
+#: estimate makes ``theta' ~ noise / r`` near the target; once ``|theta'| h``
+#: is of order 1 the sampled polar law no longer cancels ``r theta'^2`` and
+#: ``2 r' theta'`` and the robot spirals out.
 ROBUST_HOLD = 0.02
+#: Hold radii the studies compare: the toolkit default (None) and ROBUST_HOLD.
+HOLDS = {"default": None, "robust": ROBUST_HOLD}
+#: Capture radius of the studies (the range that counts as tracking).
+CAPTURE_RADIUS = 0.05
 
 
 def true_range(result: SimulationResult, name: str) -> np.ndarray:
@@ -187,8 +194,9 @@ class NoiseCase:
         Estimator of every robot.
     sigma : float
         Measurement noise standard deviation (0 for the oracle).
-    hold_radius : float
-        ``controller.hold_radius``: the scene's 1e-6, or :data:`ROBUST_HOLD`.
+    hold : {'default', 'robust'}
+        Key of :data:`HOLDS`: ``controller.hold_radius`` None (the toolkit's
+        ``HOLD_FACTOR K h^2``) or :data:`ROBUST_HOLD`.
     seed : int
         Noise seed of the first robot.
     h, horizon : float
@@ -197,7 +205,7 @@ class NoiseCase:
 
     kind: str
     sigma: float
-    hold_radius: float = 1e-6
+    hold: str = "default"
     seed: int = 1
     h: float = 0.01
     horizon: float = 10.0
@@ -220,8 +228,8 @@ def noise_scenario(case: NoiseCase) -> Scenario:
     sc = sc.replace(
         name=f"kf-noise-{case.kind}-{case.sigma:g}",
         field=dataclasses.replace(sc.field, kind="corrected"),
-        controller=dataclasses.replace(sc.controller, hold_radius=case.hold_radius),
-        simulation=dataclasses.replace(sc.simulation, h=case.h, horizon=case.horizon),
+        controller=dataclasses.replace(sc.controller, hold_radius=HOLDS[case.hold]),
+        simulation=dataclasses.replace(sc.simulation, h=case.h, horizon=case.horizon, capture_radius=CAPTURE_RADIUS),
     )
     if case.kind == "oracle":
         return sc
@@ -231,7 +239,7 @@ def noise_scenario(case: NoiseCase) -> Scenario:
 def noise_cases(quick: bool) -> list[NoiseCase]:
     """Cases of ``kf-noise``: the oracle and each filter at every noise level.
 
-    Both hold radii: the scene's ``1e-6`` and :data:`ROBUST_HOLD`.
+    Both hold radii of :data:`HOLDS`.
 
     Parameters
     ----------
@@ -244,7 +252,7 @@ def noise_cases(quick: bool) -> list[NoiseCase]:
         The oracle first.
     """
     kinds = ("kf-ca",) if quick else ("kf-cv", "kf-ca")
-    holds = (ROBUST_HOLD,) if quick else (1e-6, ROBUST_HOLD)
+    holds = ("robust",) if quick else tuple(HOLDS)
     cases = [NoiseCase("oracle", 0.0, hold) for hold in holds]
     return cases + [NoiseCase(k, s, hold) for hold in holds for k in kinds for s in NOISE_LEVELS]
 
@@ -270,6 +278,7 @@ def evaluate_noise(chunk: list[NoiseCase], engine: str) -> list[dict]:
             rows.append(
                 {
                     **dataclasses.asdict(case),
+                    "hold_radius": res.scenario.hold_radius,
                     "robot": name,
                     **tracking_summary(res, name),
                     **_estimation_row(res, name),
@@ -303,11 +312,11 @@ def noise_figure(table: pd.DataFrame):
     ]
     cols = [p for p, _, _ in panels]
     mean = table.assign(convergence_time=table.convergence_time.astype(float))
-    mean = mean.groupby(["kind", "hold_radius", "sigma"], as_index=False)[cols].mean()
-    styles = {1e-6: "-", ROBUST_HOLD: "--"}
+    mean = mean.groupby(["kind", "hold", "sigma"], as_index=False)[cols].mean()
+    styles = {"default": ":", "robust": "-"}
     for ax, (col, label, scale) in zip(axes.flat, panels, strict=True):
-        for (kind, hold), grp in mean.groupby(["kind", "hold_radius"]):
-            tag = f"{kind}, hold {hold:g}"
+        for (kind, hold), grp in mean.groupby(["kind", "hold"]):
+            tag = f"{kind}, {hold} hold"
             if kind == "oracle":
                 if col != "rmse_position":
                     ax.axhline(float(grp[col].iloc[0]), color="k", ls=styles.get(hold, ":"), lw=0.8, label=tag)
@@ -361,8 +370,8 @@ class FeedforwardCase:
         ``kf-cv`` estimates no acceleration, so feeds nothing forward.
     K : float
         Reaching gain.
-    hold_radius : float
-        ``controller.hold_radius``.
+    hold : {'default', 'robust'}
+        Key of :data:`HOLDS`.
     sigma : float
         Measurement noise of the filter modes.
     h, horizon : float
@@ -371,7 +380,7 @@ class FeedforwardCase:
 
     mode: str
     K: float
-    hold_radius: float = ROBUST_HOLD
+    hold: str = "robust"
     sigma: float = 0.01
     h: float = 0.01
     horizon: float = 10.0
@@ -398,9 +407,9 @@ def feedforward_scenario(case: FeedforwardCase) -> Scenario:
     return Scenario(
         name=f"kf-feedforward-{case.mode}-K{case.K:g}",
         robots=(robot,),
-        controller=ControllerSpec(K=case.K, feedforward=case.mode.endswith("-ff"), hold_radius=case.hold_radius),
+        controller=ControllerSpec(K=case.K, feedforward=case.mode.endswith("-ff"), hold_radius=HOLDS[case.hold]),
         field=FieldSpec(kind="directionless", beta_r=1.0),
-        simulation=SimulationSpec(h=case.h, horizon=case.horizon, capture_radius=0.05),
+        simulation=SimulationSpec(h=case.h, horizon=case.horizon, capture_radius=CAPTURE_RADIUS),
     )
 
 
@@ -468,7 +477,7 @@ def feedforward_cases(quick: bool) -> list[FeedforwardCase]:
         The cases.
     """
     gains = (1.0, 1.5, 3.0) if quick else FF_GAINS
-    holds = (ROBUST_HOLD,) if quick else (ROBUST_HOLD, 1e-6)
+    holds = ("robust",) if quick else tuple(HOLDS)
     return [FeedforwardCase(m, K, hold) for hold in holds for m in FF_MODES for K in gains]
 
 
@@ -494,6 +503,7 @@ def evaluate_feedforward(chunk: list[FeedforwardCase], engine: str) -> list[dict
         rows.append(
             {
                 **dataclasses.asdict(case),
+                "hold_radius": res.scenario.hold_radius,
                 **tracking_summary(res, "robot1"),
                 **acceleration_disturbance(res, "robot1"),
                 "target_accel": a_norm,
@@ -527,9 +537,9 @@ def feedforward_table(rows: list[dict]) -> pd.DataFrame:
         ok = [k for i, k in enumerate(grp.K) if holds[i:].all()]
         return float(ok[0]) if ok else float("nan")
 
-    keys = ["mode", "hold_radius"]
+    keys = ["mode", "hold"]
     thresholds = {key: threshold(grp) for key, grp in table.groupby(keys)}
-    table["K_threshold"] = [thresholds[(m, h)] for m, h in zip(table["mode"], table["hold_radius"], strict=True)]
+    table["K_threshold"] = [thresholds[(m, h)] for m, h in zip(table["mode"], table["hold"], strict=True)]
     return table
 
 
@@ -551,18 +561,18 @@ def feedforward_figure(table: pd.DataFrame):
     import matplotlib.pyplot as plt
 
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5))
-    for (mode, hold), grp in table.groupby(["mode", "hold_radius"]):
+    for (mode, hold), grp in table.groupby(["mode", "hold"]):
         grp = grp.sort_values("K")
-        ls = "-" if hold == ROBUST_HOLD else ":"
-        (line,) = ax1.plot(grp.K, grp.steady_error.clip(upper=1e3), ls=ls, label=f"{mode}, hold {hold:g}")
+        ls = "-" if hold == "robust" else ":"
+        (line,) = ax1.plot(grp.K, grp.steady_error.clip(upper=1e3), ls=ls, label=f"{mode}, {hold} hold")
         held = grp[grp.tracking_holds]
         ax1.plot(held.K, held.steady_error, "o", color=line.get_color())
-        if hold == ROBUST_HOLD:
+        if hold == "robust":
             ax2.plot(grp.K, grp.peak_d_r, ls="-", marker="o", color=line.get_color(), label=f"{mode}: peak |d.e_r|")
             ax2.plot(grp.K, grp.median_d_theta, ls="--", color=line.get_color())
     ks = np.sort(table.K.unique())
     ax2.plot(ks, ks, "k-", lw=2, label="K")
-    ax1.axhline(0.05, color="k", lw=0.8, ls="--")
+    ax1.axhline(CAPTURE_RADIUS, color="k", lw=0.8, ls="--")
     ax1.set_yscale("log")
     ax1.set_xlabel("K")
     ax1.set_ylabel("steady tracking error (mean true range)")
@@ -648,7 +658,7 @@ def occlusion_scenario(case: OcclusionCase) -> Scenario:
         discs=(DiscSpec((0.0, 0.0), 1.0),),
         controller=ControllerSpec(K=1.0, hold_radius=ROBUST_HOLD),
         field=FieldSpec(kind="corrected"),
-        simulation=SimulationSpec(h=case.h, horizon=case.horizon, capture_radius=0.05),
+        simulation=SimulationSpec(h=case.h, horizon=case.horizon, capture_radius=CAPTURE_RADIUS),
     )
 
 
