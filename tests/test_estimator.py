@@ -7,7 +7,15 @@ import pytest
 from filterpy.kalman import predict, update
 
 from tsm_analysis.blocks.estimator import estimator_initial_state, estimator_states, kalman_estimator
-from tsm_analysis.core.kalman import KF_MODELS, initial_covariance, kf_predict, kf_update, motion_model, state_dim
+from tsm_analysis.core.kalman import (
+    KF_MODELS,
+    filter_step,
+    initial_covariance,
+    kf_predict,
+    kf_update,
+    motion_model,
+    state_dim,
+)
 from tsm_analysis.core.targets import CircleTarget
 from tsm_analysis.estimation import estimate_trace, estimation_errors
 from tsm_analysis.results import robot_signal_labels
@@ -59,6 +67,38 @@ def test_block_is_filterpy_and_equals_vectorised_core(kind):
     assert resp.states[-1, -1] == 1.0
 
 
+@pytest.mark.parametrize("kind", KF_MODELS)
+def test_vectorised_filter_step_reproduces_the_block(kind):
+    h, q, sz, steps = 0.01, 0.3, 0.05, 40
+    rng = np.random.default_rng(9)
+    z = rng.standard_normal((3, steps, 2))
+    valid = np.ones((3, steps), dtype=bool)
+    valid[0, 10:20] = False
+    valid[1, :5] = False  # no measurement at first: the filter waits
+    valid[2, ::3] = False
+    m = motion_model(kind, h, q, sz)
+    n = state_dim(kind)
+    P0 = initial_covariance(kind, sz, 1.0, 1.0)
+    x, P, init = np.zeros((3, n)), np.broadcast_to(P0, (3, n, n)).copy(), np.zeros(3, dtype=bool)
+    outs = []
+    for k in range(steps):
+        step = filter_step(x, P, init, z[:, k], valid[:, k], m, P0)
+        outs.append(np.concatenate([step.mean, np.diagonal(step.covariance, axis1=-2, axis2=-1)], axis=-1))
+        x, P, init = step.next_mean, step.next_covariance, step.next_init
+    outs = np.stack(outs, axis=1)  # (3, steps, 2n)
+    for b in range(3):
+        resp, _, _ = _run_block(kind, h, q, sz, z[b], valid[b])
+        np.testing.assert_allclose(resp.outputs[:n].T, outs[b, :, :n], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(resp.outputs[6 : 6 + n].T, outs[b, :, n:], rtol=0, atol=1e-12)
+    # NaN in z is a drop-out as well as valid = False.
+    nan_z = np.where(valid[:, :, None], z, np.nan)
+    step_a = filter_step(np.zeros((3, n)), np.broadcast_to(P0, (3, n, n)), np.ones(3, bool), nan_z[:, 2], True, m, P0)
+    step_b = filter_step(
+        np.zeros((3, n)), np.broadcast_to(P0, (3, n, n)), np.ones(3, bool), z[:, 2], valid[:, 2], m, P0
+    )
+    np.testing.assert_array_equal(step_a.next_mean, step_b.next_mean)
+
+
 def test_block_coasts_through_dropouts():
     h, sz = 0.01, 0.05
     steps = 80
@@ -106,7 +146,7 @@ def _disc(horizon=2.0, h=0.01, **estimator):
 def _doc(**estimator):
     return {
         "name": "kf",
-        "simulation": {"h": 0.01, "horizon": 1.0},
+        "simulation": {"h": 0.01, "horizon": 1.0, "capture_radius": 0.05},
         "robots": [
             {
                 "name": "robot1",

@@ -260,6 +260,87 @@ def kf_update(
     return np.where(ok[..., None], x_post, x), np.where(ok[..., None, None], P_post, P)
 
 
+class FilterStep(NamedTuple):
+    """One sample of the prediction estimator (see :func:`filter_step`).
+
+    Attributes
+    ----------
+    mean, covariance : ndarray
+        The estimate the controller uses at ``t_k``, ``(..., n)`` and ``(..., n, n)``.
+    next_mean, next_covariance : ndarray
+        The prior for ``t_{k+1}``.
+    next_init : ndarray of bool
+        ``(...)``: whether the filter is initialised after this sample.
+    """
+
+    mean: NDArray
+    covariance: NDArray
+    next_mean: NDArray
+    next_covariance: NDArray
+    next_init: NDArray
+
+
+def filter_step(
+    x: ArrayLike,
+    P: ArrayLike,
+    init: ArrayLike,
+    z: ArrayLike,
+    valid: ArrayLike,
+    model: KalmanModel,
+    P0: ArrayLike,
+) -> FilterStep:
+    """One sample of the estimator block, vectorised (the batch engine's filter).
+
+    The block's convention (``blocks.estimator``): the state ``(x, P)`` is the
+    prior for ``t_k``; where initialised, that prior is the output, then it is
+    updated with ``z_k`` (if valid) and predicted. Not yet initialised and
+    valid: the output is ``(z_k, 0, ...)``, ``P0``, which is also the
+    posterior that is predicted. Not initialised and not valid: the state is
+    kept and output.
+
+    Parameters
+    ----------
+    x, P : array_like
+        Prior mean ``(..., n)`` and covariance ``(..., n, n)``.
+    init : array_like of bool
+        ``(...)``: initialised yet.
+    z : array_like
+        Measurement ``(..., 2)``; NaN counts as a drop-out.
+    valid : array_like of bool
+        ``(...)``: False marks a drop-out.
+    model : KalmanModel
+        ``F, H, Q, R``.
+    P0 : array_like
+        Covariance at initialisation, ``(..., n, n)``.
+
+    Returns
+    -------
+    FilterStep
+        The output estimate and the next state.
+    """
+    x, P, z = (np.asarray(a, dtype=float) for a in (x, P, z))
+    init = np.asarray(init, dtype=bool)
+    ok = np.asarray(valid, dtype=bool) & ~np.any(np.isnan(z), axis=-1)
+    n = x.shape[-1]
+    start = ok & ~init
+    x0 = initial_mean(np.where(ok[..., None], z, 0.0), n)
+    P0 = np.broadcast_to(np.asarray(P0, dtype=float), P.shape)
+    out_x = np.where(start[..., None], x0, x)
+    out_P = np.where(start[..., None, None], P0, P)
+    post_x, post_P = kf_update(x, P, z, model.H, model.R, valid=ok & init)
+    post_x = np.where(start[..., None], x0, post_x)
+    post_P = np.where(start[..., None, None], P0, post_P)
+    pred_x, pred_P = kf_predict(post_x, post_P, model.F, model.Q)
+    moves = init | ok
+    return FilterStep(
+        out_x,
+        out_P,
+        np.where(moves[..., None], pred_x, x),
+        np.where(moves[..., None, None], pred_P, P),
+        moves,
+    )
+
+
 def normalised_error(error: ArrayLike, covariance: ArrayLike) -> NDArray:
     """Squared Mahalanobis norm ``e^T C^-1 e`` (NEES of states, NIS of innovations).
 
