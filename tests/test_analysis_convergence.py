@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from tsm_analysis.analysis import convergence
-from tsm_analysis.sweeps import studies, write_outputs
+from tsm_analysis.cli import main
+from tsm_analysis.sweeps import studies
 
 
 @pytest.fixture(scope="module")
@@ -55,9 +56,12 @@ def test_make_target_rejects_unknown_kind():
         convergence.make_target("spiral")
 
 
-def test_outputs_written(table, tmp_path):
-    paths = write_outputs(convergence.STUDY, table, tmp_path)
-    assert [p.suffix for p in paths] == [".csv", ".json", ".png"]
-    assert all(p.stat().st_size > 0 for p in paths)
+def test_sweep_command_writes_outputs(tmp_path):
+    assert main(["sweep", "convergence", "--quick", "--out", str(tmp_path)]) == 0
+    assert {"convergence.csv", "convergence.json", "convergence.png"} <= {p.name for p in tmp_path.iterdir()}
+    assert all((tmp_path / f"convergence.{ext}").stat().st_size > 0 for ext in ("csv", "json", "png"))
+
+
+def test_figure_axes_labelled(table):
     fig = convergence.figure(table)
     assert all(ax.get_xlabel() and ax.get_ylabel() for ax in fig.axes)

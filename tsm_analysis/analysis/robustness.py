@@ -223,7 +223,7 @@ def cases(quick: bool) -> list[RobustCase]:
     Parameters
     ----------
     quick : bool
-        Quick size: 16 samples per setting, ``K`` in {1, 4}, no scaling
+        Quick size: 12 samples per setting, ``K`` in {1, 4}, no scaling
         and ``D = 1``.
 
     Returns
@@ -233,7 +233,7 @@ def cases(quick: bool) -> list[RobustCase]:
         rule of :data:`RULES`; both starts; ``h = 4e-3``, 10 s.
     """
     if quick:
-        Ks, rules, n = (1.0, 4.0), (RULES[0], RULES[2]), 16
+        Ks, rules, n = (1.0, 4.0), (RULES[0], RULES[2]), 12
     else:
         Ks, rules, n = (0.5, 1.0, 2.0, 4.0), RULES, 1000
     return [

@@ -72,4 +72,5 @@ def wilson_interval(successes: ArrayLike, trials: ArrayLike, confidence: float =
     denom = 1.0 + z**2 / N
     centre = (p + z**2 / (2 * N)) / denom
     half = z * np.sqrt(p * (1 - p) / N + z**2 / (4 * N**2)) / denom
-    return np.clip(centre - half, 0.0, 1.0), np.clip(centre + half, 0.0, 1.0)
+    # The interval contains p exactly; clip the rounding at k = 0 and k = N.
+    return np.clip(np.minimum(centre - half, p), 0.0, 1.0), np.clip(np.maximum(centre + half, p), 0.0, 1.0)
