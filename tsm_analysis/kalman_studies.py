@@ -785,16 +785,14 @@ def occlusion_figure(table: pd.DataFrame):
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
     ax0, ax1, ax2 = axes
     ax0.add_patch(plt.Circle((0.0, 0.0), 1.0, color="0.8"))
-    first = True
-    for kind, grp in table.groupby("kind", sort=False):
+    for i, (kind, grp) in enumerate(table.groupby("kind", sort=False)):
         t, valid = grp.t.to_numpy(), grp.valid.to_numpy(dtype=bool)
-        if first:
+        if i == 0:
             ax0.plot(grp.target_x, grp.target_y, "k-", lw=0.8, label="target (true)")
-            for a, b in dropout_intervals(t, valid):
-                for ax in (ax1, ax2):
-                    ax.axvspan(a, b, color="0.85")
-            first = False
         (line,) = ax0.plot(grp.robot_x, grp.robot_y, label=f"robot ({kind})")
+        for a, b in dropout_intervals(t, valid):
+            for ax in (ax1, ax2):
+                ax.axvspan(a, b, color=line.get_color(), alpha=0.12, lw=0)
         coast = ~valid
         ax0.plot(
             grp.est_x[coast], grp.est_y[coast], ".", ms=2, color=line.get_color(), label=f"estimate coasting ({kind})"
