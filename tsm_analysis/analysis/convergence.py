@@ -130,11 +130,14 @@ def scenario_for(case: ConvergenceCase) -> Scenario:
         On the surface for ``t_f`` and ``order``, at rest for ``reaching``.
     """
     on_surface = case.kind != "reaching"
-    horizon = None
-    if not on_surface:
+    if on_surface:
+        needed = 1.1 * theory.convergence_time(case.r0, case.beta_r, case.m, case.n) + 0.2
+    else:
         s1, s2 = initial_sliding(case)
         # Reaching only: stop once tracking mode is surely reached.
-        horizon = 1.2 * theory.reaching_time(s1, s2, case.K) + 0.1
+        needed = 1.2 * theory.reaching_time(s1, s2, case.K) + 0.1
+    # Horizons rounded up to a power of 2: scenes with equal grids batch together.
+    horizon = float(2.0 ** np.ceil(np.log2(needed)))
     return sliding_scenario(
         case.r0,
         case.beta_r,
@@ -174,15 +177,15 @@ def cases(quick: bool) -> list[ConvergenceCase]:
     r0s = np.geomspace(0.1, 10.0, 7)
     tf = [
         ConvergenceCase("t_f", float(r0), beta, m, n, "stationary")
-        for r0 in r0s
-        for beta in (0.5, 1.0, 2.0)
         for m, n in EXPONENTS
+        for beta in (0.5, 1.0, 2.0)
+        for r0 in r0s
     ]
     tf += [
         ConvergenceCase("t_f", float(r0), 1.0, m, n, tgt)
-        for r0 in r0s
         for m, n in EXPONENTS
         for tgt in ("line", "circle")
+        for r0 in r0s
     ]
     reach = [
         ConvergenceCase("reaching", float(r0), 1.0, 3, 5, tgt, K=K)
