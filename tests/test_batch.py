@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
 from tsm_analysis.batch import advance, group_by_shape, prepare, shape_key, simulate_batch
@@ -14,6 +15,7 @@ from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget
 from tsm_analysis.scenario import (
     ControllerSpec,
     DiscSpec,
+    EstimatorSpec,
     FieldSpec,
     RobotSpec,
     Scenario,
@@ -53,6 +55,22 @@ def targets(draw):
 
 
 @st.composite
+def estimators(draw):
+    kind = draw(st.sampled_from(["oracle", "kf-cv", "kf-ca"]))
+    if kind == "oracle":
+        return EstimatorSpec()
+    start = draw(st.floats(0.1, 0.5))
+    return EstimatorSpec(
+        kind=kind,
+        process_noise=draw(st.floats(0.1, 2.0)),
+        measurement_std=draw(st.floats(0.005, 0.05)),
+        seed=draw(st.integers(0, 10_000)),
+        dropout_windows=draw(st.sampled_from([(), ((start, start + 0.2),)])),
+        line_of_sight=draw(st.booleans()),
+    )
+
+
+@st.composite
 def scenes(draw, horizon: float = 0.8):
     """A random scene: walls on a square window, 0-2 discs, two robots, moving targets."""
     half = draw(st.floats(4.0, 6.0))
@@ -72,6 +90,7 @@ def scenes(draw, horizon: float = 0.8):
                 (draw(speed), draw(speed)),
                 draw(targets()),
                 radius=draw(st.sampled_from([0.0, 0.2])),
+                estimator=draw(estimators()),
             )
         )
     switching = draw(st.sampled_from(["sign", "sat", "tanh"]))
@@ -107,13 +126,35 @@ def _assert_equivalent(ref, got) -> None:
         a, b = ref.robot(name), got.robot(name)
         assert np.max(np.abs(a.position - b.position)) <= 1e-9
         assert np.max(np.abs(a.velocity - b.velocity)) <= 1e-9
-    assert got.metrics == ref.metrics
+    filtered = any(rob.estimator.is_filter for rob in ref.scenario.robots)
+    if not filtered:
+        # Oracle targets: the same arithmetic in the same order, bit for bit.
+        np.testing.assert_array_equal(got.outputs, ref.outputs)
+        assert got.metrics == ref.metrics
+        return
+    # Kalman filters: the block runs filterpy (np.dot), the batch core.kalman
+    # (einsum): equal to rounding, so float metrics agree to 1e-9.
+    for name, metrics in ref.metrics.items():
+        for key, value in metrics.items():
+            other = got.metrics[name][key]
+            if isinstance(value, float) and isinstance(other, float):
+                assert math.isclose(other, value, rel_tol=1e-9, abs_tol=1e-12), (name, key, value, other)
+            else:
+                assert other == value, (name, key)
 
 
-@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# No shrinking: each example runs python-control for a few seconds; the failing
+# example is printed as drawn.
+@settings(
+    max_examples=4,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+    phases=[Phase.explicit, Phase.reuse, Phase.generate],
+)
 @given(st.lists(scenes(), min_size=2, max_size=3))
 def test_batch_equals_python_control_on_random_scenes(batch):
-    """Several random scenes advanced together match python-control one by one."""
+    """Random scenes (walls, discs, two robots, moving targets, Kalman filters with seeded
+    noise, drop-outs, line of sight) advanced together match python-control one by one."""
     results = simulate_batch(batch)
     assert [r.scenario for r in results] == batch
     for sc, got in zip(batch, results, strict=True):
@@ -213,3 +254,22 @@ def test_hold_law_with_gains_that_differ_inside_one_batch():
     for sc, res in zip(scenes_in, simulate_batch(scenes_in), strict=True):
         assert np.sum(res.robot("robot1").r < sc.hold_radius) > 100
         _assert_equivalent(simulate(sc), res)
+
+
+def test_kalman_filters_in_the_batch_match_the_estimator_blocks():
+    """cv and ca filters on two robots, a drop-out window and line of sight through a disc."""
+    base = _short(load_scenario("paper-7.1"), 0.7)
+    e1 = EstimatorSpec(kind="kf-cv", measurement_std=0.02, seed=3, dropout_windows=((0.2, 0.35),), line_of_sight=True)
+    e2 = EstimatorSpec(kind="kf-ca", measurement_std=0.05, seed=4, process_noise=2.0)
+    both = base.replace(
+        robots=(dataclasses.replace(base.robots[0], estimator=e1), dataclasses.replace(base.robots[1], estimator=e2))
+    )
+    one = base.replace(robots=(base.robots[0], dataclasses.replace(base.robots[1], estimator=e2)))
+    got = simulate_batch([both, one])
+    assert len(got[0].output_labels) == 2 * (22 + 15) and len(got[1].output_labels) == 22 + 37
+    valid = got[0].signal("robot1_meas_valid")
+    assert not np.all(valid) and np.any(valid)
+    for sc, res in zip([both, one], got, strict=True):
+        ref = simulate(sc)
+        assert np.max(np.abs(ref.outputs - res.outputs)) <= 1e-9
+        _assert_equivalent(ref, res)

@@ -36,6 +36,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tsm_analysis.batch_estimator import (
+    ESTIMATOR_SIGNALS,
+    FilterBank,
+    estimate,
+    filter_banks,
+    initial_filter_state,
+    measurement,
+    update,
+)
 from tsm_analysis.blocks.plant import zoh_step
 from tsm_analysis.core.direction import DirectionField, Directionless, SteepestDescent
 from tsm_analysis.core.obstacles import Obstacles
@@ -48,6 +57,10 @@ from tsm_analysis.simulate import simulate, time_grid
 #: Signals recorded per robot, in the order of ``robot_signal_labels``:
 #: p, v, target p, v, a (2 each), command a (2), then 10 diagnostics.
 SIGNALS_PER_ROBOT = 22
+
+#: Scenarios per block: a group larger than this is advanced block by block,
+#: which keeps the per-step arrays in cache (measured: 30 % faster at 10^4).
+MAX_BLOCK = 2048
 
 _OBSTACLE_FIELDS = (
     "wall_points",
@@ -74,7 +87,7 @@ def shape_key(scenario: Scenario) -> tuple:
     -------
     tuple
         ``(robots, walls, discs, field kind, switching, feedforward, m, n,
-        h, steps)``.
+        h, steps, estimator kind of each robot)``.
 
     Notes
     -----
@@ -96,6 +109,7 @@ def shape_key(scenario: Scenario) -> tuple:
         c.n,
         s.h,
         steps,
+        tuple(rob.estimator.kind for rob in scenario.robots),
     )
 
 
@@ -110,12 +124,10 @@ def batchable(scenario: Scenario) -> bool:
     Returns
     -------
     bool
-        True for sampled mode with every robot's target signals known
-        (``oracle``); other scenes go through :func:`tsm_analysis.simulate`.
+        True for sampled mode (with or without Kalman filters); continuous
+        scenes go through :func:`tsm_analysis.simulate`.
     """
-    if scenario.simulation.mode != "sampled":
-        return False
-    return not any(getattr(getattr(rob, "estimator", None), "is_filter", False) for rob in scenario.robots)
+    return scenario.simulation.mode == "sampled"
 
 
 def group_by_shape(scenarios: Sequence[Scenario]) -> dict[tuple, list[int]]:
@@ -162,6 +174,8 @@ class BatchLoop:
         The direction field on the stacked obstacles.
     gains : TSMGains
         Gains; ``K``, ``phi`` and ``hold_radius`` are ``(N, 1)`` arrays.
+    filters : tuple of FilterBank
+        The Kalman filters, one bank per model (empty: oracle targets).
     """
 
     scenarios: tuple[Scenario, ...]
@@ -176,6 +190,7 @@ class BatchLoop:
     obstacles: Obstacles
     field: DirectionField
     gains: TSMGains
+    filters: tuple[FilterBank, ...] = ()
 
     @property
     def n_scenarios(self) -> int:
@@ -234,6 +249,7 @@ def _gains(scenarios: Sequence[Scenario]) -> TSMGains:
         phi=_column([sc.controller.phi for sc in scenarios]),
         feedforward=c.feedforward,
         hold_radius=_column([sc.hold_radius for sc in scenarios]),
+        sample_time=scenarios[0].simulation.h,
     )
 
 
@@ -266,7 +282,7 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
     if not scenarios:
         raise ValueError("scenarios: expected at least one scenario")
     if not all(batchable(sc) for sc in scenarios):
-        raise ValueError("scenarios: the batch engine steps sampled-mode scenarios with oracle targets only")
+        raise ValueError("scenarios: the batch engine steps sampled-mode scenarios only")
     key = shape_key(scenarios[0])
     for i, sc in enumerate(scenarios):
         if shape_key(sc) != key:
@@ -291,15 +307,18 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
         obstacles=obstacles,
         field=_direction_field(scenarios, obstacles),
         gains=_gains(scenarios),
+        filters=filter_banks(scenarios, time),
     )
 
 
 def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     """Step every closed loop of the batch over the grid and record its signals.
 
-    At grid point ``k``: ``out = tsm_controller(x_k, target(t_k), others_k)``,
-    record, then ``x_{k+1} = zoh_step(x_k, out.acceleration, h)`` (not after
-    the last point), exactly as python-control's discrete simulation does.
+    At grid point ``k``: the sensors read and the filters give their estimate
+    (robots with a Kalman filter), ``out = tsm_controller(x_k, target_k,
+    others_k)``, record, the filters update; then
+    ``x_{k+1} = zoh_step(x_k, out.acceleration, h)`` (not after the last
+    point), exactly as python-control's discrete simulation does.
 
     Parameters
     ----------
@@ -311,36 +330,43 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     Returns
     -------
     ndarray
-        ``(T, N, R, SIGNALS_PER_ROBOT)``: per robot p, v, target p, v, a, the
-        command a and the diagnostics, in ``robot_signal_labels`` order.
+        ``(T, N, R, S)``: per robot p, v, true target p, v, a, the command a
+        and the diagnostics, in ``robot_signal_labels`` order
+        (``S = SIGNALS_PER_ROBOT``); with filters in the batch ``S`` adds
+        ``ESTIMATOR_SIGNALS`` columns, filled for the filtered robots.
     """
     n_t = len(loop.time) if steps is None else int(steps)
     if not 1 <= n_t <= len(loop.time):
         raise ValueError(f"steps: expected 1..{len(loop.time)}, got {steps}")
     N, R = loop.n_scenarios, loop.n_robots
-    rec = np.empty((n_t, N, R, SIGNALS_PER_ROBOT))
+    width = SIGNALS_PER_ROBOT + (ESTIMATOR_SIGNALS if loop.filters else 0)
+    rec = np.zeros((n_t, N, R, width)) if loop.filters else np.empty((n_t, N, R, width))
     rec[:, :, :, 4:6] = loop.target_position[:n_t]
     rec[:, :, :, 6:8] = loop.target_velocity[:n_t]
     rec[:, :, :, 8:10] = loop.target_acceleration[:n_t]
     p, v = loop.position, loop.velocity
     others = loop.others
+    states = [initial_filter_state(bank) for bank in loop.filters]
     for k in range(n_t):
-        out = tsm_controller(
-            p,
-            v,
-            loop.target_position[k],
-            loop.target_velocity[k],
-            loop.target_acceleration[k],
-            p[:, others],
-            v[:, others],
-            loop.field,
-            loop.obstacles,
-            loop.gains,
-        )
+        tp, tv, ta = loop.target_position[k], loop.target_velocity[k], loop.target_acceleration[k]
+        if loop.filters:
+            tp, tv, ta = tp.copy(), tv.copy(), ta.copy()
+            # One pass per filter model (at most two), each over all its robots.
+            for b, bank in enumerate(loop.filters):
+                z, valid = measurement(bank, k, p, loop.target_position[k])
+                est = estimate(bank, states[b], z, valid)
+                tp[:, bank.robots], tv[:, bank.robots], ta[:, bank.robots] = (
+                    est.position,
+                    est.velocity,
+                    est.acceleration,
+                )
+                rec[k][:, bank.robots, SIGNALS_PER_ROBOT:] = est.signals
+                states[b] = update(bank, states[b], z, valid)
+        out = tsm_controller(p, v, tp, tv, ta, p[:, others], v[:, others], loop.field, loop.obstacles, loop.gains)
         rec[k, :, :, 0:2] = p
         rec[k, :, :, 2:4] = v
         rec[k, :, :, 10:12] = out.acceleration
-        rec[k, :, :, 12:] = np.stack(out[1:], axis=-1)
+        rec[k, :, :, 12:SIGNALS_PER_ROBOT] = np.stack(out[1:], axis=-1)
         if k + 1 < n_t:
             p, v = zoh_step(p, v, out.acceleration, loop.h)
     return rec
@@ -354,7 +380,7 @@ def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResu
     loop : BatchLoop
         The batch that produced `rec`.
     rec : ndarray
-        From :func:`advance`, ``(T, N, R, SIGNALS_PER_ROBOT)``.
+        From :func:`advance`.
 
     Returns
     -------
@@ -362,10 +388,14 @@ def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResu
         In batch order, with metrics.
     """
     n_t = rec.shape[0]
+    first = loop.scenarios[0]
+    widths = [SIGNALS_PER_ROBOT + (ESTIMATOR_SIGNALS if rob.estimator.is_filter else 0) for rob in first.robots]
     results = []
     for i, sc in enumerate(loop.scenarios):
-        outputs = rec[:, i].reshape(n_t, -1).T
-        labels = [label for rob in sc.robots for label in robot_signal_labels(rob.name)]
+        outputs = np.concatenate([rec[:, i, j, :w] for j, w in enumerate(widths)], axis=1).T
+        labels = [
+            label for rob in sc.robots for label in robot_signal_labels(rob.name, estimator=rob.estimator.is_filter)
+        ]
         results.append(SimulationResult(sc, loop.time[:n_t], np.ascontiguousarray(outputs), labels))
     return results
 
@@ -377,9 +407,9 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
     ----------
     scenarios : sequence of Scenario
         Any scenes. Those :func:`batchable` are grouped by :func:`shape_key`
-        and each group is advanced as one batch; the others (continuous mode,
-        which the batch engine does not integrate) go through
-        :func:`tsm_analysis.simulate`.
+        and each group is advanced as one batch (in blocks of at most
+        :data:`MAX_BLOCK`); the others (continuous mode, which the batch
+        engine does not integrate) go through :func:`tsm_analysis.simulate`.
 
     Returns
     -------
@@ -403,7 +433,9 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
             results[i] = simulate(sc)
     for indices in group_by_shape([scenarios[i] for i in sampled]).values():
         members = [sampled[j] for j in indices]
-        loop = prepare([scenarios[i] for i in members])
-        for i, res in zip(members, results_from_record(loop, advance(loop)), strict=True):
-            results[i] = res
+        for start in range(0, len(members), MAX_BLOCK):
+            block = members[start : start + MAX_BLOCK]
+            loop = prepare([scenarios[i] for i in block])
+            for i, res in zip(block, results_from_record(loop, advance(loop)), strict=True):
+                results[i] = res
     return results  # type: ignore[return-value]

@@ -1,0 +1,280 @@
+"""Kalman target estimation inside the batch engine.
+
+The batch counterpart of the ``measurement{k}`` and ``estimator{k}`` blocks
+that :mod:`tsm_analysis.estimation` wires into the python-control loop, built
+from the same pure functions of :mod:`tsm_analysis.core.kalman`: the noise
+sequence drawn from each robot's seed on the whole grid
+(:func:`~tsm_analysis.core.kalman.noise_sequence`), drop-out windows
+(:func:`~tsm_analysis.core.kalman.in_windows`), line of sight
+(:func:`~tsm_analysis.core.kalman.line_of_sight_blocked`),
+:func:`~tsm_analysis.core.kalman.measure`, and the vectorised
+:func:`~tsm_analysis.core.kalman.kf_update` and
+:func:`~tsm_analysis.core.kalman.kf_predict`.
+
+All robots of a batch that use the same filter model form one
+:class:`FilterBank`, with arrays ``(N, Rb, ...)`` over scenarios and those
+robots, so a step has no Python loop over scenarios or robots (only over the
+at most two models). The timing is the block's (a prediction estimator): at
+``t_k`` the controller gets the prior for ``t_k``, or, at the first valid
+measurement, the initialisation ``(z_k, 0, ...)``; then the filter corrects
+with ``z_k`` (skipped on a drop-out) and predicts to ``t_{k+1}``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from tsm_analysis.core.kalman import (
+    in_windows,
+    initial_mean,
+    kf_predict,
+    kf_update,
+    line_of_sight_blocked,
+    measure,
+    motion_model,
+    noise_sequence,
+    windows_array,
+)
+from tsm_analysis.scenario import Scenario
+
+#: Recorded per filtered robot, in ``estimator_signal_labels`` order:
+#: est p, v, a, var p, v, a (2 each), measured z (2), valid.
+ESTIMATOR_SIGNALS = 15
+
+
+class FilterState(NamedTuple):
+    """The filters' state: prior mean ``(N, Rb, n)``, covariance ``(N, Rb, n, n)``, initialised ``(N, Rb)``."""
+
+    mean: np.ndarray
+    P: np.ndarray
+    init: np.ndarray
+
+
+class Estimate(NamedTuple):
+    """What the controllers get at one step, and what is recorded.
+
+    Attributes
+    ----------
+    position, velocity, acceleration : ndarray
+        Estimated target motion, ``(N, Rb, 2)``.
+    signals : ndarray
+        ``(N, Rb, ESTIMATOR_SIGNALS)`` in label order.
+    """
+
+    position: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    signals: np.ndarray
+
+
+@dataclass(frozen=True)
+class FilterBank:
+    """The Kalman filters of one model for every robot that uses it, stacked.
+
+    Attributes
+    ----------
+    kind : str
+        ``'kf-cv'`` or ``'kf-ca'``.
+    robots : ndarray
+        Indices of the robots (within a scenario) that run this model, ``(Rb,)``.
+    F, H : ndarray
+        Transition ``(n, n)`` and measurement ``(2, n)`` matrices (common).
+    Q, R, P0 : ndarray
+        Process noise ``(N, Rb, n, n)``, measurement noise ``(N, Rb, 2, 2)``,
+        covariance at initialisation ``(N, Rb, n, n)``.
+    std : ndarray
+        ``sigma_z``, ``(N, Rb, 1)``.
+    noise : ndarray
+        Standard-normal draws on the grid, ``(T, N, Rb, 2)``.
+    window_drop : ndarray of bool
+        Drop-out by time window, ``(T, N, Rb)``.
+    los : ndarray of bool
+        Whether line of sight applies, ``(N, Rb)``.
+    disc_centres, disc_radii : ndarray
+        Physical discs for line of sight, ``(N, 1, d, 2)`` and ``(N, 1, d)``.
+    """
+
+    kind: str
+    robots: np.ndarray
+    F: np.ndarray
+    H: np.ndarray
+    Q: np.ndarray
+    R: np.ndarray
+    P0: np.ndarray
+    std: np.ndarray
+    noise: np.ndarray
+    window_drop: np.ndarray
+    los: np.ndarray
+    disc_centres: np.ndarray
+    disc_radii: np.ndarray
+
+    @property
+    def n(self) -> int:
+        """State length of the model."""
+        return int(self.F.shape[-1])
+
+
+def filter_banks(scenarios: Sequence[Scenario], time: np.ndarray) -> tuple[FilterBank, ...]:
+    """Stack the filters of a batch, one bank per model.
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario
+        Scenes of one shape (the same estimator kind per robot index).
+    time : ndarray
+        The common grid, ``(T,)``.
+
+    Returns
+    -------
+    tuple of FilterBank
+        Empty when no robot uses a filter.
+    """
+    first = scenarios[0]
+    h = first.simulation.h
+    n_steps = len(time) - 1
+    N = len(scenarios)
+    grid = np.arange(len(time)) * h
+    banks = []
+    kinds = sorted({rob.estimator.kind for rob in first.robots if rob.estimator.is_filter})
+    for kind in kinds:
+        robots = np.array([j for j, rob in enumerate(first.robots) if rob.estimator.kind == kind], dtype=int)
+        specs = [[sc.robots[j].estimator for j in robots] for sc in scenarios]
+        models = [[motion_model(kind, h, e.process_noise, e.measurement_std) for e in row] for row in specs]
+        d = len(first.discs)
+        banks.append(
+            FilterBank(
+                kind=kind,
+                robots=robots,
+                F=models[0][0].F,
+                H=models[0][0].H,
+                Q=np.array([[m.Q for m in row] for row in models]),
+                R=np.array([[m.R for m in row] for row in models]),
+                P0=np.array([[e.covariance() for e in row] for row in specs]),
+                std=np.array([[[e.measurement_std] for e in row] for row in specs]),
+                noise=np.stack([np.stack([noise_sequence(e.seed, n_steps) for e in row], 1) for row in specs], 1),
+                window_drop=np.stack(
+                    [np.stack([in_windows(grid, windows_array(e.dropout_windows)) for e in row], 1) for row in specs],
+                    1,
+                ),
+                los=np.array([[e.line_of_sight and d > 0 for e in row] for row in specs], dtype=bool),
+                disc_centres=np.array([[dc.centre for dc in sc.discs] for sc in scenarios]).reshape(N, 1, d, 2),
+                disc_radii=np.array([[dc.radius for dc in sc.discs] for sc in scenarios]).reshape(N, 1, d),
+            )
+        )
+    return tuple(banks)
+
+
+def initial_filter_state(bank: FilterBank) -> FilterState:
+    """Zero mean, ``P0`` and not initialised, as the estimator block starts.
+
+    Parameters
+    ----------
+    bank : FilterBank
+        The filters.
+
+    Returns
+    -------
+    FilterState
+        The state before the first measurement.
+    """
+    N, Rb = bank.P0.shape[:2]
+    return FilterState(np.zeros((N, Rb, bank.n)), bank.P0.copy(), np.zeros((N, Rb), dtype=bool))
+
+
+def measurement(bank: FilterBank, k: int, position: np.ndarray, target_position: np.ndarray):
+    """The sensors' reading at step `k`.
+
+    Parameters
+    ----------
+    bank : FilterBank
+        The filters.
+    k : int
+        Step index.
+    position, target_position : ndarray
+        Every robot's position and true target position, ``(N, R, 2)``.
+
+    Returns
+    -------
+    z : ndarray
+        ``(N, Rb, 2)``, NaN on drop-outs.
+    valid : ndarray of bool
+        ``(N, Rb)``.
+    """
+    tp = target_position[:, bank.robots]
+    drop = bank.window_drop[k]
+    if bank.disc_radii.shape[-1]:
+        blocked = line_of_sight_blocked(position[:, bank.robots], tp, bank.disc_centres, bank.disc_radii)
+        drop = drop | (bank.los & blocked)
+    return measure(tp, bank.noise[k], bank.std, drop), ~drop
+
+
+def estimate(bank: FilterBank, state: FilterState, z: np.ndarray, valid: np.ndarray) -> Estimate:
+    """The estimator blocks' output at this step.
+
+    Parameters
+    ----------
+    bank : FilterBank
+        The filters.
+    state : FilterState
+        Their state (the prior for this step once initialised).
+    z, valid : ndarray
+        From :func:`measurement`.
+
+    Returns
+    -------
+    Estimate
+        The prior, or ``(z, 0, ...)`` and ``P0`` at the first valid measurement.
+    """
+    mean, P = _before_update(bank, state, z, valid)
+    mean = np.where(state.init[..., None], state.mean, mean)
+    P = np.where(state.init[..., None, None], state.P, P)
+    n = bank.n
+    signals = np.zeros(mean.shape[:-1] + (ESTIMATOR_SIGNALS,))
+    signals[..., :n] = mean
+    signals[..., 6 : 6 + n] = np.diagonal(P, axis1=-2, axis2=-1)
+    signals[..., 12:14] = np.where(valid[..., None], z, 0.0)
+    signals[..., 14] = valid
+    return Estimate(signals[..., 0:2], signals[..., 2:4], signals[..., 4:6], signals)
+
+
+def _before_update(bank: FilterBank, state: FilterState, z: np.ndarray, valid: np.ndarray):
+    # Not yet initialised: a valid z initialises (z, 0, ...) with P0; otherwise nothing changes.
+    z0 = np.where(valid[..., None], z, 0.0)
+    mean = np.where(valid[..., None], initial_mean(z0, bank.n), state.mean)
+    P = np.where(valid[..., None, None], bank.P0, state.P)
+    return mean, P
+
+
+def update(bank: FilterBank, state: FilterState, z: np.ndarray, valid: np.ndarray) -> FilterState:
+    """The estimator blocks' update: correct with `z` (if valid), predict one step.
+
+    Parameters
+    ----------
+    bank : FilterBank
+        The filters.
+    state : FilterState
+        Their state at this step.
+    z, valid : ndarray
+        From :func:`measurement`.
+
+    Returns
+    -------
+    FilterState
+        The prior for the next step; unchanged where a filter is neither
+        initialised nor measured.
+    """
+    init_mean, init_P = _before_update(bank, state, z, valid)
+    upd_mean, upd_P = kf_update(state.mean, state.P, z, bank.H, bank.R, valid=valid)
+    post_mean = np.where(state.init[..., None], upd_mean, init_mean)
+    post_P = np.where(state.init[..., None, None], upd_P, init_P)
+    pred_mean, pred_P = kf_predict(post_mean, post_P, bank.F, bank.Q)
+    live = state.init | valid
+    return FilterState(
+        np.where(live[..., None], pred_mean, state.mean),
+        np.where(live[..., None, None], pred_P, state.P),
+        live,
+    )
