@@ -10,8 +10,9 @@ of the initial states.
     ``ct.input_output_response`` on the interconnect of
     :func:`tsm_analysis.simulate.closed_loop` (N = 1, building excluded).
 ``batch``
-    :func:`tsm_analysis.batch.advance` on N stacked scenes (stacking
-    excluded), at several N and several obstacle counts.
+    :func:`tsm_analysis.batch.advance` on N stacked scenes, in blocks of
+    ``MAX_BLOCK`` as :func:`~tsm_analysis.batch.simulate_batch` runs them
+    (stacking and result objects excluded), at several N and obstacle counts.
 ``numpy-loop``
     The same math without python-control or batching: one
     :func:`~tsm_analysis.core.tsm.tsm_controller` call per robot per step,
@@ -20,7 +21,9 @@ of the initial states.
     A numba per-step loop (:mod:`tsm_analysis.bench_compiled`) as the
     floor, only when numba is installed (the ``bench`` extra).
 
-Rates are scenario-steps per second (one step of one whole scene);
+Rates are scenario-steps per second (one step of one whole scene), timed
+in CPU seconds of this process (``time.process_time``: every row runs on
+one core, and the machine may be shared);
 ``ratio_to_control`` divides by the control row's rate. Peak memory is the
 process's peak RSS after the row (``resource.getrusage``, a high-water
 mark: rows run in increasing size) and, printed beside it, the peak traced by
@@ -155,9 +158,11 @@ def bench_scene(seed: int, n_discs: int = 1, steps: int = 200) -> Scenario:
 
 
 def _timed(fn: Callable[[], Any]) -> float:
-    start = time.perf_counter()
+    # CPU seconds of this process: the machine may be shared, and every row is
+    # single-threaded numpy or Python, so CPU time is the time on one core.
+    start = time.process_time()
     fn()
-    return time.perf_counter() - start
+    return time.process_time() - start
 
 
 def _traced_peak_mb(fn: Callable[[], Any]) -> float:
@@ -310,7 +315,7 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
         keys of :data:`ROW_KEYS`. ``notes`` (not written to JSON) holds the
         traced peaks and skipped rows for :func:`print_report`.
     """
-    from tsm_analysis.batch import advance, prepare
+    from tsm_analysis.batch import MAX_BLOCK, advance, prepare
 
     cfg = config or (QUICK if quick else FULL)
     n_obs = 4 + cfg.discs
@@ -329,10 +334,16 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
     traced.append(None)
 
     def batch_row(n: int, discs: int) -> None:
-        loop = prepare([bench_scene(s, discs, cfg.batch_steps) for s in range(n)])
-        seconds = _timed(lambda: advance(loop))
+        # As simulate_batch runs a large group: blocks of at most MAX_BLOCK.
+        scenes = [bench_scene(s, discs, cfg.batch_steps) for s in range(n)]
+        loops = [prepare(scenes[i : i + MAX_BLOCK]) for i in range(0, n, MAX_BLOCK)]
+
+        def run() -> list:
+            return [advance(loop) for loop in loops]
+
+        seconds = _timed(run)
         rows.append(_row("batch", n, 4 + discs, n * cfg.batch_steps / seconds, control_rate))
-        traced.append(_traced_peak_mb(lambda: advance(loop)))
+        traced.append(_traced_peak_mb(run))
 
     for n in sorted(cfg.batch_n):
         batch_row(n, cfg.discs)
