@@ -100,6 +100,8 @@ def scenes(draw, horizon: float = 0.8):
         lam=draw(st.floats(0.05, 0.3)),
         wall_distance=draw(st.sampled_from(["abs", "square"])),
         beta_r=draw(st.floats(0.5, 1.5)),
+        b_scaling=draw(st.sampled_from(["none", "clearance"])),
+        scaling_distance=draw(st.floats(0.3, 2.0)),
     )
     try:
         return Scenario(
@@ -273,3 +275,24 @@ def test_kalman_filters_in_the_batch_match_the_estimator_blocks():
         ref = simulate(sc)
         assert np.max(np.abs(ref.outputs - res.outputs)) <= 1e-9
         _assert_equivalent(ref, res)
+
+
+def test_a_field_the_batch_does_not_know_falls_back_with_a_warning(monkeypatch):
+    from tsm_analysis.core.direction import DirectionField
+
+    class Halved(DirectionField):
+        def __init__(self, field):
+            self.field = field
+
+        def __call__(self, *args):
+            d = self.field(*args)
+            return d._replace(beta_r=0.5 * d.beta_r, beta_r_dot=0.5 * d.beta_r_dot)
+
+    original = Scenario.direction_field_for
+    monkeypatch.setattr(Scenario, "direction_field_for", lambda self, i: Halved(original(self, i)))
+    sc = _short(load_scenario("disc"), 0.05)
+    with pytest.raises(ValueError, match="direction field"):
+        prepare([sc])
+    with pytest.warns(UserWarning, match="python-control"):
+        (res,) = simulate_batch([sc])
+    assert res.response is not None

@@ -31,6 +31,7 @@ the same code as for :func:`tsm_analysis.simulate`.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -49,6 +50,7 @@ from tsm_analysis.blocks.plant import zoh_step
 from tsm_analysis.core.direction import DirectionField, Directionless, SteepestDescent
 from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.potential import make_potential
+from tsm_analysis.core.scaling import ClearanceScaling
 from tsm_analysis.core.tsm import TSMGains, tsm_controller
 from tsm_analysis.results import SimulationResult, robot_signal_labels
 from tsm_analysis.scenario import Scenario
@@ -75,6 +77,10 @@ _OBSTACLE_FIELDS = (
 )
 
 
+class UnsupportedSceneError(ValueError):
+    """A scene the batch engine cannot stack (e.g. a direction field it does not know)."""
+
+
 def shape_key(scenario: Scenario) -> tuple:
     """What scenarios must share to be advanced together.
 
@@ -86,8 +92,8 @@ def shape_key(scenario: Scenario) -> tuple:
     Returns
     -------
     tuple
-        ``(robots, walls, discs, field kind, switching, feedforward, m, n,
-        h, steps, estimator kind of each robot)``.
+        ``(robots, walls, discs, field kind, b scaling, switching,
+        feedforward, m, n, h, steps, estimator kind of each robot)``.
 
     Notes
     -----
@@ -103,6 +109,7 @@ def shape_key(scenario: Scenario) -> tuple:
         len(scenario.walls),
         len(scenario.discs),
         f.kind,
+        f.b_scaling,
         c.switching,
         c.feedforward,
         c.m,
@@ -228,15 +235,40 @@ def stack_obstacles(scenarios: Sequence[Scenario]) -> Obstacles:
 
 
 def _direction_field(scenarios: Sequence[Scenario], obstacles: Obstacles) -> DirectionField:
-    kind = scenarios[0].field.kind
-    if kind == "directionless":
-        field = Directionless()
+    # The same classes Scenario.direction_field_for builds, with (N, 1) columns.
+    spec = scenarios[0].field
+    if spec.kind == "directionless":
+        field: DirectionField = Directionless()
         # The field adds beta_r to an (N, R) zero: an (N, 1) column broadcasts.
         field.beta_r = _column([sc.field.beta_r for sc in scenarios])
-        return field
-    field = SteepestDescent(make_potential(kind, obstacles))
-    field.grad_tolerance = _column([sc.field.grad_tolerance for sc in scenarios])
+    else:
+        field = SteepestDescent(make_potential(spec.kind, obstacles))
+        field.grad_tolerance = _column([sc.field.grad_tolerance for sc in scenarios])
+    if spec.b_scaling == "clearance":
+        field = ClearanceScaling(field, obstacles, _column([sc.field.scaling_distance for sc in scenarios]))
     return field
+
+
+def field_signature(field: DirectionField) -> tuple[str, ...]:
+    """The classes a direction field is made of, outermost first.
+
+    Parameters
+    ----------
+    field : DirectionField
+        A field (wrappers keep the wrapped one as ``.field``).
+
+    Returns
+    -------
+    tuple of str
+        E.g. ``('ClearanceScaling', 'SteepestDescent', 'PaperPotential')``.
+    """
+    names: list[str] = []
+    item: object | None = field
+    while item is not None:
+        names.append(type(item).__name__)
+        inner = getattr(item, "field", None)
+        item = inner if inner is not None else getattr(item, "potential", None)
+    return tuple(names)
 
 
 def _gains(scenarios: Sequence[Scenario]) -> TSMGains:
@@ -290,6 +322,10 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
     n_robots = key[0]
     time = time_grid(scenarios[0])
     obstacles = stack_obstacles(scenarios)
+    field = _direction_field(scenarios, obstacles)
+    expected = field_signature(scenarios[0].direction_field_for(0))
+    if field_signature(field) != expected:
+        raise UnsupportedSceneError(f"scenarios: direction field {expected} is not one the batch engine stacks")
     tp, tv, ta = _target_motion(scenarios, time)
     others = np.array([[j for j in range(n_robots) if j != i] for i in range(n_robots)], dtype=int).reshape(
         n_robots, n_robots - 1
@@ -305,7 +341,7 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
         target_acceleration=ta,
         others=others,
         obstacles=obstacles,
-        field=_direction_field(scenarios, obstacles),
+        field=field,
         gains=_gains(scenarios),
         filters=filter_banks(scenarios, time),
     )
@@ -409,7 +445,8 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
         Any scenes. Those :func:`batchable` are grouped by :func:`shape_key`
         and each group is advanced as one batch (in blocks of at most
         :data:`MAX_BLOCK`); the others (continuous mode, which the batch
-        engine does not integrate) go through :func:`tsm_analysis.simulate`.
+        engine does not integrate, and, with a warning, any scene it cannot
+        stack: :class:`UnsupportedSceneError`) go through :func:`tsm_analysis.simulate`.
 
     Returns
     -------
@@ -435,7 +472,13 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
         members = [sampled[j] for j in indices]
         for start in range(0, len(members), MAX_BLOCK):
             block = members[start : start + MAX_BLOCK]
-            loop = prepare([scenarios[i] for i in block])
+            try:
+                loop = prepare([scenarios[i] for i in block])
+            except UnsupportedSceneError as exc:
+                warnings.warn(f"{exc}; simulating these through python-control", stacklevel=2)
+                for i in block:
+                    results[i] = simulate(scenarios[i])
+                continue
             for i, res in zip(block, results_from_record(loop, advance(loop)), strict=True):
                 results[i] = res
     return results  # type: ignore[return-value]
