@@ -214,21 +214,32 @@ def _row(case: ConvergenceCase, metrics: dict) -> dict:
         "K": case.K,
         "capture_radius": CAPTURE_RADIUS,
     }
+    captured_first = False
     if case.kind == "reaching":
         s1, s2 = initial_sliding(case)
         value = theory.reaching_time(s1, s2, case.K)
         bound = theory.reaching_time_bound(0.5 * (s1**2 + s2**2), case.K)
         measured = metrics["reaching_time"]
+        conv = metrics["convergence_time"]
+        # The range can close before S2 reaches 0: captured in the reaching phase.
+        captured_first = measured is None and conv is not None and conv < value
     else:
         value = theory.convergence_time(case.r0, case.beta_r, case.m, case.n, CAPTURE_RADIUS)
         bound = np.nan
         measured = metrics["convergence_time"]
     measured = np.nan if measured is None else float(measured)
+    if np.isfinite(measured):
+        error = abs(measured - value) / value
+    else:
+        error = np.nan if captured_first else np.inf
     row.update(
         theory=float(value),
         bound=float(bound),
         measured=measured,
-        relative_error=abs(measured - value) / value if np.isfinite(measured) else np.inf,
+        relative_error=error,
+        captured_first=captured_first,
+        # The sampled law holds S1 to about K h; against the surface speed at the capture radius:
+        chatter_ratio=case.K * case.h / (case.beta_r * CAPTURE_RADIUS ** (case.m / case.n)),
     )
     return row
 
@@ -247,7 +258,12 @@ def evaluate(chunk: list[ConvergenceCase], engine: str = "batch") -> list[dict]:
     -------
     list of dict
         One row per case: the case's parameters, ``theory``, ``bound``
-        (reaching only), ``measured`` and ``relative_error``.
+        (reaching only), ``measured``, ``relative_error`` (NaN for a reaching
+        case ``captured_first``: the range closed before ``S2`` reached 0, so
+        there is no tracking mode to time) and ``chatter_ratio``, ``K h`` over
+        the surface speed ``beta_r eps^(m/n)`` at the capture radius: the
+        ``t_f`` error grows with it (a sampled law holds ``S1`` only to
+        ``O(K h)``).
     """
     results = run_scenarios([scenario_for(c) for c in chunk], engine)
     return [_row(c, res.metrics["robot1"]) for c, res in zip(chunk, results, strict=True)]
