@@ -97,7 +97,9 @@ def test_scene_without_potential_is_rejected():
 
 
 def test_outputs_written(table, tmp_path):
+    assert len(table.attrs["series"]) == len(table) and not any(c.startswith("series") for c in table.columns)
     paths = write_outputs(lyapunov.STUDY, table, tmp_path)
     assert {p.suffix for p in paths} == {".csv", ".json", ".png"}
     fig = lyapunov.figure(table)
     assert all(ax.get_xlabel() and ax.get_ylabel() for ax in fig.axes)
+    assert all(len(ax.get_lines()) >= 2 for ax in fig.axes)

@@ -322,7 +322,8 @@ def evaluate(chunk: list[LyapunovCase], engine: str = "batch") -> list[dict]:
         of the relative term (``tracking_relative_violations`` beyond the
         band's tolerance), seconds of rising ``L`` per cause
         (``rise_s_<cause>``), where and why ``L`` rose most after reaching
-        (``worst_rise_*``), and downsampled series ``series_*``.
+        (``worst_rise_*``), and downsampled series ``series_*`` (which
+        :func:`tabulate` moves to ``table.attrs``).
     """
     results = run_scenarios([scenario_for(c) for c in chunk], engine)
     return [row for c, res in zip(chunk, results, strict=True) for row in robot_rows(c, res)]
@@ -357,9 +358,16 @@ def tabulate(rows: list[dict]) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        One row per (scene, potential, robot).
+        One row per (scene, potential, robot). The downsampled series go to
+        ``table.attrs['series']`` (keyed by ``(scene, potential, robot)``) for
+        the figure, not into the columns, so the printed table, CSV and JSON
+        stay one line per robot.
     """
-    return pd.DataFrame(rows)
+    keys = ("series_t", "series_root2S", "series_L", "series_rising")
+    series = {(r["scene"], r["potential"], r["robot"]): {k[7:]: r[k] for k in keys if k in r} for r in rows}
+    table = pd.DataFrame([{k: v for k, v in r.items() if k not in keys} for r in rows])
+    table.attrs["series"] = series
+    return table
 
 
 def run(quick: bool = True, engine: str = "batch") -> pd.DataFrame:
@@ -402,12 +410,15 @@ def figure(table: pd.DataFrame):
     for col, ((scene, pot), grp) in enumerate(groups):
         top, bottom = axes[0, col], axes[1, col]
         for _, row in grp.iterrows():
-            t = np.asarray(row["series_t"])
-            (line,) = top.semilogy(t, np.maximum(row["series_root2S"], 1e-12), label=row["robot"])
+            ser = table.attrs.get("series", {}).get((scene, pot, row["robot"]))
+            if not ser:
+                continue  # a table read back from CSV has no series
+            t = np.asarray(ser["t"])
+            (line,) = top.semilogy(t, np.maximum(ser["root2S"], 1e-12), label=row["robot"])
             top.plot(t, np.maximum(np.sqrt(2 * row["S0"]) - row["K"] * t, 1e-12), "--", color=line.get_color(), lw=1)
-            L = np.asarray(row["series_L"])
+            L = np.asarray(ser["L"])
             bottom.plot(t, L, color=line.get_color(), label=row["robot"])
-            rise = np.asarray(row["series_rising"]) > 0
+            rise = np.asarray(ser["rising"]) > 0
             bottom.plot(t[rise], L[rise], "x", color=line.get_color(), ms=4)
         top.axhline(grp["band"].iloc[0], color="grey", lw=0.5)
         top.set_title(f"{scene} ({pot}): $\\sqrt{{2S}}$, bound dashed")
