@@ -342,7 +342,8 @@ def figure(table: pd.DataFrame):
         sub = table[(table["class"] == cls) & table["kind"].str.endswith("sliding")]
         for _, row in sub.iterrows():
             style = "-" if row["kind"].startswith("ideal") else "o--"
-            ax.loglog(RADII, row[cols].to_numpy(float), style, ms=3, lw=1, label=f"{row['m']}/{row['n']} {row['kind']}")
+            plot = ax.semilogx if cls == "bounded" else ax.loglog  # a narrow range reads better on a linear axis
+            plot(RADII, row[cols].to_numpy(float), style, ms=3, lw=1, label=f"{row['m']}/{row['n']} {row['kind']}")
         ax.set_title(f"on the surface, {title}")
         ax.set_xlabel("range r")
         ax.set_ylabel("max |range term of $u_r$| near r")
