@@ -390,10 +390,10 @@ class Scenario:
         Returns
         -------
         TSMGains
-            K, m, n, switching, phi, feed-forward and hold radius.
+            K, m, n, switching, phi, feed-forward, hold radius and sample time.
         """
         c = self.controller
-        return TSMGains(c.K, c.m, c.n, c.switching, c.phi, c.feedforward, self.hold_radius)
+        return TSMGains(c.K, c.m, c.n, c.switching, c.phi, c.feedforward, self.hold_radius, self.simulation.h)
 
     @property
     def hold_radius(self) -> float:

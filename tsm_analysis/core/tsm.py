@@ -40,6 +40,12 @@ class TSMGains:
         Range below which the polar law gives way to the hold law
         (:func:`hold_acceleration`), because the polar frame is singular at
         ``r = 0``.
+    sample_time : float
+        The loop's sample time ``h``. Where the bearing would turn by more
+        than :data:`MAX_BEARING_STEP` in one step (``|theta'| h``), the
+        sampled polar law cannot cancel its own ``r theta'^2`` and
+        ``2 r' theta'`` terms and the robot spirals out, so the hold law
+        takes over there too. 0 disables that test.
     """
 
     K: float = 1.0
@@ -49,6 +55,11 @@ class TSMGains:
     phi: float = 0.0
     feedforward: bool = True
     hold_radius: float = 1e-6
+    sample_time: float = 0.0
+
+
+#: Largest bearing change per sample (rad) at which the polar law is used.
+MAX_BEARING_STEP = 0.1
 
 
 class ControlOutput(NamedTuple):
@@ -87,14 +98,16 @@ def hold_acceleration(
 ) -> NDArray:
     """Relative acceleration that holds a captured robot on its moving target.
 
-    Inside ``r < hold_radius`` the polar frame degenerates (``theta'`` and the
-    Coriolis terms divide by ``r``), so each Cartesian axis ``j`` slides on
-    the linear surface ``s_j = w_j + c d_j`` whose speed matches the terminal
-    surface at the hold radius, ``c = |beta_r| hold_radius^(m/n - 1)``::
+    Near the target the polar frame degenerates (``theta'`` and the Coriolis
+    terms divide by ``r``), so each Cartesian axis ``j`` slides on the surface
+    ``s_j = w_j + c d_j`` whose closing speed matches the terminal surface at
+    the current range, ``c = |beta_r| max(r, hold_radius)^(m/n - 1)``::
 
         d''_j = -c w_j - K sw(s_j)
 
-    so ``s_j' = -K sw(s_j)`` and ``d -> 0`` again; it is finite at ``r = 0``.
+    With ``c`` frozen over a step, ``s_j' = -K sw(s_j)`` up to ``c' d_j``,
+    which vanishes like ``r^((2m-n)/n)`` for ``2m > n``; ``d -> 0`` again and
+    the law is finite at ``r = 0``.
 
     Parameters
     ----------
@@ -115,7 +128,8 @@ def hold_acceleration(
     # The power of an array, not of a Python float: numpy's array power can
     # differ in the last bit, and the batch engine passes hold_radius as one.
     hold = np.asarray(gains.hold_radius, dtype=float)
-    c = np.maximum(np.abs(np.asarray(beta_r, dtype=float)), 1e-3) * hold ** (gains.m / gains.n - 1.0)
+    r = np.maximum(np.hypot(d[..., 0], d[..., 1]), hold)
+    c = np.maximum(np.abs(np.asarray(beta_r, dtype=float)), 1e-3) * r ** (gains.m / gains.n - 1.0)
     s = w + c[..., None] * d
     # K, phi (and hold_radius) may be arrays over the leading axes (the batch engine's (N, 1)):
     # give them the vector axis so they broadcast like c.
@@ -160,8 +174,9 @@ def tsm_controller(
 
     Notes
     -----
-    Defined outcomes of the singular cases: below ``gains.hold_radius`` the
-    hold law of :func:`hold_acceleration` replaces the polar law, so a
+    Defined outcomes of the singular cases: below ``gains.hold_radius``, and
+    wherever the bearing turns by more than ``MAX_BEARING_STEP`` per sample,
+    the hold law of :func:`hold_acceleration` replaces the polar law, so a
     captured robot keeps tracking its moving target with finite commands
     (there ``u_r`` reports the radial part of the hold command and ``u_theta``
     is 0); at a critical point of ``L`` the direction is zero
@@ -195,7 +210,7 @@ def tsm_controller(
     )
     ff = np.asarray(target_acceleration, dtype=float) if gains.feedforward else 0.0
     polar_accel = cartesian_acceleration(u_r, u_theta, polar, ff)
-    held = polar.r < gains.hold_radius
+    held = (polar.r < gains.hold_radius) | (np.abs(polar.theta_dot) * gains.sample_time > MAX_BEARING_STEP)
     hold_rel = hold_acceleration(p - tp, v - tv, direction.beta_r, gains)
     accel = np.where(held[..., None], ff + hold_rel, polar_accel)
     u_r = np.where(held, np.sum(hold_rel * polar.e_r, axis=-1), u_r)
