@@ -21,16 +21,19 @@ evaluated on the whole time grid before stepping (vectorised over time, one
 call per robot), so a step has no Python loop over scenarios or robots.
 
 Scenarios are grouped by :func:`shape_key` (robot, wall and disc counts,
-field kind, switching law, feed-forward, ``m``, ``n``, ``h`` and the number of
-steps); everything else (initial states, targets, geometry, radii,
-``lambda``, wall distance, ``K``, ``phi``, hold radius, ``beta_r``, gradient
-tolerance) varies freely inside a group. Results come back as
+field kind and ``beta`` scaling, each robot's estimator kind, ``h``, the
+number of steps, and the gains other than ``K``, ``phi`` and the hold radius:
+``m``, ``n``, switching law, feed-forward); everything else (initial states,
+targets, geometry, radii, ``lambda``, wall distance, ``K``, ``phi``, hold
+radius, ``beta_r``, gradient tolerance, scaling distance, filter noise,
+seeds, drop-outs, line of sight) varies freely inside a group. Results come back as
 :class:`~tsm_analysis.results.SimulationResult`, whose metrics are computed by
 the same code as for :func:`tsm_analysis.simulate`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -64,6 +67,10 @@ SIGNALS_PER_ROBOT = 22
 #: which keeps the per-step arrays in cache (measured: 30 % faster at 10^4).
 MAX_BLOCK = 2048
 
+#: TSMGains fields that may differ inside a batch (passed as (N, 1) columns);
+#: all other fields of ``Scenario.gains()`` are part of :func:`shape_key`.
+COLUMN_GAINS = ("K", "phi", "hold_radius")
+
 _OBSTACLE_FIELDS = (
     "wall_points",
     "wall_normals",
@@ -92,8 +99,9 @@ def shape_key(scenario: Scenario) -> tuple:
     Returns
     -------
     tuple
-        ``(robots, walls, discs, field kind, b scaling, switching,
-        feedforward, m, n, h, steps, estimator kind of each robot)``.
+        ``(robots, walls, discs, field kind, b scaling, h, steps, estimator
+        kind of each robot, and every gain of ``Scenario.gains()`` but
+        those in COLUMN_GAINS: m, n, switching, feed-forward, sample time)``.
 
     Notes
     -----
@@ -102,21 +110,22 @@ def shape_key(scenario: Scenario) -> tuple:
     is the same Python float; the equivalence with python-control is
     bit-level.
     """
-    c, f, s = scenario.controller, scenario.field, scenario.simulation
-    steps = len(time_grid(scenario))
+    f, s = scenario.field, scenario.simulation
+    gains = scenario.gains()
     return (
         len(scenario.robots),
         len(scenario.walls),
         len(scenario.discs),
         f.kind,
         f.b_scaling,
-        c.switching,
-        c.feedforward,
-        c.m,
-        c.n,
         s.h,
-        steps,
+        len(time_grid(scenario)),
         tuple(rob.estimator.kind for rob in scenario.robots),
+        tuple(
+            (item.name, getattr(gains, item.name))
+            for item in dataclasses.fields(gains)
+            if item.name not in COLUMN_GAINS
+        ),
     )
 
 
@@ -272,17 +281,11 @@ def field_signature(field: DirectionField) -> tuple[str, ...]:
 
 
 def _gains(scenarios: Sequence[Scenario]) -> TSMGains:
-    c = scenarios[0].controller
-    return TSMGains(
-        K=_column([sc.controller.K for sc in scenarios]),
-        m=c.m,
-        n=c.n,
-        switching=c.switching,
-        phi=_column([sc.controller.phi for sc in scenarios]),
-        feedforward=c.feedforward,
-        hold_radius=_column([sc.hold_radius for sc in scenarios]),
-        sample_time=scenarios[0].simulation.h,
-    )
+    # Scenario.gains() of the first scene, with the gains that may vary as (N, 1)
+    # columns; every other field is part of the shape key, so equal in the group.
+    per = [sc.gains() for sc in scenarios]
+    columns = {name: _column([getattr(g, name) for g in per]) for name in COLUMN_GAINS}
+    return dataclasses.replace(per[0], **columns)
 
 
 def _target_motion(scenarios: Sequence[Scenario], time: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
