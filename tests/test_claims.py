@@ -98,9 +98,10 @@ def test_peak_values_are_the_metrics(tiny_runs):
     peak = {r.signal: r for r in rows if r.claim == "peak control"}
     assert peak["|a|"].value == pytest.approx(max(m["peak_accel"] for m in res.metrics.values()))
     assert peak["u_r"].value == pytest.approx(max(m["peak_u_r"] for m in res.metrics.values()))
-    verdict = "yes" if all(m["peak_accel"] < 6 for m in res.metrics.values()) else None
-    if verdict:
-        assert peak["|a|"].holds == "yes"
+    below = sum(m["peak_accel"] < 6 for m in res.metrics.values())
+    collided = any(m["status"] == "collision" for m in res.metrics.values())
+    expected = "no" if collided or below == 0 else ("yes" if below == 2 else "partly")
+    assert peak["|a|"].holds == expected
 
 
 def test_path_diversion_sees_the_disc_between(tiny_runs):

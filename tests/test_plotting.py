@@ -7,7 +7,13 @@ from matplotlib.patches import Circle
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.plotting import control_figure, save_figure, scene_figure, snapshot_times
 from tsm_analysis.plotting.animation import animate, frame_times
-from tsm_analysis.plotting.flaws import direction_along, hessian_figure, offset_minimum_figure
+from tsm_analysis.plotting.flaws import (
+    direction_along,
+    hessian_figure,
+    offset_minimum_figure,
+    polar_singularity_figure,
+    range_term,
+)
 from tsm_analysis.plotting.style import ROBOT_COLOUR, TARGET_COLOUR
 from tsm_analysis.reproduce import Mode, example_scenario
 
@@ -84,3 +90,18 @@ def test_flaw_figures_use_the_runs(runs):
     ):
         assert fig.axes
         plt.close(fig)
+
+
+def test_range_term_is_the_u_r_term_along_the_run(runs):
+    res = runs[("7.1", "corrected")]
+    r, term, s1 = range_term(res, 0)
+    tr = res.robot("robot1")
+    assert np.allclose(r, tr.r) and np.allclose(s1, np.abs(tr.S1))
+    # r' = S1 - b_r r^(3/5) from the controller's own S1, independently of the recomputed polar state
+    expected = np.abs(tr.beta_r * 0.6 * r**-0.4 * (tr.S1 - tr.beta_r * r**0.6))
+    far = r > 1e-3
+    assert far.sum() > 100
+    assert np.allclose(term[far], expected[far], rtol=1e-6, atol=1e-9)
+    fig = polar_singularity_figure(res, res)
+    assert len(fig.axes) == 2
+    plt.close(fig)

@@ -83,7 +83,9 @@ def test_gain_and_flaw_scenarios():
     assert sc.controller.K == 2.0 and sc.robots[0].velocity == (0.8, -3.6)
     flaws = flaw_scenarios(TINY)
     assert flaws["hold-tiny"].controller.hold_radius == 1e-6
-    assert flaws["no-feedforward"].controller.feedforward is False
+    assert flaws["no-feedforward-fast"].controller.feedforward is False
+    assert flaws["feedforward-fast"].controller.feedforward is True
+    assert {r.target.omega for r in flaws["no-feedforward-fast"].robots} == {0.6}
     assert flaws["h-0.008"].simulation.h == 8e-3
 
 

@@ -222,6 +222,12 @@ def gain_scenarios(mode: Mode) -> list[tuple[str, float, float, Scenario]]:
     return cases
 
 
+#: Target angular speed of the feed-forward flaw runs (rad/s): the targets'
+#: acceleration 2.0 * 0.6^2 = 0.72 stays below K = 1, yet a_t . e_th / r exceeds
+#: K once r < 0.72.
+FAST_TARGET_OMEGA = 0.6
+
+
 def flaw_scenarios(mode: Mode) -> dict[str, Scenario]:
     """The extra runs behind the flaw figures (SPEC 6).
 
@@ -234,14 +240,23 @@ def flaw_scenarios(mode: Mode) -> dict[str, Scenario]:
     -------
     dict
         Name -> scenario: ``hold-tiny`` (7.2 corrected, hold radius 1e-6:
-        the polar law down to r ~ 0), ``no-feedforward`` (7.1 corrected
-        without the target's acceleration), ``unit-0.5``, ``unit-2``
+        the polar law down to r ~ 0), ``feedforward-fast`` and
+        ``no-feedforward-fast`` (7.1 corrected with targets at
+        :data:`FAST_TARGET_OMEGA`, with and without the target's acceleration
+        fed forward), ``unit-0.5``, ``unit-2``
         (7.2 paper in other length units) and ``h-<value>`` (7.1 paper at
         each step size of the mode).
     """
+    fast = example_scenario("7.1", "corrected", mode)
+    fast = fast.replace(
+        robots=tuple(
+            dataclasses.replace(r, target=dataclasses.replace(r.target, omega=FAST_TARGET_OMEGA)) for r in fast.robots
+        )
+    )
     out = {
         "hold-tiny": with_settings(example_scenario("7.2", "corrected", mode), hold_radius=1e-6),
-        "no-feedforward": with_settings(example_scenario("7.1", "corrected", mode), feedforward=False),
+        "feedforward-fast": fast,
+        "no-feedforward-fast": with_settings(fast, feedforward=False),
     }
     for s in (0.5, 2.0):
         out[f"unit-{s:g}"] = scale_lengths(example_scenario("7.2", "paper", mode), s)

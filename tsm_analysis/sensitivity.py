@@ -56,8 +56,8 @@ DEFAULTS: dict[str, Any] = {
     "capture_radius": 0.1,
     "wall_distance": "abs",
 }
-#: Quick mode: coarser step and a shorter horizon, only the paper potential.
-QUICK_MODE = Mode("quick", 4e-3, 6.0, (), (), 0.0, ())
+#: Quick mode: a coarser step, 8 s, only the paper potential.
+QUICK_MODE = Mode("quick", 4e-3, 8.0, (), (), 0.0, ())
 FULL_MODE = Mode("full", None, None, (), (), 0.0, ())
 
 
@@ -134,7 +134,7 @@ def sensitivity_cases(quick: bool) -> list[tuple[str, str, str, Any]]:
     Parameters
     ----------
     quick : bool
-        The two ends of each range, the paper potential, ``h = 4e-3``, 6 s.
+        The two ends of each range, the paper potential, ``h = 4e-3``, 8 s.
 
     Returns
     -------

@@ -104,8 +104,32 @@ def offset_minimum_figure(paper: SimulationResult, corrected: SimulationResult, 
     return fig
 
 
+def range_term(result: SimulationResult, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The range term ``b_r (m/n) r^((m-n)/n) r'`` of ``u_r`` along a recorded run.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    index : int
+        Robot index.
+
+    Returns
+    -------
+    r, term, s1 : ndarray
+        Range, the term's magnitude and ``|S1|`` at every sample.
+    """
+    sc = result.scenario
+    tr = result.robot(sc.robot_names[index])
+    m, n = sc.controller.m, sc.controller.n
+    polar = polar_state(tr.position, tr.velocity, tr.target_position, tr.target_velocity)
+    r = np.maximum(polar.r, 1e-12)
+    term = np.abs(tr.beta_r * (m / n) * r ** ((m - n) / n) * polar.r_dot)
+    return r, term, np.abs(tr.S1)
+
+
 def polar_singularity_figure(tiny: SimulationResult, default: SimulationResult) -> Figure:
-    """The polar law run down to ``r ~ 0`` against the hold law inside the hold radius.
+    """The polar law run down to ``r ~ 0``: the range and the range term of ``u_r``.
 
     Parameters
     ----------
@@ -117,10 +141,15 @@ def polar_singularity_figure(tiny: SimulationResult, default: SimulationResult) 
     Returns
     -------
     Figure
-        ``r`` and ``|a|`` against time for each robot of both runs.
+        Left: ``r`` against time for both runs; right: the range term of
+        ``u_r`` against ``r`` in the first run, with its on-surface size
+        ``(m/n) b_r^2 r^((2m-n)/n)`` and the off-surface growth
+        ``(m/n) K h r^((m-n)/n)`` of a sampled law whose ``|S1|`` is ``O(K h)``.
     """
+    sc = tiny.scenario
+    m, n, K, h = sc.controller.m, sc.controller.n, sc.controller.K, sc.simulation.h
     with paper_style():
-        fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.2))
         for res, label, colour in (
             (tiny, f"hold radius {tiny.scenario.hold_radius:g}", "tab:red"),
             (default, f"hold radius {default.scenario.hold_radius:g}", "black"),
@@ -129,12 +158,29 @@ def polar_singularity_figure(tiny: SimulationResult, default: SimulationResult) 
                 tr = res.robot(name)
                 ls = "-" if i == 0 else "--"
                 ax1.semilogy(tr.time, np.maximum(tr.r, 1e-8), color=colour, ls=ls, lw=0.8, label=f"{name}, {label}")
-                ax2.semilogy(tr.time, np.maximum(np.hypot(*tr.acceleration.T), 1e-6), color=colour, ls=ls, lw=0.6)
+        ax1.set_xlabel("t (s)")
         ax1.set_ylabel("range r")
         ax1.legend(fontsize=7)
-        ax2.set_ylabel("|a|")
-        ax2.set_xlabel("t (s)")
-        fig.suptitle(f"{default.scenario.name}: the polar law's 1/r terms (theta', r^(-2/5) r') near r = 0")
+        ax1.set_title("range")
+        for i, name in enumerate(sc.robot_names):
+            r, term, _ = range_term(tiny, i)
+            ax2.loglog(r, term + 1e-12, ".", ms=1.2, color=SHADES[i + 1], label=f"{name}: |b_r (m/n) r^(-2/5) r'|")
+        rr = np.geomspace(1e-6, 3.0, 50)
+        ax2.loglog(rr, (m / n) * rr ** ((2 * m - n) / n), "k--", lw=0.8, label="on the surface: (m/n) r^(1/5)")
+        ax2.loglog(
+            rr,
+            (m / n) * K * h * rr ** ((m - n) / n),
+            ":",
+            color="tab:red",
+            lw=1.0,
+            label="|S1| = K h off it: (m/n) K h r^(-2/5)",
+        )
+        ax2.set_xlabel("range r")
+        ax2.set_ylabel("range term of u_r")
+        ax2.set_ylim(1e-4, 1e2)
+        ax2.legend(fontsize=7, markerscale=6)
+        ax2.set_title(f"polar law to r = {tiny.scenario.hold_radius:g}")
+        fig.suptitle(f"{sc.name}: 2m > n bounds u_r on the sliding surface only")
         fig.tight_layout()
     return fig
 
@@ -165,7 +211,8 @@ def feedforward_figure(with_ff: SimulationResult, without: SimulationResult) -> 
         ax1.legend(fontsize=7)
         ax2.set_ylabel("u_th")
         ax2.set_xlabel("t (s)")
-        fig.suptitle(f"{with_ff.scenario.name}: target acceleration a_t . e_th / r enters theta''")
+        omega = with_ff.scenario.robots[0].target.omega
+        fig.suptitle(f"{with_ff.scenario.name}, targets at {omega:g} rad/s: a_t . e_th / r enters theta''")
         fig.tight_layout()
     return fig
 
@@ -310,7 +357,7 @@ def all_flaw_figures(
     return {
         "offset-minimum": offset_minimum_figure(results[("7.1", "paper")], results[("7.1", "corrected")]),
         "polar-singularity": polar_singularity_figure(flaw_runs["hold-tiny"], results[("7.2", "corrected")]),
-        "no-feedforward": feedforward_figure(results[("7.1", "corrected")], flaw_runs["no-feedforward"]),
+        "no-feedforward": feedforward_figure(flaw_runs["feedforward-fast"], flaw_runs["no-feedforward-fast"]),
         "length-unit": length_unit_figure(units),
         "hessian-spikes": hessian_figure(results[("7.1", "paper")]),
         "sampling": sampling_figure({h: flaw_runs[f"h-{h:g}"] for h in steps}),
