@@ -29,7 +29,16 @@ def test_rates_and_intervals(table):
 
 def test_verdict_names_a_remedy_per_start(table):
     text = robustness.verdict(table)
-    assert text.count("helps more") == 2 and "wall" in text and "obstacle" in text
+    parts = text.split("; ")
+    assert len(parts) == 2 and parts[0].startswith("obstacle") and parts[1].startswith("wall")
+    assert all(("helps more" in p) or ("no significant difference" in p) for p in parts)
+    fake = table.copy()
+    fake.loc[(fake["K"] == 4.0) & (fake["rule"] == "none"), ["success_gain", "success_low", "success_high"]] = [
+        0.5,
+        0.99,
+        1.0,
+    ]
+    assert robustness.verdict(fake).count("raising K helps more") == 2
 
 
 def test_seeded_velocities_are_reproducible_and_shared():

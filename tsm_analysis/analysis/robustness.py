@@ -22,6 +22,16 @@ random numbers), which makes the comparisons paired. A run succeeds if it
 converges without a collision within the horizon. Rates carry 95 % Wilson
 intervals. Settings: ``K`` and the ``beta`` scaling rule
 (:class:`~tsm_analysis.core.scaling.ClearanceScaling`, distance ``D``).
+
+Why scaling can hurt. Before the tracking mode the radial law is
+``u_r = -K sgn(S1) - beta_r' r^(m/n) - beta_r (m/n) r^((m-n)/n) r'``. For a
+robot moving outward (``r' > 0``) towards a wall beyond it, the last term
+brakes it in proportion to ``beta_r``, and the unscaled field's ``beta_r'``
+adds braking as the descent direction turns away from the wall. Scaling
+``beta`` towards 0 at the wall removes both, and its product-rule term
+``sigma'(c) c' beta_r r^(m/n)`` (``c' < 0``) pushes outwards: the law keeps
+``S1' = -K`` while ``S1 = r' + sigma beta_r r^(m/n)`` falls with ``sigma``, by
+raising ``r''``. The table says how much this matters against ``K``.
 """
 
 from __future__ import annotations
@@ -313,8 +323,9 @@ def tabulate(rows: list[dict]) -> pd.DataFrame:
 def verdict(table: pd.DataFrame) -> str:
     """Which remedy helps more, read off the table.
 
-    Compares, for each start, the largest success gain from raising ``K``
-    (no scaling) with the largest gain from a scaling rule at ``K = BASELINE_K``.
+    Compares, for each start, the setting with the largest success gain from
+    raising ``K`` (no scaling) with the best scaling rule at ``K = BASELINE_K``;
+    one helps more only if its 95 % interval lies wholly above the other's.
 
     Parameters
     ----------
@@ -336,10 +347,15 @@ def verdict(table: pd.DataFrame) -> str:
         best_k = raise_k.loc[raise_k["success_gain"].idxmax()]
         best_s = scaled.loc[scaled["success_gain"].idxmax()]
         g_k, g_s = float(best_k["success_gain"]), float(best_s["success_gain"])
-        better = "scaling beta" if g_s > g_k else "raising K" if g_k > g_s else "neither"
+        if best_s["success_low"] > best_k["success_high"]:
+            better = "scaling beta helps more"
+        elif best_k["success_low"] > best_s["success_high"]:
+            better = "raising K helps more"
+        else:
+            better = "no significant difference (the 95 % intervals overlap)"
         lines.append(
             f"{start}: raising K to {best_k['K']:g} changes success by {g_k:+.3f}, "
-            f"{best_s['rule']} by {g_s:+.3f} (K={BASELINE_K:g}): {better} helps more"
+            f"{best_s['rule']} by {g_s:+.3f} (K={BASELINE_K:g}): {better}"
         )
     return "; ".join(lines)
 
