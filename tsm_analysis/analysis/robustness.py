@@ -23,15 +23,15 @@ converges without a collision within the horizon. Rates carry 95 % Wilson
 intervals. Settings: ``K`` and the ``beta`` scaling rule
 (:class:`~tsm_analysis.core.scaling.ClearanceScaling`, distance ``D``).
 
-Why scaling can hurt. Before the tracking mode the radial law is
-``u_r = -K sgn(S1) - beta_r' r^(m/n) - beta_r (m/n) r^((m-n)/n) r'``. For a
-robot moving outward (``r' > 0``) towards a wall beyond it, the last term
-brakes it in proportion to ``beta_r``, and the unscaled field's ``beta_r'``
-adds braking as the descent direction turns away from the wall. Scaling
-``beta`` towards 0 at the wall removes both, and its product-rule term
-``sigma'(c) c' beta_r r^(m/n)`` (``c' < 0``) pushes outwards: the law keeps
-``S1' = -K`` while ``S1 = r' + sigma beta_r r^(m/n)`` falls with ``sigma``, by
-raising ``r''``. The table says how much this matters against ``K``.
+Why scaling can hurt (a reading of the law, not a measured decomposition).
+Before the tracking mode the radial law is ``u_r = -K sgn(S1) - beta_r'
+r^(m/n) - beta_r (m/n) r^((m-n)/n) r'``. For a robot moving outward (``r' >
+0``) towards a wall beyond it, the last term brakes it in proportion to
+``beta_r``; scaling ``beta`` towards 0 at the wall weakens it, and the
+product-rule term ``sigma'(c) c' beta_r r^(m/n)`` (``c' < 0``) pushes outwards:
+the law keeps ``S1' = -K`` while ``S1 = r' + sigma beta_r r^(m/n)`` falls
+with ``sigma``, by raising ``r''``. The table says how much this matters
+against ``K``.
 """
 
 from __future__ import annotations
