@@ -43,11 +43,10 @@ import numpy as np
 from tsm_analysis.batch_estimator import (
     ESTIMATOR_SIGNALS,
     FilterBank,
-    estimate,
     filter_banks,
+    filter_sample,
     initial_filter_state,
     measurement,
-    update,
 )
 from tsm_analysis.blocks.plant import zoh_step
 from tsm_analysis.core.direction import DirectionField, Directionless, SteepestDescent
@@ -393,14 +392,13 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
             # One pass per filter model (at most two), each over all its robots.
             for b, bank in enumerate(loop.filters):
                 z, valid = measurement(bank, k, p, loop.target_position[k])
-                est = estimate(bank, states[b], z, valid)
+                est, states[b] = filter_sample(bank, states[b], z, valid)
                 tp[:, bank.robots], tv[:, bank.robots], ta[:, bank.robots] = (
                     est.position,
                     est.velocity,
                     est.acceleration,
                 )
                 rec[k][:, bank.robots, SIGNALS_PER_ROBOT:] = est.signals
-                states[b] = update(bank, states[b], z, valid)
         out = tsm_controller(p, v, tp, tv, ta, p[:, others], v[:, others], loop.field, loop.obstacles, loop.gains)
         rec[k, :, :, 0:2] = p
         rec[k, :, :, 2:4] = v

@@ -7,9 +7,8 @@ sequence drawn from each robot's seed on the whole grid
 (:func:`~tsm_analysis.core.kalman.noise_sequence`), drop-out windows
 (:func:`~tsm_analysis.core.kalman.in_windows`), line of sight
 (:func:`~tsm_analysis.core.kalman.line_of_sight_blocked`),
-:func:`~tsm_analysis.core.kalman.measure`, and the vectorised
-:func:`~tsm_analysis.core.kalman.kf_update` and
-:func:`~tsm_analysis.core.kalman.kf_predict`.
+:func:`~tsm_analysis.core.kalman.measure`, and the block's sample vectorised,
+:func:`~tsm_analysis.core.kalman.filter_step` (``kf_update``, ``kf_predict``).
 
 All robots of a batch that use the same filter model form one
 :class:`FilterBank`, with arrays ``(N, Rb, ...)`` over scenarios and those
@@ -29,10 +28,9 @@ from typing import NamedTuple
 import numpy as np
 
 from tsm_analysis.core.kalman import (
+    KalmanModel,
+    filter_step,
     in_windows,
-    initial_mean,
-    kf_predict,
-    kf_update,
     line_of_sight_blocked,
     measure,
     motion_model,
@@ -212,8 +210,13 @@ def measurement(bank: FilterBank, k: int, position: np.ndarray, target_position:
     return measure(tp, bank.noise[k], bank.std, drop), ~drop
 
 
-def estimate(bank: FilterBank, state: FilterState, z: np.ndarray, valid: np.ndarray) -> Estimate:
-    """The estimator blocks' output at this step.
+def filter_sample(
+    bank: FilterBank, state: FilterState, z: np.ndarray, valid: np.ndarray
+) -> tuple[Estimate, FilterState]:
+    """One sample of every filter of the bank: the estimate at ``t_k`` and the next state.
+
+    Calls :func:`tsm_analysis.core.kalman.filter_step`, the estimator block's
+    sample vectorised.
 
     Parameters
     ----------
@@ -226,55 +229,17 @@ def estimate(bank: FilterBank, state: FilterState, z: np.ndarray, valid: np.ndar
 
     Returns
     -------
-    Estimate
+    estimate : Estimate
         The prior, or ``(z, 0, ...)`` and ``P0`` at the first valid measurement.
+    state : FilterState
+        The prior for the next step.
     """
-    mean, P = _before_update(bank, state, z, valid)
-    mean = np.where(state.init[..., None], state.mean, mean)
-    P = np.where(state.init[..., None, None], state.P, P)
+    step = filter_step(state.mean, state.P, state.init, z, valid, KalmanModel(bank.F, bank.H, bank.Q, bank.R), bank.P0)
     n = bank.n
-    signals = np.zeros(mean.shape[:-1] + (ESTIMATOR_SIGNALS,))
-    signals[..., :n] = mean
-    signals[..., 6 : 6 + n] = np.diagonal(P, axis1=-2, axis2=-1)
+    signals = np.zeros(step.mean.shape[:-1] + (ESTIMATOR_SIGNALS,))
+    signals[..., :n] = step.mean
+    signals[..., 6 : 6 + n] = np.diagonal(step.covariance, axis1=-2, axis2=-1)
     signals[..., 12:14] = np.where(valid[..., None], z, 0.0)
     signals[..., 14] = valid
-    return Estimate(signals[..., 0:2], signals[..., 2:4], signals[..., 4:6], signals)
-
-
-def _before_update(bank: FilterBank, state: FilterState, z: np.ndarray, valid: np.ndarray):
-    # Not yet initialised: a valid z initialises (z, 0, ...) with P0; otherwise nothing changes.
-    z0 = np.where(valid[..., None], z, 0.0)
-    mean = np.where(valid[..., None], initial_mean(z0, bank.n), state.mean)
-    P = np.where(valid[..., None, None], bank.P0, state.P)
-    return mean, P
-
-
-def update(bank: FilterBank, state: FilterState, z: np.ndarray, valid: np.ndarray) -> FilterState:
-    """The estimator blocks' update: correct with `z` (if valid), predict one step.
-
-    Parameters
-    ----------
-    bank : FilterBank
-        The filters.
-    state : FilterState
-        Their state at this step.
-    z, valid : ndarray
-        From :func:`measurement`.
-
-    Returns
-    -------
-    FilterState
-        The prior for the next step; unchanged where a filter is neither
-        initialised nor measured.
-    """
-    init_mean, init_P = _before_update(bank, state, z, valid)
-    upd_mean, upd_P = kf_update(state.mean, state.P, z, bank.H, bank.R, valid=valid)
-    post_mean = np.where(state.init[..., None], upd_mean, init_mean)
-    post_P = np.where(state.init[..., None, None], upd_P, init_P)
-    pred_mean, pred_P = kf_predict(post_mean, post_P, bank.F, bank.Q)
-    live = state.init | valid
-    return FilterState(
-        np.where(live[..., None], pred_mean, state.mean),
-        np.where(live[..., None, None], pred_P, state.P),
-        live,
-    )
+    estimate = Estimate(signals[..., 0:2], signals[..., 2:4], signals[..., 4:6], signals)
+    return estimate, FilterState(step.next_mean, step.next_covariance, step.next_init)
