@@ -22,7 +22,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tsm_analysis.core.polar import PolarState
+from tsm_analysis.core.polar import PolarState, dot2
 from tsm_analysis.core.potential import Potential, gradient_rate
 
 
@@ -148,11 +148,11 @@ def steepest_descent_direction(
     inv = np.where(defined, 1.0 / np.where(defined, gnorm, 1.0), 0.0)
     l_vec = -g * inv[..., None]
     # (I - l l^T) g' removes the component of g' along l: |l| stays 1.
-    l_dot = -(gd - l_vec * np.sum(l_vec * gd, axis=-1)[..., None]) * inv[..., None]
-    l_r = np.sum(l_vec * polar.e_r, axis=-1)
-    l_th = np.sum(l_vec * polar.e_theta, axis=-1)
-    beta_r_dot = -(np.sum(l_dot * polar.e_r, axis=-1) + polar.theta_dot * l_th)
-    beta_theta_dot = np.sum(l_dot * polar.e_theta, axis=-1) - polar.theta_dot * l_r
+    l_dot = -(gd - l_vec * dot2(l_vec, gd)[..., None]) * inv[..., None]
+    l_r = dot2(l_vec, polar.e_r)
+    l_th = dot2(l_vec, polar.e_theta)
+    beta_r_dot = -(dot2(l_dot, polar.e_r) + polar.theta_dot * l_th)
+    beta_theta_dot = dot2(l_dot, polar.e_theta) - polar.theta_dot * l_r
     beta_r_dot = np.where(defined, beta_r_dot, 0.0)
     beta_theta_dot = np.where(defined, beta_theta_dot, 0.0)
     return -l_r, l_th, beta_r_dot, beta_theta_dot

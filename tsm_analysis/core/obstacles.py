@@ -131,14 +131,27 @@ def _disc_terms(p: NDArray, centres: NDArray, radii: NDArray) -> tuple[NDArray, 
     return dist, dist, u, hess
 
 
+def _wall_distance(p: NDArray, points: NDArray, normals: NDArray) -> NDArray:
+    # Two terms written out: the same sum as np.sum over the last axis, without its reduction overhead.
+    rel = p[..., None, :] - points
+    return rel[..., 0] * normals[..., 0] + rel[..., 1] * normals[..., 1]
+
+
+def _disc_distance(p: NDArray, centres: NDArray, radii: NDArray) -> NDArray:
+    delta = p[..., None, :] - centres
+    return np.hypot(delta[..., 0], delta[..., 1]) - radii
+
+
 def _wall_terms(p: NDArray, points: NDArray, normals: NDArray, power: NDArray) -> tuple[NDArray, ...]:
-    s = np.sum((p[..., None, :] - points) * normals, axis=-1)
-    power = np.broadcast_to(power, s.shape)
+    s = _wall_distance(p, points, normals)
+    # power is 1 (|s|) or 2 (s^2): select rather than raise to an array power,
+    # which costs more than the rest of the wall terms together.
+    square = np.broadcast_to(power == 2.0, s.shape)
     a = np.abs(s)
-    V = a**power
-    dV = power * a ** (power - 1.0) * np.sign(s)
+    V = np.where(square, a * a, a)
+    dV = np.where(square, 2.0 * s, np.sign(s))
     grad = dV[..., None] * normals
-    d2V = np.where(power == 2.0, 2.0, 0.0)
+    d2V = np.where(square, 2.0, 0.0)
     hess = d2V[..., None, None] * normals[..., :, None] * normals[..., None, :]
     return s, V, grad, hess
 
@@ -209,6 +222,42 @@ def obstacle_terms(p: ArrayLike, mobile_centres: ArrayLike, obstacles: Obstacles
     )
 
 
+def nearest_clearance(p: ArrayLike, mobile_centres: ArrayLike, obstacles: Obstacles) -> NDArray:
+    """Smallest signed clearance, from the distances alone (no derivatives).
+
+    Equal to ``clearance(obstacle_terms(p, mobile_centres, obstacles))`` at a
+    fraction of its cost.
+
+    Parameters
+    ----------
+    p : array_like
+        Robot position, ``(..., 2)``.
+    mobile_centres : array_like
+        Centres of the mobile discs, ``(..., nm, 2)``.
+    obstacles : Obstacles
+        The obstacle set.
+
+    Returns
+    -------
+    ndarray
+        Shape ``(...)``; :data:`CLEARANCE_FAR` when there are no obstacles.
+    """
+    p = np.asarray(p, dtype=float)
+    mobile_centres = np.asarray(mobile_centres, dtype=float).reshape(
+        np.shape(mobile_centres)[:-2] + (obstacles.n_mobile, 2)
+    )
+    gaps = []
+    if obstacles.wall_points.shape[-2]:
+        gaps.append(np.min(_wall_distance(p, obstacles.wall_points, obstacles.wall_normals), axis=-1))
+    if obstacles.disc_centres.shape[-2]:
+        gaps.append(np.min(_disc_distance(p, obstacles.disc_centres, obstacles.disc_radii), axis=-1))
+    if obstacles.n_mobile:
+        gaps.append(np.min(_disc_distance(p, mobile_centres, obstacles.mobile_radii), axis=-1))
+    if not gaps:
+        return np.full(p.shape[:-1], CLEARANCE_FAR)
+    return gaps[0] if len(gaps) == 1 else np.minimum.reduce(np.broadcast_arrays(*gaps))
+
+
 def clearance(terms: ObstacleTerms) -> NDArray:
     """Smallest signed clearance over all obstacles.
 
@@ -274,9 +323,10 @@ def repulsion(terms: ObstacleTerms) -> Repulsion:
     V = np.maximum(terms.V, V_FLOOR)
     lam = terms.lam
     g = terms.grad
-    term_grad = -(lam / V**2)[..., None] * g
+    V2 = V**2
+    term_grad = -(lam / V2)[..., None] * g
     term_hess = lam[..., None, None] * (
-        2.0 * g[..., :, None] * g[..., None, :] / (V**3)[..., None, None] - terms.hess / (V**2)[..., None, None]
+        2.0 * g[..., :, None] * g[..., None, :] / (V**3)[..., None, None] - terms.hess / V2[..., None, None]
     )
     return Repulsion(
         value=np.sum(lam / V, axis=-1),

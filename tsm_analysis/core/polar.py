@@ -18,6 +18,26 @@ from numpy.typing import ArrayLike, NDArray
 R_FLOOR = 1e-9
 
 
+def dot2(a: NDArray, b: NDArray) -> NDArray:
+    """Dot product of planar vectors over the last axis, broadcasting the rest.
+
+    The same value as ``np.sum(a * b, axis=-1)`` (a two-term sum is exact in
+    either order) without a reduction's overhead, which dominates on the
+    small arrays of a controller step.
+
+    Parameters
+    ----------
+    a, b : ndarray
+        Vectors, ``(..., 2)``.
+
+    Returns
+    -------
+    ndarray
+        ``a_x b_x + a_y b_y``, shape ``(...)``.
+    """
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+
+
 class PolarState(NamedTuple):
     """Relative state of a robot about its target in polar form.
 
@@ -92,8 +112,8 @@ def polar_state(
     r = np.hypot(d[..., 0], d[..., 1])
     theta = np.arctan2(d[..., 1], d[..., 0])
     e_r, e_theta = polar_basis(theta)
-    r_dot = np.sum(w * e_r, axis=-1)
-    theta_dot = np.sum(w * e_theta, axis=-1) / np.maximum(r, R_FLOOR)
+    r_dot = dot2(w, e_r)
+    theta_dot = dot2(w, e_theta) / np.maximum(r, R_FLOOR)
     return PolarState(r, theta, r_dot, theta_dot, e_r, e_theta)
 
 
@@ -193,8 +213,8 @@ def polar_acceleration(
         ``theta'' = ((a - t'') . e_theta - 2 r' theta') / r``.
     """
     rel = np.asarray(acceleration, dtype=float) - np.asarray(target_acceleration, dtype=float)
-    r_ddot = np.sum(rel * polar.e_r, axis=-1) + polar.r * polar.theta_dot**2
-    theta_ddot = (np.sum(rel * polar.e_theta, axis=-1) - 2.0 * polar.r_dot * polar.theta_dot) / np.maximum(
+    r_ddot = dot2(rel, polar.e_r) + polar.r * polar.theta_dot**2
+    theta_ddot = (dot2(rel, polar.e_theta) - 2.0 * polar.r_dot * polar.theta_dot) / np.maximum(
         polar.r, R_FLOOR
     )
     return r_ddot, theta_ddot

@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from tsm_analysis.core.obstacles import Obstacles, obstacle_terms, repulsion
+from tsm_analysis.core.polar import dot2
 
 POTENTIALS: tuple[str, ...] = ("paper", "corrected")
 
@@ -153,7 +154,7 @@ class PaperPotential(Potential):
         nm = self.obstacles.n_mobile
         d, rep_grad = np.broadcast_arrays(d, rep.grad)
         return PotentialEval(
-            value=0.5 * np.sum(d * d, axis=-1) + rep.value,
+            value=0.5 * dot2(d, d) + rep.value,
             gradient=d + rep_grad,
             hess_p=eye + rep.hess,
             hess_t=np.broadcast_to(-eye, rep.hess.shape),
@@ -199,7 +200,7 @@ class CorrectedPotential(Potential):
         d = p - np.asarray(target, dtype=float)
         rep = repulsion(obstacle_terms(p, mobile_centres, self.obstacles))
         d, rep_grad = np.broadcast_arrays(d, rep.grad)
-        q = 0.5 * np.sum(d * d, axis=-1)
+        q = 0.5 * dot2(d, d)
         one_r = 1.0 + rep.value
         eye = np.eye(2)
         nm = self.obstacles.n_mobile

@@ -15,8 +15,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from tsm_analysis.core.direction import DirectionField
-from tsm_analysis.core.obstacles import Obstacles, clearance, obstacle_terms
-from tsm_analysis.core.polar import cartesian_acceleration, polar_state
+from tsm_analysis.core.obstacles import Obstacles, nearest_clearance
+from tsm_analysis.core.polar import cartesian_acceleration, dot2, polar_state
 from tsm_analysis.core.sliding import sliding_surface, switching_function, tsm_control
 
 
@@ -213,9 +213,9 @@ def tsm_controller(
     held = (polar.r < gains.hold_radius) | (np.abs(polar.theta_dot) * gains.sample_time > MAX_BEARING_STEP)
     hold_rel = hold_acceleration(p - tp, v - tv, direction.beta_r, gains)
     accel = np.where(held[..., None], ff + hold_rel, polar_accel)
-    u_r = np.where(held, np.sum(hold_rel * polar.e_r, axis=-1), u_r)
+    u_r = np.where(held, dot2(hold_rel, polar.e_r), u_r)
     u_theta = np.where(held, 0.0, u_theta)
-    gap = clearance(obstacle_terms(p, centres, obstacles))
+    gap = nearest_clearance(p, centres, obstacles)
     accel = np.where((gap > 0.0)[..., None], accel, 0.0)
     return ControlOutput(
         accel,
