@@ -44,9 +44,8 @@ import numpy as np
 import pandas as pd
 
 from tsm_analysis.analysis.stats import wilson_interval
-from tsm_analysis.core.scaling import ClearanceScaling
 from tsm_analysis.core.targets import CircleTarget
-from tsm_analysis.engines import ENGINES, run_scenarios
+from tsm_analysis.engines import run_scenarios
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import RobotSpec, Scenario, load_scenario
 from tsm_analysis.sweeps import Study, register, run_study
@@ -143,29 +142,6 @@ def scenario_for(case: RobustCase) -> Scenario:
     )
 
 
-def _batch_with_scaling(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
-    """The batch engine, with ``ClearanceScaling`` applied to scaled groups.
-
-    ``batch.prepare`` builds the plain field from ``field.kind``; scenes
-    that ask for ``b_scaling = 'clearance'`` are grouped apart and their
-    stacked field is wrapped here (unless the engine already did).
-    """
-    from tsm_analysis import batch
-
-    results: list[SimulationResult | None] = [None] * len(scenarios)
-    groups: dict[tuple, list[int]] = {}
-    for i, sc in enumerate(scenarios):
-        groups.setdefault((batch.shape_key(sc), sc.field.b_scaling), []).append(i)
-    for (_, rule), members in groups.items():
-        loop = batch.prepare([scenarios[i] for i in members])
-        if rule == "clearance" and not isinstance(loop.field, ClearanceScaling):
-            D = np.array([[scenarios[i].field.scaling_distance] for i in members])
-            loop = dataclasses.replace(loop, field=ClearanceScaling(loop.field, loop.obstacles, D))
-        for i, res in zip(members, batch.results_from_record(loop, batch.advance(loop)), strict=True):
-            results[i] = res
-    return results  # type: ignore[return-value]
-
-
 def simulate_cases(scenarios: Sequence[Scenario], engine: str) -> list[SimulationResult]:
     """Simulate scenes that may use ``b_scaling``, with either engine.
 
@@ -181,11 +157,8 @@ def simulate_cases(scenarios: Sequence[Scenario], engine: str) -> list[Simulatio
     list of SimulationResult
         In input order.
     """
-    if engine not in ENGINES:
-        raise ValueError(f"engine: expected one of {ENGINES}, got {engine!r}")
-    if engine == "control":
-        return run_scenarios(scenarios, "control")
-    return _batch_with_scaling(scenarios)
+    # Both engines honour field.b_scaling (the batch engine wraps its stacked field).
+    return run_scenarios(scenarios, engine)
 
 
 def evaluate(chunk: list[RobustCase], engine: str = "batch") -> list[dict]:
