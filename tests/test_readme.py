@@ -20,6 +20,21 @@ def test_python_blocks_run():
         exec(compile(block, "README.md", "exec"), {})
 
 
+def test_console_examples_match_the_commands(capsys):
+    from tsm_analysis.cli import main
+
+    checked = 0
+    for block in blocks("console"):
+        command, *expected = block.rstrip("\n").split("\n")
+        args = command.removeprefix("$ ").split()
+        if args[:2] != ["tsm-analysis", "simulate"]:
+            continue  # other examples are excerpts of long runs
+        assert main(args[1:]) == 0
+        assert capsys.readouterr().out.rstrip("\n").split("\n") == expected
+        checked += 1
+    assert checked
+
+
 def test_toml_example_is_a_valid_scenario():
     (example,) = blocks("toml")
     sc = scenario_from_dict(tomllib.loads(example))

@@ -1,3 +1,6 @@
+import re
+from pathlib import Path
+
 from tsm_analysis.cli import main
 from tsm_analysis.verification import Check, run_checks
 
@@ -6,6 +9,10 @@ def test_verify_passes_and_prints_the_table(capsys):
     assert main(["verify"]) == 0
     out = capsys.readouterr().out
     assert "relative_error" in out and "failed" in out
+    # The README quotes the last line.
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    (quoted,) = re.findall(r"Its last\s+line reads `([^`]+)`", readme)
+    assert out.rstrip().splitlines()[-1] == quoted
 
 
 def test_a_failing_check_fails():
