@@ -1,3 +1,4 @@
+import json
 import re
 from pathlib import Path
 
@@ -138,5 +139,12 @@ def _readme_table() -> str:
 
 
 def test_report_claims_table_is_current():
-    """paper/README.md embeds the full-mode claims.md: recompute it and compare."""
-    assert _readme_table() == claims_markdown(compute_claims(FULL, "batch"))
+    """paper/README.md embeds the full-mode claims.md: recompute it and compare.
+
+    The committed paper/figures/claims.json (whose verdict counts the README
+    quotes) must hold the same rows.
+    """
+    rows = compute_claims(FULL, "batch")
+    assert _readme_table() == claims_markdown(rows)
+    committed = json.loads((Path(__file__).resolve().parents[1] / "paper" / "figures" / "claims.json").read_text())
+    assert committed["rows"] == json.loads(json.dumps(claims_records(rows)))

@@ -35,6 +35,18 @@ def test_console_examples_match_the_commands(capsys):
     assert checked
 
 
+def test_reproduce_example_counts_the_committed_claims():
+    """The verdict counts quoted from `reproduce` are those of paper/figures/claims.json.
+
+    tests/test_claims.py keeps that file equal to what the code computes now.
+    """
+    from tsm_analysis.reproduce import summary
+
+    (block,) = [b for b in blocks("console") if b.startswith("$ tsm-analysis reproduce")]
+    quoted = block.rstrip("\n").split("\n")[-3:]
+    assert quoted == summary(README.parent / "paper" / "figures").split("\n")
+
+
 def test_toml_example_is_a_valid_scenario():
     (example,) = blocks("toml")
     sc = scenario_from_dict(tomllib.loads(example))
