@@ -8,12 +8,20 @@ import pytest
 
 import tsm_analysis
 
+#: Packages of the optional extras; modules that need them are skipped when they are absent.
+OPTIONAL = {"numba", "dask", "distributed"}
+
 
 def public_callables():
     for info in pkgutil.walk_packages(tsm_analysis.__path__, "tsm_analysis."):
         if info.name.endswith("__main__"):
             continue
-        module = importlib.import_module(info.name)
+        try:
+            module = importlib.import_module(info.name)
+        except ModuleNotFoundError as exc:
+            if exc.name in OPTIONAL:  # a module of an optional extra (bench: numba)
+                continue
+            raise
         for name, obj in vars(module).items():
             if name.startswith("_") or getattr(obj, "__module__", None) != module.__name__:
                 continue
