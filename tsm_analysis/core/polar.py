@@ -214,7 +214,5 @@ def polar_acceleration(
     """
     rel = np.asarray(acceleration, dtype=float) - np.asarray(target_acceleration, dtype=float)
     r_ddot = dot2(rel, polar.e_r) + polar.r * polar.theta_dot**2
-    theta_ddot = (dot2(rel, polar.e_theta) - 2.0 * polar.r_dot * polar.theta_dot) / np.maximum(
-        polar.r, R_FLOOR
-    )
+    theta_ddot = (dot2(rel, polar.e_theta) - 2.0 * polar.r_dot * polar.theta_dot) / np.maximum(polar.r, R_FLOOR)
     return r_ddot, theta_ddot
