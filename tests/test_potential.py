@@ -140,3 +140,23 @@ def test_vectorised_over_a_batch():
 def test_unknown_potential_name():
     with pytest.raises(ValueError, match="potential"):
         make_potential("harmonic", scene(1.0))
+
+
+@pytest.mark.parametrize("name", ["paper", "corrected"])
+@pytest.mark.parametrize("power", [1.0, 2.0])
+@given(data=st.data())
+def test_hessian_vector_path_equals_the_hessian_blocks(name, power, data):
+    """gradient_and_rate (what the controller uses) equals evaluate + gradient_rate."""
+    obs = scene(power)
+    p, t, c = draw_configuration(data)
+    assume(far_enough(p, c, obs))
+    speed = st.floats(-2, 2)
+    v, tv = np.array([data.draw(speed), data.draw(speed)]), np.array([data.draw(speed), data.draw(speed)])
+    cv = np.array([[data.draw(speed), data.draw(speed)], [data.draw(speed), data.draw(speed)]])
+    pot = make_potential(name, obs)
+    ev = pot.evaluate(p, t, c)
+    fast = pot.gradient_and_rate(p, v, t, tv, c, cv)
+    assert fast.value == pytest.approx(float(ev.value), rel=1e-12)
+    np.testing.assert_allclose(fast.gradient, ev.gradient, rtol=1e-12, atol=1e-12)
+    reference = gradient_rate(ev, v, tv, cv)
+    np.testing.assert_allclose(fast.gradient_rate, reference, rtol=1e-10, atol=1e-10 * (1 + np.abs(reference).max()))

@@ -191,8 +191,15 @@ class SteepestDescent(DirectionField):
         Direction
             ``beta`` from ``l = -grad L / |grad L|`` and the analytic rates.
         """
-        ev = self.potential.evaluate(position, target_position, mobile_centres)
-        g_dot = gradient_rate(ev, velocity, target_velocity, mobile_velocities)
-        b_r, b_th, b_r_dot, b_th_dot = steepest_descent_direction(ev.gradient, g_dot, polar, self.grad_tolerance)
-        grad_norm = np.hypot(ev.gradient[..., 0], ev.gradient[..., 1])
-        return Direction(b_r, b_th, b_r_dot, b_th_dot, ev.value, grad_norm)
+        fast = getattr(self.potential, "gradient_and_rate", None)
+        if fast is not None:  # the built-in potentials: Hessian-vector products
+            value, g, g_dot = fast(
+                position, velocity, target_position, target_velocity, mobile_centres, mobile_velocities
+            )
+        else:
+            ev = self.potential.evaluate(position, target_position, mobile_centres)
+            value, g = ev.value, ev.gradient
+            g_dot = gradient_rate(ev, velocity, target_velocity, mobile_velocities)
+        b_r, b_th, b_r_dot, b_th_dot = steepest_descent_direction(g, g_dot, polar, self.grad_tolerance)
+        grad_norm = np.hypot(g[..., 0], g[..., 1])
+        return Direction(b_r, b_th, b_r_dot, b_th_dot, value, grad_norm)

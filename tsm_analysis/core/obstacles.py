@@ -277,6 +277,108 @@ def clearance(terms: ObstacleTerms) -> NDArray:
     return np.min(terms.distance, axis=-1)
 
 
+class RepulsionRate(NamedTuple):
+    """``R``, its gradient, and their time derivatives along the motion.
+
+    Attributes
+    ----------
+    value, value_rate : ndarray
+        ``R`` and ``R'``, shape ``(...)``.
+    grad, grad_rate : ndarray
+        ``grad R`` and its time derivative, ``(..., 2)``.
+    """
+
+    value: NDArray
+    value_rate: NDArray
+    grad: NDArray
+    grad_rate: NDArray
+
+
+def repulsion_rate(
+    p: ArrayLike,
+    velocity: ArrayLike,
+    mobile_centres: ArrayLike,
+    mobile_velocities: ArrayLike,
+    obstacles: Obstacles,
+) -> RepulsionRate:
+    """``R = sum_i lambda_i / V_i`` and its rates, by Hessian-vector products.
+
+    Term ``i`` depends on ``p - c_i`` (``c_i' = 0`` for a stationary
+    obstacle), so along the motion, with ``x_i = v - c_i'``,
+
+        R' = sum_i grad f_i . x_i,   (grad R)' = sum_i hess f_i x_i,
+        hess f_i x = lambda_i (2 grad V_i (grad V_i . x) / V_i^3 - (hess V_i x) / V_i^2)
+
+    with ``hess V x = 2 n (n . x)`` for a squared wall, 0 for an ``|s|`` wall
+    and ``(x - u (u . x)) / |p - c|`` for a disc. Equal to contracting
+    :func:`repulsion`'s Hessians with the velocities, without forming any
+    ``2 x 2`` matrix: this is what a controller step needs, at a fraction of
+    the cost.
+
+    Parameters
+    ----------
+    p, velocity : array_like
+        Robot position and velocity, ``(..., 2)``.
+    mobile_centres, mobile_velocities : array_like
+        Mobile disc centres and velocities, ``(..., nm, 2)``.
+    obstacles : Obstacles
+        The obstacle set.
+
+    Returns
+    -------
+    RepulsionRate
+        ``R, R', grad R, (grad R)'``.
+    """
+    p = np.asarray(p, dtype=float)
+    v = np.asarray(velocity, dtype=float)
+    nm = obstacles.n_mobile
+    centres = np.asarray(mobile_centres, dtype=float).reshape(np.shape(mobile_centres)[:-2] + (nm, 2))
+    cvel = np.asarray(mobile_velocities, dtype=float).reshape(np.shape(mobile_velocities)[:-2] + (nm, 2))
+    lead = p.shape[:-1]
+    value = np.zeros(lead)
+    value_rate = np.zeros(lead)
+    grad = np.zeros(lead + (2,))
+    grad_rate = np.zeros(lead + (2,))
+
+    def add(V, gV, hVx, x, lam):
+        nonlocal value, value_rate, grad, grad_rate
+        V = np.maximum(V, V_FLOOR)
+        inv2 = lam / V**2
+        gx = gV[..., 0] * x[..., 0] + gV[..., 1] * x[..., 1]
+        value = value + np.sum(lam / V, axis=-1)
+        value_rate = value_rate - np.sum(inv2 * gx, axis=-1)
+        grad = grad - np.sum(inv2[..., None] * gV, axis=-2)
+        grad_rate = grad_rate + np.sum((2.0 * inv2 / V * gx)[..., None] * gV - inv2[..., None] * hVx, axis=-2)
+
+    if obstacles.wall_points.shape[-2]:
+        n = obstacles.wall_normals
+        s = _wall_distance(p, obstacles.wall_points, n)
+        square = np.broadcast_to(obstacles.wall_power == 2.0, s.shape)
+        a = np.abs(s)
+        x = v[..., None, :]
+        nx = n[..., 0] * x[..., 0] + n[..., 1] * x[..., 1]
+        V = np.where(square, a * a, a)
+        gV = np.where(square, 2.0 * s, np.sign(s))[..., None] * n
+        hVx = np.where(square, 2.0 * nx, 0.0)[..., None] * n
+        add(V, gV, hVx, np.broadcast_to(x, gV.shape), obstacles.wall_lambda)
+    for cs, cv, radii, lam in (
+        (obstacles.disc_centres, None, obstacles.disc_radii, obstacles.disc_lambda),
+        (centres, cvel, obstacles.mobile_radii, obstacles.mobile_lambda),
+    ):
+        if not cs.shape[-2]:
+            continue
+        delta = p[..., None, :] - cs
+        rho = np.hypot(delta[..., 0], delta[..., 1])
+        rho_safe = np.maximum(rho, V_FLOOR)
+        u = delta / rho_safe[..., None]
+        x = v[..., None, :] if cv is None else v[..., None, :] - cv
+        x = np.broadcast_to(x, u.shape)
+        ux = u[..., 0] * x[..., 0] + u[..., 1] * x[..., 1]
+        hVx = (x - u * ux[..., None]) / rho_safe[..., None]
+        add(rho - radii, u, hVx, x, lam)
+    return RepulsionRate(value, value_rate, grad, grad_rate)
+
+
 class Repulsion(NamedTuple):
     """``R = sum_i lambda_i / V_i`` with its derivatives.
 

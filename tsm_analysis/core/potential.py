@@ -17,8 +17,12 @@ Hessian blocks the time derivative of the gradient needs,
     g' = H_pp v + H_pt t' + sum_i H_pc_i c_i'
 
 (``t`` the target, ``c_i`` the mobile obstacle centres). Users may supply
-their own; :class:`~tsm_analysis.core.direction.SteepestDescent` only calls
-``evaluate``.
+their own. A potential may also offer ``gradient_and_rate(p, v, t, t', c,
+c')`` returning :class:`PotentialRate` (``L``, ``g``, ``g'``) computed by
+Hessian-vector products; :class:`~tsm_analysis.core.direction.SteepestDescent`
+uses it when present (the built-in potentials do: it costs half as much, and
+a test holds it equal to ``evaluate`` + :func:`gradient_rate`) and falls back
+to ``evaluate`` otherwise.
 """
 
 from __future__ import annotations
@@ -29,7 +33,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tsm_analysis.core.obstacles import Obstacles, obstacle_terms, repulsion
+from tsm_analysis.core.obstacles import Obstacles, obstacle_terms, repulsion, repulsion_rate
 from tsm_analysis.core.polar import dot2
 
 POTENTIALS: tuple[str, ...] = ("paper", "corrected")
@@ -117,6 +121,22 @@ def _outer(a: NDArray, b: NDArray) -> NDArray:
     return a[..., :, None] * b[..., None, :]
 
 
+class PotentialRate(NamedTuple):
+    """A potential, its gradient and the gradient's time derivative.
+
+    Attributes
+    ----------
+    value : ndarray
+        ``L``, ``(...)``.
+    gradient, gradient_rate : ndarray
+        ``g = grad L`` and ``g'`` along the motion, ``(..., 2)``.
+    """
+
+    value: NDArray
+    gradient: NDArray
+    gradient_rate: NDArray
+
+
 class PaperPotential(Potential):
     """``L = |p - t|^2 / 2 + sum_i lambda_i / V_i`` (paper section 5).
 
@@ -160,6 +180,30 @@ class PaperPotential(Potential):
             hess_t=np.broadcast_to(-eye, rep.hess.shape),
             hess_c=-rep.term_hess[..., rep.term_hess.shape[-3] - nm :, :, :],
         )
+
+    def gradient_and_rate(self, position, velocity, target, target_velocity, mobile_centres, mobile_velocities):
+        """``L``, ``g`` and ``g' = w + (grad R)'`` by Hessian-vector products.
+
+        The same as :meth:`evaluate` followed by :func:`gradient_rate`, to
+        rounding, without forming the Hessian blocks.
+
+        Parameters
+        ----------
+        position, velocity, target, target_velocity : array_like
+            Robot and target, ``(..., 2)``.
+        mobile_centres, mobile_velocities : array_like
+            Mobile obstacles, ``(..., nm, 2)``.
+
+        Returns
+        -------
+        PotentialRate
+            ``L``, ``g`` and ``g'``.
+        """
+        p = np.asarray(position, dtype=float)
+        d = p - np.asarray(target, dtype=float)
+        w = np.asarray(velocity, dtype=float) - np.asarray(target_velocity, dtype=float)
+        rep = repulsion_rate(p, velocity, mobile_centres, mobile_velocities, self.obstacles)
+        return PotentialRate(0.5 * dot2(d, d) + rep.value, d + rep.grad, w + rep.grad_rate)
 
 
 class CorrectedPotential(Potential):
@@ -216,6 +260,39 @@ class CorrectedPotential(Potential):
             hess_t=-one_r[..., None, None] * eye - _outer(rep_grad, d),
             hess_c=-(_outer(d[..., None, :], mob_grad) + q[..., None, None, None] * mob_hess),
         )
+
+    def gradient_and_rate(self, position, velocity, target, target_velocity, mobile_centres, mobile_velocities):
+        """``L``, ``g`` and ``g'`` by Hessian-vector products.
+
+        ``g' = (1 + R) w + R' d + (d . w) grad R + q (grad R)'``: the same as
+        :meth:`evaluate` followed by :func:`gradient_rate`, to rounding.
+
+        Parameters
+        ----------
+        position, velocity, target, target_velocity : array_like
+            Robot and target, ``(..., 2)``.
+        mobile_centres, mobile_velocities : array_like
+            Mobile obstacles, ``(..., nm, 2)``.
+
+        Returns
+        -------
+        PotentialRate
+            ``L``, ``g`` and ``g'``.
+        """
+        p = np.asarray(position, dtype=float)
+        d = p - np.asarray(target, dtype=float)
+        w = np.asarray(velocity, dtype=float) - np.asarray(target_velocity, dtype=float)
+        rep = repulsion_rate(p, velocity, mobile_centres, mobile_velocities, self.obstacles)
+        q = 0.5 * dot2(d, d)
+        one_r = 1.0 + rep.value
+        gradient = d * one_r[..., None] + q[..., None] * rep.grad
+        rate = (
+            one_r[..., None] * w
+            + rep.value_rate[..., None] * d
+            + dot2(d, w)[..., None] * rep.grad
+            + q[..., None] * rep.grad_rate
+        )
+        return PotentialRate(q * one_r, gradient, rate)
 
 
 def make_potential(name: str, obstacles: Obstacles) -> Potential:
