@@ -132,9 +132,19 @@ def _disc_terms(p: NDArray, centres: NDArray, radii: NDArray) -> tuple[NDArray, 
 
 
 def _wall_distance(p: NDArray, points: NDArray, normals: NDArray) -> NDArray:
-    # Two terms written out: the same sum as np.sum over the last axis, without its reduction overhead.
-    rel = p[..., None, :] - points
-    return rel[..., 0] * normals[..., 0] + rel[..., 1] * normals[..., 1]
+    # s = p . n - q . n, written out: q . n has no robot axis, and a two-term
+    # sum needs no reduction (whose overhead dominates on small arrays).
+    offset = points[..., 0] * normals[..., 0] + points[..., 1] * normals[..., 1]
+    return p[..., None, 0] * normals[..., 0] + p[..., None, 1] * normals[..., 1] - offset
+
+
+def _sum_terms(x: NDArray, axis: int) -> NDArray:
+    """Sum over the (short) obstacle axis by slices: cheaper than a reduction for a few terms."""
+    x = np.moveaxis(x, axis, 0)
+    total = x[0]
+    for term in x[1:]:
+        total = total + term
+    return total
 
 
 def _disc_distance(p: NDArray, centres: NDArray, radii: NDArray) -> NDArray:
@@ -345,10 +355,10 @@ def repulsion_rate(
         V = np.maximum(V, V_FLOOR)
         inv2 = lam / V**2
         gx = gV[..., 0] * x[..., 0] + gV[..., 1] * x[..., 1]
-        value = value + np.sum(lam / V, axis=-1)
-        value_rate = value_rate - np.sum(inv2 * gx, axis=-1)
-        grad = grad - np.sum(inv2[..., None] * gV, axis=-2)
-        grad_rate = grad_rate + np.sum((2.0 * inv2 / V * gx)[..., None] * gV - inv2[..., None] * hVx, axis=-2)
+        value = value + _sum_terms(lam / V, -1)
+        value_rate = value_rate - _sum_terms(inv2 * gx, -1)
+        grad = grad - _sum_terms(inv2[..., None] * gV, -2)
+        grad_rate = grad_rate + _sum_terms((2.0 * inv2 / V * gx)[..., None] * gV - inv2[..., None] * hVx, -2)
 
     if obstacles.wall_points.shape[-2]:
         n = obstacles.wall_normals
