@@ -54,6 +54,23 @@ class Study:
     tabulate: Callable[[list[dict]], pd.DataFrame] = pd.DataFrame
     figure: Callable[[pd.DataFrame], Any] | None = None
 
+    def run(self, quick: bool = True, engine: str = "batch") -> pd.DataFrame:
+        """Run the whole study in this process, without a progress bar.
+
+        Parameters
+        ----------
+        quick : bool
+            Quick size.
+        engine : {'batch', 'control'}
+            Simulation engine.
+
+        Returns
+        -------
+        pandas.DataFrame
+            The study's table.
+        """
+        return run_study(self, quick=quick, engine=engine, progress=False)
+
 
 _REGISTRY: dict[str, Study] = {}
 

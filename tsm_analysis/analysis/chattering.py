@@ -34,7 +34,7 @@ from tsm_analysis.core.targets import CircleTarget
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.sweeps import Study, register, run_study
+from tsm_analysis.sweeps import Study, register
 from tsm_analysis.verification import sliding_scenario
 
 R0 = 2.0
@@ -251,24 +251,6 @@ def tabulate(rows: list[dict]) -> pd.DataFrame:
     return table
 
 
-def run(quick: bool = True, engine: str = "batch") -> pd.DataFrame:
-    """Run the whole study in this process.
-
-    Parameters
-    ----------
-    quick : bool
-        Quick size.
-    engine : {'batch', 'control'}
-        Simulation engine.
-
-    Returns
-    -------
-    pandas.DataFrame
-        The table of :func:`tabulate`.
-    """
-    return run_study(STUDY, quick=quick, engine=engine, progress=False)
-
-
 def figure(table: pd.DataFrame):
     """Band and variation against ``h`` and ``phi``, and what the layer costs.
 
@@ -339,3 +321,6 @@ STUDY = register(
         figure=figure,
     )
 )
+
+#: Run the whole study in this process: ``run(quick=True, engine='batch')``.
+run = STUDY.run

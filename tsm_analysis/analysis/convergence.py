@@ -31,7 +31,7 @@ from tsm_analysis.analysis.stats import loglog_fit
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, Target
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.sweeps import Study, register, run_study
+from tsm_analysis.sweeps import Study, register
 from tsm_analysis.verification import sliding_scenario
 
 #: Exponents of the study: every ``1 <= m < n <= 7`` with ``2m > n``.
@@ -313,24 +313,6 @@ def tabulate(rows: list[dict]) -> pd.DataFrame:
     return table
 
 
-def run(quick: bool = True, engine: str = "batch") -> pd.DataFrame:
-    """Run the whole study in this process.
-
-    Parameters
-    ----------
-    quick : bool
-        Quick size.
-    engine : {'batch', 'control'}
-        Simulation engine.
-
-    Returns
-    -------
-    pandas.DataFrame
-        The table of :func:`tabulate`.
-    """
-    return run_study(STUDY, quick=quick, engine=engine, progress=False)
-
-
 def figure(table: pd.DataFrame):
     """Measured against theory, and the relative error against ``h``.
 
@@ -393,3 +375,6 @@ STUDY = register(
         figure=figure,
     )
 )
+
+#: Run the whole study in this process: ``run(quick=True, engine='batch')``.
+run = STUDY.run

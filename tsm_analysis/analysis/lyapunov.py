@@ -43,7 +43,7 @@ from tsm_analysis.engines import run_scenarios
 from tsm_analysis.metrics import sliding_band
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario, load_scenario
-from tsm_analysis.sweeps import Study, register, run_study
+from tsm_analysis.sweeps import Study, register
 
 SCENES = ("paper-7.1", "paper-7.2", "paper-7.3")
 CAUSES = (
@@ -370,24 +370,6 @@ def tabulate(rows: list[dict]) -> pd.DataFrame:
     return table
 
 
-def run(quick: bool = True, engine: str = "batch") -> pd.DataFrame:
-    """Run the whole study in this process.
-
-    Parameters
-    ----------
-    quick : bool
-        Quick size.
-    engine : {'batch', 'control'}
-        Simulation engine.
-
-    Returns
-    -------
-    pandas.DataFrame
-        The table of :func:`tabulate`.
-    """
-    return run_study(STUDY, quick=quick, engine=engine, progress=False)
-
-
 def figure(table: pd.DataFrame):
     """``sqrt(2 S)`` against its bound and ``L`` with its rises marked.
 
@@ -443,3 +425,6 @@ STUDY = register(
         figure=figure,
     )
 )
+
+#: Run the whole study in this process: ``run(quick=True, engine='batch')``.
+run = STUDY.run

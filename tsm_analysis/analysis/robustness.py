@@ -48,7 +48,7 @@ from tsm_analysis.core.targets import CircleTarget
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import RobotSpec, Scenario, load_scenario
-from tsm_analysis.sweeps import Study, register, run_study
+from tsm_analysis.sweeps import Study, register
 
 STARTS = {
     "wall": ((5.25, -3.5), CircleTarget((0.0, 0.0), 2.0, 0.2, float(np.arctan2(-3.5, 5.25)))),
@@ -333,24 +333,6 @@ def verdict(table: pd.DataFrame) -> str:
     return "; ".join(lines)
 
 
-def run(quick: bool = True, engine: str = "batch") -> pd.DataFrame:
-    """Run the whole study in this process.
-
-    Parameters
-    ----------
-    quick : bool
-        Quick size.
-    engine : {'batch', 'control'}
-        Simulation engine.
-
-    Returns
-    -------
-    pandas.DataFrame
-        The table of :func:`tabulate`.
-    """
-    return run_study(STUDY, quick=quick, engine=engine, progress=False)
-
-
 def figure(table: pd.DataFrame):
     """Success and collision rates against ``K``, with and without scaling.
 
@@ -399,3 +381,6 @@ STUDY = register(
         figure=figure,
     )
 )
+
+#: Run the whole study in this process: ``run(quick=True, engine='batch')``.
+run = STUDY.run

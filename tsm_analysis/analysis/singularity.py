@@ -41,7 +41,7 @@ from tsm_analysis.analysis.stats import loglog_fit
 from tsm_analysis.core.sliding import switching_function, tsm_control
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.scenario import RobotSpec, Scenario, SingularExponentWarning
-from tsm_analysis.sweeps import Study, register, run_study
+from tsm_analysis.sweeps import Study, register
 from tsm_analysis.verification import sliding_scenario
 
 #: Every ``1 <= m < n <= 9``.
@@ -300,24 +300,6 @@ def tabulate(rows: list[dict]) -> pd.DataFrame:
     return table.sort_values(["kind", "n", "m"]).reset_index(drop=True).astype({"kind": str})
 
 
-def run(quick: bool = True, engine: str = "batch") -> pd.DataFrame:
-    """Run the whole study in this process.
-
-    Parameters
-    ----------
-    quick : bool
-        Quick size.
-    engine : {'batch', 'control'}
-        Simulation engine.
-
-    Returns
-    -------
-    pandas.DataFrame
-        The table of :func:`tabulate`.
-    """
-    return run_study(STUDY, quick=quick, engine=engine, progress=False)
-
-
 def figure(table: pd.DataFrame):
     """``max |q|`` against ``r`` by class, and fitted against theory exponents.
 
@@ -380,3 +362,6 @@ STUDY = register(
         figure=figure,
     )
 )
+
+#: Run the whole study in this process: ``run(quick=True, engine='batch')``.
+run = STUDY.run
