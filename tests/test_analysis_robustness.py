@@ -5,6 +5,7 @@ import pytest
 
 from tsm_analysis.analysis import robustness
 from tsm_analysis.analysis.stats import loglog_fit, wilson_interval
+from tsm_analysis.engines import run_scenarios
 from tsm_analysis.sweeps import write_outputs
 
 
@@ -57,13 +58,13 @@ def test_seeded_velocities_are_reproducible_and_shared():
 def test_batch_with_scaling_equals_the_control_path():
     cases = [robustness.RobustCase("wall", 1.0, rule, 1.0, 2, 4e-3, 0.4) for rule in ("none", "clearance")]
     scenes = [robustness.scenario_for(c) for c in cases]
-    fast, slow = robustness.simulate_cases(scenes, "batch"), robustness.simulate_cases(scenes, "control")
+    fast, slow = run_scenarios(scenes, "batch"), run_scenarios(scenes, "control")
     for a, b in zip(fast, slow, strict=True):
         np.testing.assert_allclose(a.robot("robot1").position, b.robot("robot1").position, atol=1e-12)
         np.testing.assert_allclose(a.robot("robot1").beta_r, b.robot("robot1").beta_r, atol=1e-12)
     assert not np.allclose(fast[0].robot("robot1").beta_r, fast[1].robot("robot1").beta_r)
     with pytest.raises(ValueError, match="engine"):
-        robustness.simulate_cases(scenes, "gpu")
+        run_scenarios(scenes, "gpu")
 
 
 def test_wilson_interval_known_values():

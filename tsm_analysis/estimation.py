@@ -209,7 +209,7 @@ def estimate_trace(result: SimulationResult, name: str) -> EstimateTrace:
     )
 
 
-def estimation_errors(result: SimulationResult, name: str) -> dict[str, float]:
+def estimation_errors(result: SimulationResult, name: str, settle_time: float = 0.0) -> dict[str, float]:
     """RMS estimation errors of robot `name` against the true target (the oracle).
 
     Parameters
@@ -218,23 +218,26 @@ def estimation_errors(result: SimulationResult, name: str) -> dict[str, float]:
         A run whose robot `name` used a Kalman filter.
     name : str
         Robot name.
+    settle_time : float, optional
+        Only samples at ``t >= settle_time`` count (skip the filter's start-up).
 
     Returns
     -------
     dict
         ``rmse_position``, ``rmse_velocity``, ``rmse_acceleration`` (norms of
-        the error vectors, RMS over time) and ``dropout_fraction``.
+        the error vectors, RMS over the counted samples) and ``dropout_fraction``.
     """
     est, true = estimate_trace(result, name), result.robot(name)
+    keep = result.time >= settle_time
 
     def rms(a: np.ndarray, b: np.ndarray) -> float:
-        return float(np.sqrt(np.mean(np.sum((a - b) ** 2, axis=-1))))
+        return float(np.sqrt(np.mean(np.sum((a[keep] - b[keep]) ** 2, axis=-1))))
 
     return {
         "rmse_position": rms(est.position, true.target_position),
         "rmse_velocity": rms(est.velocity, true.target_velocity),
         "rmse_acceleration": rms(est.acceleration, true.target_acceleration),
-        "dropout_fraction": float(np.mean(~est.valid)),
+        "dropout_fraction": float(np.mean(~est.valid[keep])),
     }
 
 

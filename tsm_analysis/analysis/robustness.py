@@ -37,7 +37,6 @@ against ``K``.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,7 +45,6 @@ import pandas as pd
 from tsm_analysis.analysis.stats import wilson_interval
 from tsm_analysis.core.targets import CircleTarget
 from tsm_analysis.engines import run_scenarios
-from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import RobotSpec, Scenario, load_scenario
 from tsm_analysis.sweeps import Study, register
 
@@ -142,25 +140,6 @@ def scenario_for(case: RobustCase) -> Scenario:
     )
 
 
-def simulate_cases(scenarios: Sequence[Scenario], engine: str) -> list[SimulationResult]:
-    """Simulate scenes that may use ``b_scaling``, with either engine.
-
-    Parameters
-    ----------
-    scenarios : sequence of Scenario
-        Sampled-mode scenes.
-    engine : {'batch', 'control'}
-        Simulation engine.
-
-    Returns
-    -------
-    list of SimulationResult
-        In input order.
-    """
-    # Both engines honour field.b_scaling (the batch engine wraps its stacked field).
-    return run_scenarios(scenarios, engine)
-
-
 def evaluate(chunk: list[RobustCase], engine: str = "batch") -> list[dict]:
     """Simulate a chunk of seeded runs.
 
@@ -178,7 +157,8 @@ def evaluate(chunk: list[RobustCase], engine: str = "batch") -> list[dict]:
         ``status``, ``success`` (converged, no collision), ``collision``,
         ``convergence_time`` and ``min_clearance``.
     """
-    results = simulate_cases([scenario_for(c) for c in chunk], engine)
+    # Both engines honour field.b_scaling (the batch engine wraps its stacked field).
+    results = run_scenarios([scenario_for(c) for c in chunk], engine)
     rows = []
     for case, res in zip(chunk, results, strict=True):
         met = res.metrics["robot1"]

@@ -5,11 +5,10 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-import numpy as np
 import pandas as pd
 
 from tsm_analysis.engines import run_scenarios
-from tsm_analysis.estimation import estimate_trace
+from tsm_analysis.estimation import estimation_errors
 from tsm_analysis.kalman_studies.common import (
     CAPTURE_RADIUS,
     HOLDS,
@@ -23,23 +22,13 @@ from tsm_analysis.scenario import Scenario, load_scenario
 from tsm_analysis.sweeps import Study, register
 
 
-def _rms(a: np.ndarray, b: np.ndarray) -> float:
-    return float(np.sqrt(np.mean(np.sum((a - b) ** 2, axis=-1))))
-
-
 def _estimation_row(result: SimulationResult, name: str) -> dict:
     keys = ("rmse_position", "rmse_velocity", "rmse_acceleration")
     index = result.scenario.robot_names.index(name)
     if not result.scenario.robots[index].estimator.is_filter:
         return dict.fromkeys(keys, 0.0)
-    est, tr = estimate_trace(result, name), result.robot(name)
-    keep = result.time >= SETTLE_TIME
-    pairs = [
-        (est.position, tr.target_position),
-        (est.velocity, tr.target_velocity),
-        (est.acceleration, tr.target_acceleration),
-    ]
-    return {k: _rms(e[keep], t[keep]) for k, (e, t) in zip(keys, pairs, strict=True)}
+    errors = estimation_errors(result, name, settle_time=SETTLE_TIME)
+    return {k: errors[k] for k in keys}
 
 
 @dataclass(frozen=True)
