@@ -214,9 +214,9 @@ def test_record_layout_and_validation():
     sc = _short(load_scenario("paper-7.1"), 0.01)
     loop = prepare([sc, sc])
     rec = advance(loop)
-    assert rec.shape == (11, 2, 2, 22)
+    assert rec.shape == (11, 2, 2, 16)
     np.testing.assert_array_equal(rec[0, 0, :, 0:2], [rob.position for rob in sc.robots])
-    assert advance(loop, steps=3).shape == (3, 2, 2, 22)
+    assert advance(loop, steps=3).shape == (3, 2, 2, 16)
     with pytest.raises(ValueError, match="steps"):
         advance(loop, steps=0)
     with pytest.raises(ValueError, match="scenarios"):

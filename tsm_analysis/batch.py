@@ -58,9 +58,14 @@ from tsm_analysis.results import SimulationResult, robot_signal_labels
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.simulate import simulate, time_grid
 
-#: Signals recorded per robot, in the order of ``robot_signal_labels``:
+#: Signals of a robot in a result, in the order of ``robot_signal_labels``:
 #: p, v, target p, v, a (2 each), command a (2), then 10 diagnostics.
 SIGNALS_PER_ROBOT = 22
+
+#: Signals :func:`advance` records per robot: the result's signals but the
+#: target's motion, which is known before stepping (``BatchLoop.target_*``)
+#: and joined in by :func:`results_from_record`: p, v, command a, diagnostics.
+RECORDED_PER_ROBOT = 16
 
 #: Scenarios per block: a group larger than this is advanced block by block,
 #: which keeps the per-step arrays in cache (measured: 30 % faster at 10^4).
@@ -368,20 +373,17 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     Returns
     -------
     ndarray
-        ``(T, N, R, S)``: per robot p, v, true target p, v, a, the command a
-        and the diagnostics, in ``robot_signal_labels`` order
-        (``S = SIGNALS_PER_ROBOT``); with filters in the batch ``S`` adds
+        ``(T, N, R, S)``: per robot p, v, the command a and the diagnostics,
+        in ``robot_signal_labels`` order without the target's motion
+        (``S = RECORDED_PER_ROBOT``); with filters in the batch ``S`` adds
         ``ESTIMATOR_SIGNALS`` columns, filled for the filtered robots.
     """
     n_t = len(loop.time) if steps is None else int(steps)
     if not 1 <= n_t <= len(loop.time):
         raise ValueError(f"steps: expected 1..{len(loop.time)}, got {steps}")
     N, R = loop.n_scenarios, loop.n_robots
-    width = SIGNALS_PER_ROBOT + (ESTIMATOR_SIGNALS if loop.filters else 0)
+    width = RECORDED_PER_ROBOT + (ESTIMATOR_SIGNALS if loop.filters else 0)
     rec = np.zeros((n_t, N, R, width)) if loop.filters else np.empty((n_t, N, R, width))
-    rec[:, :, :, 4:6] = loop.target_position[:n_t]
-    rec[:, :, :, 6:8] = loop.target_velocity[:n_t]
-    rec[:, :, :, 8:10] = loop.target_acceleration[:n_t]
     p, v = loop.position, loop.velocity
     others = loop.others
     states = [initial_filter_state(bank) for bank in loop.filters]
@@ -398,12 +400,15 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
                     est.velocity,
                     est.acceleration,
                 )
-                rec[k][:, bank.robots, SIGNALS_PER_ROBOT:] = est.signals
+                rec[k][:, bank.robots, RECORDED_PER_ROBOT:] = est.signals
         out = tsm_controller(p, v, tp, tv, ta, p[:, others], v[:, others], loop.field, loop.obstacles, loop.gains)
-        rec[k, :, :, 0:2] = p
-        rec[k, :, :, 2:4] = v
-        rec[k, :, :, 10:12] = out.acceleration
-        rec[k, :, :, 12:SIGNALS_PER_ROBOT] = np.stack(out[1:], axis=-1)
+        row = rec[k]
+        row[:, :, 0:2] = p
+        row[:, :, 2:4] = v
+        row[:, :, 4:6] = out.acceleration
+        # Column by column: cheaper than stacking the diagnostics first.
+        for column, signal in enumerate(out[1:], start=6):
+            row[:, :, column] = signal
         if k + 1 < n_t:
             p, v = zoh_step(p, v, out.acceleration, loop.h)
     return rec
@@ -426,10 +431,17 @@ def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResu
     """
     n_t = rec.shape[0]
     first = loop.scenarios[0]
-    widths = [SIGNALS_PER_ROBOT + (ESTIMATOR_SIGNALS if rob.estimator.is_filter else 0) for rob in first.robots]
+    widths = [RECORDED_PER_ROBOT + (ESTIMATOR_SIGNALS if rob.estimator.is_filter else 0) for rob in first.robots]
+    motion = (loop.target_position[:n_t], loop.target_velocity[:n_t], loop.target_acceleration[:n_t])
     results = []
     for i, sc in enumerate(loop.scenarios):
-        outputs = np.concatenate([rec[:, i, j, :w] for j, w in enumerate(widths)], axis=1).T
+        # Per robot: p, v, then the target's p, v, a, then the rest of the record.
+        parts = [
+            part
+            for j, w in enumerate(widths)
+            for part in (rec[:, i, j, 0:4], *(m[:, i, j] for m in motion), rec[:, i, j, 4:w])
+        ]
+        outputs = np.concatenate(parts, axis=1).T
         labels = [
             label for rob in sc.robots for label in robot_signal_labels(rob.name, estimator=rob.estimator.is_filter)
         ]

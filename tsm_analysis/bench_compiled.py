@@ -4,7 +4,7 @@ Not part of the toolkit: this is a benchmark *reference*, a hand-fused copy of
 the law for the benchmark's scenes (paper potential on walls, discs and the
 other robots as mobile discs; ``sign``, ``sat`` or ``tanh``; feed-forward;
 the hold law; zero command on contact), compiled per step, scenario and
-robot, recording the same 22 signals per robot as the batch engine. It shows
+robot, recording the same 16 signals per robot as the batch engine. It shows
 how far the vectorised numpy engine is from compiled code; the simulations of
 the project never use it. ``tests/test_bench.py`` checks it against the batch
 engine (to rounding) when numba is installed.
@@ -46,7 +46,7 @@ def _kernel(
     nw, nd, nm = wq.shape[2], dc.shape[2], others.shape[1]
     p = p0.copy()
     v = v0.copy()
-    rec = np.empty((steps, N, R, 22))
+    rec = np.empty((steps, N, R, 16))
     acc = np.empty((R, 2))
     o = 0
     for k in range(steps):
@@ -138,11 +138,8 @@ def _kernel(
                 acc[j, 0], acc[j, 1] = ax, ay
                 out = rec[k, i, j]
                 out[0], out[1], out[2], out[3] = px, py, vx, vy
-                out[4], out[5] = tp[k, i, j, 0], tp[k, i, j, 1]
-                out[6], out[7] = tv[k, i, j, 0], tv[k, i, j, 1]
-                out[8], out[9] = ta[k, i, j, 0], ta[k, i, j, 1]
-                out[10], out[11], out[12], out[13], out[14] = ax, ay, r, s1, s2
-                out[15], out[16], out[17], out[18], out[19], out[20], out[21] = ur, ut, br, bt, L, gn, gap
+                out[4], out[5], out[6], out[7], out[8] = ax, ay, r, s1, s2
+                out[9], out[10], out[11], out[12], out[13], out[14], out[15] = ur, ut, br, bt, L, gn, gap
             if k + 1 < steps:
                 for j in range(R):
                     p[i, j, 0] += h * v[i, j, 0] + 0.5 * h * h * acc[j, 0]
@@ -166,7 +163,7 @@ def compiled_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     Returns
     -------
     ndarray
-        ``(T, N, R, 22)``, laid out as :func:`tsm_analysis.batch.advance`.
+        ``(T, N, R, 16)``, laid out as :func:`tsm_analysis.batch.advance`.
     """
     sc = loop.scenarios[0]
     if sc.field.kind != "paper" or sc.field.b_scaling != "none" or loop.filters:

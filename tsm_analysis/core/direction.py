@@ -22,7 +22,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tsm_analysis.core.polar import PolarState, dot2
+from tsm_analysis.core.polar import PolarState, dot2, norm2
 from tsm_analysis.core.potential import Potential, gradient_rate
 
 
@@ -143,7 +143,7 @@ def steepest_descent_direction(
     """
     g = np.asarray(gradient, dtype=float)
     gd = np.asarray(gradient_dot, dtype=float)
-    gnorm = np.hypot(g[..., 0], g[..., 1])
+    gnorm = norm2(g[..., 0], g[..., 1])
     defined = gnorm > grad_tolerance * polar.r
     inv = np.where(defined, 1.0 / np.where(defined, gnorm, 1.0), 0.0)
     l_vec = -g * inv[..., None]
@@ -201,5 +201,5 @@ class SteepestDescent(DirectionField):
             value, g = ev.value, ev.gradient
             g_dot = gradient_rate(ev, velocity, target_velocity, mobile_velocities)
         b_r, b_th, b_r_dot, b_th_dot = steepest_descent_direction(g, g_dot, polar, self.grad_tolerance)
-        grad_norm = np.hypot(g[..., 0], g[..., 1])
+        grad_norm = norm2(g[..., 0], g[..., 1])
         return Direction(b_r, b_th, b_r_dot, b_th_dot, value, grad_norm)

@@ -19,10 +19,13 @@ Everything broadcasts over leading axes: ``p`` is ``(..., 2)``, wall arrays
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from tsm_analysis.core.polar import norm2
 
 #: Smallest distance used inside ``1/V``; below it the robot is in collision
 #: and the controller no longer uses the potential (see ``core.tsm``).
@@ -39,6 +42,144 @@ def _arr(x: ArrayLike, shape_tail: tuple[int, ...]) -> NDArray:
     if a.size == 0:
         return np.zeros((0, *shape_tail[1:]))
     return a
+
+
+class WallFront(NamedTuple):
+    """Walls with the term axis first, ``(nw,) + lead`` each.
+
+    Attributes
+    ----------
+    nx, ny : ndarray
+        Inward normal components.
+    offset : ndarray
+        ``q . n``, so the signed distance is ``p . n - offset``.
+    lam : ndarray
+        Penalty multipliers.
+    square : bool or ndarray
+        True if every wall is ``s^2``, False if every wall is ``|s|``,
+        otherwise the per-wall boolean array.
+    """
+
+    nx: NDArray
+    ny: NDArray
+    offset: NDArray
+    lam: NDArray
+    square: bool | NDArray
+
+
+class DiscFront(NamedTuple):
+    """Discs (stationary or mobile) with the term axis first, ``(nd,) + lead``.
+
+    Attributes
+    ----------
+    cx, cy : ndarray or None
+        Centres (None for mobile discs, whose centres are inputs).
+    radius, lam : ndarray
+        Inflated radii and penalty multipliers.
+    """
+
+    cx: NDArray | None
+    cy: NDArray | None
+    radius: NDArray
+    lam: NDArray
+
+
+class FrontLayout(NamedTuple):
+    """An :class:`Obstacles` rearranged for the per-step computations.
+
+    Every array has the term axis first, ``(J,) + lead``, and is contiguous,
+    so per-term arithmetic runs on whole arrays and a sum over the few terms
+    is a leading-axis reduction (a reduction over a short trailing axis costs
+    more than the arithmetic on a batch). A family is None when empty.
+
+    Attributes
+    ----------
+    walls : WallFront or None
+    discs, mobile : DiscFront or None
+    """
+
+    walls: WallFront | None
+    discs: DiscFront | None
+    mobile: DiscFront | None
+
+
+def _to_front(a: NDArray) -> NDArray:
+    return np.ascontiguousarray(np.moveaxis(a, -1, 0))
+
+
+def _pad(a: NDArray, ndim: int) -> NDArray:
+    # (J,) + lead -> (J, 1, ..., 1) + lead with `ndim` axes after J, so the
+    # term arrays broadcast against robot arrays of `ndim` axes.
+    extra = ndim - (a.ndim - 1)
+    return a.reshape(a.shape[:1] + (1,) * extra + a.shape[1:]) if extra > 0 else a
+
+
+def _sum_front(x: NDArray) -> NDArray:
+    return x[0] if x.shape[0] == 1 else np.add.reduce(x, axis=0)
+
+
+def _min_front(x: NDArray) -> NDArray:
+    return x[0] if x.shape[0] == 1 else np.minimum.reduce(x, axis=0)
+
+
+def front_layout(obstacles: Obstacles) -> FrontLayout:
+    """Rearrange `obstacles` with the term axis first (see :class:`FrontLayout`).
+
+    Parameters
+    ----------
+    obstacles : Obstacles
+        The obstacle set.
+
+    Returns
+    -------
+    FrontLayout
+        Walls, discs and mobile discs; use :attr:`Obstacles.front`, which
+        caches this.
+    """
+    ob = obstacles
+    walls = discs = mobile = None
+    if ob.wall_points.shape[-2]:
+        full = np.broadcast_shapes(
+            ob.wall_points.shape[:-1], ob.wall_normals.shape[:-1], ob.wall_power.shape, ob.wall_lambda.shape
+        )
+        n = np.broadcast_to(ob.wall_normals, full + (2,))
+        q = np.broadcast_to(ob.wall_points, full + (2,))
+        square = np.broadcast_to(ob.wall_power == 2.0, full)
+        walls = WallFront(
+            _to_front(n[..., 0]),
+            _to_front(n[..., 1]),
+            _to_front(q[..., 0] * n[..., 0] + q[..., 1] * n[..., 1]),
+            _to_front(np.broadcast_to(ob.wall_lambda, full)),
+            bool(square.all()) if square.all() or not square.any() else _to_front(square),
+        )
+    if ob.disc_centres.shape[-2]:
+        full = np.broadcast_shapes(ob.disc_centres.shape[:-1], ob.disc_radii.shape, ob.disc_lambda.shape)
+        c = np.broadcast_to(ob.disc_centres, full + (2,))
+        discs = DiscFront(
+            _to_front(c[..., 0]),
+            _to_front(c[..., 1]),
+            _to_front(np.broadcast_to(ob.disc_radii, full)),
+            _to_front(np.broadcast_to(ob.disc_lambda, full)),
+        )
+    if ob.n_mobile:
+        full = np.broadcast_shapes(ob.mobile_radii.shape, ob.mobile_lambda.shape)
+        mobile = DiscFront(
+            None,
+            None,
+            _to_front(np.broadcast_to(ob.mobile_radii, full)),
+            _to_front(np.broadcast_to(ob.mobile_lambda, full)),
+        )
+    return FrontLayout(walls, discs, mobile)
+
+
+def _centres_front(discs: DiscFront, centres: ArrayLike | None, n_mobile: int, ndim: int) -> tuple[NDArray, NDArray]:
+    # Stationary centres from the layout; mobile ones (inputs, (..., nm, 2))
+    # moved to (nm,) + lead as views.
+    if centres is None:
+        return _pad(discs.cx, ndim), _pad(discs.cy, ndim)
+    c = np.asarray(centres, dtype=float)
+    c = c.reshape(c.shape[:-2] + (n_mobile, 2))
+    return _pad(np.moveaxis(c[..., 0], -1, 0), ndim), _pad(np.moveaxis(c[..., 1], -1, 0), ndim)
 
 
 @dataclass(frozen=True)
@@ -96,6 +237,19 @@ class Obstacles:
         """Total number of obstacle terms ``V_i``."""
         return int(self.wall_points.shape[-2] + self.disc_centres.shape[-2] + self.n_mobile)
 
+    @cached_property
+    def front(self) -> FrontLayout:
+        """The obstacle arrays with the term axis first, for the per-step rates.
+
+        Computed once per instance (the arrays are never modified).
+
+        Returns
+        -------
+        FrontLayout
+            Each family's arrays as ``(J,) + lead``, contiguous.
+        """
+        return front_layout(self)
+
 
 class ObstacleTerms(NamedTuple):
     """Every obstacle term at one position, stacked walls, discs, mobiles.
@@ -136,20 +290,6 @@ def _wall_distance(p: NDArray, points: NDArray, normals: NDArray) -> NDArray:
     # sum needs no reduction (whose overhead dominates on small arrays).
     offset = points[..., 0] * normals[..., 0] + points[..., 1] * normals[..., 1]
     return p[..., None, 0] * normals[..., 0] + p[..., None, 1] * normals[..., 1] - offset
-
-
-def _sum_terms(x: NDArray, axis: int) -> NDArray:
-    """Sum over the (short) obstacle axis by slices: cheaper than a reduction for a few terms."""
-    x = np.moveaxis(x, axis, 0)
-    total = x[0]
-    for term in x[1:]:
-        total = total + term
-    return total
-
-
-def _disc_distance(p: NDArray, centres: NDArray, radii: NDArray) -> NDArray:
-    delta = p[..., None, :] - centres
-    return np.hypot(delta[..., 0], delta[..., 1]) - radii
 
 
 def _wall_terms(p: NDArray, points: NDArray, normals: NDArray, power: NDArray) -> tuple[NDArray, ...]:
@@ -253,16 +393,18 @@ def nearest_clearance(p: ArrayLike, mobile_centres: ArrayLike, obstacles: Obstac
         Shape ``(...)``; :data:`CLEARANCE_FAR` when there are no obstacles.
     """
     p = np.asarray(p, dtype=float)
-    mobile_centres = np.asarray(mobile_centres, dtype=float).reshape(
-        np.shape(mobile_centres)[:-2] + (obstacles.n_mobile, 2)
-    )
+    px, py = p[..., 0], p[..., 1]
+    k = px.ndim
+    lay = obstacles.front
     gaps = []
-    if obstacles.wall_points.shape[-2]:
-        gaps.append(np.min(_wall_distance(p, obstacles.wall_points, obstacles.wall_normals), axis=-1))
-    if obstacles.disc_centres.shape[-2]:
-        gaps.append(np.min(_disc_distance(p, obstacles.disc_centres, obstacles.disc_radii), axis=-1))
-    if obstacles.n_mobile:
-        gaps.append(np.min(_disc_distance(p, mobile_centres, obstacles.mobile_radii), axis=-1))
+    if lay.walls is not None:
+        w = lay.walls
+        gaps.append(_min_front(px * _pad(w.nx, k) + py * _pad(w.ny, k) - _pad(w.offset, k)))
+    for discs, centres in ((lay.discs, None), (lay.mobile, mobile_centres)):
+        if discs is None:
+            continue
+        cx, cy = _centres_front(discs, centres, obstacles.n_mobile, k)
+        gaps.append(_min_front(norm2(px - cx, py - cy) - _pad(discs.radius, k)))
     if not gaps:
         return np.full(p.shape[:-1], CLEARANCE_FAR)
     return gaps[0] if len(gaps) == 1 else np.minimum.reduce(np.broadcast_arrays(*gaps))
@@ -338,55 +480,82 @@ def repulsion_rate(
     -------
     RepulsionRate
         ``R, R', grad R, (grad R)'``.
+
+    Notes
+    -----
+    Computed per Cartesian component with the term axis first
+    (:attr:`Obstacles.front`): every product is a whole-array operation and
+    every sum over the terms a leading-axis reduction.
     """
     p = np.asarray(p, dtype=float)
     v = np.asarray(velocity, dtype=float)
-    nm = obstacles.n_mobile
-    centres = np.asarray(mobile_centres, dtype=float).reshape(np.shape(mobile_centres)[:-2] + (nm, 2))
-    cvel = np.asarray(mobile_velocities, dtype=float).reshape(np.shape(mobile_velocities)[:-2] + (nm, 2))
-    lead = p.shape[:-1]
-    value = np.zeros(lead)
-    value_rate = np.zeros(lead)
-    grad = np.zeros(lead + (2,))
-    grad_rate = np.zeros(lead + (2,))
+    px, py, vx, vy = p[..., 0], p[..., 1], v[..., 0], v[..., 1]
+    k = px.ndim
+    lay = obstacles.front
+    # Accumulated per component: R, R', grad R and (grad R)'.
+    acc = [0.0] * 6
 
-    def add(V, gV, hVx, x, lam):
-        nonlocal value, value_rate, grad, grad_rate
+    def add(V, inv2_gx, coef_g, coef_u, ux, uy, coef_x=None, xx=None, xy=None):
+        # lambda/V summed into R; -lambda gV.x / V^2 into R'; coef_g u into
+        # grad R; coef_u u - coef_x x into (grad R)'.
+        acc[0] = acc[0] + _sum_front(V)
+        acc[1] = acc[1] - _sum_front(inv2_gx)
+        acc[2] = acc[2] - _sum_front(coef_g * ux)
+        acc[3] = acc[3] - _sum_front(coef_g * uy)
+        gx, gy = coef_u * ux, coef_u * uy
+        if coef_x is not None:
+            gx = gx - coef_x * xx
+            gy = gy - coef_x * xy
+        acc[4] = acc[4] + _sum_front(gx)
+        acc[5] = acc[5] + _sum_front(gy)
+
+    if lay.walls is not None:
+        w = lay.walls
+        nx, ny, lam = _pad(w.nx, k), _pad(w.ny, k), _pad(w.lam, k)
+        s = px * nx + py * ny - _pad(w.offset, k)
+        nv = vx * nx + vy * ny
+        # V = |s| (dV = sign s, d2V = 0) or s^2 (dV = 2 s, d2V = 2), selected
+        # per wall only when a scene mixes the two.
+        if w.square is True:
+            V, dV, d2V = s * s, 2.0 * s, 2.0
+        elif w.square is False:
+            V, dV, d2V = np.abs(s), np.sign(s), 0.0
+        else:
+            sq = _pad(w.square, k)
+            a = np.abs(s)
+            V, dV, d2V = np.where(sq, a * a, a), np.where(sq, 2.0 * s, np.sign(s)), np.where(sq, 2.0, 0.0)
         V = np.maximum(V, V_FLOOR)
-        inv2 = lam / V**2
-        gx = gV[..., 0] * x[..., 0] + gV[..., 1] * x[..., 1]
-        value = value + _sum_terms(lam / V, -1)
-        value_rate = value_rate - _sum_terms(inv2 * gx, -1)
-        grad = grad - _sum_terms(inv2[..., None] * gV, -2)
-        grad_rate = grad_rate + _sum_terms((2.0 * inv2 / V * gx)[..., None] * gV - inv2[..., None] * hVx, -2)
-
-    if obstacles.wall_points.shape[-2]:
-        n = obstacles.wall_normals
-        s = _wall_distance(p, obstacles.wall_points, n)
-        square = np.broadcast_to(obstacles.wall_power == 2.0, s.shape)
-        a = np.abs(s)
-        x = v[..., None, :]
-        nx = n[..., 0] * x[..., 0] + n[..., 1] * x[..., 1]
-        V = np.where(square, a * a, a)
-        gV = np.where(square, 2.0 * s, np.sign(s))[..., None] * n
-        hVx = np.where(square, 2.0 * nx, 0.0)[..., None] * n
-        add(V, gV, hVx, np.broadcast_to(x, gV.shape), obstacles.wall_lambda)
-    for cs, cv, radii, lam in (
-        (obstacles.disc_centres, None, obstacles.disc_radii, obstacles.disc_lambda),
-        (centres, cvel, obstacles.mobile_radii, obstacles.mobile_lambda),
+        inv = lam / V
+        inv2 = inv / V
+        coef_g = inv2 * dV
+        # hess f n-part: lambda nv (2 dV^2 / V^3 - d2V / V^2).
+        add(inv, coef_g * nv, coef_g, inv2 * nv * (2.0 * dV * dV / V - d2V), nx, ny)
+    for discs, centres, cvel in (
+        (lay.discs, None, None),
+        (lay.mobile, mobile_centres, mobile_velocities),
     ):
-        if not cs.shape[-2]:
+        if discs is None:
             continue
-        delta = p[..., None, :] - cs
-        rho = np.hypot(delta[..., 0], delta[..., 1])
+        cx, cy = _centres_front(discs, centres, obstacles.n_mobile, k)
+        dx, dy = px - cx, py - cy
+        rho = norm2(dx, dy)
         rho_safe = np.maximum(rho, V_FLOOR)
-        u = delta / rho_safe[..., None]
-        x = v[..., None, :] if cv is None else v[..., None, :] - cv
-        x = np.broadcast_to(x, u.shape)
-        ux = u[..., 0] * x[..., 0] + u[..., 1] * x[..., 1]
-        hVx = (x - u * ux[..., None]) / rho_safe[..., None]
-        add(rho - radii, u, hVx, x, lam)
-    return RepulsionRate(value, value_rate, grad, grad_rate)
+        ux, uy = dx / rho_safe, dy / rho_safe
+        if cvel is None:
+            xx, xy = vx, vy
+        else:
+            cvx, cvy = _centres_front(discs, cvel, obstacles.n_mobile, k)
+            xx, xy = vx - cvx, vy - cvy
+        ux_dot = ux * xx + uy * xy
+        V = np.maximum(rho - _pad(discs.radius, k), V_FLOOR)
+        inv = _pad(discs.lam, k) / V
+        inv2 = inv / V
+        # hess V x = (x - u (u.x)) / rho: the u part joins 2 u (u.x) / V.
+        coef_x = inv2 / rho_safe
+        add(inv, inv2 * ux_dot, inv2, ux_dot * (2.0 * inv2 / V + coef_x), ux, uy, coef_x, xx, xy)
+    lead = p.shape[:-1]
+    value, value_rate, gx, gy, rx, ry = (np.zeros(lead) + a if np.ndim(a) < len(lead) else a for a in acc)
+    return RepulsionRate(value, value_rate, np.stack([gx, gy], axis=-1), np.stack([rx, ry], axis=-1))
 
 
 class Repulsion(NamedTuple):

@@ -38,6 +38,27 @@ def dot2(a: NDArray, b: NDArray) -> NDArray:
     return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
 
 
+def norm2(x: NDArray, y: NDArray) -> NDArray:
+    """Length ``sqrt(x^2 + y^2)`` of planar vectors given by components.
+
+    ``np.hypot`` guards against overflow and underflow of the squares, and
+    costs about eight times as much; the controller's lengths (positions,
+    velocities, gradients up to ``lambda / V_FLOOR^2``) are far inside the
+    range where the squares are exact to rounding.
+
+    Parameters
+    ----------
+    x, y : ndarray
+        Components, broadcast together.
+
+    Returns
+    -------
+    ndarray
+        The lengths.
+    """
+    return np.sqrt(x * x + y * y)
+
+
 class PolarState(NamedTuple):
     """Relative state of a robot about its target in polar form.
 
@@ -104,14 +125,21 @@ def polar_state(
     Notes
     -----
     At ``r = 0`` the bearing is undefined: ``atan2(0, 0) = 0`` gives
-    ``e_r = (1, 0)``, and ``theta'`` divides by ``max(r, R_FLOOR)`` so that the
+    ``e_r = (1, 0)`` (elsewhere ``e_r = d / r``), and ``theta'`` divides by ``max(r, R_FLOOR)`` so that the
     state stays finite (python-control's first evaluation pass feeds zeros).
     """
     d = np.asarray(position, dtype=float) - np.asarray(target_position, dtype=float)
     w = np.asarray(velocity, dtype=float) - np.asarray(target_velocity, dtype=float)
-    r = np.hypot(d[..., 0], d[..., 1])
-    theta = np.arctan2(d[..., 1], d[..., 0])
-    e_r, e_theta = polar_basis(theta)
+    dx, dy = d[..., 0], d[..., 1]
+    r = norm2(dx, dy)
+    theta = np.arctan2(dy, dx)
+    # e_r = d / r: the same vector as (cos theta, sin theta) to rounding, without
+    # the trigonometry; at r = 0 it is atan2's (1, 0).
+    inv = 1.0 / np.where(r > 0.0, r, 1.0)
+    ex = np.where(r > 0.0, dx * inv, 1.0)
+    ey = dy * inv
+    e_r = np.stack([ex, ey], axis=-1)
+    e_theta = np.stack([-ey, ex], axis=-1)
     r_dot = dot2(w, e_r)
     theta_dot = dot2(w, e_theta) / np.maximum(r, R_FLOOR)
     return PolarState(r, theta, r_dot, theta_dot, e_r, e_theta)

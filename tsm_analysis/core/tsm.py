@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles, nearest_clearance
-from tsm_analysis.core.polar import cartesian_acceleration, dot2, polar_state
+from tsm_analysis.core.polar import cartesian_acceleration, dot2, norm2, polar_state
 from tsm_analysis.core.sliding import sliding_surface, switching_function, tsm_control
 
 
@@ -128,7 +128,7 @@ def hold_acceleration(
     # The power of an array, not of a Python float: numpy's array power can
     # differ in the last bit, and the batch engine passes hold_radius as one.
     hold = np.asarray(gains.hold_radius, dtype=float)
-    r = np.maximum(np.hypot(d[..., 0], d[..., 1]), hold)
+    r = np.maximum(norm2(d[..., 0], d[..., 1]), hold)
     c = np.maximum(np.abs(np.asarray(beta_r, dtype=float)), 1e-3) * r ** (gains.m / gains.n - 1.0)
     s = w + c[..., None] * d
     # K, phi (and hold_radius) may be arrays over the leading axes (the batch engine's (N, 1)):
