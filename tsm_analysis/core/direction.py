@@ -22,7 +22,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tsm_analysis.core.polar import PolarState, dot2, norm2
+from tsm_analysis.core.polar import PolarState, norm2
 from tsm_analysis.core.potential import Potential, gradient_rate
 
 
@@ -37,6 +37,10 @@ class Direction(NamedTuple):
         ``L`` at the robot (0 for a field without one).
     grad_norm : ndarray
         ``|grad L|`` (0 for a field without a potential).
+    clearance : ndarray or None
+        Smallest clearance to the obstacles, when the field computed it on
+        the way (steepest descent of a built-in potential does); None
+        otherwise, and then the controller computes it.
     """
 
     beta_r: NDArray
@@ -45,6 +49,7 @@ class Direction(NamedTuple):
     beta_theta_dot: NDArray
     potential: NDArray
     grad_norm: NDArray
+    clearance: NDArray | None = None
 
 
 class DirectionField(ABC):
@@ -143,18 +148,22 @@ def steepest_descent_direction(
     """
     g = np.asarray(gradient, dtype=float)
     gd = np.asarray(gradient_dot, dtype=float)
-    gnorm = norm2(g[..., 0], g[..., 1])
+    # By components: products of a vector with a per-robot factor would
+    # otherwise broadcast over a length-2 axis, numpy's slowest case.
+    gx, gy, gdx, gdy = g[..., 0], g[..., 1], gd[..., 0], gd[..., 1]
+    erx, ery = polar.e_r[..., 0], polar.e_r[..., 1]
+    etx, ety = polar.e_theta[..., 0], polar.e_theta[..., 1]
+    gnorm = norm2(gx, gy)
     defined = gnorm > grad_tolerance * polar.r
     inv = np.where(defined, 1.0 / np.where(defined, gnorm, 1.0), 0.0)
-    l_vec = -g * inv[..., None]
-    # (I - l l^T) g' removes the component of g' along l: |l| stays 1.
-    l_dot = -(gd - l_vec * dot2(l_vec, gd)[..., None]) * inv[..., None]
-    l_r = dot2(l_vec, polar.e_r)
-    l_th = dot2(l_vec, polar.e_theta)
-    beta_r_dot = -(dot2(l_dot, polar.e_r) + polar.theta_dot * l_th)
-    beta_theta_dot = dot2(l_dot, polar.e_theta) - polar.theta_dot * l_r
-    beta_r_dot = np.where(defined, beta_r_dot, 0.0)
-    beta_theta_dot = np.where(defined, beta_theta_dot, 0.0)
+    lx, ly = gx * -inv, gy * -inv
+    # l' = -(I - l l^T) g' / |g|: removing the component along l keeps |l| = 1.
+    l_gd = lx * gdx + ly * gdy
+    ldx, ldy = (lx * l_gd - gdx) * inv, (ly * l_gd - gdy) * inv
+    l_r = lx * erx + ly * ery
+    l_th = lx * etx + ly * ety
+    beta_r_dot = np.where(defined, -(ldx * erx + ldy * ery + polar.theta_dot * l_th), 0.0)
+    beta_theta_dot = np.where(defined, ldx * etx + ldy * ety - polar.theta_dot * l_r, 0.0)
     return -l_r, l_th, beta_r_dot, beta_theta_dot
 
 
@@ -193,13 +202,13 @@ class SteepestDescent(DirectionField):
         """
         fast = getattr(self.potential, "gradient_and_rate", None)
         if fast is not None:  # the built-in potentials: Hessian-vector products
-            value, g, g_dot = fast(
+            value, g, g_dot, gap = fast(
                 position, velocity, target_position, target_velocity, mobile_centres, mobile_velocities
             )
         else:
             ev = self.potential.evaluate(position, target_position, mobile_centres)
-            value, g = ev.value, ev.gradient
+            value, g, gap = ev.value, ev.gradient, None
             g_dot = gradient_rate(ev, velocity, target_velocity, mobile_velocities)
         b_r, b_th, b_r_dot, b_th_dot = steepest_descent_direction(g, g_dot, polar, self.grad_tolerance)
         grad_norm = norm2(g[..., 0], g[..., 1])
-        return Direction(b_r, b_th, b_r_dot, b_th_dot, value, grad_norm)
+        return Direction(b_r, b_th, b_r_dot, b_th_dot, value, grad_norm, gap)

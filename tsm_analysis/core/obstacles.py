@@ -25,7 +25,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tsm_analysis.core.polar import norm2
+from tsm_analysis.core.polar import norm2, vec2
 
 #: Smallest distance used inside ``1/V``; below it the robot is in collision
 #: and the controller no longer uses the potential (see ``core.tsm``).
@@ -438,12 +438,16 @@ class RepulsionRate(NamedTuple):
         ``R`` and ``R'``, shape ``(...)``.
     grad, grad_rate : ndarray
         ``grad R`` and its time derivative, ``(..., 2)``.
+    clearance : ndarray
+        Smallest signed clearance, as :func:`nearest_clearance` computes it
+        (the distances are at hand), ``(...)``.
     """
 
     value: NDArray
     value_rate: NDArray
     grad: NDArray
     grad_rate: NDArray
+    clearance: NDArray
 
 
 def repulsion_rate(
@@ -492,70 +496,70 @@ def repulsion_rate(
     px, py, vx, vy = p[..., 0], p[..., 1], v[..., 0], v[..., 1]
     k = px.ndim
     lay = obstacles.front
-    # Accumulated per component: R, R', grad R and (grad R)'.
-    acc = [0.0] * 6
+    # Per component: R, R', grad R, (grad R)', then the clearance.
+    sums: list = [0.0] * 6
+    gaps = []
 
-    def add(V, inv2_gx, coef_g, coef_u, ux, uy, coef_x=None, xx=None, xy=None):
-        # lambda/V summed into R; -lambda gV.x / V^2 into R'; coef_g u into
-        # grad R; coef_u u - coef_x x into (grad R)'.
-        acc[0] = acc[0] + _sum_front(V)
-        acc[1] = acc[1] - _sum_front(inv2_gx)
-        acc[2] = acc[2] - _sum_front(coef_g * ux)
-        acc[3] = acc[3] - _sum_front(coef_g * uy)
-        gx, gy = coef_u * ux, coef_u * uy
-        if coef_x is not None:
-            gx = gx - coef_x * xx
-            gy = gy - coef_x * xy
-        acc[4] = acc[4] + _sum_front(gx)
-        acc[5] = acc[5] + _sum_front(gy)
+    def add(terms):
+        for i, term in enumerate(terms):
+            sums[i] = sums[i] + _sum_front(term)
 
     if lay.walls is not None:
         w = lay.walls
-        nx, ny, lam = _pad(w.nx, k), _pad(w.ny, k), _pad(w.lam, k)
+        nx, ny = _pad(w.nx, k), _pad(w.ny, k)
         s = px * nx + py * ny - _pad(w.offset, k)
+        gaps.append(_min_front(s))
         nv = vx * nx + vy * ny
         # V = |s| (dV = sign s, d2V = 0) or s^2 (dV = 2 s, d2V = 2), selected
         # per wall only when a scene mixes the two.
         if w.square is True:
             V, dV, d2V = s * s, 2.0 * s, 2.0
         elif w.square is False:
-            V, dV, d2V = np.abs(s), np.sign(s), 0.0
+            V, dV, d2V = np.abs(s), np.sign(s), None
         else:
             sq = _pad(w.square, k)
             a = np.abs(s)
             V, dV, d2V = np.where(sq, a * a, a), np.where(sq, 2.0 * s, np.sign(s)), np.where(sq, 2.0, 0.0)
-        V = np.maximum(V, V_FLOOR)
-        inv = lam / V
-        inv2 = inv / V
+        rV = 1.0 / np.maximum(V, V_FLOOR)
+        inv = _pad(w.lam, k) * rV
+        inv2 = inv * rV
         coef_g = inv2 * dV
-        # hess f n-part: lambda nv (2 dV^2 / V^3 - d2V / V^2).
-        add(inv, coef_g * nv, coef_g, inv2 * nv * (2.0 * dV * dV / V - d2V), nx, ny)
-    for discs, centres, cvel in (
-        (lay.discs, None, None),
-        (lay.mobile, mobile_centres, mobile_velocities),
-    ):
+        inv2_gx = coef_g * nv
+        # hess f x = n lambda nv (2 dV^2 / V^3 - d2V / V^2).
+        coef_u = 2.0 * inv2_gx * dV * rV
+        if d2V is not None:
+            coef_u = coef_u - inv2 * nv * d2V
+        add((inv, inv2_gx, coef_g * nx, coef_g * ny, coef_u * nx, coef_u * ny))
+    for discs, centres, velocities in ((lay.discs, None, None), (lay.mobile, mobile_centres, mobile_velocities)):
         if discs is None:
             continue
         cx, cy = _centres_front(discs, centres, obstacles.n_mobile, k)
         dx, dy = px - cx, py - cy
         rho = norm2(dx, dy)
-        rho_safe = np.maximum(rho, V_FLOOR)
-        ux, uy = dx / rho_safe, dy / rho_safe
-        if cvel is None:
+        gap = rho - _pad(discs.radius, k)
+        gaps.append(_min_front(gap))
+        r_inv = 1.0 / np.maximum(rho, V_FLOOR)
+        ux, uy = dx * r_inv, dy * r_inv
+        if velocities is None:  # stationary: x = v
             xx, xy = vx, vy
         else:
-            cvx, cvy = _centres_front(discs, cvel, obstacles.n_mobile, k)
+            cvx, cvy = _centres_front(discs, velocities, obstacles.n_mobile, k)
             xx, xy = vx - cvx, vy - cvy
         ux_dot = ux * xx + uy * xy
-        V = np.maximum(rho - _pad(discs.radius, k), V_FLOOR)
-        inv = _pad(discs.lam, k) / V
-        inv2 = inv / V
-        # hess V x = (x - u (u.x)) / rho: the u part joins 2 u (u.x) / V.
-        coef_x = inv2 / rho_safe
-        add(inv, inv2 * ux_dot, inv2, ux_dot * (2.0 * inv2 / V + coef_x), ux, uy, coef_x, xx, xy)
+        rV = 1.0 / np.maximum(gap, V_FLOOR)
+        inv = _pad(discs.lam, k) * rV
+        inv2 = inv * rV
+        # hess V x = (x - u (u.x)) / rho: its u part joins 2 u (u.x) / V.
+        coef_x = inv2 * r_inv
+        coef_u = ux_dot * (2.0 * inv2 * rV + coef_x)
+        add((inv, inv2 * ux_dot, inv2 * ux, inv2 * uy, coef_u * ux - coef_x * xx, coef_u * uy - coef_x * xy))
     lead = p.shape[:-1]
-    value, value_rate, gx, gy, rx, ry = (np.zeros(lead) + a if np.ndim(a) < len(lead) else a for a in acc)
-    return RepulsionRate(value, value_rate, np.stack([gx, gy], axis=-1), np.stack([rx, ry], axis=-1))
+    value, rate, gx, gy, rx, ry = (a + np.zeros(lead) if np.ndim(a) < len(lead) else a for a in sums)
+    if not gaps:
+        gap = np.full(lead, CLEARANCE_FAR)
+    else:
+        gap = gaps[0] if len(gaps) == 1 else np.minimum.reduce(np.broadcast_arrays(*gaps))
+    return RepulsionRate(value, -rate, -vec2(gx, gy), vec2(rx, ry), gap)
 
 
 class Repulsion(NamedTuple):

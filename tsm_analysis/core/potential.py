@@ -130,11 +130,15 @@ class PotentialRate(NamedTuple):
         ``L``, ``(...)``.
     gradient, gradient_rate : ndarray
         ``g = grad L`` and ``g'`` along the motion, ``(..., 2)``.
+    clearance : ndarray or None
+        Smallest clearance to the obstacles, ``(...)``, when the potential
+        computed it on the way (the built-in ones do); None otherwise.
     """
 
     value: NDArray
     gradient: NDArray
     gradient_rate: NDArray
+    clearance: NDArray | None = None
 
 
 class PaperPotential(Potential):
@@ -203,7 +207,7 @@ class PaperPotential(Potential):
         d = p - np.asarray(target, dtype=float)
         w = np.asarray(velocity, dtype=float) - np.asarray(target_velocity, dtype=float)
         rep = repulsion_rate(p, velocity, mobile_centres, mobile_velocities, self.obstacles)
-        return PotentialRate(0.5 * dot2(d, d) + rep.value, d + rep.grad, w + rep.grad_rate)
+        return PotentialRate(0.5 * dot2(d, d) + rep.value, d + rep.grad, w + rep.grad_rate, rep.clearance)
 
 
 class CorrectedPotential(Potential):
@@ -292,7 +296,7 @@ class CorrectedPotential(Potential):
             + dot2(d, w)[..., None] * rep.grad
             + q[..., None] * rep.grad_rate
         )
-        return PotentialRate(q * one_r, gradient, rate)
+        return PotentialRate(q * one_r, gradient, rate, rep.clearance)
 
 
 def make_potential(name: str, obstacles: Obstacles) -> Potential:

@@ -152,7 +152,7 @@ class ClearanceScaling(DirectionField):
         -------
         Direction
             Scaled ``beta`` and their product-rule rates; potential and
-            ``grad_norm`` of the wrapped field.
+            ``grad_norm`` of the wrapped field; the clearance it scaled by.
         """
         d = self.field(polar, position, velocity, target_position, target_velocity, mobile_centres, mobile_velocities)
         gap, gap_dot = clearance_rate(position, velocity, mobile_centres, mobile_velocities, self.obstacles)
@@ -165,6 +165,7 @@ class ClearanceScaling(DirectionField):
             sigma_dot * d.beta_theta + sigma * d.beta_theta_dot,
             d.potential,
             d.grad_norm,
+            gap,
         )
 
 

@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles, nearest_clearance
-from tsm_analysis.core.polar import cartesian_acceleration, dot2, norm2, polar_state
+from tsm_analysis.core.polar import cartesian_acceleration, norm2, polar_state, vec2
 from tsm_analysis.core.sliding import sliding_surface, switching_function, tsm_control
 
 
@@ -125,17 +125,19 @@ def hold_acceleration(
     """
     d = np.asarray(relative_position, dtype=float)
     w = np.asarray(relative_velocity, dtype=float)
+    dx, dy, wx, wy = d[..., 0], d[..., 1], w[..., 0], w[..., 1]
     # The power of an array, not of a Python float: numpy's array power can
     # differ in the last bit, and the batch engine passes hold_radius as one.
     hold = np.asarray(gains.hold_radius, dtype=float)
-    r = np.maximum(norm2(d[..., 0], d[..., 1]), hold)
+    r = np.maximum(norm2(dx, dy), hold)
     c = np.maximum(np.abs(np.asarray(beta_r, dtype=float)), 1e-3) * r ** (gains.m / gains.n - 1.0)
-    s = w + c[..., None] * d
-    # K, phi (and hold_radius) may be arrays over the leading axes (the batch engine's (N, 1)):
-    # give them the vector axis so they broadcast like c.
-    K = np.asarray(gains.K, dtype=float)[..., None]
-    phi = np.asarray(gains.phi, dtype=float)[..., None]
-    return -c[..., None] * w - K * switching_function(s, gains.switching, phi)
+    # K and phi may be arrays over the leading axes (the batch engine's (N, 1)
+    # columns): per component they broadcast like c.
+    K = np.asarray(gains.K, dtype=float)
+    phi = np.asarray(gains.phi, dtype=float)
+    ax = -c * wx - K * switching_function(wx + c * dx, gains.switching, phi)
+    ay = -c * wy - K * switching_function(wy + c * dy, gains.switching, phi)
+    return vec2(ax, ay)
 
 
 def tsm_controller(
@@ -163,7 +165,9 @@ def tsm_controller(
     field : DirectionField
         Source of ``beta_r, beta_theta`` and their rates.
     obstacles : Obstacles
-        The obstacles, for the clearance (the field has its own copy).
+        The obstacles, for the clearance when the field does not report it
+        (``Direction.clearance``; the built-in fields report it from the
+        obstacles they were built on, the same set).
     gains : TSMGains
         Gains of the law.
 
@@ -212,11 +216,21 @@ def tsm_controller(
     polar_accel = cartesian_acceleration(u_r, u_theta, polar, ff)
     held = (polar.r < gains.hold_radius) | (np.abs(polar.theta_dot) * gains.sample_time > MAX_BEARING_STEP)
     hold_rel = hold_acceleration(p - tp, v - tv, direction.beta_r, gains)
-    accel = np.where(held[..., None], ff + hold_rel, polar_accel)
-    u_r = np.where(held, dot2(hold_rel, polar.e_r), u_r)
+    hx, hy = hold_rel[..., 0], hold_rel[..., 1]
+    u_r = np.where(held, hx * polar.e_r[..., 0] + hy * polar.e_r[..., 1], u_r)
     u_theta = np.where(held, 0.0, u_theta)
-    gap = nearest_clearance(p, centres, obstacles)
-    accel = np.where((gap > 0.0)[..., None], accel, 0.0)
+    # The built-in fields report the clearance they computed from the same
+    # obstacles; only a field that does not is followed by a second pass.
+    gap = direction.clearance if direction.clearance is not None else nearest_clearance(p, centres, obstacles)
+    # Hold law where held, zero command in contact; per component (a
+    # per-robot mask over a length-2 axis is numpy's slowest broadcast).
+    free = gap > 0.0
+    if gains.feedforward:
+        hx, hy = hx + ff[..., 0], hy + ff[..., 1]
+    accel = vec2(
+        np.where(free, np.where(held, hx, polar_accel[..., 0]), 0.0),
+        np.where(free, np.where(held, hy, polar_accel[..., 1]), 0.0),
+    )
     return ControlOutput(
         accel,
         polar.r,
