@@ -386,6 +386,7 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     rec = np.zeros((n_t, N, R, width)) if loop.filters else np.empty((n_t, N, R, width))
     p, v = loop.position, loop.velocity
     others = loop.others
+    stage = np.empty((RECORDED_PER_ROBOT, N, R))
     states = [initial_filter_state(bank) for bank in loop.filters]
     for k in range(n_t):
         tp, tv, ta = loop.target_position[k], loop.target_velocity[k], loop.target_acceleration[k]
@@ -402,13 +403,13 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
                 )
                 rec[k][:, bank.robots, RECORDED_PER_ROBOT:] = est.signals
         out = tsm_controller(p, v, tp, tv, ta, p[:, others], v[:, others], loop.field, loop.obstacles, loop.gains)
-        row = rec[k]
-        row[:, :, 0:2] = p
-        row[:, :, 2:4] = v
-        row[:, :, 4:6] = out.acceleration
-        # Column by column: cheaper than stacking the diagnostics first.
-        for column, signal in enumerate(out[1:], start=6):
-            row[:, :, column] = signal
+        # Signal-major staging, then one transposing copy: writing each signal
+        # straight into its strided column of the record costs twice as much.
+        for column, signal in enumerate(
+            (p[..., 0], p[..., 1], v[..., 0], v[..., 1], out.acceleration[..., 0], out.acceleration[..., 1], *out[1:])
+        ):
+            stage[column] = signal
+        rec[k, :, :, :RECORDED_PER_ROBOT] = stage.transpose(1, 2, 0)
         if k + 1 < n_t:
             p, v = zoh_step(p, v, out.acceleration, loop.h)
     return rec

@@ -23,7 +23,9 @@ of the initial states.
 
 Rates are scenario-steps per second (one step of one whole scene), timed
 in CPU seconds of this process (``time.process_time``: every row runs on
-one core, and the machine may be shared);
+one core, and the machine may be shared), the best of
+``BenchConfig.repeat`` runs for every row alike (the least disturbed run,
+as :mod:`timeit` advises);
 ``ratio_to_control`` divides by the control row's rate. Peak memory is the
 process's peak RSS after the row (``resource.getrusage``, a high-water
 mark: rows run in increasing size) and, printed beside it, the peak traced by
@@ -77,6 +79,8 @@ class BenchConfig:
         Disc counts for the cost against obstacles.
     obstacle_n : int
         Batch size of the obstacle rows.
+    repeat : int
+        Timed runs per row; the fastest counts.
     """
 
     control_steps: int = 300
@@ -87,6 +91,7 @@ class BenchConfig:
     discs: int = 1
     obstacle_discs: tuple[int, ...] = (0, 4, 8, 16)
     obstacle_n: int = 1000
+    repeat: int = 3
 
 
 FULL = BenchConfig()
@@ -98,6 +103,7 @@ QUICK = BenchConfig(
     batch_steps=20,
     obstacle_discs=(0, 4),
     obstacle_n=10,
+    repeat=1,
 )
 
 
@@ -157,12 +163,16 @@ def bench_scene(seed: int, n_discs: int = 1, steps: int = 200) -> Scenario:
     )
 
 
-def _timed(fn: Callable[[], Any]) -> float:
+def _timed(fn: Callable[[], Any], repeat: int = 1) -> float:
     # CPU seconds of this process: the machine may be shared, and every row is
     # single-threaded numpy or Python, so CPU time is the time on one core.
-    start = time.process_time()
-    fn()
-    return time.process_time() - start
+    # The fastest of `repeat` runs: disturbances only ever add time.
+    best = float("inf")
+    for _ in range(max(int(repeat), 1)):
+        start = time.process_time()
+        fn()
+        best = min(best, time.process_time() - start)
+    return best
 
 
 def _traced_peak_mb(fn: Callable[[], Any]) -> float:
@@ -185,7 +195,7 @@ def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def time_control(scene: Scenario, steps: int) -> float:
+def time_control(scene: Scenario, steps: int, repeat: int = 1) -> float:
     """Seconds python-control takes to step `scene` `steps` times.
 
     Parameters
@@ -194,11 +204,13 @@ def time_control(scene: Scenario, steps: int) -> float:
         The scene.
     steps : int
         Grid points simulated.
+    repeat : int
+        Timed runs; the fastest counts.
 
     Returns
     -------
     float
-        Wall time of ``input_output_response`` alone.
+        CPU time of ``input_output_response`` alone.
     """
     import control as ct
 
@@ -207,7 +219,7 @@ def time_control(scene: Scenario, steps: int) -> float:
     system = closed_loop(scene)
     T = np.arange(steps) * scene.simulation.h
     x0 = initial_state(scene, system)
-    return _timed(lambda: ct.input_output_response(system, T, 0, X0=x0))
+    return _timed(lambda: ct.input_output_response(system, T, 0, X0=x0), repeat)
 
 
 def numpy_loop(scenes: list[Scenario], steps: int) -> np.ndarray:
@@ -324,12 +336,12 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
     skipped: list[str] = []
 
     scene0 = bench_scene(0, cfg.discs, cfg.control_steps)
-    control_rate = cfg.control_steps / time_control(scene0, cfg.control_steps)
+    control_rate = cfg.control_steps / time_control(scene0, cfg.control_steps, cfg.repeat)
     rows.append(_row("control", 1, n_obs, control_rate, control_rate))
     traced.append(None)
 
     loop_scenes = [bench_scene(s, cfg.discs, cfg.loop_steps) for s in range(cfg.loop_n)]
-    seconds = _timed(lambda: numpy_loop(loop_scenes, cfg.loop_steps))
+    seconds = _timed(lambda: numpy_loop(loop_scenes, cfg.loop_steps), cfg.repeat)
     rows.append(_row("numpy-loop", cfg.loop_n, n_obs, cfg.loop_n * cfg.loop_steps / seconds, control_rate))
     traced.append(None)
 
@@ -341,7 +353,7 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
         def run() -> list:
             return [advance(loop) for loop in loops]
 
-        seconds = _timed(run)
+        seconds = _timed(run, cfg.repeat)
         rows.append(_row("batch", n, 4 + discs, n * cfg.batch_steps / seconds, control_rate))
         traced.append(_traced_peak_mb(run))
 
@@ -358,7 +370,7 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
     else:
         n = max(cfg.batch_n)
         scenes = [bench_scene(s, cfg.discs, cfg.batch_steps) for s in range(n)]
-        rows.append(_row("compiled", n, n_obs, compiled_rate(scenes, cfg.batch_steps), control_rate))
+        rows.append(_row("compiled", n, n_obs, compiled_rate(scenes, cfg.batch_steps, cfg.repeat), control_rate))
         traced.append(None)
     return {"machine": machine_info(), "rows": rows, "notes": {"traced_peak_mb": traced, "skipped": skipped}}
 

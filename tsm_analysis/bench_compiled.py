@@ -24,6 +24,7 @@ import numpy as np
 from tsm_analysis.batch import BatchLoop, prepare
 from tsm_analysis.core.obstacles import CLEARANCE_FAR, V_FLOOR
 from tsm_analysis.core.polar import R_FLOOR
+from tsm_analysis.core.tsm import MAX_BEARING_STEP
 from tsm_analysis.scenario import Scenario
 
 _LAWS = {"sign": 0, "sat": 1, "tanh": 2}
@@ -55,9 +56,8 @@ def _kernel(
                 px, py, vx, vy = p[i, j, 0], p[i, j, 1], v[i, j, 0], v[i, j, 1]
                 dx, dy = px - tp[k, i, j, 0], py - tp[k, i, j, 1]
                 wx, wy = vx - tv[k, i, j, 0], vy - tv[k, i, j, 1]
-                r = math.hypot(dx, dy)
-                th = math.atan2(dy, dx)
-                erx, ery = math.cos(th), math.sin(th)
+                r = math.sqrt(dx * dx + dy * dy)
+                erx, ery = (dx / r, dy / r) if r > 0.0 else (1.0, 0.0)
                 etx, ety = -ery, erx
                 rd = wx * erx + wy * ery
                 thd = (wx * etx + wy * ety) / max(r, R_FLOOR)
@@ -69,11 +69,14 @@ def _kernel(
                     nx, ny = wn[i, j, w, 0], wn[i, j, w, 1]
                     s = (px - wq[i, j, w, 0]) * nx + (py - wq[i, j, w, 1]) * ny
                     gap = min(gap, s)
-                    pw, a = wpw[i, j, w], abs(s)
-                    dV = pw * a ** (pw - 1.0) * (0.0 if s == 0.0 else math.copysign(1.0, s))
+                    # |s| or s^2 selected, as the numpy path does (no power).
+                    sgn = 0.0 if s == 0.0 else math.copysign(1.0, s)
+                    if wpw[i, j, w] == 2.0:
+                        V, dV, d2 = s * s, 2.0 * s, 2.0
+                    else:
+                        V, dV, d2 = abs(s), sgn, 0.0
                     gvx, gvy = dV * nx, dV * ny
-                    d2 = 2.0 if pw == 2.0 else 0.0
-                    Vf = max(a**pw, V_FLOOR)
+                    Vf = max(V, V_FLOOR)
                     lam = wlam[i, j, w]
                     c1, c2, c3 = lam / (Vf * Vf), 2.0 * lam / (Vf * Vf * Vf), lam * d2 / (Vf * Vf)
                     L += lam / Vf
@@ -89,7 +92,7 @@ def _kernel(
                         o = others[j, q - nd]
                         cx, cy, rad, lam = p[i, o, 0], p[i, o, 1], mrad[i, j, q - nd], mlam[i, j, q - nd]
                     ex, ey = px - cx, py - cy
-                    rho = math.hypot(ex, ey)
+                    rho = math.sqrt(ex * ex + ey * ey)
                     rs = max(rho, V_FLOOR)
                     ux, uy = ex / rs, ey / rs
                     dist = rho - rad
@@ -111,7 +114,7 @@ def _kernel(
                         gdy -= txy * cvx + tyy * cvy
                 gdx += hxx * vx + hxy * vy - tv[k, i, j, 0]
                 gdy += hxy * vx + hyy * vy - tv[k, i, j, 1]
-                gn = math.hypot(gx, gy)
+                gn = math.sqrt(gx * gx + gy * gy)
                 inv = 1.0 / gn if gn > gtol[i] * r else 0.0
                 lx, ly = -gx * inv, -gy * inv
                 ldg = lx * gdx + ly * gdy
@@ -127,8 +130,8 @@ def _kernel(
                 fx, fy = (ta[k, i, j, 0], ta[k, i, j, 1]) if ff else (0.0, 0.0)
                 radial, tang = ur - r * thd * thd, r * ut + 2.0 * rd * thd
                 ax, ay = fx + radial * erx + tang * etx, fy + radial * ery + tang * ety
-                if r < hold[i]:
-                    c = max(abs(br), 1e-3) * hold[i] ** (mn - 1.0)
+                if r < hold[i] or abs(thd) * h > MAX_BEARING_STEP:
+                    c = max(abs(br), 1e-3) * max(r, hold[i]) ** (mn - 1.0)
                     hx = -c * wx - K[i] * _sw(wx + c * dx, law, phi[i])
                     hy = -c * wy - K[i] * _sw(wy + c * dy, law, phi[i])
                     ax, ay = fx + hx, fy + hy
@@ -207,7 +210,7 @@ def compiled_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     )
 
 
-def compiled_rate(scenes: list[Scenario], steps: int) -> float:
+def compiled_rate(scenes: list[Scenario], steps: int, repeat: int = 1) -> float:
     """Scenario-steps per CPU second of the compiled loop (compilation excluded).
 
     Parameters
@@ -216,6 +219,8 @@ def compiled_rate(scenes: list[Scenario], steps: int) -> float:
         Scenes of one shape with at least `steps` grid points.
     steps : int
         Grid points to run.
+    repeat : int
+        Timed runs; the fastest counts.
 
     Returns
     -------
@@ -224,9 +229,12 @@ def compiled_rate(scenes: list[Scenario], steps: int) -> float:
     """
     loop = prepare(scenes)
     compiled_advance(prepare(scenes[:1]), 2)  # compile
-    start = time.process_time()
-    compiled_advance(loop, steps)
-    return len(scenes) * steps / (time.process_time() - start)
+    best = float("inf")
+    for _ in range(max(int(repeat), 1)):
+        start = time.process_time()
+        compiled_advance(loop, steps)
+        best = min(best, time.process_time() - start)
+    return len(scenes) * steps / best
 
 
 __all__ = ["compiled_advance", "compiled_rate"]

@@ -150,9 +150,12 @@ def polar_state(
     ``e_r = (1, 0)`` (elsewhere ``e_r = d / r``), and ``theta'`` divides by ``max(r, R_FLOOR)`` so that the
     state stays finite (python-control's first evaluation pass feeds zeros).
     """
-    d = np.asarray(position, dtype=float) - np.asarray(target_position, dtype=float)
-    w = np.asarray(velocity, dtype=float) - np.asarray(target_velocity, dtype=float)
-    dx, dy = d[..., 0], d[..., 1]
+    pos, tgt = np.asarray(position, dtype=float), np.asarray(target_position, dtype=float)
+    vel, tvel = np.asarray(velocity, dtype=float), np.asarray(target_velocity, dtype=float)
+    # Contiguous components: each is used several times, and arithmetic on
+    # the strided views of (..., 2) arrays costs about three times as much.
+    dx, dy = pos[..., 0] - tgt[..., 0], pos[..., 1] - tgt[..., 1]
+    wx, wy = vel[..., 0] - tvel[..., 0], vel[..., 1] - tvel[..., 1]
     r = norm2(dx, dy)
     theta = np.arctan2(dy, dx)
     # e_r = d / r: the same vector as (cos theta, sin theta) to rounding, without
@@ -160,11 +163,9 @@ def polar_state(
     inv = 1.0 / np.where(r > 0.0, r, 1.0)
     ex = np.where(r > 0.0, dx * inv, 1.0)
     ey = dy * inv
-    e_r = vec2(ex, ey)
-    e_theta = vec2(-ey, ex)
-    r_dot = dot2(w, e_r)
-    theta_dot = dot2(w, e_theta) / np.maximum(r, R_FLOOR)
-    return PolarState(r, theta, r_dot, theta_dot, e_r, e_theta)
+    r_dot = wx * ex + wy * ey
+    theta_dot = (wy * ex - wx * ey) / np.maximum(r, R_FLOOR)
+    return PolarState(r, theta, r_dot, theta_dot, vec2(ex, ey), vec2(-ey, ex))
 
 
 def cartesian_state(
