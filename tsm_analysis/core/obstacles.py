@@ -494,7 +494,7 @@ def repulsion_rate(
     p = np.asarray(p, dtype=float)
     v = np.asarray(velocity, dtype=float)
     # Contiguous components: each enters several products below.
-    px, py, vx, vy = (np.ascontiguousarray(a) for a in (p[..., 0], p[..., 1], v[..., 0], v[..., 1]))
+    px, py, vx, vy = (a.copy() for a in (p[..., 0], p[..., 1], v[..., 0], v[..., 1]))
     k = px.ndim
     lay = obstacles.front
     # Per component: R, R', grad R, (grad R)', then the clearance.
