@@ -146,6 +146,13 @@ def steepest_descent_direction(
     beta_r, beta_theta, beta_r_dot, beta_theta_dot : ndarray
         Shape ``(...)``; ``beta_r, beta_theta`` lie in ``[-1, 1]``.
     """
+    return _steepest_descent(gradient, gradient_dot, polar, grad_tolerance)[:4]
+
+
+def _steepest_descent(
+    gradient: ArrayLike, gradient_dot: ArrayLike, polar: PolarState, grad_tolerance: ArrayLike
+) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
+    # steepest_descent_direction's outputs and |g|, which SteepestDescent reports.
     g = np.asarray(gradient, dtype=float)
     gd = np.asarray(gradient_dot, dtype=float)
     # By components: products of a vector with a per-robot factor would
@@ -164,7 +171,7 @@ def steepest_descent_direction(
     l_th = lx * etx + ly * ety
     beta_r_dot = np.where(defined, -(ldx * erx + ldy * ery + polar.theta_dot * l_th), 0.0)
     beta_theta_dot = np.where(defined, ldx * etx + ldy * ety - polar.theta_dot * l_r, 0.0)
-    return -l_r, l_th, beta_r_dot, beta_theta_dot
+    return -l_r, l_th, beta_r_dot, beta_theta_dot, gnorm
 
 
 class SteepestDescent(DirectionField):
@@ -209,6 +216,5 @@ class SteepestDescent(DirectionField):
             ev = self.potential.evaluate(position, target_position, mobile_centres)
             value, g, gap = ev.value, ev.gradient, None
             g_dot = gradient_rate(ev, velocity, target_velocity, mobile_velocities)
-        b_r, b_th, b_r_dot, b_th_dot = steepest_descent_direction(g, g_dot, polar, self.grad_tolerance)
-        grad_norm = norm2(g[..., 0], g[..., 1])
+        b_r, b_th, b_r_dot, b_th_dot, grad_norm = _steepest_descent(g, g_dot, polar, self.grad_tolerance)
         return Direction(b_r, b_th, b_r_dot, b_th_dot, value, grad_norm, gap)

@@ -179,7 +179,9 @@ def _centres_front(discs: DiscFront, centres: ArrayLike | None, n_mobile: int, n
         return _pad(discs.cx, ndim), _pad(discs.cy, ndim)
     c = np.asarray(centres, dtype=float)
     c = c.reshape(c.shape[:-2] + (n_mobile, 2))
-    return _pad(np.moveaxis(c[..., 0], -1, 0), ndim), _pad(np.moveaxis(c[..., 1], -1, 0), ndim)
+    # (..., nm, 2) -> (2, nm, ...): both components, term axis first, one view.
+    c = c.transpose((c.ndim - 1, c.ndim - 2, *range(c.ndim - 2)))
+    return _pad(c[0], ndim), _pad(c[1], ndim)
 
 
 @dataclass(frozen=True)
@@ -508,9 +510,10 @@ def repulsion_rate(
     if lay.walls is not None:
         w = lay.walls
         nx, ny = _pad(w.nx, k), _pad(w.ny, k)
-        s = px * nx + py * ny - _pad(w.offset, k)
+        # The term array first: numpy broadcasts (..., ) against (J, ...) faster that way.
+        s = nx * px + ny * py - _pad(w.offset, k)
         gaps.append(_min_front(s))
-        nv = vx * nx + vy * ny
+        nv = nx * vx + ny * vy
         # V = |s| (dV = sign s, d2V = 0) or s^2 (dV = 2 s, d2V = 2), selected
         # per wall only when a scene mixes the two.
         if w.square is True:

@@ -234,10 +234,14 @@ def cartesian_acceleration(
     u_theta = np.asarray(u_theta, dtype=float)
     radial = u_r - polar.r * polar.theta_dot**2
     tangential = polar.r * u_theta + 2.0 * polar.r_dot * polar.theta_dot
-    return (
-        np.asarray(target_acceleration, dtype=float)
-        + radial[..., None] * polar.e_r
-        + tangential[..., None] * polar.e_theta
+    # By components: a per-robot factor times a vector would broadcast over
+    # a length-2 axis, numpy's slowest case.
+    e_r, e_th = polar.e_r, polar.e_theta
+    ff = np.asarray(target_acceleration, dtype=float)
+    fx, fy = (ff[..., 0], ff[..., 1]) if ff.ndim else (ff, ff)
+    return vec2(
+        fx + radial * e_r[..., 0] + tangential * e_th[..., 0],
+        fy + radial * e_r[..., 1] + tangential * e_th[..., 1],
     )
 
 

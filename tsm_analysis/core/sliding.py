@@ -62,6 +62,8 @@ def sliding_surface(
     beta_theta: ArrayLike,
     m: int = 3,
     n: int = 5,
+    *,
+    r_power: ArrayLike | None = None,
 ) -> tuple[NDArray, NDArray]:
     """Sliding components ``S1 = r' + beta_r r^(m/n)``, ``S2 = theta' - beta_theta``.
 
@@ -73,6 +75,9 @@ def sliding_surface(
         Terminal sliding and angular tracking parameters.
     m, n : int
         Exponent ``m/n`` of the terminal attractor, ``n > m >= 1``.
+    r_power : array_like, optional
+        ``r^(m/n)``, when the caller has computed it already (the controller
+        computes it once for this and :func:`tsm_control`).
 
     Returns
     -------
@@ -80,7 +85,8 @@ def sliding_surface(
         The terminal sliding and angular tracking components.
     """
     r = np.asarray(r, dtype=float)
-    s1 = np.asarray(r_dot, dtype=float) + np.asarray(beta_r, dtype=float) * r ** (m / n)
+    rp = r ** (m / n) if r_power is None else np.asarray(r_power, dtype=float)
+    s1 = np.asarray(r_dot, dtype=float) + np.asarray(beta_r, dtype=float) * rp
     s2 = np.asarray(theta_dot, dtype=float) - np.asarray(beta_theta, dtype=float)
     return s1, s2
 
@@ -116,6 +122,8 @@ def tsm_control(
     n: int = 5,
     law: SwitchingLaw = "sign",
     phi: float = 0.0,
+    *,
+    r_power: ArrayLike | None = None,
 ) -> tuple[NDArray, NDArray]:
     """The terminal sliding mode control law (paper eq. 4, SPEC section 2).
 
@@ -137,6 +145,8 @@ def tsm_control(
         Switching function, see :func:`switching_function`.
     phi : float
         Boundary-layer width for ``sat`` and ``tanh``.
+    r_power : array_like, optional
+        ``r^(m/n)``, when the caller has computed it already.
 
     Returns
     -------
@@ -155,9 +165,10 @@ def tsm_control(
     r = np.asarray(r, dtype=float)
     beta_r = np.asarray(beta_r, dtype=float)
     r_safe = np.maximum(r, R_FLOOR)
+    rp = r ** (m / n) if r_power is None else np.asarray(r_power, dtype=float)
     u_r = (
         -K * switching_function(s1, law, phi)
-        - np.asarray(beta_r_dot, dtype=float) * r ** (m / n)
+        - np.asarray(beta_r_dot, dtype=float) * rp
         - beta_r * (m / n) * r_safe ** ((m - n) / n) * np.asarray(r_dot, dtype=float)
     )
     u_theta = -K * switching_function(s2, law, phi) + np.asarray(beta_theta_dot, dtype=float)

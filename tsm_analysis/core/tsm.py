@@ -195,8 +195,16 @@ def tsm_controller(
     cvel = np.asarray(mobile_velocities, dtype=float)
     polar = polar_state(p, v, tp, tv)
     direction = field(polar, p, v, tp, tv, centres, cvel)
+    r_power = polar.r ** (gains.m / gains.n)
     s1, s2 = sliding_surface(
-        polar.r, polar.r_dot, polar.theta_dot, direction.beta_r, direction.beta_theta, gains.m, gains.n
+        polar.r,
+        polar.r_dot,
+        polar.theta_dot,
+        direction.beta_r,
+        direction.beta_theta,
+        gains.m,
+        gains.n,
+        r_power=r_power,
     )
     u_r, u_theta = tsm_control(
         polar.r,
@@ -211,6 +219,7 @@ def tsm_controller(
         gains.n,
         gains.switching,
         gains.phi,
+        r_power=r_power,
     )
     ff = np.asarray(target_acceleration, dtype=float) if gains.feedforward else 0.0
     polar_accel = cartesian_acceleration(u_r, u_theta, polar, ff)
