@@ -23,7 +23,7 @@ from tsm_analysis.scenario import (
     WallSpec,
     load_scenario,
 )
-from tsm_analysis.simulate import simulate
+from tsm_analysis.simulate import simulate, time_grid
 
 H = 1e-3
 
@@ -296,3 +296,28 @@ def test_a_field_the_batch_does_not_know_falls_back_with_a_warning(monkeypatch):
     with pytest.warns(UserWarning, match="python-control"):
         (res,) = simulate_batch([sc])
     assert res.response is not None
+
+
+def test_block_size_keeps_a_block_record_within_budget(monkeypatch):
+    import tsm_analysis.batch as batch
+
+    short = _short(load_scenario("paper-7.1"), 0.2)
+    assert batch.block_size(short) == batch.MAX_BLOCK
+    long = _short(load_scenario("paper-7.1"), 200.0)
+    per_scene = len(time_grid(long)) * 2 * batch.RECORDED_PER_ROBOT * 8
+    assert batch.block_size(long) == batch.RECORD_BUDGET // per_scene < batch.MAX_BLOCK
+    # Split into blocks of two, a group gives what one block gives.
+    scenes = [
+        short.replace(
+            name=f"s{i}",
+            robots=tuple(
+                dataclasses.replace(rob, position=(rob.position[0] + 0.1 * i, rob.position[1])) for rob in short.robots
+            ),
+        )
+        for i in range(5)
+    ]
+    whole = simulate_batch(scenes)
+    monkeypatch.setattr(batch, "RECORD_BUDGET", 2 * len(time_grid(short)) * 2 * batch.RECORDED_PER_ROBOT * 8)
+    assert batch.block_size(short) == 2
+    for a, b in zip(whole, simulate_batch(scenes), strict=True):
+        np.testing.assert_array_equal(a.outputs, b.outputs)

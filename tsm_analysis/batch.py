@@ -67,9 +67,13 @@ SIGNALS_PER_ROBOT = 22
 #: and joined in by :func:`results_from_record`: p, v, command a, diagnostics.
 RECORDED_PER_ROBOT = 16
 
-#: Scenarios per block: a group larger than this is advanced block by block,
-#: which keeps the per-step arrays in cache (measured: 30 % faster at 10^4).
-MAX_BLOCK = 2048
+#: Most scenarios per block: a larger group is advanced block by block.
+#: Beyond about 4096 scenes a step costs no less per scene (measured).
+MAX_BLOCK = 4096
+
+#: Bytes one block's record may take: long horizons get smaller blocks, so
+#: a group of many long scenes does not allocate its whole record at once.
+RECORD_BUDGET = 512 * 2**20
 
 #: TSMGains fields that may differ inside a batch (passed as (N, 1) columns);
 #: all other fields of ``Scenario.gains()`` are part of :func:`shape_key`.
@@ -450,6 +454,25 @@ def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResu
     return results
 
 
+def block_size(scenario: Scenario) -> int:
+    """Scenarios of this one's shape that are advanced together.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A sampled-mode scene (its group shares the grid and robot count).
+
+    Returns
+    -------
+    int
+        :data:`MAX_BLOCK`, or fewer where one block's record would exceed
+        :data:`RECORD_BUDGET` (``T x block x R x S`` doubles); at least 1.
+    """
+    width = RECORDED_PER_ROBOT + (ESTIMATOR_SIGNALS if any(r.estimator.is_filter for r in scenario.robots) else 0)
+    per_scene = len(time_grid(scenario)) * len(scenario.robots) * width * 8
+    return int(max(1, min(MAX_BLOCK, RECORD_BUDGET // per_scene)))
+
+
 def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
     """Simulate many scenarios, advancing those of one shape together.
 
@@ -457,8 +480,8 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
     ----------
     scenarios : sequence of Scenario
         Any scenes. Those :func:`batchable` are grouped by :func:`shape_key`
-        and each group is advanced as one batch (in blocks of at most
-        :data:`MAX_BLOCK`); the others (continuous mode, which the batch
+        and each group is advanced as one batch (in blocks of
+        :func:`block_size`); the others (continuous mode, which the batch
         engine does not integrate, and, with a warning, any scene it cannot
         stack: :class:`UnsupportedSceneError`) go through :func:`tsm_analysis.simulate`.
 
@@ -484,8 +507,9 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
             results[i] = simulate(sc)
     for indices in group_by_shape([scenarios[i] for i in sampled]).values():
         members = [sampled[j] for j in indices]
-        for start in range(0, len(members), MAX_BLOCK):
-            block = members[start : start + MAX_BLOCK]
+        size = block_size(scenarios[members[0]])
+        for start in range(0, len(members), size):
+            block = members[start : start + size]
             try:
                 loop = prepare([scenarios[i] for i in block])
             except UnsupportedSceneError as exc:

@@ -11,7 +11,7 @@ of the initial states.
     :func:`tsm_analysis.simulate.closed_loop` (N = 1, building excluded).
 ``batch``
     :func:`tsm_analysis.batch.advance` on N stacked scenes, in blocks of
-    ``MAX_BLOCK`` as :func:`~tsm_analysis.batch.simulate_batch` runs them
+    :func:`~tsm_analysis.batch.block_size` as :func:`~tsm_analysis.batch.simulate_batch` runs them
     (stacking and result objects excluded), at several N and obstacle counts.
 ``numpy-loop``
     The same math without python-control or batching: one
@@ -327,7 +327,7 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
         keys of :data:`ROW_KEYS`. ``notes`` (not written to JSON) holds the
         traced peaks and skipped rows for :func:`print_report`.
     """
-    from tsm_analysis.batch import MAX_BLOCK, advance, prepare
+    from tsm_analysis.batch import advance, block_size, prepare
 
     cfg = config or (QUICK if quick else FULL)
     n_obs = 4 + cfg.discs
@@ -346,9 +346,10 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
     traced.append(None)
 
     def batch_row(n: int, discs: int) -> None:
-        # As simulate_batch runs a large group: blocks of at most MAX_BLOCK.
+        # As simulate_batch runs a large group: in blocks of block_size.
         scenes = [bench_scene(s, discs, cfg.batch_steps) for s in range(n)]
-        loops = [prepare(scenes[i : i + MAX_BLOCK]) for i in range(0, n, MAX_BLOCK)]
+        size = block_size(scenes[0])
+        loops = [prepare(scenes[i : i + size]) for i in range(0, n, size)]
 
         def run() -> list:
             return [advance(loop) for loop in loops]
