@@ -75,3 +75,17 @@ def test_compiled_floor_computes_what_the_batch_engine_computes():
     directionless = bench_scene(0).replace(field=dataclasses.replace(bench_scene(0).field, kind="directionless"))
     with pytest.raises(ValueError, match="compiled floor"):
         compiled_advance(prepare([directionless]))
+
+
+def test_readme_performance_table_is_the_recorded_run():
+    from pathlib import Path
+
+    from tsm_analysis.bench import format_markdown
+
+    root = Path(__file__).resolve().parents[1]
+    doc = json.loads((root / "benchmarks" / "bench.json").read_text())
+    assert set(doc) == {"machine", "rows"}
+    assert all(tuple(row) == ROW_KEYS for row in doc["rows"])
+    readme = (root / "README.md").read_text()
+    block = readme.split("<!-- bench-table -->")[1].split("<!-- /bench-table -->")[0].strip()
+    assert block == format_markdown(doc)

@@ -324,7 +324,7 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
     -------
     dict
         ``{"machine": ..., "rows": [...], "notes": {...}}``; each row has the
-        keys of :data:`ROW_KEYS`. ``notes`` (not written to JSON) holds the
+        keys of :data:`ROW_KEYS`; ``machine`` includes ``repeat``. ``notes`` (not written to JSON) holds the
         traced peaks and skipped rows for :func:`print_report`.
     """
     from tsm_analysis.batch import advance, block_size, prepare
@@ -373,7 +373,8 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
         scenes = [bench_scene(s, cfg.discs, cfg.batch_steps) for s in range(n)]
         rows.append(_row("compiled", n, n_obs, compiled_rate(scenes, cfg.batch_steps, cfg.repeat), control_rate))
         traced.append(None)
-    return {"machine": machine_info(), "rows": rows, "notes": {"traced_peak_mb": traced, "skipped": skipped}}
+    machine = {**machine_info(), "repeat": cfg.repeat}
+    return {"machine": machine, "rows": rows, "notes": {"traced_peak_mb": traced, "skipped": skipped}}
 
 
 def write_json(report: dict[str, Any], path: Path) -> None:
@@ -423,6 +424,76 @@ def format_report(report: dict[str, Any]) -> str:
             f"{row['peak_rss_mb']:>12.1f} {'' if tr is None else f'{tr:.1f}':>10}"
         )
     lines += [f"skipped {s}" for s in report["notes"]["skipped"]]
+    return "\n".join(lines)
+
+
+_ENGINE_NAMES = {
+    "control": "control (python-control)",
+    "numpy-loop": "numpy loop (one scene at a time)",
+    "batch": "batch",
+    "compiled": "compiled floor (numba, bench extra)",
+}
+
+
+def _rate(rows: list[dict], engine: str, n: int | None = None, obstacles: int | None = None) -> dict | None:
+    for row in rows:
+        if row["engine"] == engine and n in (None, row["N"]) and obstacles in (None, row["obstacles"]):
+            return row
+    return None
+
+
+def format_markdown(doc: dict[str, Any]) -> str:
+    """The README's performance table and its summary, from a ``--json`` file.
+
+    Parameters
+    ----------
+    doc : dict
+        ``{"machine": ..., "rows": [...]}`` as :func:`write_json` writes it.
+
+    Returns
+    -------
+    str
+        The machine, a Markdown table of every row, and sentences with the
+        two speed targets and the memory growth, all computed from `doc`.
+    """
+    m, rows = doc["machine"], doc["rows"]
+    lines = [
+        f"Measured on: {m['cpu']}, {m['cores']} cores, {m['os']}, Python {m['python']}, numpy {m['numpy']}, "
+        f"control {m['control']}; one process, each row the best of {m.get('repeat', 1)} runs.",
+        "",
+        "| engine | N | obst | scenario-steps/s | x control | us / scenario-step | peak RSS MB |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        rate = row["scenario_steps_per_s"]
+        lines.append(
+            f"| {_ENGINE_NAMES[row['engine']]} | {row['N']:,} | {row['obstacles']} | {rate:,.0f} "
+            f"| {row['ratio_to_control']:.4g} | {1e6 / rate:.3g} | {row['peak_rss_mb']:.1f} |"
+        )
+    control = _rate(rows, "control")
+    obstacles = control["obstacles"] if control else None
+    at_1000 = _rate(rows, "batch", 1000, obstacles)
+    largest = max((r for r in rows if r["engine"] == "batch" and r["obstacles"] == obstacles), key=lambda r: r["N"])
+    compiled = _rate(rows, "compiled", largest["N"], obstacles)
+    lines.append("")
+    if at_1000 is not None:
+        lines.append(
+            f"At N = 1,000 the batch engine ran {at_1000['ratio_to_control']:.0f} times the interconnect path "
+            f"(target: 1000 times) and at N = {largest['N']:,} {largest['ratio_to_control']:.0f} times."
+        )
+    if compiled is not None:
+        slower = compiled["scenario_steps_per_s"] / largest["scenario_steps_per_s"]
+        lines.append(
+            f"At N = {largest['N']:,} the compiled floor was {slower:.2f} times faster than the batch engine "
+            "(target: within 3 times)."
+        )
+    if control is not None:
+        growth = [
+            f"{row['peak_rss_mb'] - control['peak_rss_mb']:.0f} MB at N = {row['N']:,}"
+            for row in rows
+            if row["engine"] == "batch" and row["obstacles"] == obstacles and row["N"] >= 100
+        ]
+        lines.append(f"Peak RSS above the control row's: {', '.join(growth)}.")
     return "\n".join(lines)
 
 
