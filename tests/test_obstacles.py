@@ -185,12 +185,16 @@ def test_nearest_clearance_with_mobile_centres_shared_by_the_batch(data):
     np.testing.assert_allclose(got, clearance(obstacle_terms(p, c, obs)), rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize("layout", list(LAYOUTS))
-@pytest.mark.parametrize(
+#: Each family missing in turn, and each alone.
+EMPTY_FAMILIES = pytest.mark.parametrize(
     "present",
     [(0, 1, 1), (1, 0, 1), (1, 1, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)],
     ids=["no-walls", "no-discs", "no-mobile", "walls-only", "discs-only", "mobile-only"],
 )
+
+
+@pytest.mark.parametrize("layout", list(LAYOUTS))
+@EMPTY_FAMILIES
 def test_nearest_clearance_with_empty_families(layout, present):
     p_lead, ob_lead = LAYOUTS[layout]
     rng = np.random.default_rng(7)
@@ -240,7 +244,6 @@ def test_repulsion_rate_equals_contracted_repulsion(power, layout, data):
     assert_rates_match(got, want, scale)
 
 
-@pytest.mark.skipif("clearance" not in RepulsionRate._fields, reason="RepulsionRate carries no clearance")
 @pytest.mark.parametrize("layout", list(LAYOUTS))
 @pytest.mark.parametrize("present", [(1, 1, 1), (1, 0, 0), (0, 1, 0), (0, 0, 1), (0, 0, 0)])
 def test_repulsion_rate_clearance_is_nearest_clearance(layout, present):
@@ -257,11 +260,7 @@ def test_repulsion_rate_clearance_is_nearest_clearance(layout, present):
 
 
 @pytest.mark.parametrize("layout", list(LAYOUTS))
-@pytest.mark.parametrize(
-    "present",
-    [(0, 1, 1), (1, 0, 1), (1, 1, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)],
-    ids=["no-walls", "no-discs", "no-mobile", "walls-only", "discs-only", "mobile-only"],
-)
+@EMPTY_FAMILIES
 def test_repulsion_rate_with_empty_families(layout, present):
     p_lead, ob_lead = LAYOUTS[layout]
     rng = np.random.default_rng(11)
@@ -431,3 +430,23 @@ def test_single_robot_exactly_on_contact_is_finite(power):
         # Both paths floor V and |p - c| the same way, so they still agree there.
         want, scale = reference_rate(p, np.array([0.3, -0.7]), c, cv, obs)
         assert_rates_match(rate, want, scale)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"wall_points": np.zeros((4, 2)), "wall_normals": np.ones((4, 2)), "wall_lambda": 0.1}, "wall_power"),
+        ({"wall_points": np.zeros((4, 2)), "wall_normals": np.ones((4, 2)), "wall_power": 1.0}, "wall_lambda"),
+        ({"wall_points": np.zeros((4, 2)), "wall_normals": np.ones((3, 2))}, "wall_normals"),
+        ({"disc_centres": np.zeros((2, 2)), "disc_radii": [1.0, 2.0, 3.0], "disc_lambda": 0.1}, "disc_radii"),
+        ({"mobile_radii": [0.3, 0.3], "mobile_lambda": [0.1, 0.1, 0.1]}, "mobile_lambda"),
+    ],
+)
+def test_family_arrays_that_do_not_broadcast_are_named(kwargs, name):
+    with pytest.raises(ValueError, match=f"^{name}: shape"):
+        Obstacles(**kwargs)
+
+
+def test_one_value_for_all_terms_broadcasts():
+    obs = Obstacles(disc_centres=np.zeros((2, 2)), disc_radii=[1.0, 2.0], disc_lambda=0.1)
+    np.testing.assert_array_equal(obs.front.discs.lam, [0.1, 0.1])

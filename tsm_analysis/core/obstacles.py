@@ -228,6 +228,27 @@ class Obstacles:
             ("mobile_lambda", (0,)),
         ):
             object.__setattr__(self, name, _arr(getattr(self, name), tail))
+        # Each family's arrays must broadcast over its terms: found here, by
+        # name, rather than as a shape error inside a controller step.
+        for first, others in (
+            ("wall_points", ("wall_normals", "wall_power", "wall_lambda")),
+            ("disc_centres", ("disc_radii", "disc_lambda")),
+            ("mobile_radii", ("mobile_lambda",)),
+        ):
+            reference = self._term_shape(first)
+            for name in others:
+                try:
+                    np.broadcast_shapes(reference, self._term_shape(name))
+                except ValueError:
+                    raise ValueError(
+                        f"{name}: shape {getattr(self, name).shape} does not broadcast with "
+                        f"{first} {getattr(self, first).shape} (one value per term, or one for all)"
+                    ) from None
+
+    def _term_shape(self, name: str) -> tuple[int, ...]:
+        # The array's shape without its vector axis: (..., J).
+        a = getattr(self, name)
+        return a.shape[:-1] if name in ("wall_points", "wall_normals", "disc_centres") else a.shape
 
     @property
     def n_mobile(self) -> int:
