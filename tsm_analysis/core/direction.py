@@ -209,9 +209,9 @@ class SteepestDescent(DirectionField):
         """
         fast = getattr(self.potential, "gradient_and_rate", None)
         if fast is not None:  # the built-in potentials: Hessian-vector products
-            value, g, g_dot, gap = fast(
-                position, velocity, target_position, target_velocity, mobile_centres, mobile_velocities
-            )
+            rate = fast(position, velocity, target_position, target_velocity, mobile_centres, mobile_velocities)
+            value, g, g_dot = rate[0], rate[1], rate[2]
+            gap = getattr(rate, "clearance", None)
         else:
             ev = self.potential.evaluate(position, target_position, mobile_centres)
             value, g, gap = ev.value, ev.gradient, None
