@@ -531,10 +531,9 @@ def repulsion_rate(
     if lay.walls is not None:
         w = lay.walls
         nx, ny = _pad(w.nx, k), _pad(w.ny, k)
-        # The term array first: numpy broadcasts (..., ) against (J, ...) faster that way.
-        s = nx * px + ny * py - _pad(w.offset, k)
+        s = px * nx + py * ny - _pad(w.offset, k)
         gaps.append(_min_front(s))
-        nv = nx * vx + ny * vy
+        nv = vx * nx + vy * ny
         # V = |s| (dV = sign s, d2V = 0) or s^2 (dV = 2 s, d2V = 2), selected
         # per wall only when a scene mixes the two.
         if w.square is True:
