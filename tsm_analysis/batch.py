@@ -58,13 +58,10 @@ from tsm_analysis.results import SimulationResult, robot_signal_labels
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.simulate import simulate, time_grid
 
-#: Signals of a robot in a result, in the order of ``robot_signal_labels``:
-#: p, v, target p, v, a (2 each), command a (2), then 10 diagnostics.
-SIGNALS_PER_ROBOT = 22
-
-#: Signals :func:`advance` records per robot: the result's signals but the
-#: target's motion, which is known before stepping (``BatchLoop.target_*``)
-#: and joined in by :func:`results_from_record`: p, v, command a, diagnostics.
+#: Signals :func:`advance` records per robot: those of ``robot_signal_labels``
+#: but the target's motion, which is known before stepping
+#: (``BatchLoop.target_*``) and joined in by :func:`results_from_record`:
+#: p, v, the command a (2 each), then 10 diagnostics.
 RECORDED_PER_ROBOT = 16
 
 #: Most scenarios per block: a larger group is advanced block by block.

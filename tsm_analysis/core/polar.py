@@ -42,7 +42,7 @@ def norm2(x: NDArray, y: NDArray) -> NDArray:
     """Length ``sqrt(x^2 + y^2)`` of planar vectors given by components.
 
     ``np.hypot`` guards against overflow and underflow of the squares, and
-    costs about eight times as much; the controller's lengths (positions,
+    costs several times as much (measured on a controller step); the controller's lengths (positions,
     velocities, gradients up to ``lambda / V_FLOOR^2``) are far inside the
     range where the squares are exact to rounding.
 
@@ -147,8 +147,9 @@ def polar_state(
     Notes
     -----
     At ``r = 0`` the bearing is undefined: ``atan2(0, 0) = 0`` gives
-    ``e_r = (1, 0)`` (elsewhere ``e_r = d / r``), and ``theta'`` divides by ``max(r, R_FLOOR)`` so that the
-    state stays finite (python-control's first evaluation pass feeds zeros).
+    ``e_r = (1, 0)`` (elsewhere ``e_r = d / r``), and ``theta'`` divides by
+    ``max(r, R_FLOOR)`` so that the state stays finite (python-control's
+    first evaluation pass feeds zeros).
     """
     pos, tgt = np.asarray(position, dtype=float), np.asarray(target_position, dtype=float)
     vel, tvel = np.asarray(velocity, dtype=float), np.asarray(target_velocity, dtype=float)
