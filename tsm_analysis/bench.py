@@ -163,10 +163,25 @@ def bench_scene(seed: int, n_discs: int = 1, steps: int = 200) -> Scenario:
     )
 
 
-def _timed(fn: Callable[[], Any], repeat: int = 1) -> float:
-    # CPU seconds of this process: the machine may be shared, and every row is
-    # single-threaded numpy or Python, so CPU time is the time on one core.
-    # The fastest of `repeat` runs: disturbances only ever add time.
+def best_cpu_seconds(fn: Callable[[], Any], repeat: int = 1) -> float:
+    """CPU seconds of the fastest of `repeat` calls of `fn`.
+
+    CPU time of this process, because the machine may be shared and every
+    row is single-threaded numpy or Python (CPU time is time on one core);
+    the fastest run, because disturbances only ever add time.
+
+    Parameters
+    ----------
+    fn : callable
+        What to time; called `repeat` times.
+    repeat : int
+        Calls (at least one).
+
+    Returns
+    -------
+    float
+        The smallest ``time.process_time`` difference.
+    """
     best = float("inf")
     for _ in range(max(int(repeat), 1)):
         start = time.process_time()
@@ -219,7 +234,7 @@ def time_control(scene: Scenario, steps: int, repeat: int = 1) -> float:
     system = closed_loop(scene)
     T = np.arange(steps) * scene.simulation.h
     x0 = initial_state(scene, system)
-    return _timed(lambda: ct.input_output_response(system, T, 0, X0=x0), repeat)
+    return best_cpu_seconds(lambda: ct.input_output_response(system, T, 0, X0=x0), repeat)
 
 
 def numpy_loop(scenes: list[Scenario], steps: int) -> np.ndarray:
@@ -341,7 +356,7 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
     traced.append(None)
 
     loop_scenes = [bench_scene(s, cfg.discs, cfg.loop_steps) for s in range(cfg.loop_n)]
-    seconds = _timed(lambda: numpy_loop(loop_scenes, cfg.loop_steps), cfg.repeat)
+    seconds = best_cpu_seconds(lambda: numpy_loop(loop_scenes, cfg.loop_steps), cfg.repeat)
     rows.append(_row("numpy-loop", cfg.loop_n, n_obs, cfg.loop_n * cfg.loop_steps / seconds, control_rate))
     traced.append(None)
 
@@ -354,7 +369,7 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
         def run() -> list:
             return [advance(loop) for loop in loops]
 
-        seconds = _timed(run, cfg.repeat)
+        seconds = best_cpu_seconds(run, cfg.repeat)
         rows.append(_row("batch", n, 4 + discs, n * cfg.batch_steps / seconds, control_rate))
         traced.append(_traced_peak_mb(run))
 
@@ -435,7 +450,7 @@ _ENGINE_NAMES = {
 }
 
 
-def _rate(rows: list[dict], engine: str, n: int | None = None, obstacles: int | None = None) -> dict | None:
+def _find_row(rows: list[dict], engine: str, n: int | None = None, obstacles: int | None = None) -> dict | None:
     for row in rows:
         if row["engine"] == engine and n in (None, row["N"]) and obstacles in (None, row["obstacles"]):
             return row
@@ -470,11 +485,11 @@ def format_markdown(doc: dict[str, Any]) -> str:
             f"| {_ENGINE_NAMES[row['engine']]} | {row['N']:,} | {row['obstacles']} | {rate:,.0f} "
             f"| {row['ratio_to_control']:.4g} | {1e6 / rate:.3g} | {row['peak_rss_mb']:.1f} |"
         )
-    control = _rate(rows, "control")
+    control = _find_row(rows, "control")
     obstacles = control["obstacles"] if control else None
-    at_1000 = _rate(rows, "batch", 1000, obstacles)
+    at_1000 = _find_row(rows, "batch", 1000, obstacles)
     largest = max((r for r in rows if r["engine"] == "batch" and r["obstacles"] == obstacles), key=lambda r: r["N"])
-    compiled = _rate(rows, "compiled", largest["N"], obstacles)
+    compiled = _find_row(rows, "compiled", largest["N"], obstacles)
     lines.append("")
     if at_1000 is not None:
         lines.append(

@@ -16,12 +16,12 @@ then skips the row.
 from __future__ import annotations
 
 import math
-import time
 
 import numba
 import numpy as np
 
 from tsm_analysis.batch import BatchLoop, prepare
+from tsm_analysis.bench import best_cpu_seconds
 from tsm_analysis.core.obstacles import CLEARANCE_FAR, V_FLOOR
 from tsm_analysis.core.polar import R_FLOOR
 from tsm_analysis.core.tsm import MAX_BEARING_STEP
@@ -229,12 +229,7 @@ def compiled_rate(scenes: list[Scenario], steps: int, repeat: int = 1) -> float:
     """
     loop = prepare(scenes)
     compiled_advance(prepare(scenes[:1]), 2)  # compile
-    best = float("inf")
-    for _ in range(max(int(repeat), 1)):
-        start = time.process_time()
-        compiled_advance(loop, steps)
-        best = min(best, time.process_time() - start)
-    return len(scenes) * steps / best
+    return len(scenes) * steps / best_cpu_seconds(lambda: compiled_advance(loop, steps), repeat)
 
 
 __all__ = ["compiled_advance", "compiled_rate"]
