@@ -122,6 +122,18 @@ def _min_front(x: NDArray) -> NDArray:
     return x[0] if x.shape[0] == 1 else np.minimum.reduce(x, axis=0)
 
 
+def _signed_distance(px: NDArray, py: NDArray, walls: WallFront, ndim: int) -> NDArray:
+    # s = p . n - q . n of every wall, (nw,) + lead.
+    return px * _pad(walls.nx, ndim) + py * _pad(walls.ny, ndim) - _pad(walls.offset, ndim)
+
+
+def _nearest(gaps: list[NDArray], lead: tuple[int, ...]) -> NDArray:
+    # The smallest of the families' clearances; CLEARANCE_FAR with no family.
+    if not gaps:
+        return np.full(lead, CLEARANCE_FAR)
+    return gaps[0] if len(gaps) == 1 else np.minimum.reduce(np.broadcast_arrays(*gaps))
+
+
 def front_layout(obstacles: Obstacles) -> FrontLayout:
     """Rearrange `obstacles` with the term axis first (see :class:`FrontLayout`).
 
@@ -422,15 +434,13 @@ def nearest_clearance(p: ArrayLike, mobile_centres: ArrayLike, obstacles: Obstac
     gaps = []
     if lay.walls is not None:
         w = lay.walls
-        gaps.append(_min_front(px * _pad(w.nx, k) + py * _pad(w.ny, k) - _pad(w.offset, k)))
+        gaps.append(_min_front(_signed_distance(px, py, w, k)))
     for discs, centres in ((lay.discs, None), (lay.mobile, mobile_centres)):
         if discs is None:
             continue
         cx, cy = _centres_front(discs, centres, obstacles.n_mobile, k)
         gaps.append(_min_front(norm2(px - cx, py - cy) - _pad(discs.radius, k)))
-    if not gaps:
-        return np.full(p.shape[:-1], CLEARANCE_FAR)
-    return gaps[0] if len(gaps) == 1 else np.minimum.reduce(np.broadcast_arrays(*gaps))
+    return _nearest(gaps, p.shape[:-1])
 
 
 def clearance(terms: ObstacleTerms) -> NDArray:
@@ -531,7 +541,7 @@ def repulsion_rate(
     if lay.walls is not None:
         w = lay.walls
         nx, ny = _pad(w.nx, k), _pad(w.ny, k)
-        s = px * nx + py * ny - _pad(w.offset, k)
+        s = _signed_distance(px, py, w, k)
         gaps.append(_min_front(s))
         nv = vx * nx + vy * ny
         # V = |s| (dV = sign s, d2V = 0) or s^2 (dV = 2 s, d2V = 2), selected
@@ -579,10 +589,7 @@ def repulsion_rate(
         add((inv, inv2 * ux_dot, inv2 * ux, inv2 * uy, coef_u * ux - coef_x * xx, coef_u * uy - coef_x * xy))
     lead = p.shape[:-1]
     value, rate, gx, gy, rx, ry = (a + np.zeros(lead) if np.ndim(a) < len(lead) else a for a in sums)
-    if not gaps:
-        gap = np.full(lead, CLEARANCE_FAR)
-    else:
-        gap = gaps[0] if len(gaps) == 1 else np.minimum.reduce(np.broadcast_arrays(*gaps))
+    gap = _nearest(gaps, lead)
     return RepulsionRate(value, -rate, -vec2(gx, gy), vec2(rx, ry), gap)
 
 
