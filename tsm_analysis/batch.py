@@ -355,6 +355,11 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
     )
 
 
+def _record_width(filtered: bool) -> int:
+    # Recorded columns of a robot (or of every robot, with a filter in the batch).
+    return RECORDED_PER_ROBOT + (ESTIMATOR_SIGNALS if filtered else 0)
+
+
 def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     """Step every closed loop of the batch over the grid and record its signals.
 
@@ -383,7 +388,7 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     if not 1 <= n_t <= len(loop.time):
         raise ValueError(f"steps: expected 1..{len(loop.time)}, got {steps}")
     N, R = loop.n_scenarios, loop.n_robots
-    width = RECORDED_PER_ROBOT + (ESTIMATOR_SIGNALS if loop.filters else 0)
+    width = _record_width(bool(loop.filters))
     rec = np.zeros((n_t, N, R, width)) if loop.filters else np.empty((n_t, N, R, width))
     p, v = loop.position, loop.velocity
     others = loop.others
@@ -433,7 +438,7 @@ def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResu
     """
     n_t = rec.shape[0]
     first = loop.scenarios[0]
-    widths = [RECORDED_PER_ROBOT + (ESTIMATOR_SIGNALS if rob.estimator.is_filter else 0) for rob in first.robots]
+    widths = [_record_width(rob.estimator.is_filter) for rob in first.robots]
     motion = (loop.target_position[:n_t], loop.target_velocity[:n_t], loop.target_acceleration[:n_t])
     results = []
     for i, sc in enumerate(loop.scenarios):
@@ -465,7 +470,7 @@ def block_size(scenario: Scenario) -> int:
         :data:`MAX_BLOCK`, or fewer where one block's record would exceed
         :data:`RECORD_BUDGET` (``T x block x R x S`` doubles); at least 1.
     """
-    width = RECORDED_PER_ROBOT + (ESTIMATOR_SIGNALS if any(r.estimator.is_filter for r in scenario.robots) else 0)
+    width = _record_width(any(rob.estimator.is_filter for rob in scenario.robots))
     per_scene = len(time_grid(scenario)) * len(scenario.robots) * width * 8
     return int(max(1, min(MAX_BLOCK, RECORD_BUDGET // per_scene)))
 
