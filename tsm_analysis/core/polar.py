@@ -75,7 +75,9 @@ def vec2(x: ArrayLike, y: ArrayLike) -> NDArray:
     ndarray
         ``(..., 2)`` with ``[..., 0] = x`` and ``[..., 1] = y``.
     """
-    out = np.empty(np.broadcast_shapes(np.shape(x), np.shape(y)) + (2,))
+    # np.broadcast: the shape alone, in C (np.broadcast_shapes costs three
+    # times as much, and vec2 runs several times per controller call).
+    out = np.empty(np.broadcast(x, y).shape + (2,))
     out[..., 0] = x
     out[..., 1] = y
     return out
