@@ -72,7 +72,7 @@ MAX_BLOCK = 4096
 #: a group of many long scenes does not allocate its whole record at once.
 RECORD_BUDGET = 512 * 2**20
 
-#: TSMGains fields that may differ inside a batch (passed as (N, 1) columns);
+#: TSMGains fields that may differ inside a batch (passed as (N, R) arrays);
 #: all other fields of ``Scenario.gains()`` are part of :func:`shape_key`.
 COLUMN_GAINS = ("K", "phi", "hold_radius")
 
@@ -194,7 +194,8 @@ class BatchLoop:
     field : DirectionField
         The direction field on the stacked obstacles.
     gains : TSMGains
-        Gains; ``K``, ``phi`` and ``hold_radius`` are ``(N, 1)`` arrays.
+        Gains; ``K``, ``phi`` and ``hold_radius`` are ``(N, R)`` arrays (each
+        scene's value repeated for its robots).
     filters : tuple of FilterBank
         The Kalman filters, one bank per model (empty: oracle targets).
     """
@@ -224,8 +225,12 @@ class BatchLoop:
         return int(self.position.shape[1])
 
 
-def _column(values: list[float]) -> np.ndarray:
-    return np.asarray(values, dtype=float).reshape(-1, 1)
+def _per_robot(scenarios: Sequence[Scenario], values: list[float]) -> np.ndarray:
+    # One value per scene, repeated for each of its robots: (N, R), contiguous.
+    # An (N, 1) column would broadcast over the robot axis inside every
+    # product it enters, which costs numpy three times an equal-shape product.
+    n_robots = len(scenarios[0].robots)
+    return np.repeat(np.asarray(values, dtype=float).reshape(-1, 1), n_robots, axis=1)
 
 
 def stack_obstacles(scenarios: Sequence[Scenario]) -> Obstacles:
@@ -249,17 +254,17 @@ def stack_obstacles(scenarios: Sequence[Scenario]) -> Obstacles:
 
 
 def _direction_field(scenarios: Sequence[Scenario], obstacles: Obstacles) -> DirectionField:
-    # The same classes Scenario.direction_field_for builds, with (N, 1) columns.
+    # The same classes Scenario.direction_field_for builds, with (N, R) parameters.
     spec = scenarios[0].field
     if spec.kind == "directionless":
         field: DirectionField = Directionless()
-        # The field adds beta_r to an (N, R) zero: an (N, 1) column broadcasts.
-        field.beta_r = _column([sc.field.beta_r for sc in scenarios])
+        field.beta_r = _per_robot(scenarios, [sc.field.beta_r for sc in scenarios])
     else:
         field = SteepestDescent(make_potential(spec.kind, obstacles))
-        field.grad_tolerance = _column([sc.field.grad_tolerance for sc in scenarios])
+        field.grad_tolerance = _per_robot(scenarios, [sc.field.grad_tolerance for sc in scenarios])
     if spec.b_scaling == "clearance":
-        field = ClearanceScaling(field, obstacles, _column([sc.field.scaling_distance for sc in scenarios]))
+        distance = _per_robot(scenarios, [sc.field.scaling_distance for sc in scenarios])
+        field = ClearanceScaling(field, obstacles, distance)
     return field
 
 
@@ -286,10 +291,10 @@ def field_signature(field: DirectionField) -> tuple[str, ...]:
 
 
 def _gains(scenarios: Sequence[Scenario]) -> TSMGains:
-    # Scenario.gains() of the first scene, with the gains that may vary as (N, 1)
-    # columns; every other field is part of the shape key, so equal in the group.
+    # Scenario.gains() of the first scene, with the gains that may vary as (N, R)
+    # arrays; every other field is part of the shape key, so equal in the group.
     per = [sc.gains() for sc in scenarios]
-    columns = {name: _column([getattr(g, name) for g in per]) for name in COLUMN_GAINS}
+    columns = {name: _per_robot(scenarios, [getattr(g, name) for g in per]) for name in COLUMN_GAINS}
     return dataclasses.replace(per[0], **columns)
 
 

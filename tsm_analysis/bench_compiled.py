@@ -176,7 +176,8 @@ def compiled_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     N, R = loop.n_scenarios, loop.n_robots
 
     def col(a: object) -> np.ndarray:
-        return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), (N, 1))[:, 0])
+        # One value per scene (the batch's gains repeat it for each robot).
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), (N, R))[:, 0])
 
     def arr(a: np.ndarray, tail: tuple[int, ...]) -> np.ndarray:
         return np.ascontiguousarray(np.broadcast_to(a, (N, R) + tail), dtype=float)

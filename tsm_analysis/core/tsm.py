@@ -131,8 +131,8 @@ def hold_acceleration(
     hold = np.asarray(gains.hold_radius, dtype=float)
     r = np.maximum(norm2(dx, dy), hold)
     c = np.maximum(np.abs(np.asarray(beta_r, dtype=float)), 1e-3) * r ** (gains.m / gains.n - 1.0)
-    # K and phi may be arrays over the leading axes (the batch engine's (N, 1)
-    # columns): per component they broadcast like c.
+    # K and phi may be arrays over the leading axes (the batch engine's (N, R)
+    # arrays): per component they broadcast like c.
     K = np.asarray(gains.K, dtype=float)
     phi = np.asarray(gains.phi, dtype=float)
     ax = -c * wx - K * switching_function(wx + c * dx, gains.switching, phi)
