@@ -413,7 +413,9 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
                     est.acceleration,
                 )
                 rec[k][:, bank.robots, RECORDED_PER_ROBOT:] = est.signals
-        out = tsm_controller(p, v, tp, tv, ta, p[:, others], v[:, others], loop.field, loop.obstacles, loop.gains)
+        # np.take: the same (N, R, R - 1, 2) copy as p[:, others], at a quarter of the cost.
+        centres, centre_velocities = np.take(p, others, axis=1), np.take(v, others, axis=1)
+        out = tsm_controller(p, v, tp, tv, ta, centres, centre_velocities, loop.field, loop.obstacles, loop.gains)
         # Signal-major staging, then one transposing copy: writing each signal
         # straight into its strided column of the record costs twice as much.
         for column, signal in enumerate(
