@@ -330,14 +330,13 @@ def test_front_is_cached_term_first_and_contiguous(ob_lead):
         for name, arr in family._asdict().items():
             if arr is None or isinstance(arr, bool):
                 continue
-            # Wall normals keep both components after the term axis.
-            assert arr.shape == ((n, 2) if name == "normal" else (n,)) + ob_lead, name
+            assert arr.shape == (n,) + ob_lead, name
             assert arr.flags.c_contiguous, name
     assert front.mobile.cx is None and front.mobile.cy is None
     # The values: the family arrays with their last axis moved first.
     n, q = obs.wall_normals, obs.wall_points
-    np.testing.assert_array_equal(front.walls.normal[:, 0], np.moveaxis(n[..., 0], -1, 0))
-    np.testing.assert_array_equal(front.walls.normal[:, 1], np.moveaxis(n[..., 1], -1, 0))
+    np.testing.assert_array_equal(front.walls.nx, np.moveaxis(n[..., 0], -1, 0))
+    np.testing.assert_array_equal(front.walls.ny, np.moveaxis(n[..., 1], -1, 0))
     np.testing.assert_allclose(front.walls.offset, np.moveaxis(np.sum(q * n, axis=-1), -1, 0), atol=1e-15)
     np.testing.assert_array_equal(front.walls.lam, np.broadcast_to(obs.wall_lambda, (3,) + ob_lead))
     np.testing.assert_array_equal(front.discs.cx, np.moveaxis(obs.disc_centres[..., 0], -1, 0))

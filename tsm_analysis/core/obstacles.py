@@ -49,10 +49,8 @@ class WallFront(NamedTuple):
 
     Attributes
     ----------
-    normal : ndarray
-        Inward unit normals, ``(nw, 2) + lead``: both components, so that a
-        product with a vector and a sum over the walls are one
-        :func:`numpy.einsum` each.
+    nx, ny : ndarray
+        Inward normal components.
     offset : ndarray
         ``q . n``, so the signed distance is ``p . n - offset``.
     lam : ndarray
@@ -62,7 +60,8 @@ class WallFront(NamedTuple):
         otherwise the per-wall boolean array.
     """
 
-    normal: NDArray
+    nx: NDArray
+    ny: NDArray
     offset: NDArray
     lam: NDArray
     square: bool | NDArray
@@ -123,29 +122,9 @@ def _min_front(x: NDArray) -> NDArray:
     return x[0] if x.shape[0] == 1 else np.minimum.reduce(x, axis=0)
 
 
-def _along_normals(walls: WallFront, x: NDArray) -> NDArray:
-    # x . n of every wall, (nw,) + lead, for x given as (2,) + robot shape.
-    # One einsum (ellipsis axes broadcast as in arithmetic) costs less than
-    # the two products and the sum on a batch, and no more on one robot.
-    return np.einsum("jc...,c...->j...", walls.normal, x)
-
-
-def _along_walls(coefficients: NDArray, walls: WallFront) -> NDArray:
-    # sum_j c_j n_j, (2,) + lead: the walls' vector sum in one pass.
-    return np.einsum("j...,jc...->c...", coefficients, walls.normal)
-
-
-def _signed_distance(p2: NDArray, walls: WallFront, ndim: int) -> NDArray:
-    # s = p . n - q . n of every wall, (nw,) + lead; p2 is (2,) + robot shape.
-    return _along_normals(walls, p2) - _pad(walls.offset, ndim)
-
-
-def _components(x: NDArray) -> NDArray:
-    # (..., 2) -> (2, ...), contiguous: x[0] and x[1] are whole arrays.
-    # Two component copies cost half of one transposing copy.
-    out = np.empty((2,) + x.shape[:-1])
-    out[0], out[1] = x[..., 0], x[..., 1]
-    return out
+def _signed_distance(px: NDArray, py: NDArray, walls: WallFront, ndim: int) -> NDArray:
+    # s = p . n - q . n of every wall, (nw,) + lead.
+    return px * _pad(walls.nx, ndim) + py * _pad(walls.ny, ndim) - _pad(walls.offset, ndim)
 
 
 def _nearest(gaps: list[NDArray], lead: tuple[int, ...]) -> NDArray:
@@ -179,8 +158,8 @@ def front_layout(obstacles: Obstacles) -> FrontLayout:
         q = np.broadcast_to(ob.wall_points, full + (2,))
         square = np.broadcast_to(ob.wall_power == 2.0, full)
         walls = WallFront(
-            # (..., nw, 2) -> (nw, 2, ...)
-            np.ascontiguousarray(np.moveaxis(n, (-2, -1), (0, 1))),
+            _to_front(n[..., 0]),
+            _to_front(n[..., 1]),
             _to_front(q[..., 0] * n[..., 0] + q[..., 1] * n[..., 1]),
             _to_front(np.broadcast_to(ob.wall_lambda, full)),
             bool(square.all()) if square.all() or not square.any() else _to_front(square),
@@ -454,7 +433,8 @@ def nearest_clearance(p: ArrayLike, mobile_centres: ArrayLike, obstacles: Obstac
     lay = obstacles.front
     gaps = []
     if lay.walls is not None:
-        gaps.append(_min_front(_signed_distance(np.moveaxis(p, -1, 0), lay.walls, k)))
+        w = lay.walls
+        gaps.append(_min_front(_signed_distance(px, py, w, k)))
     for discs, centres in ((lay.discs, None), (lay.mobile, mobile_centres)):
         if discs is None:
             continue
@@ -546,24 +526,24 @@ def repulsion_rate(
     """
     p = np.asarray(p, dtype=float)
     v = np.asarray(velocity, dtype=float)
-    # Contiguous components, (2,) + lead: each enters several products below.
-    p2, v2 = _components(p), _components(v)
-    px, py, vx, vy = p2[0], p2[1], v2[0], v2[1]
+    # Contiguous components: each enters several products below.
+    px, py, vx, vy = (a.copy() for a in (p[..., 0], p[..., 1], v[..., 0], v[..., 1]))
     k = px.ndim
     lay = obstacles.front
     # Per component: R, R', grad R, (grad R)', then the clearance.
     sums: list = [0.0] * 6
     gaps = []
 
-    def add(*family_sums):
-        for i, term in enumerate(family_sums):
-            sums[i] = sums[i] + term
+    def add(terms):
+        for i, term in enumerate(terms):
+            sums[i] = sums[i] + _sum_front(term)
 
     if lay.walls is not None:
         w = lay.walls
-        s = _signed_distance(p2, w, k)
+        nx, ny = _pad(w.nx, k), _pad(w.ny, k)
+        s = _signed_distance(px, py, w, k)
         gaps.append(_min_front(s))
-        nv = _along_normals(w, v2)
+        nv = vx * nx + vy * ny
         # V = |s| (dV = sign s, d2V = 0) or s^2 (dV = 2 s, d2V = 2), selected
         # per wall only when a scene mixes the two.
         if w.square is True:
@@ -583,8 +563,7 @@ def repulsion_rate(
         coef_u = 2.0 * inv2_gx * dV * rV
         if d2V is not None:
             coef_u = coef_u - inv2 * nv * d2V
-        grad, grad_rate = _along_walls(coef_g, w), _along_walls(coef_u, w)
-        add(_sum_front(inv), _sum_front(inv2_gx), grad[0], grad[1], grad_rate[0], grad_rate[1])
+        add((inv, inv2_gx, coef_g * nx, coef_g * ny, coef_u * nx, coef_u * ny))
     for discs, centres, velocities in ((lay.discs, None, None), (lay.mobile, mobile_centres, mobile_velocities)):
         if discs is None:
             continue
@@ -607,8 +586,7 @@ def repulsion_rate(
         # hess V x = (x - u (u.x)) / rho: its u part joins 2 u (u.x) / V.
         coef_x = inv2 * r_inv
         coef_u = ux_dot * (2.0 * inv2 * rV + coef_x)
-        terms = (inv, inv2 * ux_dot, inv2 * ux, inv2 * uy, coef_u * ux - coef_x * xx, coef_u * uy - coef_x * xy)
-        add(*(_sum_front(term) for term in terms))
+        add((inv, inv2 * ux_dot, inv2 * ux, inv2 * uy, coef_u * ux - coef_x * xx, coef_u * uy - coef_x * xy))
     lead = p.shape[:-1]
     value, rate, gx, gy, rx, ry = (a + np.zeros(lead) if np.ndim(a) < len(lead) else a for a in sums)
     gap = _nearest(gaps, lead)
