@@ -190,6 +190,12 @@ def test_gains_vary_inside_one_group():
         for k, phi, lam in [(0.5, 0.05, 0.1), (2.0, 0.2, 0.3), (1.0, 0.1, 0.05)]
     ]
     assert len(group_by_shape(variants)) == 1
+    # One value per scene, repeated for each robot: (N, R), never an (N, 1) column.
+    loop = prepare(variants)
+    for name, expected in (("K", [0.5, 2.0, 1.0]), ("phi", [0.05, 0.2, 0.1])):
+        value = getattr(loop.gains, name)
+        assert value.shape == (3, loop.n_robots) and value.flags.c_contiguous, name
+        np.testing.assert_array_equal(value, np.repeat(np.array(expected)[:, None], loop.n_robots, axis=1))
     together = simulate_batch(variants)
     for sc, res in zip(variants, together, strict=True):
         alone = simulate_batch([sc])[0]
