@@ -113,3 +113,28 @@ def test_two_robot_loop_wires_each_as_the_others_obstacle():
     labels = cl.output_labels
     # ctrl1 sees r2 as obstacle 1: its clearance is the distance between the robots.
     assert y[labels.index("r1_clearance")] == pytest.approx(np.hypot(6.0, 0.5))
+
+
+def test_controller_memo_evaluates_the_law_once_per_robot_per_step(monkeypatch):
+    """python-control calls each output function with all-zero inputs first, then
+    with the step's inputs again and again; the memo keeps both, so the law runs
+    once per robot per step (plus the zero-input call once per robot)."""
+    import tsm_analysis.blocks.controller as controller_module
+    from tsm_analysis.simulate import initial_state
+
+    calls = []
+    law = controller_module.tsm_controller
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return law(*args, **kwargs)
+
+    monkeypatch.setattr(controller_module, "tsm_controller", counted)
+    sc = load_scenario("paper-7.1")
+    system = closed_loop(sc)
+    steps = 50
+    response = ct.input_output_response(system, np.arange(steps) * sc.simulation.h, 0, X0=initial_state(sc, system))
+    assert response.outputs.shape[1] == steps
+    # A memo that evicted the oldest insertion dropped the zero-input entry
+    # every other step: 1.5 evaluations per robot per step.
+    assert len(calls) <= len(sc.robots) * (steps + 1)

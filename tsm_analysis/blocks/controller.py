@@ -66,20 +66,25 @@ def tsm_controller_block(
     The output function is pure and finite for all-zero inputs (python-control
     evaluates every block with zero inputs on its first pass); the gains are
     closed over rather than passed as ``params``, because parameters share one
-    flat namespace across an interconnect. The last two evaluations are
-    memoised by input value (the law does not depend on t or on any state).
+    flat namespace across an interconnect. The two most recently used
+    evaluations are memoised by input value (the law does not depend on t or
+    on any state).
     """
     n_others = obstacles.n_mobile
     # The law is time-invariant, so its output depends on u alone. python-control
-    # re-evaluates every block several times per step with repeated inputs; a
-    # two-entry memo of the last inputs halves the cost and changes no value.
+    # re-evaluates every block several times per step: first with all-zero
+    # inputs, then with the step's inputs, repeatedly. A two-entry memo, least
+    # recently used out, keeps both, so each step evaluates the law once and
+    # no value changes. (Evicting the oldest insertion instead dropped the
+    # zero-input entry every other step: 1.5 evaluations per step.)
     memo: dict[bytes, np.ndarray] = {}
 
     def output(t, x, u, params):
         u = np.asarray(u, dtype=float)
         key = u.tobytes()
-        hit = memo.get(key)
+        hit = memo.pop(key, None)
         if hit is not None:
+            memo[key] = hit  # now the most recently used
             return hit.copy()
         # Evaluate as a batch of one: numpy computes powers of a 0-d scalar
         # and of an array differently in the last bit, and the batch engine
