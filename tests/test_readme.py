@@ -56,3 +56,10 @@ def test_toml_example_is_a_valid_scenario():
 def test_ci_runs_the_readme_test_command():
     ci = (README.parent / ".ci" / "run").read_text()
     assert "<!-- test-command -->" in ci and "<!-- test-command -->" in README.read_text()
+
+
+def test_chunk_size_default_is_the_codes():
+    from tsm_analysis.sweeps import DEFAULT_CHUNK_SIZE
+
+    stated = re.search(r"`--chunk-size`, (\d+) cases by\s+default", README.read_text())
+    assert stated is not None and int(stated.group(1)) == DEFAULT_CHUNK_SIZE

@@ -133,7 +133,7 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
     None
         The parser is added to `sub`.
     """
-    from tsm_analysis.sweeps import ENGINES, studies
+    from tsm_analysis.sweeps import DEFAULT_CHUNK_SIZE, ENGINES, studies
 
     names = ", ".join(studies()) or "none registered"
     p = sub.add_parser(
@@ -153,7 +153,14 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
         help="run chunks on a dask.distributed scheduler at ADDRESS, or 'local' to start a 2-worker LocalCluster",
     )
     p.add_argument("--resume", action="store_true", help="skip the chunks already written under DIR/chunks")
-    p.add_argument("--chunk-size", type=int, default=64, metavar="K", help="cases per chunk (default 64)")
+    p.add_argument(
+        "--chunk-size",
+        type=int,
+        default=DEFAULT_CHUNK_SIZE,
+        metavar="K",
+        help=f"cases per chunk, the unit of --workers, --dask and --resume (default {DEFAULT_CHUNK_SIZE}; "
+        "larger chunks batch more scenes and hold more results in memory)",
+    )
     p.set_defaults(func=_cmd_sweep)
 
 

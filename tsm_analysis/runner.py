@@ -32,7 +32,7 @@ from typing import Any
 import pandas as pd
 
 from tsm_analysis.engines import ENGINES
-from tsm_analysis.sweeps import Study, chunked
+from tsm_analysis.sweeps import DEFAULT_CHUNK_SIZE, Study, chunked
 
 Rows = list[dict]
 
@@ -246,7 +246,7 @@ def run_study_chunked(
     study: Study,
     quick: bool = False,
     engine: str = "batch",
-    chunk_size: int = 64,
+    chunk_size: int = DEFAULT_CHUNK_SIZE,
     executor: Executor | None = None,
     out: Path | None = None,
     resume: bool = False,
@@ -263,7 +263,7 @@ def run_study_chunked(
     engine : {'batch', 'control'}
         Simulation engine.
     chunk_size : int
-        Cases per chunk, >= 1.
+        Cases per chunk, >= 1 (:data:`~tsm_analysis.sweeps.DEFAULT_CHUNK_SIZE`).
     executor : concurrent.futures.Executor, optional
         Where chunks run; None: this process.
     out : Path, optional

@@ -25,6 +25,13 @@ from tsm_analysis.engines import ENGINES
 #: Modules that register studies when imported.
 STUDY_MODULES: list[str] = ["tsm_analysis.analysis", "tsm_analysis.kalman_studies", "tsm_analysis.sensitivity"]
 
+#: Cases per chunk unless a caller says otherwise. The batch engine advances
+#: a chunk's scenes of one shape together, so a chunk must hold many of each
+#: shape: 256 runs the robustness and sensitivity sweeps about twice as fast
+#: as 64, and the largest chunks' results (every case's signals, until
+#: ``evaluate`` reduces them to rows) stay under about 1 GB.
+DEFAULT_CHUNK_SIZE = 256
+
 
 @dataclass(frozen=True)
 class Study:
@@ -155,7 +162,7 @@ def run_study(
     study: Study,
     quick: bool = False,
     engine: str = "batch",
-    chunk_size: int = 64,
+    chunk_size: int = DEFAULT_CHUNK_SIZE,
     progress: bool = True,
 ) -> pd.DataFrame:
     """Evaluate every case of a study in this process and tabulate.
@@ -169,7 +176,7 @@ def run_study(
     engine : {'batch', 'control'}
         Simulation engine passed to the study's ``evaluate``.
     chunk_size : int
-        Cases per chunk.
+        Cases per chunk (:data:`DEFAULT_CHUNK_SIZE`).
     progress : bool
         Show a tqdm progress bar over chunks.
 
