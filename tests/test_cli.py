@@ -54,15 +54,13 @@ def test_python_dash_m(module):
 
 
 def test_sweep_chunk_size_defaults_agree():
-    # One default for the CLI and both runners: a chunk is what the batch
+    # One default for the CLI and the runner: a chunk is what the batch
     # engine advances together, so a drift would change sweep speed silently.
     import inspect
 
-    from tsm_analysis.runner import run_study_chunked
-    from tsm_analysis.sweeps import DEFAULT_CHUNK_SIZE, run_study
+    from tsm_analysis.studies import DEFAULT_CHUNK_SIZE, run_study
 
     args = build_parser().parse_args(["sweep", "convergence"])
     assert args.chunk_size == DEFAULT_CHUNK_SIZE
-    for runner in (run_study, run_study_chunked):
-        assert inspect.signature(runner).parameters["chunk_size"].default == DEFAULT_CHUNK_SIZE
+    assert inspect.signature(run_study).parameters["chunk_size"].default == DEFAULT_CHUNK_SIZE
     assert DEFAULT_CHUNK_SIZE >= 1

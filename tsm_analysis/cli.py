@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from tsm_analysis.metrics import METRIC_KEYS
+from tsm_analysis.results.metrics import METRIC_KEYS
 
 
 def _print_frame(frame: pd.DataFrame) -> None:
@@ -24,8 +24,8 @@ def _print_frame(frame: pd.DataFrame) -> None:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
+    from tsm_analysis.engines.control import simulate
     from tsm_analysis.scenario import load_scenario
-    from tsm_analysis.simulate import simulate
 
     scenario = load_scenario(args.scenario)
     result = simulate(scenario)
@@ -67,7 +67,7 @@ def add_simulate(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_verify(args: argparse.Namespace) -> int:
-    from tsm_analysis.verification import run_checks
+    from tsm_analysis.paper.verification import run_checks
 
     table = run_checks()
     _print_frame(table)
@@ -100,12 +100,12 @@ def add_verify(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from tsm_analysis.runner import make_executor, run_study_chunked
-    from tsm_analysis.sweeps import get_study, write_outputs
+    from tsm_analysis.studies import get_study, run_study, write_outputs
+    from tsm_analysis.studies.executors import make_executor
 
     study = get_study(args.study)
     with make_executor(args.workers, args.dask) as executor:
-        table = run_study_chunked(
+        table = run_study(
             study,
             quick=args.quick,
             engine=args.engine,
@@ -133,9 +133,10 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
     None
         The parser is added to `sub`.
     """
-    from tsm_analysis.sweeps import DEFAULT_CHUNK_SIZE, ENGINES, studies
+    from tsm_analysis.engines import ENGINES
+    from tsm_analysis.studies import DEFAULT_CHUNK_SIZE, study_names
 
-    names = ", ".join(studies()) or "none registered"
+    names = ", ".join(study_names())
     p = sub.add_parser(
         "sweep",
         help="run a parameter study and write its table (CSV, JSON) and figure (PNG)",
@@ -145,7 +146,7 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
     p.add_argument("study", help="study name")
     p.add_argument("--quick", action="store_true", help="the small size the tests use")
     p.add_argument("--out", default="out/sweeps", metavar="DIR", help="output folder (default out/sweeps)")
-    p.add_argument("--engine", choices=ENGINES, default="batch", help="simulation engine (default batch)")
+    p.add_argument("--engine", choices=tuple(ENGINES), default="batch", help="simulation engine (default batch)")
     p.add_argument("--workers", type=int, default=1, metavar="N", help="local worker processes (default 1: this one)")
     p.add_argument(
         "--dask",
@@ -204,7 +205,8 @@ def add_bench(sub: argparse._SubParsersAction) -> None:
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     import time
 
-    from tsm_analysis.reproduce import FULL, QUICK, reproduce, summary
+    from tsm_analysis.paper.examples import FULL, QUICK
+    from tsm_analysis.paper.reproduce import reproduce, summary
 
     start = time.perf_counter()
     reproduce(Path(args.out), QUICK if args.quick else FULL, animate=args.animate, engine=args.engine)
@@ -239,7 +241,7 @@ def add_reproduce(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default="out", metavar="DIR", help="output folder (default out)")
     p.add_argument("--quick", action="store_true", help="h = 2e-3, 8 s horizon, fewer flaw runs (under a minute)")
     p.add_argument("--animate", action="store_true", help="also write the 7.3 animation (GIF)")
-    p.add_argument("--engine", choices=ENGINES, default="batch", help="simulation engine (default batch)")
+    p.add_argument("--engine", choices=tuple(ENGINES), default="batch", help="simulation engine (default batch)")
     p.set_defaults(func=_cmd_reproduce)
 
 

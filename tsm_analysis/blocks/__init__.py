@@ -1,7 +1,22 @@
-"""python-control blocks: thin ``ct.nlsys`` wrappers around ``tsm_analysis.core``."""
+"""python-control blocks: thin ``ct.nlsys`` wrappers around :mod:`tsm_analysis.core`.
 
-from tsm_analysis.blocks.controller import DIAGNOSTICS, controller_inputs, tsm_controller_block
-from tsm_analysis.blocks.plant import point_mass, zoh_step
+Each builder returns one named block; wire them with ``ct.interconnect`` by
+signal name (``notebooks/01_block_diagram`` does it by hand,
+:func:`tsm_analysis.closed_loop` for a whole scenario).
+"""
+
+from tsm_analysis.blocks.controller import CONTROLLER_OUTPUTS, controller_inputs, tsm_controller_block
+from tsm_analysis.blocks.estimator import kalman_estimator
+from tsm_analysis.blocks.measurement import measurement_block
+from tsm_analysis.blocks.plant import point_mass
 from tsm_analysis.blocks.targets import target_generator
 
-__all__ = ["DIAGNOSTICS", "controller_inputs", "point_mass", "target_generator", "tsm_controller_block", "zoh_step"]
+__all__ = [
+    "CONTROLLER_OUTPUTS",
+    "controller_inputs",
+    "kalman_estimator",
+    "measurement_block",
+    "point_mass",
+    "target_generator",
+    "tsm_controller_block",
+]

@@ -7,10 +7,12 @@ import numpy as np
 
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles
+from tsm_analysis.core.signals import CONTROLLER, expand
 from tsm_analysis.core.tsm import TSMGains, tsm_controller
 
-#: Diagnostic outputs after the two acceleration components.
-DIAGNOSTICS = ["r", "S1", "S2", "u_r", "u_th", "b_r", "b_th", "L", "grad_L", "clearance"]
+#: Output labels of the controller block, from the signal table: ``a[0], a[1]``
+#: and the diagnostics ``r, S1, S2, u_r, u_theta, beta_r, beta_theta, L, grad_L, clearance``.
+CONTROLLER_OUTPUTS = expand(CONTROLLER, "port")
 
 
 def controller_inputs(n_others: int) -> list[str]:
@@ -58,8 +60,7 @@ def tsm_controller_block(
     Returns
     -------
     control.NonlinearIOSystem
-        Inputs from :func:`controller_inputs`; outputs ``a[0], a[1]`` and the
-        diagnostics ``r, S1, S2, u_r, u_th, b_r, b_th, L, grad_L, clearance``.
+        Inputs from :func:`controller_inputs`; outputs :data:`CONTROLLER_OUTPUTS`.
 
     Notes
     -----
@@ -67,16 +68,11 @@ def tsm_controller_block(
     evaluates every block with zero inputs on its first pass); the gains are
     closed over rather than passed as ``params``, because parameters share one
     flat namespace across an interconnect. The two most recently used
-    evaluations are memoised by input value (the law does not depend on t or
-    on any state).
+    evaluations are memoised by input value (the law depends on neither t nor
+    any state), so python-control's repeated settling passes, the first of
+    them with all-zero inputs, cost one evaluation of the law per step.
     """
     n_others = obstacles.n_mobile
-    # The law is time-invariant, so its output depends on u alone. python-control
-    # re-evaluates every block several times per step: first with all-zero
-    # inputs, then with the step's inputs, repeatedly. A two-entry memo, least
-    # recently used out, keeps both, so each step evaluates the law once and
-    # no value changes. (Evicting the oldest insertion instead dropped the
-    # zero-input entry every other step: 1.5 evaluations per step.)
     memo: dict[bytes, np.ndarray] = {}
 
     def output(t, x, u, params):
@@ -86,9 +82,8 @@ def tsm_controller_block(
         if hit is not None:
             memo[key] = hit  # now the most recently used
             return hit.copy()
-        # Evaluate as a batch of one: numpy computes powers of a 0-d scalar
-        # and of an array differently in the last bit, and the batch engine
-        # (tsm_analysis.batch) must reproduce this block exactly.
+        # A batch of one: numpy's power of a 0-d scalar can differ in the last
+        # bit from an array's, and the batch engine must reproduce this block.
         u1 = u[None, :]
         obs = u1[:, 10:].reshape(1, n_others, 2, 2)
         out = tsm_controller(
@@ -103,17 +98,10 @@ def tsm_controller_block(
             obstacles,
             gains,
         )
-        y = np.concatenate([out.acceleration[0], np.array([item[0] for item in out[1:]], dtype=float)])
+        y = np.concatenate([np.asarray(getattr(out, s.attribute), dtype=float).reshape(-1) for s in CONTROLLER])
         if len(memo) >= 2:
             memo.pop(next(iter(memo)))
         memo[key] = y
         return y.copy()
 
-    return ct.nlsys(
-        None,
-        output,
-        inputs=controller_inputs(n_others),
-        outputs=["a[0]", "a[1]", *DIAGNOSTICS],
-        dt=dt,
-        name=name,
-    )
+    return ct.nlsys(None, output, inputs=controller_inputs(n_others), outputs=CONTROLLER_OUTPUTS, dt=dt, name=name)

@@ -33,8 +33,14 @@ from filterpy.kalman import predict, update
 from numpy.typing import ArrayLike
 
 from tsm_analysis.core.kalman import initial_mean, motion_model, state_dim
+from tsm_analysis.core.signals import ESTIMATOR, expand, offsets
 
-ESTIMATE_OUTPUTS = [f"{s}[{i}]" for s in ("p", "v", "a", "var_p", "var_v", "var_a") for i in (0, 1)]
+#: The filter block's outputs, from the signal table (``est_*`` signals).
+_ESTIMATES = [s for s in ESTIMATOR if s.group == "estimator"]
+ESTIMATE_OUTPUTS = expand(_ESTIMATES, "port")
+#: The mean fills the outputs from ``p``, the covariance diagonal from ``var_p``
+#: (both laid out p, v, a per axis pair, as the filter state).
+_VARIANCES = offsets(_ESTIMATES)["est_var_p"].start
 ESTIMATOR_INPUTS = ["z[0]", "z[1]", "valid"]
 
 
@@ -143,9 +149,9 @@ def kalman_estimator(
         else:
             mean, P = posterior(x, np.asarray(u, dtype=float))
             var = np.diag(P)
-        y = np.zeros(12)
+        y = np.zeros(len(ESTIMATE_OUTPUTS))
         y[:n] = mean
-        y[6 : 6 + n] = var
+        y[_VARIANCES : _VARIANCES + n] = var
         return y
 
     return ct.nlsys(

@@ -2,7 +2,7 @@
 
 The block adds seeded Gaussian noise to the true target position and reports
 drop-outs. The noise is drawn once, on the whole time grid, by
-:func:`tsm_analysis.core.kalman.noise_sequence` and indexed by the step
+:func:`tsm_analysis.core.sensor.noise_sequence` and indexed by the step
 ``k = round(t / h)``, so any engine that draws it the same way (the batch
 engine) reproduces the same measurements exactly.
 
@@ -10,7 +10,7 @@ Drop-outs on a wire are a validity flag, not NaN: python-control settles each
 step by iterating the blocks until their outputs stop changing, and NaN never
 equals itself, so a NaN output makes the interconnect report an algebraic
 loop (and its 0/1 connection products would spread NaN to every signal).
-The pure :func:`tsm_analysis.core.kalman.measure` marks drop-outs with NaN;
+The pure :func:`tsm_analysis.core.sensor.measure` marks drop-outs with NaN;
 this block turns that into ``z = (0, 0), valid = 0``.
 """
 
@@ -22,15 +22,16 @@ import control as ct
 import numpy as np
 from numpy.typing import ArrayLike
 
-from tsm_analysis.core.kalman import (
+from tsm_analysis.core.sensor import (
     in_windows,
     line_of_sight_blocked,
     measure,
     noise_sequence,
     windows_array,
 )
+from tsm_analysis.core.signals import ESTIMATOR, expand
 
-MEASUREMENT_OUTPUTS = ["z[0]", "z[1]", "valid"]
+MEASUREMENT_OUTPUTS = expand([s for s in ESTIMATOR if s.group == "sensor"], "port")
 
 
 def measurement_block(

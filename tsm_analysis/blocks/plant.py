@@ -1,33 +1,15 @@
-"""The point-mass robot as a python-control system."""
+"""The point-mass robot as a python-control system (the math: :mod:`tsm_analysis.core.plant`)."""
 
 from __future__ import annotations
 
 import control as ct
 import numpy as np
 
+from tsm_analysis.core.plant import zoh_step
+
 POSITION = ["p[0]", "p[1]"]
 VELOCITY = ["v[0]", "v[1]"]
 ACCELERATION = ["a[0]", "a[1]"]
-
-
-def zoh_step(position: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray, h: float):
-    """Exact zero-order-hold step of a double integrator.
-
-    ``p+ = p + h v + h^2 a / 2``, ``v+ = v + h a``.
-
-    Parameters
-    ----------
-    position, velocity, acceleration : ndarray
-        State and the held input, ``(..., 2)``.
-    h : float
-        Sample time.
-
-    Returns
-    -------
-    position, velocity : ndarray
-        The state one step later.
-    """
-    return position + h * velocity + 0.5 * h * h * acceleration, velocity + h * acceleration
 
 
 def point_mass(name: str = "robot", dt: float = 0.0) -> ct.NonlinearIOSystem:
@@ -39,7 +21,7 @@ def point_mass(name: str = "robot", dt: float = 0.0) -> ct.NonlinearIOSystem:
         System name (use the robot's name).
     dt : float
         0 for continuous time (``p' = v``, ``v' = a``); ``h > 0`` for the
-        exact zero-order-hold update of :func:`zoh_step`.
+        exact zero-order-hold update of :func:`~tsm_analysis.core.plant.zoh_step`.
 
     Returns
     -------

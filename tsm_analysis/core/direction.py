@@ -33,9 +33,9 @@ class Direction(NamedTuple):
     ----------
     beta_r, beta_theta, beta_r_dot, beta_theta_dot : ndarray
         Sliding parameters and their time derivatives, shape ``(...)``.
-    potential : ndarray
-        ``L`` at the robot (0 for a field without one).
-    grad_norm : ndarray
+    L : ndarray
+        The potential ``L`` at the robot (0 for a field without one).
+    grad_L : ndarray
         ``|grad L|`` (0 for a field without a potential).
     clearance : ndarray or None
         Smallest clearance to the obstacles, when the field computed it on
@@ -47,8 +47,8 @@ class Direction(NamedTuple):
     beta_theta: NDArray
     beta_r_dot: NDArray
     beta_theta_dot: NDArray
-    potential: NDArray
-    grad_norm: NDArray
+    L: NDArray
+    grad_L: NDArray
     clearance: NDArray | None = None
 
 
@@ -89,12 +89,12 @@ class Directionless(DirectionField):
 
     Parameters
     ----------
-    beta_r : float
-        Terminal sliding parameter, > 0.
+    beta_r : float or array_like
+        Terminal sliding parameter, > 0 (an array broadcasts over the batch axes).
     """
 
-    def __init__(self, beta_r: float = 1.0) -> None:
-        self.beta_r = float(beta_r)
+    def __init__(self, beta_r: ArrayLike = 1.0) -> None:
+        self.beta_r = np.asarray(beta_r, dtype=float)
 
     def __call__(self, polar, position, velocity, target_position, target_velocity, mobile_centres, mobile_velocities):
         """Return constant parameters with zero rates.
@@ -111,7 +111,7 @@ class Directionless(DirectionField):
         Returns
         -------
         Direction
-            ``(beta_r, 0, 0, 0)``; potential and ``grad_norm`` 0 (no potential).
+            ``(beta_r, 0, 0, 0)``; ``L`` and ``grad_L`` 0 (no potential).
         """
         zero = np.zeros_like(polar.r)
         return Direction(zero + self.beta_r, zero, zero, zero, zero, zero)
@@ -181,14 +181,15 @@ class SteepestDescent(DirectionField):
     ----------
     potential : Potential
         The terrain's Liapunov function ``L``.
-    grad_tolerance : float
+    grad_tolerance : float or array_like
         ``|grad L| / r`` at or below which the robot counts as at a critical
-        point and is held; see :func:`steepest_descent_direction`.
+        point and is held; see :func:`steepest_descent_direction` (an array
+        broadcasts over the batch axes).
     """
 
-    def __init__(self, potential: Potential, grad_tolerance: float = 0.0) -> None:
+    def __init__(self, potential: Potential, grad_tolerance: ArrayLike = 0.0) -> None:
         self.potential = potential
-        self.grad_tolerance = float(grad_tolerance)
+        self.grad_tolerance = np.asarray(grad_tolerance, dtype=float)
 
     def __call__(self, polar, position, velocity, target_position, target_velocity, mobile_centres, mobile_velocities):
         """Evaluate the steepest-descent direction and its rate.
@@ -216,5 +217,5 @@ class SteepestDescent(DirectionField):
             ev = self.potential.evaluate(position, target_position, mobile_centres)
             value, g, gap = ev.value, ev.gradient, None
             g_dot = gradient_rate(ev, velocity, target_velocity, mobile_velocities)
-        b_r, b_th, b_r_dot, b_th_dot, grad_norm = _steepest_descent(g, g_dot, polar, self.grad_tolerance)
-        return Direction(b_r, b_th, b_r_dot, b_th_dot, value, grad_norm, gap)
+        b_r, b_th, b_r_dot, b_th_dot, grad_L = _steepest_descent(g, g_dot, polar, self.grad_tolerance)
+        return Direction(b_r, b_th, b_r_dot, b_th_dot, value, grad_L, gap)

@@ -36,8 +36,6 @@ from numpy.typing import ArrayLike, NDArray
 from tsm_analysis.core.obstacles import Obstacles, obstacle_terms, repulsion, repulsion_rate
 from tsm_analysis.core.polar import dot2
 
-POTENTIALS: tuple[str, ...] = ("paper", "corrected")
-
 
 class PotentialEval(NamedTuple):
     """A potential and its derivatives at one configuration.
@@ -299,13 +297,17 @@ class CorrectedPotential(Potential):
         return PotentialRate(q * one_r, gradient, rate, rep.clearance)
 
 
+#: The potentials by name (the scenario's ``field.kind``).
+POTENTIALS: dict[str, type[Potential]] = {"paper": PaperPotential, "corrected": CorrectedPotential}
+
+
 def make_potential(name: str, obstacles: Obstacles) -> Potential:
     """Build a potential by name.
 
     Parameters
     ----------
     name : {'paper', 'corrected'}
-        Which potential.
+        A name of :data:`POTENTIALS`.
     obstacles : Obstacles
         The obstacles the robot sees.
 
@@ -314,8 +316,8 @@ def make_potential(name: str, obstacles: Obstacles) -> Potential:
     Potential
         The potential object.
     """
-    if name == "paper":
-        return PaperPotential(obstacles)
-    if name == "corrected":
-        return CorrectedPotential(obstacles)
-    raise ValueError(f"potential: expected one of {POTENTIALS}, got {name!r}")
+    try:
+        cls = POTENTIALS[name]
+    except KeyError:
+        raise ValueError(f"potential: expected one of {tuple(POTENTIALS)}, got {name!r}") from None
+    return cls(obstacles)

@@ -151,8 +151,8 @@ class ClearanceScaling(DirectionField):
         Returns
         -------
         Direction
-            Scaled ``beta`` and their product-rule rates; potential and
-            ``grad_norm`` of the wrapped field; the clearance it scaled by.
+            Scaled ``beta`` and their product-rule rates; ``L`` and
+            ``grad_L`` of the wrapped field; the clearance it scaled by.
         """
         d = self.field(polar, position, velocity, target_position, target_velocity, mobile_centres, mobile_velocities)
         gap, gap_dot = clearance_rate(position, velocity, mobile_centres, mobile_velocities, self.obstacles)
@@ -163,8 +163,8 @@ class ClearanceScaling(DirectionField):
             sigma * d.beta_theta,
             sigma_dot * d.beta_r + sigma * d.beta_r_dot,
             sigma_dot * d.beta_theta + sigma * d.beta_theta_dot,
-            d.potential,
-            d.grad_norm,
+            d.L,
+            d.grad_L,
             gap,
         )
 

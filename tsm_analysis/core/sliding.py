@@ -15,18 +15,34 @@ beta_theta'`` shows the term is ``+ beta_theta'`` (SPEC section 2).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tsm_analysis.core.polar import R_FLOOR
+from tsm_analysis.core.polar import R_FLOOR, polar_state
 
 SwitchingLaw = Literal["sign", "sat", "tanh"]
-SWITCHING_LAWS: tuple[str, ...] = ("sign", "sat", "tanh")
 
 
-def switching_function(s: ArrayLike, law: SwitchingLaw = "sign", phi: float = 0.0) -> NDArray:
+def _sign(s: NDArray, phi: ArrayLike) -> NDArray:
+    return np.sign(s)
+
+
+def _sat(s: NDArray, phi: ArrayLike) -> NDArray:
+    return np.clip(s / phi, -1.0, 1.0)
+
+
+def _tanh(s: NDArray, phi: ArrayLike) -> NDArray:
+    return np.tanh(s / phi)
+
+
+#: The switching laws by name: ``law(s, phi)`` with values in ``[-1, 1]``.
+SWITCHING_LAWS: dict[str, Callable[[NDArray, ArrayLike], NDArray]] = {"sign": _sign, "sat": _sat, "tanh": _tanh}
+
+
+def switching_function(s: ArrayLike, law: SwitchingLaw = "sign", phi: ArrayLike = 0.0) -> NDArray:
     """The switching function that replaces ``sgn`` in the reaching law.
 
     Parameters
@@ -34,9 +50,10 @@ def switching_function(s: ArrayLike, law: SwitchingLaw = "sign", phi: float = 0.
     s : array_like
         Sliding variable.
     law : {'sign', 'sat', 'tanh'}
-        ``sign``: ``sgn(s)``; ``sat``: ``clip(s / phi, -1, 1)`` (boundary layer
-        of half-width `phi`); ``tanh``: ``tanh(s / phi)``.
-    phi : float
+        A name of :data:`SWITCHING_LAWS`. ``sign``: ``sgn(s)``; ``sat``:
+        ``clip(s / phi, -1, 1)`` (boundary layer of half-width `phi`);
+        ``tanh``: ``tanh(s / phi)``.
+    phi : float or array_like
         Boundary-layer width, used by ``sat`` and ``tanh`` (must be > 0 there).
 
     Returns
@@ -44,14 +61,11 @@ def switching_function(s: ArrayLike, law: SwitchingLaw = "sign", phi: float = 0.
     ndarray
         Values in ``[-1, 1]``.
     """
-    s = np.asarray(s, dtype=float)
-    if law == "sign":
-        return np.sign(s)
-    if law == "sat":
-        return np.clip(s / phi, -1.0, 1.0)
-    if law == "tanh":
-        return np.tanh(s / phi)
-    raise ValueError(f"law: expected one of {SWITCHING_LAWS}, got {law!r}")
+    try:
+        rule = SWITCHING_LAWS[law]
+    except KeyError:
+        raise ValueError(f"law: expected one of {tuple(SWITCHING_LAWS)}, got {law!r}") from None
+    return rule(np.asarray(s, dtype=float), phi)
 
 
 def sliding_surface(
@@ -89,6 +103,40 @@ def sliding_surface(
     s1 = np.asarray(r_dot, dtype=float) + np.asarray(beta_r, dtype=float) * rp
     s2 = np.asarray(theta_dot, dtype=float) - np.asarray(beta_theta, dtype=float)
     return s1, s2
+
+
+def sliding_state(
+    position: ArrayLike,
+    velocity: ArrayLike,
+    target_position: ArrayLike,
+    target_velocity: ArrayLike,
+    beta_r: ArrayLike,
+    beta_theta: ArrayLike = 0.0,
+    m: int = 3,
+    n: int = 5,
+) -> tuple[NDArray, NDArray]:
+    """``S1``, ``S2`` of a robot's Cartesian state, e.g. at ``t = 0``.
+
+    :func:`~tsm_analysis.core.polar.polar_state` then :func:`sliding_surface`:
+    ``S1 = w . e_r + beta_r r^(m/n)``, ``S2 = (w . e_theta) / r - beta_theta``
+    with ``w = v - t'``.
+
+    Parameters
+    ----------
+    position, velocity, target_position, target_velocity : array_like
+        Robot and target, ``(..., 2)``.
+    beta_r, beta_theta : array_like
+        Sliding parameters at that state.
+    m, n : int
+        Terminal exponent.
+
+    Returns
+    -------
+    S1, S2 : ndarray
+        The sliding components.
+    """
+    polar = polar_state(position, velocity, target_position, target_velocity)
+    return sliding_surface(polar.r, polar.r_dot, polar.theta_dot, beta_r, beta_theta, m, n)
 
 
 def sliding_lyapunov(s1: ArrayLike, s2: ArrayLike) -> NDArray:

@@ -181,3 +181,12 @@ class WaypointTarget:
 
 
 Target = StationaryTarget | CircleTarget | LineTarget | WaypointTarget
+
+#: The target motions by name (the scenario's ``robots.target.kind``); a
+#: kind's TOML keys are its dataclass fields.
+TARGET_KINDS: dict[str, type] = {
+    "stationary": StationaryTarget,
+    "circle": CircleTarget,
+    "line": LineTarget,
+    "waypoints": WaypointTarget,
+}

@@ -52,7 +52,7 @@ class TSMGains:
     m: int = 3
     n: int = 5
     switching: str = "sign"
-    phi: float = 0.0
+    phi: float = 0.05
     feedforward: bool = True
     hold_radius: float = 1e-6
     sample_time: float = 0.0
@@ -71,8 +71,8 @@ class ControlOutput(NamedTuple):
         Cartesian command, ``(..., 2)``; zero once in contact with an obstacle.
     r, S1, S2, u_r, u_theta, beta_r, beta_theta : ndarray
         Range, sliding components, polar controls and sliding parameters.
-    potential, grad_norm : ndarray
-        ``L`` and ``|grad L|`` at the robot (from the direction field).
+    L, grad_L : ndarray
+        The potential ``L`` and ``|grad L|`` at the robot (from the direction field).
     clearance : ndarray
         Smallest clearance to an obstacle (``CLEARANCE_FAR`` with none).
     """
@@ -85,8 +85,8 @@ class ControlOutput(NamedTuple):
     u_theta: NDArray
     beta_r: NDArray
     beta_theta: NDArray
-    potential: NDArray
-    grad_norm: NDArray
+    L: NDArray
+    grad_L: NDArray
     clearance: NDArray
 
 
@@ -249,7 +249,7 @@ def tsm_controller(
         u_theta,
         direction.beta_r,
         direction.beta_theta,
-        direction.potential,
-        direction.grad_norm,
+        direction.L,
+        direction.grad_L,
         gap,
     )

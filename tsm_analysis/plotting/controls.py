@@ -1,4 +1,4 @@
-"""Control plots: ``u_r``, ``u_th`` and the Cartesian ``|a|`` of each robot against time.
+"""Control plots: ``u_r``, ``u_theta`` and the Cartesian ``|a|`` of each robot against time.
 
 The switch to tracking mode (the reaching time, where ``max(|S1|, |S2|)``
 first enters the sliding band) is marked with a vertical line per robot, the
@@ -11,16 +11,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
-from tsm_analysis.claims import SIGNALS, signal_of
 from tsm_analysis.plotting.style import CONTROL_SIZE, ROBOT_COLOUR, paper_style
-from tsm_analysis.results import SimulationResult
+from tsm_analysis.results import CONTROL_SIGNALS, SimulationResult, control_signal
 
 ROBOT_SHADES = (ROBOT_COLOUR, "0.55", "tab:brown", "tab:purple")
-LABELS = {"u_r": "u_r  (r'')", "u_th": "u_th  (theta'')", "|a|": "|a|  (Cartesian)"}
+LABELS = {"u_r": "u_r  (r'')", "u_theta": "u_theta  (theta'')", "|a|": "|a|  (Cartesian)"}
 
 
 def control_figure(result: SimulationResult, title: str | None = None, clip: float | None = None) -> Figure:
-    """Three stacked panels, ``u_r``, ``u_th`` and ``|a|``, both robots in each.
+    """Three stacked panels, ``u_r``, ``u_theta`` and ``|a|``, both robots in each.
 
     Parameters
     ----------
@@ -38,8 +37,8 @@ def control_figure(result: SimulationResult, title: str | None = None, clip: flo
     """
     names = result.scenario.robot_names
     with paper_style():
-        fig, axes = plt.subplots(len(SIGNALS), 1, figsize=CONTROL_SIZE, sharex=True)
-        for ax, sig in zip(axes, SIGNALS, strict=True):
+        fig, axes = plt.subplots(len(CONTROL_SIGNALS), 1, figsize=CONTROL_SIZE, sharex=True)
+        for ax, sig in zip(axes, CONTROL_SIGNALS, strict=True):
             for i, name in enumerate(names):
                 tr = result.robot(name)
                 m = result.metrics[name]
@@ -47,7 +46,7 @@ def control_figure(result: SimulationResult, title: str | None = None, clip: flo
                 if m["collision_time"] is not None:
                     end = int(np.searchsorted(tr.time, m["collision_time"], side="right"))
                 shade = ROBOT_SHADES[i % len(ROBOT_SHADES)]
-                ax.plot(tr.time[:end], signal_of(tr, sig)[:end], color=shade, lw=0.6, label=name)
+                ax.plot(tr.time[:end], control_signal(tr, sig)[:end], color=shade, lw=0.6, label=name)
                 if m["reaching_time"] is not None:
                     ax.axvline(m["reaching_time"], color=shade, ls="--", lw=1.0)
                 if m["convergence_time"] is not None:

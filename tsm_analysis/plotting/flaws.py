@@ -1,4 +1,4 @@
-"""One figure per flaw the paper does not name (SPEC 6), from the reproduction's runs.
+"""One figure per flaw the paper does not name, from the reproduction's runs.
 
 * ``offset-minimum``: the paper potential's minimum is not the target;
 * ``polar-singularity``: the polar law's ``1/r`` terms near ``r = 0`` in a sampled loop;
@@ -10,47 +10,19 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
-from tsm_analysis.core.polar import polar_state
 from tsm_analysis.plotting.scene import draw_obstacles
 from tsm_analysis.plotting.style import ROBOT_COLOUR, TARGET_COLOUR, paper_style
 from tsm_analysis.results import SimulationResult
+from tsm_analysis.results.replay import direction_along, other_robots, range_term
+from tsm_analysis.scenario.plan import robot_field
 
 SHADES = ("black", "tab:blue", "tab:orange", "tab:green", "tab:red")
-
-
-def _others(result: SimulationResult, index: int) -> tuple[np.ndarray, np.ndarray]:
-    names = result.scenario.robot_names
-    others = [result.robot(n) for j, n in enumerate(names) if j != index]
-    return (np.stack([o.position for o in others], axis=-2), np.stack([o.velocity for o in others], axis=-2))
-
-
-def direction_along(result: SimulationResult, index: int):
-    """Re-evaluate robot `index`'s direction field along its recorded run.
-
-    Parameters
-    ----------
-    result : SimulationResult
-        The run.
-    index : int
-        Robot index.
-
-    Returns
-    -------
-    Direction
-        ``beta`` and their rates at every sample (vectorised over time).
-    """
-    sc = result.scenario
-    tr = result.robot(sc.robot_names[index])
-    centres, cvel = _others(result, index)
-    polar = polar_state(tr.position, tr.velocity, tr.target_position, tr.target_velocity)
-    field = sc.direction_field_for(index)
-    return field(polar, tr.position, tr.velocity, tr.target_position, tr.target_velocity, centres, cvel)
 
 
 def offset_minimum_figure(paper: SimulationResult, corrected: SimulationResult, index: int = 0) -> Figure:
@@ -87,8 +59,8 @@ def offset_minimum_figure(paper: SimulationResult, corrected: SimulationResult, 
         xs = np.linspace(tgt[0] - half, tgt[0] + half, 161)
         ys = np.linspace(tgt[1] - half, tgt[1] + half, 161)
         grid = np.stack(np.meshgrid(xs, ys), axis=-1)
-        centres, _ = _others(paper, index)
-        pot = paper.scenario.direction_field_for(index).potential
+        centres, _ = other_robots(paper, index)
+        pot = robot_field(paper.scenario, index).potential
         ev = pot.evaluate(grid, tgt, centres[k])
         cs = ax2.contour(xs, ys, ev.value, levels=20, cmap="Greys", linewidths=0.6)
         ax2.clabel(cs, fontsize=6, fmt="%.3g")
@@ -102,30 +74,6 @@ def offset_minimum_figure(paper: SimulationResult, corrected: SimulationResult, 
         fig.suptitle(f"{paper.scenario.name}: grad L(target) = grad(sum lambda/V) != 0")
         fig.tight_layout()
     return fig
-
-
-def range_term(result: SimulationResult, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The range term ``b_r (m/n) r^((m-n)/n) r'`` of ``u_r`` along a recorded run.
-
-    Parameters
-    ----------
-    result : SimulationResult
-        The run.
-    index : int
-        Robot index.
-
-    Returns
-    -------
-    r, term, s1 : ndarray
-        Range, the term's magnitude and ``|S1|`` at every sample.
-    """
-    sc = result.scenario
-    tr = result.robot(sc.robot_names[index])
-    m, n = sc.controller.m, sc.controller.n
-    polar = polar_state(tr.position, tr.velocity, tr.target_position, tr.target_velocity)
-    r = np.maximum(polar.r, 1e-12)
-    term = np.abs(tr.beta_r * (m / n) * r ** ((m - n) / n) * polar.r_dot)
-    return r, term, np.abs(tr.S1)
 
 
 def polar_singularity_figure(tiny: SimulationResult, default: SimulationResult) -> Figure:
@@ -196,7 +144,7 @@ def feedforward_figure(with_ff: SimulationResult, without: SimulationResult) -> 
     Returns
     -------
     Figure
-        ``r`` and ``u_th`` against time.
+        ``r`` and ``u_theta`` against time.
     """
     with paper_style():
         fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
@@ -209,7 +157,7 @@ def feedforward_figure(with_ff: SimulationResult, without: SimulationResult) -> 
         ax1.axhline(with_ff.scenario.simulation.capture_radius, color="0.5", ls=":", lw=0.8)
         ax1.set_ylabel("range r")
         ax1.legend(fontsize=7)
-        ax2.set_ylabel("u_th")
+        ax2.set_ylabel("u_theta")
         ax2.set_xlabel("t (s)")
         omega = with_ff.scenario.robots[0].target.omega
         fig.suptitle(f"{with_ff.scenario.name}, targets at {omega:g} rad/s: a_t . e_th / r enters theta''")
@@ -246,7 +194,7 @@ def length_unit_figure(runs: Mapping[float, SimulationResult]) -> Figure:
 
 
 def hessian_figure(result: SimulationResult) -> Figure:
-    """``|beta_r'|`` and ``|beta_th'|`` against clearance along a run.
+    """``|beta_r'|`` and ``|beta_theta'|`` against clearance along a run.
 
     Parameters
     ----------
@@ -275,7 +223,7 @@ def hessian_figure(result: SimulationResult) -> Figure:
                 ".",
                 ms=1.5,
                 color=SHADES[2 * i + 1],
-                label=f"{name} |beta_th'|",
+                label=f"{name} |beta_theta'|",
             )
         g = np.geomspace(0.3, 3.0, 20)
         ax.loglog(g, 0.5 * g**-3.0, color="0.5", lw=0.8, ls="--", label="slope -3 (lambda/V^3)")
@@ -330,35 +278,3 @@ def sampling_figure(runs: Mapping[float, SimulationResult]) -> Figure:
         fig.suptitle(f"{runs[hs[0]].scenario.name}: sampling")
         fig.tight_layout()
     return fig
-
-
-def all_flaw_figures(
-    results: Mapping[tuple[str, str], SimulationResult],
-    flaw_runs: Mapping[str, SimulationResult],
-    steps: Sequence[float],
-) -> dict[str, Figure]:
-    """Every flaw figure, named as in the module docstring.
-
-    Parameters
-    ----------
-    results : mapping
-        ``(example, potential)`` -> result (the reproduction's main runs).
-    flaw_runs : mapping
-        Name -> result, from ``reproduce.flaw_scenarios``.
-    steps : sequence of float
-        The step sizes of the ``h-<value>`` runs.
-
-    Returns
-    -------
-    dict
-        Name -> figure.
-    """
-    units = {1.0: results[("7.2", "paper")], 0.5: flaw_runs["unit-0.5"], 2.0: flaw_runs["unit-2"]}
-    return {
-        "offset-minimum": offset_minimum_figure(results[("7.1", "paper")], results[("7.1", "corrected")]),
-        "polar-singularity": polar_singularity_figure(flaw_runs["hold-tiny"], results[("7.2", "corrected")]),
-        "no-feedforward": feedforward_figure(flaw_runs["feedforward-fast"], flaw_runs["no-feedforward-fast"]),
-        "length-unit": length_unit_figure(units),
-        "hessian-spikes": hessian_figure(results[("7.1", "paper")]),
-        "sampling": sampling_figure({h: flaw_runs[f"h-{h:g}"] for h in steps}),
-    }

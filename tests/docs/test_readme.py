@@ -1,0 +1,65 @@
+"""The README cannot drift from the code: its Python runs, its TOML loads."""
+
+import re
+import tomllib
+from pathlib import Path
+
+from tsm_analysis.scenario import scenario_from_dict
+
+README = Path(__file__).resolve().parents[2] / "README.md"
+
+
+def blocks(lang: str) -> list[str]:
+    return re.findall(rf"```{lang}\n(.*?)```", README.read_text(), flags=re.S)
+
+
+def test_python_blocks_run():
+    code = blocks("python")
+    assert code
+    for block in code:
+        exec(compile(block, "README.md", "exec"), {})
+
+
+def test_console_examples_match_the_commands(capsys):
+    from tsm_analysis.cli import main
+
+    checked = 0
+    for block in blocks("console"):
+        command, *expected = block.rstrip("\n").split("\n")
+        args = command.removeprefix("$ ").split()
+        if args[:2] != ["tsm-analysis", "simulate"]:
+            continue  # other examples are excerpts of long runs
+        assert main(args[1:]) == 0
+        assert capsys.readouterr().out.rstrip("\n").split("\n") == expected
+        checked += 1
+    assert checked
+
+
+def test_reproduce_example_counts_the_committed_claims():
+    """The verdict counts quoted from `reproduce` are those of paper/figures/claims.json.
+
+    tests/test_claims.py keeps that file equal to what the code computes now.
+    """
+    from tsm_analysis.paper.reproduce import summary
+
+    (block,) = [b for b in blocks("console") if b.startswith("$ tsm-analysis reproduce")]
+    quoted = block.rstrip("\n").split("\n")[-3:]
+    assert quoted == summary(README.parent / "paper" / "figures").split("\n")
+
+
+def test_toml_example_is_a_valid_scenario():
+    (example,) = blocks("toml")
+    sc = scenario_from_dict(tomllib.loads(example))
+    assert sc.name == "disc"
+
+
+def test_ci_runs_the_readme_test_command():
+    ci = (README.parent / ".ci" / "run").read_text()
+    assert "<!-- test-command -->" in ci and "<!-- test-command -->" in README.read_text()
+
+
+def test_chunk_size_default_is_the_codes():
+    from tsm_analysis.studies import DEFAULT_CHUNK_SIZE
+
+    stated = re.search(r"`--chunk-size`, (\d+) cases by\s+default", README.read_text())
+    assert stated is not None and int(stated.group(1)) == DEFAULT_CHUNK_SIZE

@@ -1,0 +1,243 @@
+"""The batch engine: grouping, blocks, records, and one scene builder with the python-control path."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import assume
+from hypothesis import strategies as st
+
+from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
+from tsm_analysis.engines.batch import advance, group_by_shape, prepare, shape_key, simulate_batch
+from tsm_analysis.engines.control import simulate
+from tsm_analysis.scenario import (
+    ControllerSpec,
+    DiscSpec,
+    EstimatorSpec,
+    FieldSpec,
+    RobotSpec,
+    Scenario,
+    SimulationSpec,
+    WallSpec,
+    load_scenario,
+)
+from tsm_analysis.scenario.plan import robot_field, time_grid
+
+H = 1e-3
+
+
+def _window(half: float) -> tuple[WallSpec, ...]:
+    return (
+        WallSpec((half, 0.0), (-1.0, 0.0)),
+        WallSpec((-half, 0.0), (1.0, 0.0)),
+        WallSpec((0.0, half), (0.0, -1.0)),
+        WallSpec((0.0, -half), (0.0, 1.0)),
+    )
+
+
+coord = st.floats(-3.0, 3.0, allow_nan=False)
+speed = st.floats(-1.5, 1.5, allow_nan=False)
+
+
+@st.composite
+def targets(draw):
+    kind = draw(st.sampled_from(["stationary", "circle", "line", "waypoints"]))
+    c = (draw(coord), draw(coord))
+    if kind == "stationary":
+        return StationaryTarget(c)
+    if kind == "circle":
+        return CircleTarget((0.0, 0.0), draw(st.floats(0.5, 2.5)), draw(st.floats(-0.6, 0.6)), draw(st.floats(-3, 3)))
+    if kind == "line":
+        return LineTarget(c, (draw(speed) / 3, draw(speed) / 3))
+    return WaypointTarget((c, (draw(coord), draw(coord))), (0.0, draw(st.floats(0.3, 3.0))))
+
+
+@st.composite
+def estimators(draw):
+    kind = draw(st.sampled_from(["oracle", "kf-cv", "kf-ca"]))
+    if kind == "oracle":
+        return EstimatorSpec()
+    start = draw(st.floats(0.1, 0.5))
+    return EstimatorSpec(
+        kind=kind,
+        process_noise=draw(st.floats(0.1, 2.0)),
+        measurement_std=draw(st.floats(0.005, 0.05)),
+        seed=draw(st.integers(0, 10_000)),
+        dropout_windows=draw(st.sampled_from([(), ((start, start + 0.2),)])),
+        line_of_sight=draw(st.booleans()),
+    )
+
+
+@st.composite
+def scenes(draw, horizon: float = 0.8):
+    """A random scene: walls on a square window, 0-2 discs, two robots, moving targets."""
+    half = draw(st.floats(4.0, 6.0))
+    n_discs = draw(st.integers(0, 2))
+    discs = tuple(
+        DiscSpec((draw(st.floats(-1.0, 1.0)), draw(st.floats(-1.0, 1.0))), draw(st.floats(0.2, 0.6)))
+        for _ in range(n_discs)
+    )
+    robots = []
+    for k, sx in enumerate((1.0, -1.0)):
+        # Each robot starts in its own half, outside the central discs' region.
+        pos = (sx * draw(st.floats(2.0, half - 0.7)), draw(st.floats(-half + 0.7, half - 0.7)))
+        robots.append(
+            RobotSpec(
+                f"robot{k + 1}",
+                pos,
+                (draw(speed), draw(speed)),
+                draw(targets()),
+                radius=draw(st.sampled_from([0.0, 0.2])),
+                estimator=draw(estimators()),
+            )
+        )
+    switching = draw(st.sampled_from(["sign", "sat", "tanh"]))
+    controller = ControllerSpec(K=draw(st.floats(0.5, 3.0)), switching=switching, phi=draw(st.floats(0.02, 0.2)))
+    field = FieldSpec(
+        kind=draw(st.sampled_from(["paper", "corrected", "directionless"])),
+        lam=draw(st.floats(0.05, 0.3)),
+        wall_distance=draw(st.sampled_from(["abs", "square"])),
+        beta_r=draw(st.floats(0.5, 1.5)),
+        b_scaling=draw(st.sampled_from(["none", "clearance"])),
+        scaling_distance=draw(st.floats(0.3, 2.0)),
+    )
+    try:
+        return Scenario(
+            "random",
+            tuple(robots),
+            discs=discs,
+            walls=_window(half),
+            controller=controller,
+            field=field,
+            simulation=SimulationSpec(h=H, horizon=horizon, capture_radius=0.05),
+        )
+    except ValueError:
+        assume(False)
+
+
+def _short(sc: Scenario, horizon: float) -> Scenario:
+    return sc.replace(simulation=dataclasses.replace(sc.simulation, h=H, horizon=horizon))
+
+
+def _assert_equivalent(ref, got) -> None:
+    assert got.output_labels == ref.output_labels
+    np.testing.assert_array_equal(got.time, ref.time)
+    for name in ref.scenario.robot_names:
+        a, b = ref.robot(name), got.robot(name)
+        assert np.max(np.abs(a.position - b.position)) <= 1e-9
+        assert np.max(np.abs(a.velocity - b.velocity)) <= 1e-9
+    filtered = any(rob.estimator.is_filter for rob in ref.scenario.robots)
+    if not filtered:
+        # Oracle targets: the same arithmetic in the same order, bit for bit.
+        np.testing.assert_array_equal(got.outputs, ref.outputs)
+        assert got.metrics == ref.metrics
+        return
+    # Kalman filters: the block runs filterpy (np.dot), the batch core.kalman
+    # (einsum): equal to rounding, so float metrics agree to 1e-9.
+    for name, metrics in ref.metrics.items():
+        for key, value in metrics.items():
+            other = got.metrics[name][key]
+            if isinstance(value, float) and isinstance(other, float):
+                assert math.isclose(other, value, rel_tol=1e-9, abs_tol=1e-12), (name, key, value, other)
+            else:
+                assert other == value, (name, key)
+
+
+# No shrinking: each example runs python-control for a few seconds; the failing
+# example is printed as drawn.
+
+
+def test_mixed_shapes_keep_input_order():
+    """Scenes of different shapes are grouped but come back in input order."""
+    a = _short(load_scenario("disc"), 0.2)
+    b = _short(load_scenario("directionless"), 0.2)
+    c = _short(load_scenario("paper-7.1"), 0.2)
+    scenes_in = [a, b, c, b.replace(name="b2"), a.replace(name="a2")]
+    assert len(group_by_shape(scenes_in)) == 3
+    out = simulate_batch(scenes_in)
+    assert [r.scenario.name for r in out] == [sc.name for sc in scenes_in]
+    np.testing.assert_array_equal(out[0].outputs, out[4].outputs)
+    assert out[2].outputs.shape[0] == 44
+
+
+def test_record_layout_and_validation():
+    sc = _short(load_scenario("paper-7.1"), 0.01)
+    loop = prepare([sc, sc])
+    rec = advance(loop)
+    assert rec.shape == (11, 2, 2, 16)
+    np.testing.assert_array_equal(rec[0, 0, :, 0:2], [rob.position for rob in sc.robots])
+    assert advance(loop, steps=3).shape == (3, 2, 2, 16)
+    with pytest.raises(ValueError, match="steps"):
+        advance(loop, steps=0)
+    with pytest.raises(ValueError, match="scenarios"):
+        prepare([])
+    other = _short(load_scenario("disc"), 0.01)
+    assert shape_key(other) != shape_key(sc)
+    with pytest.raises(ValueError, match=r"scenarios\[1\]"):
+        prepare([sc, other])
+    with pytest.raises(ValueError, match=r"scenarios\[0\]"):
+        simulate_batch(["disc"])
+    assert simulate_batch([]) == []
+
+
+def test_continuous_scenes_fall_back_to_python_control():
+    sc = load_scenario("directionless").replace(
+        controller=ControllerSpec(switching="tanh", phi=0.05),
+        simulation=SimulationSpec(mode="continuous", h=1e-2, horizon=0.2, capture_radius=0.05),
+    )
+    (res,) = simulate_batch([sc])
+    assert res.response is not None
+    assert res.metrics == simulate(sc).metrics
+
+
+def _classes(field):
+    # The classes a direction field is made of, outermost first.
+    names, item = [], field
+    while item is not None:
+        names.append(type(item).__name__)
+        inner = getattr(item, "field", None)
+        item = inner if inner is not None else getattr(item, "potential", None)
+    return names
+
+
+@pytest.mark.parametrize("kind", ["directionless", "paper", "corrected"])
+@pytest.mark.parametrize("scaling", ["none", "clearance"])
+def test_the_batch_builds_its_fields_as_the_blocks_do(kind, scaling):
+    # One builder (scenario.plan): every sampled scene runs on the batch engine, none falls back.
+    sc = _short(load_scenario("disc"), 0.05)
+    sc = sc.replace(field=dataclasses.replace(sc.field, kind=kind, b_scaling=scaling))
+    loop = prepare([sc, sc])
+    assert _classes(loop.field) == _classes(robot_field(sc, 0))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        (res,) = simulate_batch([sc])
+    assert res.response is None
+
+
+def test_block_size_keeps_a_block_record_within_budget(monkeypatch):
+    import tsm_analysis.engines.batch as batch
+
+    short = _short(load_scenario("paper-7.1"), 0.2)
+    assert batch.block_size(short) == batch.MAX_BLOCK
+    long = _short(load_scenario("paper-7.1"), 200.0)
+    per_scene = len(time_grid(long)) * 2 * batch.RECORDED_PER_ROBOT * 8
+    assert batch.block_size(long) == batch.RECORD_BUDGET // per_scene < batch.MAX_BLOCK
+    # Split into blocks of two, a group gives what one block gives.
+    scenes = [
+        short.replace(
+            name=f"s{i}",
+            robots=tuple(
+                dataclasses.replace(rob, position=(rob.position[0] + 0.1 * i, rob.position[1])) for rob in short.robots
+            ),
+        )
+        for i in range(5)
+    ]
+    whole = simulate_batch(scenes)
+    monkeypatch.setattr(batch, "RECORD_BUDGET", 2 * len(time_grid(short)) * 2 * batch.RECORDED_PER_ROBOT * 8)
+    assert batch.block_size(short) == 2
+    for a, b in zip(whole, simulate_batch(scenes), strict=True):
+        np.testing.assert_array_equal(a.outputs, b.outputs)

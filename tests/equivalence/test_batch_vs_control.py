@@ -1,0 +1,239 @@
+"""The batch engine against the python-control closed loop (the contract)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from hypothesis import HealthCheck, Phase, assume, given, settings
+from hypothesis import strategies as st
+
+from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
+from tsm_analysis.engines.batch import group_by_shape, prepare, simulate_batch
+from tsm_analysis.engines.control import simulate
+from tsm_analysis.scenario import (
+    ControllerSpec,
+    DiscSpec,
+    EstimatorSpec,
+    FieldSpec,
+    RobotSpec,
+    Scenario,
+    SimulationSpec,
+    WallSpec,
+    load_scenario,
+)
+
+H = 1e-3
+
+
+def _window(half: float) -> tuple[WallSpec, ...]:
+    return (
+        WallSpec((half, 0.0), (-1.0, 0.0)),
+        WallSpec((-half, 0.0), (1.0, 0.0)),
+        WallSpec((0.0, half), (0.0, -1.0)),
+        WallSpec((0.0, -half), (0.0, 1.0)),
+    )
+
+
+coord = st.floats(-3.0, 3.0, allow_nan=False)
+
+
+speed = st.floats(-1.5, 1.5, allow_nan=False)
+
+
+@st.composite
+def targets(draw):
+    kind = draw(st.sampled_from(["stationary", "circle", "line", "waypoints"]))
+    c = (draw(coord), draw(coord))
+    if kind == "stationary":
+        return StationaryTarget(c)
+    if kind == "circle":
+        return CircleTarget((0.0, 0.0), draw(st.floats(0.5, 2.5)), draw(st.floats(-0.6, 0.6)), draw(st.floats(-3, 3)))
+    if kind == "line":
+        return LineTarget(c, (draw(speed) / 3, draw(speed) / 3))
+    return WaypointTarget((c, (draw(coord), draw(coord))), (0.0, draw(st.floats(0.3, 3.0))))
+
+
+@st.composite
+def estimators(draw):
+    kind = draw(st.sampled_from(["oracle", "kf-cv", "kf-ca"]))
+    if kind == "oracle":
+        return EstimatorSpec()
+    start = draw(st.floats(0.1, 0.5))
+    return EstimatorSpec(
+        kind=kind,
+        process_noise=draw(st.floats(0.1, 2.0)),
+        measurement_std=draw(st.floats(0.005, 0.05)),
+        seed=draw(st.integers(0, 10_000)),
+        dropout_windows=draw(st.sampled_from([(), ((start, start + 0.2),)])),
+        line_of_sight=draw(st.booleans()),
+    )
+
+
+@st.composite
+def scenes(draw, horizon: float = 0.8):
+    """A random scene: walls on a square window, 0-2 discs, two robots, moving targets."""
+    half = draw(st.floats(4.0, 6.0))
+    n_discs = draw(st.integers(0, 2))
+    discs = tuple(
+        DiscSpec((draw(st.floats(-1.0, 1.0)), draw(st.floats(-1.0, 1.0))), draw(st.floats(0.2, 0.6)))
+        for _ in range(n_discs)
+    )
+    robots = []
+    for k, sx in enumerate((1.0, -1.0)):
+        # Each robot starts in its own half, outside the central discs' region.
+        pos = (sx * draw(st.floats(2.0, half - 0.7)), draw(st.floats(-half + 0.7, half - 0.7)))
+        robots.append(
+            RobotSpec(
+                f"robot{k + 1}",
+                pos,
+                (draw(speed), draw(speed)),
+                draw(targets()),
+                radius=draw(st.sampled_from([0.0, 0.2])),
+                estimator=draw(estimators()),
+            )
+        )
+    switching = draw(st.sampled_from(["sign", "sat", "tanh"]))
+    controller = ControllerSpec(K=draw(st.floats(0.5, 3.0)), switching=switching, phi=draw(st.floats(0.02, 0.2)))
+    field = FieldSpec(
+        kind=draw(st.sampled_from(["paper", "corrected", "directionless"])),
+        lam=draw(st.floats(0.05, 0.3)),
+        wall_distance=draw(st.sampled_from(["abs", "square"])),
+        beta_r=draw(st.floats(0.5, 1.5)),
+        b_scaling=draw(st.sampled_from(["none", "clearance"])),
+        scaling_distance=draw(st.floats(0.3, 2.0)),
+    )
+    try:
+        return Scenario(
+            "random",
+            tuple(robots),
+            discs=discs,
+            walls=_window(half),
+            controller=controller,
+            field=field,
+            simulation=SimulationSpec(h=H, horizon=horizon, capture_radius=0.05),
+        )
+    except ValueError:
+        assume(False)
+
+
+def _short(sc: Scenario, horizon: float) -> Scenario:
+    return sc.replace(simulation=dataclasses.replace(sc.simulation, h=H, horizon=horizon))
+
+
+def _assert_equivalent(ref, got) -> None:
+    assert got.output_labels == ref.output_labels
+    np.testing.assert_array_equal(got.time, ref.time)
+    for name in ref.scenario.robot_names:
+        a, b = ref.robot(name), got.robot(name)
+        assert np.max(np.abs(a.position - b.position)) <= 1e-9
+        assert np.max(np.abs(a.velocity - b.velocity)) <= 1e-9
+    filtered = any(rob.estimator.is_filter for rob in ref.scenario.robots)
+    if not filtered:
+        # Oracle targets: the same arithmetic in the same order, bit for bit.
+        np.testing.assert_array_equal(got.outputs, ref.outputs)
+        assert got.metrics == ref.metrics
+        return
+    # Kalman filters: the block runs filterpy (np.dot), the batch core.kalman
+    # (einsum): equal to rounding, so float metrics agree to 1e-9.
+    for name, metrics in ref.metrics.items():
+        for key, value in metrics.items():
+            other = got.metrics[name][key]
+            if isinstance(value, float) and isinstance(other, float):
+                assert math.isclose(other, value, rel_tol=1e-9, abs_tol=1e-12), (name, key, value, other)
+            else:
+                assert other == value, (name, key)
+
+
+@settings(
+    max_examples=4,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+    phases=[Phase.explicit, Phase.reuse, Phase.generate],
+)
+@given(st.lists(scenes(), min_size=2, max_size=3))
+def test_batch_equals_python_control_on_random_scenes(batch):
+    """Random scenes (walls, discs, two robots, moving targets, Kalman filters with seeded
+    noise, drop-outs, line of sight) advanced together match python-control one by one."""
+    results = simulate_batch(batch)
+    assert [r.scenario for r in results] == batch
+    for sc, got in zip(batch, results, strict=True):
+        _assert_equivalent(simulate(sc), got)
+
+
+def test_paper_scene_with_collision_and_capture_outcomes():
+    """Outcomes other than timeout agree too: a robot driven into a wall, one captured."""
+    base = load_scenario("paper-7.1")
+    fast = base.replace(
+        simulation=dataclasses.replace(base.simulation, horizon=0.6),
+        robots=(dataclasses.replace(base.robots[0], velocity=(0.0, -9.0)), base.robots[1]),
+    )
+    near = load_scenario("directionless")
+    near = near.replace(
+        simulation=dataclasses.replace(near.simulation, horizon=2.0, capture_radius=0.05),
+        robots=(dataclasses.replace(near.robots[0], position=(0.3, 0.2)),),
+    )
+    got = simulate_batch([fast, near])
+    assert got[0].metrics["robot1"]["status"] == "collision"
+    assert got[1].metrics["robot1"]["status"] == "converged"
+    for sc, res in zip([fast, near], got, strict=True):
+        _assert_equivalent(simulate(sc), res)
+
+
+def test_gains_vary_inside_one_group():
+    """K, phi, beta_r and lambda differ per scenario yet share one batch, same as alone."""
+    base = _short(load_scenario("disc"), 0.4)
+    variants = [
+        base.replace(controller=ControllerSpec(K=k, switching="sat", phi=phi), field=FieldSpec(lam=lam))
+        for k, phi, lam in [(0.5, 0.05, 0.1), (2.0, 0.2, 0.3), (1.0, 0.1, 0.05)]
+    ]
+    assert len(group_by_shape(variants)) == 1
+    # One value per scene, repeated for each robot: (N, R), never an (N, 1) column.
+    loop = prepare(variants)
+    for name, expected in (("K", [0.5, 2.0, 1.0]), ("phi", [0.05, 0.2, 0.1])):
+        value = getattr(loop.gains, name)
+        assert value.shape == (3, loop.n_robots) and value.flags.c_contiguous, name
+        np.testing.assert_array_equal(value, np.repeat(np.array(expected)[:, None], loop.n_robots, axis=1))
+    together = simulate_batch(variants)
+    for sc, res in zip(variants, together, strict=True):
+        alone = simulate_batch([sc])[0]
+        np.testing.assert_array_equal(res.outputs, alone.outputs)
+    assert len({float(r.robot("robot1").position[-1, 0]) for r in together}) == 3
+
+
+def test_hold_law_with_gains_that_differ_inside_one_batch():
+    """Captured robots on the hold law, hold radius K-dependent, one batch, equal to python-control."""
+    near = load_scenario("directionless")
+    scenes_in = [
+        near.replace(
+            name=f"K{K}",
+            controller=ControllerSpec(K=K),
+            simulation=SimulationSpec(h=H, horizon=1.2, capture_radius=0.05),
+            robots=(dataclasses.replace(near.robots[0], position=(0.05, 0.02)),),
+        )
+        for K in (1.0, 2.5)
+    ]
+    assert len(group_by_shape(scenes_in)) == 1
+    for sc, res in zip(scenes_in, simulate_batch(scenes_in), strict=True):
+        assert np.sum(res.robot("robot1").r < sc.hold_radius) > 100
+        _assert_equivalent(simulate(sc), res)
+
+
+def test_kalman_filters_in_the_batch_match_the_estimator_blocks():
+    """cv and ca filters on two robots, a drop-out window and line of sight through a disc."""
+    base = _short(load_scenario("paper-7.1"), 0.7)
+    e1 = EstimatorSpec(kind="kf-cv", measurement_std=0.02, seed=3, dropout_windows=((0.2, 0.35),), line_of_sight=True)
+    e2 = EstimatorSpec(kind="kf-ca", measurement_std=0.05, seed=4, process_noise=2.0)
+    both = base.replace(
+        robots=(dataclasses.replace(base.robots[0], estimator=e1), dataclasses.replace(base.robots[1], estimator=e2))
+    )
+    one = base.replace(robots=(base.robots[0], dataclasses.replace(base.robots[1], estimator=e2)))
+    got = simulate_batch([both, one])
+    assert len(got[0].output_labels) == 2 * (22 + 15) and len(got[1].output_labels) == 22 + 37
+    valid = got[0].signal("robot1_meas_valid")
+    assert not np.all(valid) and np.any(valid)
+    for sc, res in zip([both, one], got, strict=True):
+        ref = simulate(sc)
+        assert np.max(np.abs(ref.outputs - res.outputs)) <= 1e-9
+        _assert_equivalent(ref, res)

@@ -1,0 +1,94 @@
+import json
+
+import pytest
+
+from tsm_analysis.cli import build_parser, main
+from tsm_analysis.paper.examples import FULL, QUICK, Mode, example_scenario, flaw_scenarios, gain_scenarios
+from tsm_analysis.paper.reproduce import reproduce, summary
+from tsm_analysis.scenario import load_scenario
+from tsm_analysis.scenario.edit import with_settings
+
+TINY = Mode("tiny", 4e-3, 1.5, (1.0, 2.0), (1.0, 2.0), 0.5, (4e-3, 8e-3))
+
+
+def test_paper_scenarios_carry_the_stated_values():
+    for ex in ("7.1", "7.2", "7.3"):
+        sc = load_scenario(f"paper-{ex}")
+        assert (sc.controller.K, sc.controller.m, sc.controller.n, sc.field.lam) == (1.0, 3, 5, 0.1)
+        assert len(sc.robots) == 2 and len(sc.walls) == 4 and sc.discs[0].centre == (0.0, 0.0)
+        assert {abs(w.point[0]) + abs(w.point[1]) for w in sc.walls} == {6.0}
+        assert all(r.target.centre == (0.0, 0.0) for r in sc.robots)
+    s71 = load_scenario("paper-7.1")
+    assert s71.robots[0].position == (5.0, -3.5) and s71.robots[0].velocity == (0.4, -1.8)
+    assert s71.robots[1].position == (-5.0, 3.5) and s71.robots[1].velocity == (-1.2, 0.0)
+
+
+def test_every_unstated_value_is_marked_in_the_toml():
+    from importlib import resources
+
+    for ex in ("7.1", "7.2", "7.3"):
+        text = (resources.files("tsm_analysis.scenario") / "builtin" / f"paper-{ex}.toml").read_text()
+        for key in ("hold_radius", "wall_distance", "h =", "capture_radius", "radius = 0.5", "radius = 0.25"):
+            line = next(ln for ln in text.splitlines() if ln.startswith(key) or key in ln.split("#")[0])
+            assert "UNSTATED" in line, line
+
+
+def test_example_scenario_sets_potential_and_mode():
+    sc = example_scenario("7.2", "corrected", QUICK)
+    assert sc.field.kind == "corrected" and sc.simulation.h == 2e-3 and sc.simulation.horizon == 8.0
+    assert example_scenario("7.2", "paper", FULL).simulation.h == 1e-3
+    with pytest.raises(ValueError, match="example"):
+        example_scenario("8.1", "paper")
+    with pytest.raises(ValueError, match="potential"):
+        example_scenario("7.1", "flat")
+    with pytest.raises(ValueError, match="changes"):
+        with_settings(sc, colour="red")
+
+
+def test_gain_and_flaw_scenarios():
+    cases = gain_scenarios(TINY)
+    assert len(cases) == 2 * 2 * 2
+    pot, K, v, sc = cases[-1]
+    assert (pot, K, v) == ("corrected", 2.0, 2.0)
+    assert sc.controller.K == 2.0 and sc.robots[0].velocity == (0.8, -3.6)
+    flaws = flaw_scenarios(TINY)
+    assert flaws["hold-tiny"].controller.hold_radius == 1e-6
+    assert flaws["no-feedforward-fast"].controller.feedforward is False
+    assert flaws["feedforward-fast"].controller.feedforward is True
+    assert {r.target.omega for r in flaws["no-feedforward-fast"].robots} == {0.6}
+    assert flaws["h-0.008"].simulation.h == 8e-3
+
+
+def test_reproduce_writes_every_output(tmp_path):
+    out = tmp_path / "out"
+    paths = reproduce(out, TINY, animate=False, progress=False, log=lambda s: None)
+    names = {p.name for p in paths}
+    for stem in (
+        "figure2-paper-7.1-paper",
+        "figure3-paper-7.2-corrected",
+        "figure4-paper-7.3-paper",
+        "figure5-paper-7.3-paper",
+        "figure6-paper-7.3-corrected",
+        "controls-paper-7.2-paper",
+        "flaw-offset-minimum",
+        "flaw-sampling",
+    ):
+        assert f"{stem}.png" in names and f"{stem}.pdf" in names
+    assert (out / "runs" / "7.1-paper-metrics.csv").exists()
+    assert (out / "runs" / "7.3-corrected-timeseries.csv.gz").exists()
+    doc = json.loads((out / "claims.json").read_text())
+    assert doc["mode"] == "tiny" and {r["potential"] for r in doc["rows"]} == {"paper", "corrected", "both"}
+    md = (out / "claims.md").read_text()
+    assert md.count("\n") == len(doc["rows"]) + 2
+    assert "paper:" in summary(out)
+
+
+def test_cli_has_reproduce_with_an_example():
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command")
+    rep = sub.choices["reproduce"]
+    assert "tsm-analysis reproduce" in rep.epilog
+    args = parser.parse_args(["reproduce", "--quick", "--out", "x", "--animate"])
+    assert args.quick and args.animate and args.out == "x" and args.engine == "batch"
+    with pytest.raises(SystemExit):
+        main(["reproduce", "--engine", "nope"])

@@ -1,0 +1,22 @@
+import re
+from pathlib import Path
+
+from tsm_analysis.cli import main
+from tsm_analysis.paper.verification import Check, run_checks
+
+
+def test_verify_passes_and_prints_the_table(capsys):
+    assert main(["verify"]) == 0
+    out = capsys.readouterr().out
+    assert "relative_error" in out and "failed" in out
+    # The README quotes the last line.
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    (quoted,) = re.findall(r"Its last\s+line reads `([^`]+)`", readme)
+    assert out.rstrip().splitlines()[-1] == quoted
+
+
+def test_a_failing_check_fails():
+    table = run_checks([Check("wrong", 1.0, lambda: 1.5, 0.1)])
+    assert not table["passed"].iloc[0]
+    bound = run_checks([Check("bound", 1.0, lambda: 0.5, 0.0, bound=True)])
+    assert bound["passed"].iloc[0]

@@ -1,0 +1,146 @@
+"""The sweep runner: executors, dask, atomic chunk files, resume after a kill."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+import pandas as pd
+import pytest
+
+from tsm_analysis.studies import chunked, get_study, run_study
+from tsm_analysis.studies import demo as studies_demo
+from tsm_analysis.studies.chunks import chunk_digest, chunk_path, load_chunk, save_chunk
+from tsm_analysis.studies.executors import make_executor
+from tsm_analysis.studies.runner import chunk_folder, run_chunks, run_study_chunked
+
+STUDY = studies_demo.STUDY
+
+
+@pytest.fixture(scope="module")
+def reference() -> pd.DataFrame:
+    return run_study(STUDY, quick=True, chunk_size=24, progress=False)
+
+
+def _square(chunk: list, engine: str) -> list[dict]:
+    return [{"x": x, "sq": x * x, "engine": engine} for x in chunk]
+
+
+def test_registered_and_in_order_on_a_process_pool(reference):
+    assert get_study("runner-demo") is STUDY
+    assert len(reference) == 24 and list(reference["case"]) == list(range(24))
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        table = run_study_chunked(STUDY, quick=True, chunk_size=5, executor=pool, progress=False)
+    pd.testing.assert_frame_equal(table, reference)
+
+
+def test_dask_local_cluster_gives_the_single_process_table(reference):
+    """``--dask local``: a LocalCluster of two worker processes, same table."""
+    distributed = pytest.importorskip("distributed")
+    with make_executor(dask="local") as executor:
+        assert isinstance(executor, distributed.cfexecutor.ClientExecutor)
+        assert len(executor._client.scheduler_info()["workers"]) == 2
+        table = run_study_chunked(STUDY, quick=True, chunk_size=4, executor=executor, progress=False)
+    pd.testing.assert_frame_equal(table, reference)
+
+
+def test_chunks_gathered_in_input_order_whatever_finishes_first():
+    chunks = chunked(list(range(17)), 3)
+
+    def slow_first(chunk, engine):
+        if chunk[0] == 0:
+            time.sleep(0.2)
+        return _square(chunk, engine)
+
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        got = run_chunks(slow_first, chunks, "control", executor=pool)
+    assert [row["x"] for rows in got for row in rows] == list(range(17))
+    assert got[0][0]["engine"] == "control"
+
+
+def test_chunk_files_atomic_and_resume_skips_finished(tmp_path):
+    chunks = chunked(list(range(10)), 4)
+    calls = []
+
+    def counted(chunk, engine):
+        calls.append(chunk[0])
+        return _square(chunk, engine)
+
+    first = run_chunks(counted, chunks, "batch", folder=tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["chunk-00000.pkl", "chunk-00001.pkl", "chunk-00002.pkl"]
+    # A stale file (other cases) and a torn temporary file are not taken as done.
+    save_chunk(tmp_path, 1, chunk_digest([99], "batch"), [{"x": 99}])
+    (tmp_path / ".chunk-00002.pkl.123.tmp").write_bytes(b"torn")
+    chunk_path(tmp_path, 2).write_bytes(b"not a pickle")
+    calls.clear()
+    second = run_chunks(counted, chunks, "batch", folder=tmp_path, resume=True)
+    assert calls == [4, 8]
+    assert second == first
+    assert load_chunk(tmp_path, 0, chunk_digest(chunks[0], "control")) is None
+    assert load_chunk(tmp_path, 0, chunk_digest(chunks[0], "batch")) == first[0]
+    calls.clear()
+    run_chunks(counted, chunks, "batch", folder=tmp_path, resume=True)
+    assert calls == []
+    with pytest.raises(ValueError, match="resume"):
+        run_chunks(counted, chunks, "batch", resume=True)
+    with pytest.raises(ValueError, match="engine"):
+        run_chunks(counted, chunks, "fast")
+
+
+def test_make_executor_options():
+    with make_executor(1) as ex:
+        assert ex is None
+    with make_executor(2) as ex:
+        assert isinstance(ex, ProcessPoolExecutor)
+    with pytest.raises(ValueError, match="workers"):
+        with make_executor(0):
+            pass
+
+
+def _sweep_command(out, *extra):
+    code = "import sys, tsm_analysis.studies.demo; from tsm_analysis.cli import main; sys.exit(main(sys.argv[1:]))"
+    return [
+        sys.executable,
+        "-c",
+        code,
+        "sweep",
+        "runner-demo",
+        "--quick",
+        "--out",
+        str(out),
+        "--chunk-size",
+        "1",
+        *extra,
+    ]
+
+
+def test_killed_sweep_resumes_to_the_uninterrupted_table(tmp_path, reference):
+    out = tmp_path / "sweep"
+    folder = chunk_folder(out, STUDY, quick=True)
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    proc = subprocess.Popen(_sweep_command(out), env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and proc.poll() is None:
+            if folder.is_dir() and len(list(folder.glob("chunk-*.pkl"))) >= 3:
+                break
+            time.sleep(0.005)
+        assert proc.poll() is None, "the sweep ended before it could be killed"
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait(timeout=30)
+    written = sorted(folder.glob("chunk-*.pkl"))
+    assert 3 <= len(written) < 24
+    assert not (out / "runner-demo.csv").exists()
+    stamps = {p.name: p.stat().st_mtime_ns for p in written}
+    done = subprocess.run(_sweep_command(out, "--resume"), env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert len(list(folder.glob("chunk-*.pkl"))) == 24
+    assert {p.name: p.stat().st_mtime_ns for p in written} == stamps
+    resumed = pd.read_csv(out / "runner-demo.csv")
+    reference.to_csv(tmp_path / "reference.csv", index=False)
+    pd.testing.assert_frame_equal(resumed, pd.read_csv(tmp_path / "reference.csv"))

@@ -1,0 +1,244 @@
+"""The compiled floor of the benchmark: the law as one numba loop (``bench`` extra).
+
+Not part of the toolkit: this is a benchmark *reference*, a hand-fused copy of
+the law for the benchmark's scenes (paper potential on walls, discs and the
+other robots as mobile discs; ``sign``, ``sat`` or ``tanh``; feed-forward;
+the hold law; zero command on contact), compiled per step, scenario and
+robot, recording the same signals per robot, in the same columns, as the batch engine. It shows
+how far the vectorised numpy engine is from compiled code; the simulations of
+the project never use it. ``tests/bench/test_compiled.py`` checks it against the
+batch engine (to rounding) when numba is installed.
+
+Importing this module raises ImportError without numba; ``tsm_analysis.bench``
+then skips the row.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from tsm_analysis.bench.timing import best_cpu_seconds
+from tsm_analysis.core.obstacles import CLEARANCE_FAR, V_FLOOR
+from tsm_analysis.core.polar import R_FLOOR
+from tsm_analysis.core.signals import RECORDED, offsets, width
+from tsm_analysis.core.tsm import MAX_BEARING_STEP
+from tsm_analysis.engines.batch import BatchLoop, prepare
+from tsm_analysis.scenario import Scenario
+
+_LAWS = {"sign": 0, "sat": 1, "tanh": 2}
+
+# Record columns of the batch engine's layout (the signal table's RECORDED group).
+_AT = {name: cols.start for name, cols in offsets(RECORDED).items()}
+_WIDTH = width(RECORDED)
+_P, _V, _A = _AT["p"], _AT["v"], _AT["a"]
+_R, _S1, _S2, _UR, _UT = _AT["r"], _AT["S1"], _AT["S2"], _AT["u_r"], _AT["u_theta"]
+_BR, _BT, _L, _GL, _GAP = _AT["beta_r"], _AT["beta_theta"], _AT["L"], _AT["grad_L"], _AT["clearance"]
+
+
+@numba.njit(cache=False)
+def _sw(s: float, law: int, phi: float) -> float:
+    if law == 0:
+        return 0.0 if s == 0.0 else math.copysign(1.0, s)
+    if law == 1:
+        return min(1.0, max(-1.0, s / phi))
+    return math.tanh(s / phi)
+
+
+@numba.njit(cache=False)
+def _kernel(
+    p0, v0, tp, tv, ta, wq, wn, wpw, wlam, dc, drad, dlam, mrad, mlam, others, K, phi, hold, gtol, law, mn, ff, h, steps
+):
+    N, R = p0.shape[0], p0.shape[1]
+    nw, nd, nm = wq.shape[2], dc.shape[2], others.shape[1]
+    p = p0.copy()
+    v = v0.copy()
+    rec = np.empty((steps, N, R, _WIDTH))
+    acc = np.empty((R, 2))
+    o = 0
+    for k in range(steps):
+        for i in range(N):
+            for j in range(R):
+                px, py, vx, vy = p[i, j, 0], p[i, j, 1], v[i, j, 0], v[i, j, 1]
+                dx, dy = px - tp[k, i, j, 0], py - tp[k, i, j, 1]
+                wx, wy = vx - tv[k, i, j, 0], vy - tv[k, i, j, 1]
+                r = math.sqrt(dx * dx + dy * dy)
+                erx, ery = (dx / r, dy / r) if r > 0.0 else (1.0, 0.0)
+                etx, ety = -ery, erx
+                rd = wx * erx + wy * ery
+                thd = (wx * etx + wy * ety) / max(r, R_FLOOR)
+                # L = |d|^2 / 2 + sum lam / V: gradient g, Hessian H, and g' = H v - t' + sum H_c c'.
+                gx, gy, hxx, hxy, hyy, L = dx, dy, 1.0, 0.0, 1.0, 0.5 * (dx * dx + dy * dy)
+                gdx, gdy = 0.0, 0.0
+                gap = CLEARANCE_FAR
+                for w in range(nw):
+                    nx, ny = wn[i, j, w, 0], wn[i, j, w, 1]
+                    s = (px - wq[i, j, w, 0]) * nx + (py - wq[i, j, w, 1]) * ny
+                    gap = min(gap, s)
+                    # |s| or s^2 selected, as the numpy path does (no power).
+                    sgn = 0.0 if s == 0.0 else math.copysign(1.0, s)
+                    if wpw[i, j, w] == 2.0:
+                        V, dV, d2 = s * s, 2.0 * s, 2.0
+                    else:
+                        V, dV, d2 = abs(s), sgn, 0.0
+                    gvx, gvy = dV * nx, dV * ny
+                    Vf = max(V, V_FLOOR)
+                    lam = wlam[i, j, w]
+                    c1, c2, c3 = lam / (Vf * Vf), 2.0 * lam / (Vf * Vf * Vf), lam * d2 / (Vf * Vf)
+                    L += lam / Vf
+                    gx -= c1 * gvx
+                    gy -= c1 * gvy
+                    hxx += c2 * gvx * gvx - c3 * nx * nx
+                    hxy += c2 * gvx * gvy - c3 * nx * ny
+                    hyy += c2 * gvy * gvy - c3 * ny * ny
+                for q in range(nd + nm):
+                    if q < nd:
+                        cx, cy, rad, lam = dc[i, j, q, 0], dc[i, j, q, 1], drad[i, j, q], dlam[i, j, q]
+                    else:
+                        o = others[j, q - nd]
+                        cx, cy, rad, lam = p[i, o, 0], p[i, o, 1], mrad[i, j, q - nd], mlam[i, j, q - nd]
+                    ex, ey = px - cx, py - cy
+                    rho = math.sqrt(ex * ex + ey * ey)
+                    rs = max(rho, V_FLOOR)
+                    ux, uy = ex / rs, ey / rs
+                    dist = rho - rad
+                    gap = min(gap, dist)
+                    Vf = max(dist, V_FLOOR)
+                    c1, c2, c3 = lam / (Vf * Vf), 2.0 * lam / (Vf * Vf * Vf), lam / (Vf * Vf * rs)
+                    L += lam / Vf
+                    gx -= c1 * ux
+                    gy -= c1 * uy
+                    txx = c2 * ux * ux - c3 * (1.0 - ux * ux)
+                    txy = c2 * ux * uy + c3 * ux * uy
+                    tyy = c2 * uy * uy - c3 * (1.0 - uy * uy)
+                    hxx += txx
+                    hxy += txy
+                    hyy += tyy
+                    if q >= nd:
+                        cvx, cvy = v[i, o, 0], v[i, o, 1]
+                        gdx -= txx * cvx + txy * cvy
+                        gdy -= txy * cvx + tyy * cvy
+                gdx += hxx * vx + hxy * vy - tv[k, i, j, 0]
+                gdy += hxy * vx + hyy * vy - tv[k, i, j, 1]
+                gn = math.sqrt(gx * gx + gy * gy)
+                inv = 1.0 / gn if gn > gtol[i] * r else 0.0
+                lx, ly = -gx * inv, -gy * inv
+                ldg = lx * gdx + ly * gdy
+                ldx, ldy = -(gdx - lx * ldg) * inv, -(gdy - ly * ldg) * inv
+                l_r, l_th = lx * erx + ly * ery, lx * etx + ly * ety
+                brd = -(ldx * erx + ldy * ery + thd * l_th) if inv > 0.0 else 0.0
+                btd = ldx * etx + ldy * ety - thd * l_r if inv > 0.0 else 0.0
+                br, bt = -l_r, l_th
+                rp = r**mn
+                s1, s2 = rd + br * rp, thd - bt
+                ur = -K[i] * _sw(s1, law, phi[i]) - brd * rp - br * mn * max(r, R_FLOOR) ** (mn - 1.0) * rd
+                ut = -K[i] * _sw(s2, law, phi[i]) + btd
+                fx, fy = (ta[k, i, j, 0], ta[k, i, j, 1]) if ff else (0.0, 0.0)
+                radial, tang = ur - r * thd * thd, r * ut + 2.0 * rd * thd
+                ax, ay = fx + radial * erx + tang * etx, fy + radial * ery + tang * ety
+                if r < hold[i] or abs(thd) * h > MAX_BEARING_STEP:
+                    c = max(abs(br), 1e-3) * max(r, hold[i]) ** (mn - 1.0)
+                    hx = -c * wx - K[i] * _sw(wx + c * dx, law, phi[i])
+                    hy = -c * wy - K[i] * _sw(wy + c * dy, law, phi[i])
+                    ax, ay = fx + hx, fy + hy
+                    ur, ut = hx * erx + hy * ery, 0.0
+                if not gap > 0.0:
+                    ax, ay = 0.0, 0.0
+                acc[j, 0], acc[j, 1] = ax, ay
+                out = rec[k, i, j]
+                out[_P], out[_P + 1], out[_V], out[_V + 1], out[_A], out[_A + 1] = px, py, vx, vy, ax, ay
+                out[_R], out[_S1], out[_S2], out[_UR], out[_UT] = r, s1, s2, ur, ut
+                out[_BR], out[_BT], out[_L], out[_GL], out[_GAP] = br, bt, L, gn, gap
+            if k + 1 < steps:
+                for j in range(R):
+                    p[i, j, 0] += h * v[i, j, 0] + 0.5 * h * h * acc[j, 0]
+                    p[i, j, 1] += h * v[i, j, 1] + 0.5 * h * h * acc[j, 1]
+                    v[i, j, 0] += h * acc[j, 0]
+                    v[i, j, 1] += h * acc[j, 1]
+    return rec
+
+
+def compiled_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
+    """Run the compiled loop on a prepared batch.
+
+    Parameters
+    ----------
+    loop : BatchLoop
+        From :func:`tsm_analysis.engines.batch.prepare`: paper potential, no
+        ``beta`` scaling, oracle targets.
+    steps : int, optional
+        Grid points (default all).
+
+    Returns
+    -------
+    ndarray
+        ``(T, N, R, S)``, laid out as :func:`tsm_analysis.engines.batch.advance`.
+    """
+    sc = loop.scenarios[0]
+    if sc.field.kind != "paper" or sc.field.b_scaling != "none" or loop.filters:
+        raise ValueError("loop: the compiled floor covers the paper potential, no b scaling, oracle targets")
+    n_t = len(loop.time) if steps is None else int(steps)
+    ob, g = loop.obstacles, loop.gains
+    N, R = loop.n_scenarios, loop.n_robots
+
+    def col(a: object) -> np.ndarray:
+        # One value per scene (the batch's gains repeat it for each robot).
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), (N, R))[:, 0])
+
+    def arr(a: np.ndarray, tail: tuple[int, ...]) -> np.ndarray:
+        return np.ascontiguousarray(np.broadcast_to(a, (N, R) + tail), dtype=float)
+
+    nw, nd, nm = ob.wall_points.shape[-2], ob.disc_centres.shape[-2], ob.n_mobile
+    return _kernel(
+        loop.position,
+        loop.velocity,
+        loop.target_position,
+        loop.target_velocity,
+        loop.target_acceleration,
+        arr(ob.wall_points, (nw, 2)),
+        arr(ob.wall_normals, (nw, 2)),
+        arr(ob.wall_power, (nw,)),
+        arr(ob.wall_lambda, (nw,)),
+        arr(ob.disc_centres, (nd, 2)),
+        arr(ob.disc_radii, (nd,)),
+        arr(ob.disc_lambda, (nd,)),
+        arr(ob.mobile_radii, (nm,)),
+        arr(ob.mobile_lambda, (nm,)),
+        np.ascontiguousarray(loop.others),
+        col(g.K),
+        col(g.phi),
+        col(g.hold_radius),
+        col(loop.field.grad_tolerance),
+        _LAWS[g.switching],
+        g.m / g.n,
+        bool(g.feedforward),
+        float(loop.h),
+        n_t,
+    )
+
+
+def compiled_rate(scenes: list[Scenario], steps: int, repeat: int = 1) -> float:
+    """Scenario-steps per CPU second of the compiled loop (compilation excluded).
+
+    Parameters
+    ----------
+    scenes : list of Scenario
+        Scenes of one shape with at least `steps` grid points.
+    steps : int
+        Grid points to run.
+    repeat : int
+        Timed runs; the fastest counts.
+
+    Returns
+    -------
+    float
+        ``len(scenes) * steps / seconds``.
+    """
+    loop = prepare(scenes)
+    compiled_advance(prepare(scenes[:1]), 2)  # compile
+    return len(scenes) * steps / best_cpu_seconds(lambda: compiled_advance(loop, steps), repeat)
+
+
+__all__ = ["compiled_advance", "compiled_rate"]

@@ -1,0 +1,526 @@
+"""The batch engine: many sampled-data closed loops advanced together.
+
+python-control steps one scenario at a time through Python; this engine
+advances ``N`` scenarios of the same *shape* at once, with a leading batch
+axis on every array: positions and velocities are ``(N, R, 2)`` for ``R``
+robots, obstacle arrays ``(N, R, ...)`` (each robot sees its own
+configuration-space obstacles). Each step calls the very functions the
+python-control blocks call, so there is one control law in the project:
+
+* :func:`tsm_analysis.core.tsm.tsm_controller` on the stacked states, with a
+  stacked :class:`~tsm_analysis.core.obstacles.Obstacles`, the same direction
+  field classes and :class:`~tsm_analysis.core.tsm.TSMGains` whose ``K`` and
+  ``phi`` are arrays where scenarios differ;
+* :func:`tsm_analysis.core.plant.zoh_step` for the plant.
+
+Each scene is first turned into a :class:`~tsm_analysis.scenario.plan.Plan`
+by the same builder the python-control engine uses; the batch stacks the
+plans (obstacle arrays, field parameters, gains, filters) along the batch axis.
+
+The discrete semantics are python-control's (``input_output_response`` on a
+``dt = h`` loop): at step ``k`` the controller sees the plant state ``x_k`` and
+the target at ``t_k = k h``; ``x_{k+1} = zoh_step(x_k, a_k)``; signals are
+recorded at every grid point, the last one included. Target motions are
+evaluated on the whole time grid before stepping (vectorised over time, one
+call per robot), so a step has no Python loop over scenarios or robots.
+
+Scenarios are grouped by :func:`shape_key` (robot, wall and disc counts,
+field kind and ``beta`` scaling, each robot's estimator kind, ``h``, the
+number of steps, and the gains other than ``K``, ``phi`` and the hold radius:
+``m``, ``n``, switching law, feed-forward); everything else (initial states,
+targets, geometry, radii, ``lambda``, wall distance, ``K``, ``phi``, hold
+radius, ``beta_r``, gradient tolerance, scaling distance, filter noise,
+seeds, drop-outs, line of sight) varies freely inside a group. Results come back as
+:class:`~tsm_analysis.results.SimulationResult`, whose metrics are computed by
+the same code as for :func:`tsm_analysis.simulate`. A scene of another mode
+(``continuous``) is simulated by its own engine, python-control's.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from tsm_analysis.core.direction import DirectionField
+from tsm_analysis.core.obstacles import Obstacles
+from tsm_analysis.core.plant import zoh_step
+from tsm_analysis.core.signals import PLANT, RECORDED, robot_signal_labels, width
+from tsm_analysis.core.tsm import TSMGains, tsm_controller
+from tsm_analysis.engines.batch_filters import (
+    ESTIMATOR_SIGNALS,
+    FilterBank,
+    filter_banks,
+    filter_sample,
+    initial_filter_state,
+    measurement,
+)
+from tsm_analysis.results import SimulationResult
+from tsm_analysis.scenario import Scenario
+from tsm_analysis.scenario.plan import Plan, build_plan, controller_gains, n_steps
+
+#: Columns :func:`advance` records per robot: the signal table's plant and
+#: controller groups (the target's motion, known before stepping, is joined
+#: in by :func:`results_from_record`).
+RECORDED_PER_ROBOT = width(RECORDED)
+
+#: Most scenarios per block: a larger group is advanced block by block
+#: (beyond about this many a step costs no less per scene).
+MAX_BLOCK = 4096
+
+#: Bytes one block's record may take: long horizons get smaller blocks, so
+#: a group of many long scenes does not allocate its whole record at once.
+RECORD_BUDGET = 512 * 2**20
+
+#: TSMGains fields that may differ inside a batch (passed as (N, R) arrays);
+#: all other fields of the plan's gains are part of :func:`shape_key`.
+COLUMN_GAINS = ("K", "phi", "hold_radius")
+
+#: Field parameters that may differ inside a batch, stacked as (N, R) arrays.
+COLUMN_FIELD = ("beta_r", "grad_tolerance", "scaling_distance")
+
+_OBSTACLE_FIELDS = (
+    "wall_points",
+    "wall_normals",
+    "wall_power",
+    "disc_centres",
+    "disc_radii",
+    "mobile_radii",
+    "wall_lambda",
+    "disc_lambda",
+    "mobile_lambda",
+)
+
+
+def shape_key(scenario: Scenario) -> tuple:
+    """What scenarios must share to be advanced together.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A sampled-mode scene.
+
+    Returns
+    -------
+    tuple
+        ``(robots, walls, discs, field kind, b scaling, h, steps, estimator
+        kind of each robot, and every gain of
+        :func:`~tsm_analysis.scenario.plan.controller_gains` but those in
+        COLUMN_GAINS: m, n, switching, feed-forward, sample time)``.
+
+    Notes
+    -----
+    ``m`` and ``n`` stay scalars, because numpy evaluates a power with a
+    Python-float exponent as the controller block does only when the exponent
+    is the same Python float; the equivalence with python-control is
+    bit-level.
+    """
+    f, s = scenario.field, scenario.simulation
+    gains = controller_gains(scenario)
+    return (
+        len(scenario.robots),
+        len(scenario.walls),
+        len(scenario.discs),
+        f.kind,
+        f.b_scaling,
+        s.h,
+        n_steps(scenario),
+        tuple(rob.estimator.kind for rob in scenario.robots),
+        tuple(
+            (item.name, getattr(gains, item.name))
+            for item in dataclasses.fields(gains)
+            if item.name not in COLUMN_GAINS
+        ),
+    )
+
+
+def batchable(scenario: Scenario) -> bool:
+    """Whether the batch engine steps this scenario itself.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A scene.
+
+    Returns
+    -------
+    bool
+        True for sampled mode (with or without Kalman filters); the other
+        modes run on their own engine.
+    """
+    return scenario.simulation.mode == "sampled"
+
+
+def group_by_shape(scenarios: Sequence[Scenario]) -> dict[tuple, list[int]]:
+    """Indices of the scenarios of each shape, in first-seen order.
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario
+        Sampled-mode scenes.
+
+    Returns
+    -------
+    dict
+        :func:`shape_key` -> list of indices into `scenarios`.
+    """
+    groups: dict[tuple, list[int]] = {}
+    for i, sc in enumerate(scenarios):
+        groups.setdefault(shape_key(sc), []).append(i)
+    return groups
+
+
+@dataclass(frozen=True)
+class BatchLoop:
+    """``N`` closed loops of one shape, stacked and ready to step.
+
+    Attributes
+    ----------
+    scenarios : tuple of Scenario
+        The scenes, in batch order.
+    time : ndarray
+        The common time grid, ``(T,)``.
+    h : float
+        Sample time.
+    position, velocity : ndarray
+        Initial robot states, ``(N, R, 2)``.
+    target_position, target_velocity, target_acceleration : ndarray
+        Every target's motion on the grid, ``(T, N, R, 2)``.
+    others : ndarray
+        ``others[i]`` lists the robots that are robot ``i``'s mobile obstacles,
+        ``(R, R - 1)`` integer indices.
+    obstacles : Obstacles
+        Stacked obstacles, every array with leading axes ``(N, R)``.
+    field : DirectionField
+        The direction field on the stacked obstacles.
+    gains : TSMGains
+        Gains; ``K``, ``phi`` and ``hold_radius`` are ``(N, R)`` arrays (each
+        scene's value repeated for its robots).
+    filters : tuple of FilterBank
+        The Kalman filters, one bank per model (empty: oracle targets).
+    """
+
+    scenarios: tuple[Scenario, ...]
+    time: np.ndarray
+    h: float
+    position: np.ndarray
+    velocity: np.ndarray
+    target_position: np.ndarray
+    target_velocity: np.ndarray
+    target_acceleration: np.ndarray
+    others: np.ndarray
+    obstacles: Obstacles
+    field: DirectionField
+    gains: TSMGains
+    filters: tuple[FilterBank, ...] = ()
+
+    @property
+    def n_scenarios(self) -> int:
+        """Batch size ``N``."""
+        return int(self.position.shape[0])
+
+    @property
+    def n_robots(self) -> int:
+        """Robots per scenario ``R``."""
+        return int(self.position.shape[1])
+
+
+def _per_robot(scenarios: Sequence[Scenario], values: list[float]) -> np.ndarray:
+    # One value per scene, repeated for each of its robots: (N, R), contiguous.
+    # An (N, 1) column would broadcast over the robot axis inside every
+    # product it enters, which costs numpy three times an equal-shape product.
+    n_robots = len(scenarios[0].robots)
+    return np.repeat(np.asarray(values, dtype=float).reshape(-1, 1), n_robots, axis=1)
+
+
+def stack_obstacles(plans: Sequence[Plan]) -> Obstacles:
+    """Stack what every robot of every plan sees into one Obstacles.
+
+    Parameters
+    ----------
+    plans : sequence of Plan
+        Plans of one shape (:func:`shape_key`).
+
+    Returns
+    -------
+    Obstacles
+        Each robot's obstacle arrays stacked to leading axes ``(N, R)``: e.g.
+        ``wall_points`` ``(N, R, nw, 2)``.
+    """
+    return Obstacles(
+        **{
+            name: np.stack([np.stack([getattr(rob.obstacles, name) for rob in pl.robots]) for pl in plans])
+            for name in _OBSTACLE_FIELDS
+        }
+    )
+
+
+def _stacked_field(plans: Sequence[Plan], obstacles: Obstacles) -> DirectionField:
+    # The plans' own field parameters, the numeric ones as (N, R) arrays, built
+    # by the same FieldParameters.build on the stacked obstacles.
+    scenes = [pl.scenario for pl in plans]
+    columns = {name: _per_robot(scenes, [getattr(pl.field, name) for pl in plans]) for name in COLUMN_FIELD}
+    return dataclasses.replace(plans[0].field, **columns).build(obstacles)
+
+
+def _gains(plans: Sequence[Plan]) -> TSMGains:
+    # The first plan's gains with those that may vary as (N, R) arrays; every
+    # other field is part of the shape key, so equal in the group.
+    scenes = [pl.scenario for pl in plans]
+    columns = {name: _per_robot(scenes, [getattr(pl.gains, name) for pl in plans]) for name in COLUMN_GAINS}
+    return dataclasses.replace(plans[0].gains, **columns)
+
+
+def _target_motion(plans: Sequence[Plan], time: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # One vectorised call per robot over the whole grid: (T, 2) each.
+    states = [[rob.target(time) for rob in pl.robots] for pl in plans]
+    stacked = [np.stack([np.stack([st[part] for st in row], axis=1) for row in states], axis=1) for part in range(3)]
+    return stacked[0], stacked[1], stacked[2]
+
+
+def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
+    """Stack scenarios of one shape into a :class:`BatchLoop`.
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario
+        At least one sampled-mode scene, all with the same :func:`shape_key`.
+
+    Returns
+    -------
+    BatchLoop
+        Initial states, target motions on the grid, obstacles, field, gains.
+
+    Raises
+    ------
+    ValueError
+        If `scenarios` is empty, not all sampled, or of different shapes.
+    """
+    scenarios = tuple(scenarios)
+    if not scenarios:
+        raise ValueError("scenarios: expected at least one scenario")
+    if not all(batchable(sc) for sc in scenarios):
+        raise ValueError("scenarios: the batch engine steps sampled-mode scenarios only")
+    key = shape_key(scenarios[0])
+    for i, sc in enumerate(scenarios):
+        if shape_key(sc) != key:
+            raise ValueError(f"scenarios[{i}]: shape {shape_key(sc)} differs from {key}; see group_by_shape")
+    n_robots = key[0]
+    plans = [build_plan(sc) for sc in scenarios]
+    time = plans[0].time
+    obstacles = stack_obstacles(plans)
+    tp, tv, ta = _target_motion(plans, time)
+    others = np.array([pl_rob.others for pl_rob in plans[0].robots], dtype=int).reshape(n_robots, n_robots - 1)
+    return BatchLoop(
+        scenarios=scenarios,
+        time=time,
+        h=plans[0].h,
+        position=np.array([[rob.position for rob in pl.robots] for pl in plans], dtype=float),
+        velocity=np.array([[rob.velocity for rob in pl.robots] for pl in plans], dtype=float),
+        target_position=tp,
+        target_velocity=tv,
+        target_acceleration=ta,
+        others=others,
+        obstacles=obstacles,
+        field=_stacked_field(plans, obstacles),
+        gains=_gains(plans),
+        filters=filter_banks(plans, time),
+    )
+
+
+def _recorded(p: np.ndarray, v: np.ndarray, out) -> list[np.ndarray]:
+    # The components of the RECORDED signals, in table order.
+    values = {"position": p, "velocity": v}
+    parts = []
+    for s in RECORDED:
+        x = values[s.attribute] if s.group == "plant" else getattr(out, s.attribute)
+        parts += [x] if s.width == 1 else [x[..., i] for i in range(s.width)]
+    return parts
+
+
+def _record_width(filtered: bool) -> int:
+    # Recorded columns of a robot (or of every robot, with a filter in the batch).
+    return RECORDED_PER_ROBOT + (ESTIMATOR_SIGNALS if filtered else 0)
+
+
+def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
+    """Step every closed loop of the batch over the grid and record its signals.
+
+    At grid point ``k``: the sensors read and the filters give their estimate
+    (robots with a Kalman filter), ``out = tsm_controller(x_k, target_k,
+    others_k)``, record, the filters update; then
+    ``x_{k+1} = zoh_step(x_k, out.acceleration, h)`` (not after the last
+    point), exactly as python-control's discrete simulation does.
+
+    Parameters
+    ----------
+    loop : BatchLoop
+        From :func:`prepare`.
+    steps : int, optional
+        Record only the first `steps` grid points (benchmarks); default all.
+
+    Returns
+    -------
+    ndarray
+        ``(T, N, R, S)``: per robot p, v, the command a and the diagnostics,
+        in ``robot_signal_labels`` order without the target's motion
+        (``S = RECORDED_PER_ROBOT``); with filters in the batch ``S`` adds
+        ``ESTIMATOR_SIGNALS`` columns, filled for the filtered robots.
+    """
+    n_t = len(loop.time) if steps is None else int(steps)
+    if not 1 <= n_t <= len(loop.time):
+        raise ValueError(f"steps: expected 1..{len(loop.time)}, got {steps}")
+    N, R = loop.n_scenarios, loop.n_robots
+    width = _record_width(bool(loop.filters))
+    rec = np.zeros((n_t, N, R, width)) if loop.filters else np.empty((n_t, N, R, width))
+    p, v = loop.position, loop.velocity
+    others = loop.others
+    stage = np.empty((RECORDED_PER_ROBOT, N, R))
+    states = [initial_filter_state(bank) for bank in loop.filters]
+    for k in range(n_t):
+        tp, tv, ta = loop.target_position[k], loop.target_velocity[k], loop.target_acceleration[k]
+        if loop.filters:
+            tp, tv, ta = tp.copy(), tv.copy(), ta.copy()
+            # One pass per filter model (at most two), each over all its robots.
+            for b, bank in enumerate(loop.filters):
+                z, valid = measurement(bank, k, p, loop.target_position[k])
+                est, states[b] = filter_sample(bank, states[b], z, valid)
+                tp[:, bank.robots], tv[:, bank.robots], ta[:, bank.robots] = (
+                    est.position,
+                    est.velocity,
+                    est.acceleration,
+                )
+                rec[k][:, bank.robots, RECORDED_PER_ROBOT:] = est.signals
+        # np.take: the same (N, R, R - 1, 2) copy as p[:, others], at a quarter of the cost.
+        centres, centre_velocities = np.take(p, others, axis=1), np.take(v, others, axis=1)
+        out = tsm_controller(p, v, tp, tv, ta, centres, centre_velocities, loop.field, loop.obstacles, loop.gains)
+        # Signal-major staging, then one transposing copy: writing each signal
+        # straight into its strided column of the record costs twice as much.
+        column = 0
+        for signal in _recorded(p, v, out):
+            stage[column] = signal
+            column += 1
+        rec[k, :, :, :RECORDED_PER_ROBOT] = stage.transpose(1, 2, 0)
+        if k + 1 < n_t:
+            p, v = zoh_step(p, v, out.acceleration, loop.h)
+    return rec
+
+
+def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResult]:
+    """Wrap recorded signals as one :class:`SimulationResult` per scenario.
+
+    Parameters
+    ----------
+    loop : BatchLoop
+        The batch that produced `rec`.
+    rec : ndarray
+        From :func:`advance`.
+
+    Returns
+    -------
+    list of SimulationResult
+        In batch order, with metrics.
+    """
+    n_t = rec.shape[0]
+    first = loop.scenarios[0]
+    widths = [_record_width(rob.estimator.is_filter) for rob in first.robots]
+    motion = (loop.target_position[:n_t], loop.target_velocity[:n_t], loop.target_acceleration[:n_t])
+    results = []
+    plant = width(PLANT)
+    for i, sc in enumerate(loop.scenarios):
+        # Per robot, in the signal table's order: plant, target, controller (and filter).
+        parts = [
+            part
+            for j, w in enumerate(widths)
+            for part in (rec[:, i, j, :plant], *(m[:, i, j] for m in motion), rec[:, i, j, plant:w])
+        ]
+        outputs = np.concatenate(parts, axis=1).T
+        labels = [
+            label for rob in sc.robots for label in robot_signal_labels(rob.name, estimator=rob.estimator.is_filter)
+        ]
+        results.append(SimulationResult(sc, loop.time[:n_t], np.ascontiguousarray(outputs), labels))
+    return results
+
+
+def block_size(scenario: Scenario) -> int:
+    """Scenarios of this one's shape that are advanced together.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A sampled-mode scene (its group shares the grid and robot count).
+
+    Returns
+    -------
+    int
+        :data:`MAX_BLOCK`, or fewer where one block's record would exceed
+        :data:`RECORD_BUDGET` (``T x block x R x S`` doubles); at least 1.
+    """
+    width = _record_width(any(rob.estimator.is_filter for rob in scenario.robots))
+    per_scene = (n_steps(scenario) + 1) * len(scenario.robots) * width * 8
+    return int(max(1, min(MAX_BLOCK, RECORD_BUDGET // per_scene)))
+
+
+def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
+    """Simulate many scenarios, advancing those of one shape together.
+
+    Parameters
+    ----------
+    scenarios : sequence of Scenario
+        Any scenes. Those :func:`batchable` are grouped by :func:`shape_key`
+        and each group is advanced as one batch (in blocks of
+        :func:`block_size`); a scene of another mode runs on that mode's
+        engine (``continuous``: :func:`tsm_analysis.simulate`).
+
+    Returns
+    -------
+    list of SimulationResult
+        One per scenario, in input order; signals and metrics equal those
+        of :func:`tsm_analysis.simulate`.
+
+    Raises
+    ------
+    ValueError
+        If an item is not a :class:`~tsm_analysis.scenario.Scenario`.
+    """
+    scenarios = list(scenarios)
+    for i, sc in enumerate(scenarios):
+        if not isinstance(sc, Scenario):
+            raise ValueError(f"scenarios[{i}]: expected a Scenario, got {type(sc).__name__}")
+    results: list[SimulationResult | None] = [None] * len(scenarios)
+    sampled = [i for i, sc in enumerate(scenarios) if batchable(sc)]
+    for i, sc in enumerate(scenarios):
+        if not batchable(sc):
+            from tsm_analysis.engines.control import simulate  # python-control: only when needed
+
+            results[i] = simulate(sc)
+    for indices in group_by_shape([scenarios[i] for i in sampled]).values():
+        members = [sampled[j] for j in indices]
+        size = block_size(scenarios[members[0]])
+        for start in range(0, len(members), size):
+            block = members[start : start + size]
+            loop = prepare([scenarios[i] for i in block])
+            for i, res in zip(block, results_from_record(loop, advance(loop)), strict=True):
+                results[i] = res
+    return results  # type: ignore[return-value]
+
+
+__all__ = [
+    "COLUMN_FIELD",
+    "COLUMN_GAINS",
+    "MAX_BLOCK",
+    "RECORDED_PER_ROBOT",
+    "RECORD_BUDGET",
+    "BatchLoop",
+    "advance",
+    "batchable",
+    "block_size",
+    "group_by_shape",
+    "prepare",
+    "results_from_record",
+    "shape_key",
+    "simulate_batch",
+    "stack_obstacles",
+]

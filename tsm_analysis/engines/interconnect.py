@@ -1,0 +1,203 @@
+"""The closed loop of a scenario as one python-control interconnect.
+
+For robot ``i`` (1-based) with name ``R``: the plant ``R`` (a point mass),
+the target generator ``target{i}`` and the controller ``ctrl{i}``, wired by
+signal name::
+
+    ctrl{i}.p, ctrl{i}.v        <- R.p, R.v
+    ctrl{i}.tp, .tv, .ta        <- target{i}.p, .v, .a
+    ctrl{i}.obs{k}_p, _v        <- (k-th other robot).p, .v
+    R.a                         <- ctrl{i}.a
+
+A robot with a Kalman filter gets a sensor ``measurement{i}`` and a filter
+``estimator{i}`` between its target and its controller::
+
+    measurement{i}.tp  <- target{i}.p            (true position)
+    measurement{i}.p   <- R.p                    (observer, line of sight only)
+    estimator{i}.z, .valid <- measurement{i}.z, .valid
+    ctrl{i}.tp, .tv, .ta   <- estimator{i}.p, .v, .a
+
+Mobile obstacles (the other robots) stay known exactly. The outputs are the
+signal table's (:mod:`tsm_analysis.core.signals`), robot by robot.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import control as ct
+import numpy as np
+
+from tsm_analysis.blocks.controller import tsm_controller_block
+from tsm_analysis.blocks.estimator import estimator_initial_state, estimator_states, kalman_estimator
+from tsm_analysis.blocks.measurement import measurement_block
+from tsm_analysis.blocks.plant import point_mass
+from tsm_analysis.blocks.targets import target_generator
+from tsm_analysis.core.direction import DirectionField
+from tsm_analysis.core.signals import robot_signal_labels, robot_signals
+from tsm_analysis.scenario import Scenario
+from tsm_analysis.scenario.plan import Plan, build_plan
+
+
+def time_base(scenario: Scenario) -> float:
+    """The loop's ``dt``: the sample time ``h`` (sampled) or 0 (continuous).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    float
+        ``dt`` for every block.
+    """
+    return scenario.simulation.h if scenario.simulation.mode == "sampled" else 0.0
+
+
+def block_names(plan: Plan, index: int) -> dict[str, str]:
+    """The names of robot `index`'s blocks in the closed loop, by signal group.
+
+    Parameters
+    ----------
+    plan : Plan
+        The scene's plan.
+    index : int
+        Robot index (0-based; blocks are numbered ``index + 1``).
+
+    Returns
+    -------
+    dict
+        ``plant``, ``target``, ``controller``, ``sensor``, ``estimator`` -> block name.
+    """
+    k = index + 1
+    return {
+        "plant": plan.robots[index].name,
+        "target": f"target{k}",
+        "controller": f"ctrl{k}",
+        "sensor": f"measurement{k}",
+        "estimator": f"estimator{k}",
+    }
+
+
+def _estimator_blocks(plan: Plan, index: int, names: dict[str, str], dt: float) -> tuple[list, list]:
+    est = plan.robots[index].estimator
+    meas, kf = names["sensor"], names["estimator"]
+    sensor = measurement_block(
+        est.std,
+        est.seed,
+        plan.h,
+        plan.n_steps,
+        est.windows,
+        est.los_centres if est.line_of_sight else None,
+        est.los_radii if est.line_of_sight else None,
+        name=meas,
+    )
+    filt = kalman_estimator(est.kind, plan.h, est.process_noise, est.std, est.P0, name=kf)
+    connections = [
+        [f"{meas}.tp", f"{names['target']}.p"],
+        [f"{kf}.z", f"{meas}.z"],
+        [f"{kf}.valid", f"{meas}.valid"],
+    ]
+    if est.line_of_sight:
+        connections.append([f"{meas}.p", f"{names['plant']}.p"])
+    return [sensor, filt], connections
+
+
+def closed_loop(scenario: Scenario, fields: Mapping[str, DirectionField] | None = None) -> ct.InterconnectedSystem:
+    """Build the closed loop of every robot, target, controller and filter.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene (see the module docstring for the blocks and wiring).
+    fields : mapping of str to DirectionField, optional
+        A direction field of your own for some robots, by robot name (for
+        example :class:`~tsm_analysis.core.direction.SteepestDescent` on your
+        own :class:`~tsm_analysis.core.potential.Potential`); the others use
+        the scenario's ``field``. The controller is unchanged.
+
+    Returns
+    -------
+    control.InterconnectedSystem
+        No external inputs; outputs labelled as
+        :func:`~tsm_analysis.core.signals.robot_signal_labels` gives, robot by robot.
+    """
+    fields = dict(fields or {})
+    unknown = set(fields) - set(scenario.robot_names)
+    if unknown:
+        raise ValueError(f"fields: no robot named {sorted(unknown)}; robots are {scenario.robot_names}")
+    plan = build_plan(scenario)
+    dt = time_base(scenario)
+    systems, connections, outlist, outputs = [], [], [], []
+    for i, rob in enumerate(plan.robots):
+        names = block_names(plan, i)
+        plant, ctrl = names["plant"], names["controller"]
+        field = fields.get(rob.name) or rob.field
+        systems += [
+            point_mass(plant, dt),
+            target_generator(rob.target, names["target"], dt),
+            tsm_controller_block(field, rob.obstacles, plan.gains, ctrl, dt),
+        ]
+        source = names["target"]
+        if rob.estimator is not None:
+            blocks, wires = _estimator_blocks(plan, i, names, dt)
+            systems += blocks
+            connections += wires
+            source = names["estimator"]
+        connections += [
+            [f"{plant}.a", f"{ctrl}.a"],
+            [f"{ctrl}.p", f"{plant}.p"],
+            [f"{ctrl}.v", f"{plant}.v"],
+            [f"{ctrl}.tp", f"{source}.p"],
+            [f"{ctrl}.tv", f"{source}.v"],
+            [f"{ctrl}.ta", f"{source}.a"],
+        ]
+        for j, other in enumerate(rob.others, start=1):
+            name = plan.robots[other].name
+            connections += [[f"{ctrl}.obs{j}_p", f"{name}.p"], [f"{ctrl}.obs{j}_v", f"{name}.v"]]
+        filtered = rob.estimator is not None
+        outlist += [f"{names[s.group]}.{s.port}" for s in robot_signals(filtered)]
+        outputs += robot_signal_labels(rob.name, estimator=filtered)
+    return ct.interconnect(
+        systems,
+        connections=connections,
+        inplist=[],
+        outlist=outlist,
+        outputs=outputs,
+        dt=dt,
+        name=f"closed_loop_{scenario.name}".replace("-", "_").replace(".", "_"),
+    )
+
+
+def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.ndarray:
+    """The closed loop's initial state vector, placed by state name.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene (robot positions and velocities, filters).
+    system : control.InterconnectedSystem
+        From :func:`closed_loop`.
+
+    Returns
+    -------
+    ndarray
+        ``X0`` in the order of ``system.state_labels``: each robot's state,
+        and each filter at zero mean, ``P0`` and not yet initialised.
+    """
+    plan = build_plan(scenario)
+    values: dict[str, float] = {}
+    for i, rob in enumerate(plan.robots):
+        for k in (0, 1):
+            values[f"{rob.name}_p[{k}]"] = rob.position[k]
+            values[f"{rob.name}_v[{k}]"] = rob.velocity[k]
+        if rob.estimator is not None:
+            kf = block_names(plan, i)["estimator"]
+            x0 = estimator_initial_state(rob.estimator.kind, rob.estimator.P0)
+            states = estimator_states(rob.estimator.kind)
+            values.update({f"{kf}_{s}": float(v) for s, v in zip(states, x0, strict=True)})
+    return np.array([values[label] for label in system.state_labels], dtype=float)
+
+
+__all__ = ["block_names", "closed_loop", "initial_state", "time_base"]

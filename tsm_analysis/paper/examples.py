@@ -1,0 +1,167 @@
+"""The paper's section 7 examples as scenes: modes, the examples, the extra runs.
+
+The three examples are the built-in scenarios ``paper-7.1``, ``paper-7.2``,
+``paper-7.3`` (assumption set A, each unstated value commented in its TOML
+file); :func:`example_scenario` sets the potential and the mode's step size
+and horizon. :func:`gain_scenarios` and :func:`flaw_scenarios` are the
+extra runs behind the 7.1 gain remark and the flaw figures.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from tsm_analysis.paper.claims import EXAMPLES, POTENTIAL_KINDS
+from tsm_analysis.scenario import Scenario, load_scenario
+from tsm_analysis.scenario.edit import scale_lengths, with_settings
+
+
+@dataclass(frozen=True)
+class Mode:
+    """Settings of one reproduction mode.
+
+    Parameters
+    ----------
+    name : str
+        ``full`` or ``quick``.
+    h : float or None
+        Step size (None: the scenario's own).
+    horizon : float or None
+        Simulated time (None: the scenario's own).
+    gains : tuple of float
+        Values of K for the 7.1 gain remark.
+    speeds : tuple of float
+        Multiples of the paper's 7.1 initial velocities tried at each K.
+    gain_horizon : float
+        Horizon of those runs (collisions come early).
+    steps : tuple of float
+        Step sizes of the sampling-flaw study.
+    """
+
+    name: str
+    h: float | None
+    horizon: float | None
+    gains: tuple[float, ...]
+    speeds: tuple[float, ...]
+    gain_horizon: float
+    steps: tuple[float, ...]
+
+    @property
+    def assumptions(self) -> str:
+        """Label of the assumption set in the claims table."""
+        return "A" if self.h is None else f"A, h={self.h:g}, {self.horizon:g} s"
+
+
+FULL = Mode("full", None, None, (1.0, 2.0, 4.0), (1.0, 1.5, 2.0, 3.0), 4.0, (5e-4, 1e-3, 2e-3, 4e-3))
+QUICK = Mode("quick", 2e-3, 8.0, (1.0, 4.0), (1.0, 2.0, 3.0), 3.0, (1e-3, 2e-3, 4e-3))
+
+
+def example_scenario(example: str, potential: str, mode: Mode = FULL) -> Scenario:
+    """The built-in scenario of a paper example with one potential, in a mode.
+
+    Parameters
+    ----------
+    example : {'7.1', '7.2', '7.3'}
+        Paper section.
+    potential : {'paper', 'corrected'}
+        Which potential.
+    mode : Mode
+        Full or quick settings.
+
+    Returns
+    -------
+    Scenario
+        The scene.
+    """
+    if example not in EXAMPLES:
+        raise ValueError(f"example: expected one of {EXAMPLES}, got {example!r}")
+    if potential not in POTENTIAL_KINDS:
+        raise ValueError(f"potential: expected one of {POTENTIAL_KINDS}, got {potential!r}")
+    sc = load_scenario(f"paper-{example}")
+    changes: dict = {"kind": potential}
+    if mode.h is not None:
+        changes["h"] = mode.h
+    if mode.horizon is not None:
+        changes["horizon"] = mode.horizon
+    return with_settings(sc, **changes)
+
+
+def gain_scenarios(mode: Mode) -> list[tuple[str, float, float, Scenario]]:
+    """7.1 at each K and each multiple of the paper's initial velocities.
+
+    Parameters
+    ----------
+    mode : Mode
+        Gains, speeds and horizon.
+
+    Returns
+    -------
+    list of tuple
+        ``(potential, K, speed multiple, scenario)``.
+    """
+    cases = []
+    for pot in POTENTIAL_KINDS:
+        base = example_scenario("7.1", pot, mode)
+        for K in mode.gains:
+            for v in mode.speeds:
+                robots = tuple(
+                    dataclasses.replace(r, velocity=(v * r.velocity[0], v * r.velocity[1])) for r in base.robots
+                )
+                sc = with_settings(base.replace(robots=robots), K=K, horizon=mode.gain_horizon)
+                cases.append((pot, K, v, sc))
+    return cases
+
+
+#: Target angular speed of the feed-forward flaw runs (rad/s): the targets'
+#: acceleration 2.0 * 0.6^2 = 0.72 stays below K = 1, yet a_t . e_th / r exceeds
+#: K once r < 0.72.
+FAST_TARGET_OMEGA = 0.6
+
+
+def flaw_scenarios(mode: Mode) -> dict[str, Scenario]:
+    """The extra runs behind the flaw figures (the paper's unnamed flaws, docs/method.md section 6).
+
+    Parameters
+    ----------
+    mode : Mode
+        Full or quick settings.
+
+    Returns
+    -------
+    dict
+        Name -> scenario: ``hold-tiny`` (7.2 corrected, hold radius 1e-6:
+        the polar law down to r ~ 0), ``feedforward-fast`` and
+        ``no-feedforward-fast`` (7.1 corrected with targets at
+        :data:`FAST_TARGET_OMEGA`, with and without the target's acceleration
+        fed forward), ``unit-0.5``, ``unit-2``
+        (7.2 paper in other length units) and ``h-<value>`` (7.1 paper at
+        each step size of the mode).
+    """
+    fast = example_scenario("7.1", "corrected", mode)
+    fast = fast.replace(
+        robots=tuple(
+            dataclasses.replace(r, target=dataclasses.replace(r.target, omega=FAST_TARGET_OMEGA)) for r in fast.robots
+        )
+    )
+    out = {
+        "hold-tiny": with_settings(example_scenario("7.2", "corrected", mode), hold_radius=1e-6),
+        "feedforward-fast": fast,
+        "no-feedforward-fast": with_settings(fast, feedforward=False),
+    }
+    for s in (0.5, 2.0):
+        out[f"unit-{s:g}"] = scale_lengths(example_scenario("7.2", "paper", mode), s)
+    for h in mode.steps:
+        out[f"h-{h:g}"] = with_settings(example_scenario("7.1", "paper", mode), h=h)
+    return out
+
+
+__all__ = [
+    "FAST_TARGET_OMEGA",
+    "FULL",
+    "QUICK",
+    "Mode",
+    "example_scenario",
+    "flaw_scenarios",
+    "gain_scenarios",
+]

@@ -1,0 +1,365 @@
+"""Reproduce the paper's section 7: runs, figures, claims table, per-run data.
+
+``tsm-analysis reproduce [--out DIR] [--quick] [--animate]`` runs the three
+built-in scenarios ``paper-7.1``, ``paper-7.2``, ``paper-7.3`` with the
+paper's potential and again with the corrected one, plus the small extra runs
+behind the 7.1 gain remark and the flaw figures, and writes to DIR:
+
+* ``figure2-*``, ``figure3-*``, ``figure4-*`` .. ``figure6-*``: the paper's
+  figures (PNG and PDF) for each potential; ``controls-*``: a control plot
+  per example and potential; ``flaw-*``: one figure per flaw the paper does not name;
+* ``claims.md``, ``claims.json``: the claims table (:mod:`tsm_analysis.paper.claims`);
+* ``runs/<example>-<potential>-metrics.csv`` and ``-timeseries.csv.gz``;
+* ``animation-paper-7.3.gif`` with ``--animate``.
+
+Quick mode (:data:`~tsm_analysis.paper.examples.QUICK`) steps at ``h = 2e-3`` over an 8 s horizon and runs the
+flaw studies at fewer settings; the full run uses the scenarios' own
+``h = 1e-3`` and 10 s.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+
+from tsm_analysis.engines import run_scenarios
+from tsm_analysis.paper.claims import (
+    EXAMPLES,
+    POTENTIAL_KINDS,
+    ClaimRow,
+    claims_markdown,
+    claims_records,
+    example_claims,
+    gain_claim,
+    untestable_rows,
+)
+from tsm_analysis.paper.examples import FULL, Mode, example_scenario, flaw_scenarios, gain_scenarios
+from tsm_analysis.results import SimulationResult
+from tsm_analysis.scenario import Scenario
+
+
+def _run(scenarios: list[Scenario], engine: str) -> list[SimulationResult]:
+    return run_scenarios(scenarios, engine) if scenarios else []
+
+
+def run_examples(mode: Mode = FULL, engine: str = "batch") -> dict[tuple[str, str], SimulationResult]:
+    """Simulate every example with both potentials.
+
+    Parameters
+    ----------
+    mode : Mode
+        Full or quick settings.
+    engine : {'batch', 'control'}
+        Simulation engine.
+
+    Returns
+    -------
+    dict
+        ``(example, potential)`` -> result.
+    """
+    keys = [(ex, pot) for ex in EXAMPLES for pot in POTENTIAL_KINDS]
+    results = _run([example_scenario(ex, pot, mode) for ex, pot in keys], engine)
+    return dict(zip(keys, results, strict=True))
+
+
+def run_gain_study(mode: Mode = FULL, engine: str = "batch") -> dict[str, dict[float, list[bool]]]:
+    """Run the 7.1 gain remark: which initial speeds stay collision-free at each K.
+
+    Parameters
+    ----------
+    mode : Mode
+        Full or quick settings.
+    engine : {'batch', 'control'}
+        Simulation engine.
+
+    Returns
+    -------
+    dict
+        Potential -> K -> one flag per speed multiple (True: no collision).
+    """
+    cases = gain_scenarios(mode)
+    results = _run([c[3] for c in cases], engine)
+    out: dict[str, dict[float, list[bool]]] = {pot: {K: [] for K in mode.gains} for pot in POTENTIAL_KINDS}
+    for (pot, K, _v, _sc), res in zip(cases, results, strict=True):
+        out[pot][K].append(all(m["status"] != "collision" for m in res.metrics.values()))
+    return out
+
+
+def claim_rows(
+    results: dict[tuple[str, str], SimulationResult],
+    gain_outcomes: dict[str, dict[float, list[bool]]],
+    mode: Mode = FULL,
+) -> list[ClaimRow]:
+    """The whole claims table: examples by potential, the gain remark, the untestable claims.
+
+    Parameters
+    ----------
+    results : dict
+        From :func:`run_examples`.
+    gain_outcomes : dict
+        From :func:`run_gain_study`.
+    mode : Mode
+        The mode the runs used (labels the assumption set).
+
+    Returns
+    -------
+    list of ClaimRow
+        Ordered by example, then potential.
+    """
+    rows: list[ClaimRow] = []
+    for ex in EXAMPLES:
+        for pot in POTENTIAL_KINDS:
+            rows += example_claims(ex, results[(ex, pot)], pot, mode.assumptions)
+            if ex == "7.1":
+                rows.append(gain_claim(gain_outcomes[pot], mode.speeds, pot, mode.assumptions))
+    return rows + untestable_rows(mode.assumptions)
+
+
+def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
+    """Run what the claims table needs and return its rows.
+
+    Parameters
+    ----------
+    mode : Mode
+        Full or quick settings.
+    engine : {'batch', 'control'}
+        Simulation engine.
+
+    Returns
+    -------
+    list of ClaimRow
+        The table :func:`reproduce` writes to ``claims.md``.
+    """
+    return claim_rows(run_examples(mode, engine), run_gain_study(mode, engine), mode)
+
+
+def write_run_data(result: SimulationResult, stem: Path) -> list[Path]:
+    """Write a run's metrics (CSV) and time series (gzipped CSV).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    stem : Path
+        Path prefix, e.g. ``out/runs/7.1-paper``.
+
+    Returns
+    -------
+    list of Path
+        The two files.
+    """
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    metrics = stem.with_name(f"{stem.name}-metrics.csv")
+    series = stem.with_name(f"{stem.name}-timeseries.csv.gz")
+    result.metrics_frame().to_csv(metrics)
+    result.to_pandas().to_csv(series, float_format="%.9g")
+    return [metrics, series]
+
+
+FIGURE_NUMBER = {"7.1": "figure2", "7.2": "figure3"}
+TITLES = {
+    "7.1": "Fig. 2: boundary avoidance",
+    "7.2": "Fig. 3: stationary obstacle",
+    "mobile": "Fig. 4: round the mobile obstacle",
+    "stationary": "Fig. 5: the stationary obstacle",
+    "final": "Fig. 6: final convergence",
+}
+
+
+def example_figures(results: dict[tuple[str, str], SimulationResult], out: Path) -> list[Path]:
+    """Figures 2-6 and the control plots, for each potential.
+
+    Parameters
+    ----------
+    results : dict
+        From :func:`run_examples`.
+    out : Path
+        Output folder.
+
+    Returns
+    -------
+    list of Path
+        Files written.
+    """
+    from tsm_analysis.plotting import control_figure, save_figure, scene_figure, snapshot_times
+
+    paths: list[Path] = []
+    for (ex, pot), res in results.items():
+        tag = f"paper-{ex}-{pot}"
+        if ex in FIGURE_NUMBER:
+            fig = scene_figure(res, title=f"{TITLES[ex]} ({pot} L)")
+            paths += save_figure(fig, out / f"{FIGURE_NUMBER[ex]}-{tag}")
+        else:
+            for number, (event, t) in zip((4, 5, 6), snapshot_times(res).items(), strict=True):
+                fig = scene_figure(res, t=t, title=f"{TITLES[event]} ({pot} L, t = {t:.2f} s)")
+                paths += save_figure(fig, out / f"figure{number}-{tag}")
+        paths += save_figure(
+            control_figure(res, title=f"paper {ex}, {pot} potential: controls"), out / f"controls-{tag}"
+        )
+    return paths
+
+
+def flaw_figures(
+    results: Mapping[tuple[str, str], SimulationResult],
+    flaw_runs: Mapping[str, SimulationResult],
+    steps: Sequence[float],
+) -> dict:
+    """Every flaw figure of :mod:`tsm_analysis.plotting.flaws`, by name.
+
+    Parameters
+    ----------
+    results : mapping
+        ``(example, potential)`` -> result (the reproduction's main runs).
+    flaw_runs : mapping
+        Name -> result, from :func:`~tsm_analysis.paper.examples.flaw_scenarios`.
+    steps : sequence of float
+        The step sizes of the ``h-<value>`` runs.
+
+    Returns
+    -------
+    dict
+        Name -> figure.
+    """
+    from tsm_analysis.plotting import flaws
+
+    units = {1.0: results[("7.2", "paper")], 0.5: flaw_runs["unit-0.5"], 2.0: flaw_runs["unit-2"]}
+    return {
+        "offset-minimum": flaws.offset_minimum_figure(results[("7.1", "paper")], results[("7.1", "corrected")]),
+        "polar-singularity": flaws.polar_singularity_figure(flaw_runs["hold-tiny"], results[("7.2", "corrected")]),
+        "no-feedforward": flaws.feedforward_figure(flaw_runs["feedforward-fast"], flaw_runs["no-feedforward-fast"]),
+        "length-unit": flaws.length_unit_figure(units),
+        "hessian-spikes": flaws.hessian_figure(results[("7.1", "paper")]),
+        "sampling": flaws.sampling_figure({h: flaw_runs[f"h-{h:g}"] for h in steps}),
+    }
+
+
+def reproduce(
+    out: Path = Path("out"),
+    mode: Mode = FULL,
+    animate: bool = False,
+    engine: str = "batch",
+    progress: bool = True,
+    log: Callable[[str], None] = print,
+) -> list[Path]:
+    """Run the reproduction and write every output.
+
+    Parameters
+    ----------
+    out : Path
+        Output folder (created).
+    mode : Mode
+        :data:`FULL` or :data:`QUICK`.
+    animate : bool
+        Also write the 7.3 animation (GIF).
+    engine : {'batch', 'control'}
+        Simulation engine.
+    progress : bool
+        Show a tqdm progress bar over the stages.
+    log : callable
+        Where one-line messages go.
+
+    Returns
+    -------
+    list of Path
+        Every file written.
+    """
+    from tqdm.auto import tqdm
+
+    from tsm_analysis.plotting import save_figure
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    stages: list[tuple[str, Callable[[], Iterable[Path] | None]]] = []
+    state: dict = {}
+    paths: list[Path] = []
+
+    def examples() -> None:
+        state["results"] = run_examples(mode, engine)
+
+    def gains() -> None:
+        state["gains"] = run_gain_study(mode, engine)
+
+    def flaw_runs() -> None:
+        scs = flaw_scenarios(mode)
+        state["flaws"] = dict(zip(scs, _run(list(scs.values()), engine), strict=True))
+
+    def tables() -> list[Path]:
+        rows = claim_rows(state["results"], state["gains"], mode)
+        md, js = out / "claims.md", out / "claims.json"
+        md.write_text(claims_markdown(rows))
+        doc = {"mode": mode.name, "assumptions": mode.assumptions, "engine": engine, "rows": claims_records(rows)}
+        js.write_text(json.dumps(doc, indent=2) + "\n")
+        files = [md, js]
+        for (ex, pot), res in state["results"].items():
+            files += write_run_data(res, out / "runs" / f"{ex}-{pot}")
+        return files
+
+    def figures() -> list[Path]:
+        return example_figures(state["results"], out)
+
+    def draw_flaws() -> list[Path]:
+        r, f = state["results"], state["flaws"]
+        files: list[Path] = []
+        for name, fig in flaw_figures(r, f, mode.steps).items():
+            files += save_figure(fig, out / f"flaw-{name}")
+        return files
+
+    def animation() -> list[Path]:
+        from tsm_analysis.plotting.animation import animate as write_gif
+
+        return [write_gif(state["results"][("7.3", "paper")], out / "animation-paper-7.3.gif")]
+
+    stages = [
+        ("examples", examples),
+        ("7.1 gain study", gains),
+        ("flaw runs", flaw_runs),
+        ("claims and run data", tables),
+        ("figures", figures),
+        ("flaw figures", draw_flaws),
+    ]
+    if animate:
+        stages.append(("animation", animation))
+    bar = tqdm(stages, desc=f"reproduce ({mode.name})", disable=not progress, unit="stage")
+    for label, stage in bar:
+        bar.set_postfix_str(label)
+        written = stage()
+        if written:
+            paths += list(written)
+    log(f"wrote {len(paths)} files to {out}")
+    return paths
+
+
+def summary(out: Path) -> str:
+    """A short text summary of a reproduction's claims (for the command line).
+
+    Parameters
+    ----------
+    out : Path
+        The output folder of :func:`reproduce`.
+
+    Returns
+    -------
+    str
+        Counts of verdicts by potential.
+    """
+    doc = json.loads((Path(out) / "claims.json").read_text())
+    lines = []
+    for pot in (*POTENTIAL_KINDS, "both"):
+        verdicts = [r["holds"] for r in doc["rows"] if r["potential"] == pot]
+        counts = {v: verdicts.count(v) for v in ("yes", "partly", "no", "n/a") if v in verdicts}
+        lines.append(f"{pot}: " + ", ".join(f"{k} {n}" for k, n in counts.items()))
+    return "\n".join(lines)
+
+
+__all__ = [
+    "claim_rows",
+    "compute_claims",
+    "example_figures",
+    "flaw_figures",
+    "reproduce",
+    "run_examples",
+    "run_gain_study",
+    "summary",
+    "write_run_data",
+]

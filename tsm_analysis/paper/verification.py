@@ -1,0 +1,272 @@
+"""Theory against simulation: the checks behind ``tsm-analysis verify``.
+
+Each case simulates a scene through the python-control closed loop and
+compares a measured time with the closed form of :mod:`tsm_analysis.theory`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import pandas as pd
+
+from tsm_analysis import theory
+from tsm_analysis.core.sliding import sliding_state
+from tsm_analysis.core.targets import LineTarget
+from tsm_analysis.engines.control import simulate
+from tsm_analysis.scenario import Scenario
+from tsm_analysis.scenario.library import sliding_scenario
+
+
+@dataclass(frozen=True)
+class Check:
+    """One theory check.
+
+    Parameters
+    ----------
+    case : str
+        What is checked.
+    theory : float
+        The closed-form value.
+    measure : callable
+        Runs the simulation and returns the measured value.
+    tolerance : float
+        Largest relative error that passes.
+    bound : bool
+        If True the check passes when measured <= theory (an upper bound).
+    absolute : bool
+        If True `tolerance` bounds the absolute error ``|measured - theory|``
+        (for a theory value of 0, e.g. an exponent or a count).
+    """
+
+    case: str
+    theory: float
+    measure: Callable[[], float]
+    tolerance: float
+    bound: bool = False
+    absolute: bool = False
+
+
+def _conv_time(sc: Scenario) -> float:
+    t = simulate(sc).metrics["robot1"]["convergence_time"]
+    return float("inf") if t is None else t
+
+
+def _reach_time(sc: Scenario) -> float:
+    t = simulate(sc).metrics["robot1"]["reaching_time"]
+    return float("inf") if t is None else t
+
+
+def theory_checks(h: float = 1e-3) -> list[Check]:
+    """The cases of ``tsm-analysis verify``.
+
+    Parameters
+    ----------
+    h : float
+        Sample time of every simulation.
+
+    Returns
+    -------
+    list of Check
+        Convergence time from the surface (stationary and moving targets,
+        two exponents), and reaching time against its exact value and bound.
+    """
+    eps = 1e-3
+    moving = LineTarget((0.0, 0.0), (0.3, 0.2))
+    checks = []
+    for r0, beta, m, n in ((5.0, 1.0, 3, 5), (2.0, 0.5, 3, 5), (3.0, 1.0, 2, 3)):
+        sc = sliding_scenario(r0, beta, m, n, h=h, capture_radius=eps)
+        checks.append(
+            Check(
+                f"t_f stationary r0={r0:g} beta_r={beta:g} m/n={m}/{n}",
+                theory.convergence_time(r0, beta, m, n, eps),
+                lambda sc=sc: _conv_time(sc),
+                1e-2,
+            )
+        )
+    sc = sliding_scenario(5.0, 1.0, h=h, capture_radius=eps, target=moving)
+    checks.append(
+        Check("t_f moving target r0=5", theory.convergence_time(5.0, 1.0, eps=eps), lambda: _conv_time(sc), 1e-2)
+    )
+    # A target crossing the robot's bearing gives both S1(0) and S2(0) weight.
+    crossing = LineTarget((0.0, 0.0), (1.2, -0.9))
+    off = sliding_scenario(4.0, 1.0, h=h, capture_radius=eps, target=crossing, on_surface=False, bearing=0.6)
+    start, target = off.robots[0], crossing(0.0)
+    s1, s2 = sliding_state(start.position, start.velocity, target.position, target.velocity, beta_r=1.0)
+    checks.append(Check("reaching time (exact)", theory.reaching_time(s1, s2, 1.0), lambda: _reach_time(off), 1e-2))
+    S0 = 0.5 * (s1**2 + s2**2)
+    checks.append(
+        Check(
+            "reaching time <= Liapunov bound",
+            theory.reaching_time_bound(S0, 1.0),
+            lambda: _reach_time(off),
+            0.0,
+            bound=True,
+        )
+    )
+    return checks
+
+
+def _value(x: object) -> Callable[[], float]:
+    return lambda: float(x)  # type: ignore[arg-type]
+
+
+def study_checks(engine: str = "batch") -> list[Check]:
+    """Checks from the quick form of the analysis studies 1-3.
+
+    Runs :mod:`tsm_analysis.analysis` ``convergence``, ``singularity`` and
+    ``lyapunov`` at their quick sizes (this takes a few seconds) and states
+    each comparison with its tolerance:
+
+    * convergence: every ``t_f`` within 1 % of theory at ``h <= 1e-3``; every
+      reaching time within 1 % of ``max |S_i(0)| / K`` and at most the
+      Liapunov bound; the fitted order of the error in ``h`` within 10 % of 1;
+    * singularity: fitted exponents of the range term of ``u_r`` within 0.01
+      of theory for the pure law (on and off the surface), 0.02 for the
+      simulation on the surface and 0.06 off it (the fit window there cannot
+      reach ``r^(m/n) << |S1|``); every numerical verdict (vanishing,
+      bounded, unbounded) equal to the theory's;
+    * lyapunov: on the paper's scenes, ``sqrt(2 S)`` never above
+      ``sqrt(2 S0) - K t`` by more than the sliding band during reaching,
+      every reaching time at most ``sqrt(2 S0)/K``, and no tracking-mode
+      sample where the relative term of ``L'`` is positive beyond the band's
+      tolerance.
+
+    Parameters
+    ----------
+    engine : {'batch', 'control'}
+        Simulation engine of the studies.
+
+    Returns
+    -------
+    list of Check
+        The checks, their measured values already computed.
+    """
+    from tsm_analysis.studies import convergence, lyapunov, singularity
+
+    checks: list[Check] = []
+    conv = convergence.run(quick=True, engine=engine)
+    tf = conv[(conv["kind"] != "reaching") & (conv["h"] <= 1e-3)]
+    checks.append(
+        Check(
+            "convergence study: max relative error of t_f (h <= 1e-3)",
+            0.0,
+            _value(tf["relative_error"].max()),
+            1e-2,
+            absolute=True,
+        )
+    )
+    for _, row in conv[conv["kind"] == "reaching"].iterrows():
+        where = f"r0={row['r0']:g} K={row['K']:g} {row['target']}"
+        checks.append(Check(f"convergence study: reaching time {where}", row["theory"], _value(row["measured"]), 1e-2))
+        checks.append(
+            Check(
+                f"convergence study: reaching time <= bound {where}",
+                row["bound"],
+                _value(row["measured"]),
+                0.0,
+                bound=True,
+            )
+        )
+    for _, fit in convergence.convergence_order(conv).iterrows():
+        checks.append(
+            Check(
+                f"convergence study: order in h, m/n={fit['m']}/{fit['n']} {fit['target']}",
+                1.0,
+                _value(fit["order"]),
+                0.1,
+            )
+        )
+    sing = singularity.run(quick=True, engine=engine)
+    tolerances = {
+        "ideal_sliding": 0.01,
+        "ideal_off_surface": 0.01,
+        "simulated_sliding": 0.02,
+        "simulated_off_surface": 0.06,
+    }
+    for kind, tol in tolerances.items():
+        sub = sing[sing["kind"] == kind]
+        if len(sub):
+            err = (sub["fitted_exponent"] - sub["theory_exponent"]).abs().max()
+            checks.append(
+                Check(
+                    f"singularity study: max exponent error, {kind} ({len(sub)} m/n)",
+                    0.0,
+                    _value(err),
+                    tol,
+                    absolute=True,
+                )
+            )
+    checks.append(
+        Check(
+            "singularity study: verdicts disagreeing with theory",
+            0.0,
+            _value((~sing["agrees"]).sum()),
+            0.0,
+            absolute=True,
+        )
+    )
+    lyap = lyapunov.run(quick=True, engine=engine)
+    checks.append(
+        Check(
+            "lyapunov study: max excess of sqrt(2S) over sqrt(2S0) - K t, in bands",
+            0.0,
+            _value((lyap["max_bound_excess"] / lyap["band"]).max()),
+            1.0,
+            absolute=True,
+        )
+    )
+    for _, row in lyap[lyap["reaching_time"].notna()].iterrows():
+        checks.append(
+            Check(
+                f"lyapunov study: reaching time <= sqrt(2 S0)/K, {row['scene']} {row['robot']}",
+                row["reaching_bound"],
+                _value(row["reaching_time"]),
+                0.0,
+                bound=True,
+            )
+        )
+    checks.append(
+        Check(
+            "lyapunov study: tracking-mode samples with L' relative term > 0",
+            0.0,
+            _value(lyap["tracking_relative_violations"].sum()),
+            0.0,
+            absolute=True,
+        )
+    )
+    return checks
+
+
+def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
+    """Run theory checks and tabulate them.
+
+    Parameters
+    ----------
+    checks : list of Check, optional
+        Default :func:`theory_checks` and :func:`study_checks`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``case, theory, measured, relative_error, tolerance, passed``
+        (``relative_error`` is the absolute error for an ``absolute`` check).
+    """
+    rows = []
+    for chk in checks if checks is not None else theory_checks() + study_checks():
+        measured = chk.measure()
+        err = abs(measured - chk.theory)
+        rel = err if chk.absolute else err / abs(chk.theory)
+        passed = measured <= chk.theory * (1 + chk.tolerance) if chk.bound else rel <= chk.tolerance
+        rows.append(
+            {
+                "case": chk.case,
+                "theory": chk.theory,
+                "measured": measured,
+                "relative_error": rel,
+                "tolerance": chk.tolerance,
+                "passed": bool(passed),
+            }
+        )
+    return pd.DataFrame(rows)

@@ -1,0 +1,229 @@
+"""Simulation results: signals by name, per-robot traces and metrics.
+
+Shaped like python-control's ``TimeResponseData``: ``.time``, ``.outputs``
+(one row per signal), ``.output_labels``, ``.to_pandas()``; plus per-robot
+views (:meth:`SimulationResult.robot`) and outcome metrics. The labels are
+those of the signal table (:mod:`tsm_analysis.core.signals`).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from tsm_analysis.core.signals import CONTROLLER, OLD_NAMES, PLANT, TARGET, Signal
+from tsm_analysis.results.metrics import METRIC_KEYS, robot_metrics, sliding_band
+from tsm_analysis.scenario import Scenario
+
+
+@dataclass(frozen=True)
+class RobotTrace:
+    """One robot's signals over the run (arrays over time, vectors ``(T, 2)``).
+
+    The fields after ``name`` and ``time`` are the ``attribute`` of each
+    plant, target and controller signal of the signal table, in its order.
+    """
+
+    name: str
+    time: np.ndarray
+    position: np.ndarray
+    velocity: np.ndarray
+    target_position: np.ndarray
+    target_velocity: np.ndarray
+    target_acceleration: np.ndarray
+    acceleration: np.ndarray
+    r: np.ndarray
+    S1: np.ndarray
+    S2: np.ndarray
+    u_r: np.ndarray
+    u_theta: np.ndarray
+    beta_r: np.ndarray
+    beta_theta: np.ndarray
+    L: np.ndarray
+    grad_L: np.ndarray
+    clearance: np.ndarray
+
+
+#: The controls a claim or a plot may name, and how to read each from a trace.
+CONTROL_SIGNALS = ("u_r", "u_theta", "|a|")
+
+
+def control_signal(trace: RobotTrace, signal: str) -> np.ndarray:
+    """One control signal of a robot over time.
+
+    Parameters
+    ----------
+    trace : RobotTrace
+        The robot's signals.
+    signal : {'u_r', 'u_theta', '|a|'}
+        The polar controls of eq. 4, or the length of the Cartesian command.
+
+    Returns
+    -------
+    ndarray
+        Shape ``(T,)``.
+    """
+    if signal == "|a|":
+        return np.hypot(trace.acceleration[:, 0], trace.acceleration[:, 1])
+    if signal in ("u_r", "u_theta"):
+        return getattr(trace, signal)
+    raise ValueError(f"signal: expected one of {CONTROL_SIGNALS}, got {signal!r}")
+
+
+class SimulationResult:
+    """Result of simulating a scenario.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        What was simulated.
+    time : ndarray
+        Sample times, ``(T,)``.
+    outputs : ndarray
+        Signals, ``(n_signals, T)``, rows labelled by `output_labels`.
+    output_labels : list of str
+        One label per row (see :func:`~tsm_analysis.core.signals.robot_signal_labels`).
+    response : control.TimeResponseData, optional
+        python-control's own response, when it produced this result.
+
+    Attributes
+    ----------
+    metrics : dict
+        Robot name -> metric dict (keys of ``results.metrics.METRIC_KEYS``).
+    """
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        time: np.ndarray,
+        outputs: np.ndarray,
+        output_labels: list[str],
+        response: Any = None,
+    ) -> None:
+        self.scenario = scenario
+        self.time = np.asarray(time, dtype=float)
+        self.outputs = np.asarray(outputs, dtype=float)
+        self.output_labels = list(output_labels)
+        self.response = response
+        self._index = {label: i for i, label in enumerate(self.output_labels)}
+        self.metrics = {name: self._metrics(name) for name in scenario.robot_names}
+
+    def _label(self, label: str) -> str:
+        if label in self._index:
+            return label
+        # An old spelling of a diagnostic (robot1_u_th): accepted for one release.
+        for robot in self.scenario.robot_names:
+            prefix = f"{robot}_"
+            old = label[len(prefix) :] if label.startswith(prefix) else None
+            if old in OLD_NAMES:
+                new = prefix + OLD_NAMES[old]
+                warnings.warn(f"signal {label!r} is now called {new!r}", DeprecationWarning, stacklevel=3)
+                return new
+        raise KeyError(f"label: no signal {label!r}; see .output_labels")
+
+    def signal(self, label: str) -> np.ndarray:
+        """One signal over time.
+
+        Parameters
+        ----------
+        label : str
+            An output label, e.g. ``'robot1_r'``.
+
+        Returns
+        -------
+        ndarray
+            Shape ``(T,)``.
+        """
+        return self.outputs[self._index[self._label(label)]]
+
+    def series(self, robot: str, signal: Signal) -> np.ndarray:
+        """One signal-table entry of a robot over time.
+
+        Parameters
+        ----------
+        robot : str
+            Robot name.
+        signal : Signal
+            An entry of :mod:`tsm_analysis.core.signals`.
+
+        Returns
+        -------
+        ndarray
+            ``(T,)`` for a scalar, ``(T, 2)`` for a vector.
+        """
+        stem = f"{robot}_{signal.name}"
+        if signal.width == 1:
+            return self.signal(stem)
+        return np.stack([self.signal(f"{stem}[{i}]") for i in range(signal.width)], axis=-1)
+
+    def robot(self, name: str) -> RobotTrace:
+        """All signals of one robot.
+
+        Parameters
+        ----------
+        name : str
+            Robot name.
+
+        Returns
+        -------
+        RobotTrace
+            Its position, velocity, target, command and diagnostics.
+        """
+        if name not in self.scenario.robot_names:
+            raise KeyError(f"name: no robot {name!r}; robots are {self.scenario.robot_names}")
+        values = {s.attribute: self.series(name, s) for s in PLANT + TARGET + CONTROLLER}
+        return RobotTrace(name=name, time=self.time, **values)
+
+    def _metrics(self, name: str) -> dict[str, Any]:
+        tr = self.robot(name)
+        c, sim = self.scenario.controller, self.scenario.simulation
+        return robot_metrics(
+            tr.time,
+            tr.r,
+            tr.S1,
+            tr.S2,
+            tr.u_r,
+            tr.u_theta,
+            tr.acceleration,
+            tr.clearance,
+            tr.grad_L,
+            capture_radius=sim.capture_radius,
+            band=sliding_band(c.K, sim.h, c.switching, c.phi),
+            # Without a potential there is no critical point to be trapped at.
+            trap_tolerance=-1.0 if self.scenario.field.kind == "directionless" else sim.trap_tolerance,
+            sampled=sim.mode == "sampled",
+        )
+
+    def to_pandas(self) -> pd.DataFrame:
+        """All signals as a DataFrame indexed by time.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One column per output label, index ``time``.
+        """
+        frame = pd.DataFrame(self.outputs.T, columns=self.output_labels)
+        frame.index = pd.Index(self.time, name="time")
+        return frame
+
+    def metrics_frame(self) -> pd.DataFrame:
+        """Per-robot metrics as a DataFrame.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per robot (index ``robot``), columns the metric keys.
+        """
+        rows = [{"robot": name, **self.metrics[name]} for name in self.scenario.robot_names]
+        return pd.DataFrame(rows, columns=["robot", *METRIC_KEYS]).set_index("robot")
+
+    def __repr__(self) -> str:
+        status = ", ".join(f"{k}: {v['status']}" for k, v in self.metrics.items())
+        return f"SimulationResult({self.scenario.name!r}, {len(self.time)} samples, {status})"
+
+
+__all__ = ["CONTROL_SIGNALS", "RobotTrace", "SimulationResult", "control_signal"]

@@ -1,0 +1,48 @@
+"""Scenarios as data: the dataclasses, their rules, TOML files, the scene builder.
+
+* :mod:`~tsm_analysis.scenario.spec`: the dataclasses (:class:`Scenario` and its parts);
+* :mod:`~tsm_analysis.scenario.validate`: the rules every scene is checked against;
+* :mod:`~tsm_analysis.scenario.loading`: TOML files and the built-in scenes;
+* :mod:`~tsm_analysis.scenario.plan`: a scene to the core objects the engines run;
+* :mod:`~tsm_analysis.scenario.edit`, :mod:`~tsm_analysis.scenario.library`:
+  changing scenes and scenes the studies are built from.
+"""
+
+from tsm_analysis.scenario import validate as _validate  # noqa: F401  (registers the rules)
+from tsm_analysis.scenario.loading import builtin_scenarios, load_scenario, scenario_from_dict
+from tsm_analysis.scenario.spec import (
+    ESTIMATOR_KINDS,
+    HOLD_FACTOR,
+    MODES,
+    SOLVERS,
+    WALL_DISTANCES,
+    ControllerSpec,
+    DiscSpec,
+    EstimatorSpec,
+    FieldSpec,
+    RobotSpec,
+    Scenario,
+    SimulationSpec,
+    SingularExponentWarning,
+    WallSpec,
+)
+
+__all__ = [
+    "ESTIMATOR_KINDS",
+    "HOLD_FACTOR",
+    "MODES",
+    "SOLVERS",
+    "WALL_DISTANCES",
+    "ControllerSpec",
+    "DiscSpec",
+    "EstimatorSpec",
+    "FieldSpec",
+    "RobotSpec",
+    "Scenario",
+    "SimulationSpec",
+    "SingularExponentWarning",
+    "WallSpec",
+    "builtin_scenarios",
+    "load_scenario",
+    "scenario_from_dict",
+]

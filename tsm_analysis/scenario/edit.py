@@ -1,0 +1,145 @@
+"""Editing scenes: change settings by name, rescale lengths, vary one parameter.
+
+Each function returns a new, validated :class:`~tsm_analysis.scenario.Scenario`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from tsm_analysis.scenario.spec import Scenario
+
+
+def with_settings(scenario: Scenario, **changes: float | str | bool) -> Scenario:
+    """Copy a scenario with settings changed by name, wherever they live.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+    **changes
+        ``kind``, ``lam``, ``wall_distance`` (field); ``h``, ``horizon``,
+        ``capture_radius`` (simulation); ``K``, ``feedforward``,
+        ``hold_radius`` (controller).
+
+    Returns
+    -------
+    Scenario
+        The validated copy.
+    """
+    sections = {"field": {}, "simulation": {}, "controller": {}}
+    owner = {
+        "kind": "field",
+        "lam": "field",
+        "wall_distance": "field",
+        "h": "simulation",
+        "horizon": "simulation",
+        "capture_radius": "simulation",
+        "K": "controller",
+        "feedforward": "controller",
+        "hold_radius": "controller",
+    }
+    for key, value in changes.items():
+        if key not in owner:
+            raise ValueError(f"changes: unknown setting {key!r}; expected one of {sorted(owner)}")
+        sections[owner[key]][key] = value
+    updates = {sec: dataclasses.replace(getattr(scenario, sec), **vals) for sec, vals in sections.items() if vals}
+    return scenario.replace(**updates)
+
+
+def scale_lengths(scenario: Scenario, factor: float) -> Scenario:
+    """The same scene in a length unit `factor` times smaller (every length times `factor`).
+
+    Penalty multipliers scale by ``factor^3`` so that ``lambda / V`` scales
+    like ``|p - t|^2`` and the paper potential (hence its steepest-descent
+    direction) is the same field in the new unit: any change in the motion
+    then comes from the control law itself.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene (walls with ``V = |s|``, discs, circle targets).
+    factor : float
+        Length scale, > 0.
+
+    Returns
+    -------
+    Scenario
+        The scaled scene.
+    """
+    if factor <= 0:
+        raise ValueError(f"factor: expected a positive scale, got {factor!r}")
+    s = float(factor)
+
+    def vec(v: tuple[float, float]) -> tuple[float, float]:
+        return (s * v[0], s * v[1])
+
+    robots = tuple(
+        dataclasses.replace(
+            r,
+            position=vec(r.position),
+            velocity=vec(r.velocity),
+            radius=s * r.radius,
+            target=dataclasses.replace(r.target, centre=vec(r.target.centre), radius=s * r.target.radius),
+        )
+        for r in scenario.robots
+    )
+    discs = tuple(dataclasses.replace(d, centre=vec(d.centre), radius=s * d.radius) for d in scenario.discs)
+    walls = tuple(dataclasses.replace(w, point=vec(w.point)) for w in scenario.walls)
+    out = scenario.replace(robots=robots, discs=discs, walls=walls)
+    hold = scenario.controller.hold_radius
+    return with_settings(
+        out,
+        lam=scenario.field.lam * s**3,
+        capture_radius=scenario.simulation.capture_radius * s,
+        **({} if hold is None else {"hold_radius": hold * s}),
+    )
+
+
+#: The parameters :func:`vary` sets.
+VARIABLE_PARAMETERS = ("target_radius", "target_omega", "disc_radius", "robot_radius", "h", "wall_distance")
+
+
+def vary(scenario: Scenario, parameter: str, value: Any) -> Scenario:
+    """The scenario with one unstated parameter set to `value`.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A scene with circle targets and an origin disc.
+    parameter : {'target_radius', 'target_omega', 'disc_radius', 'robot_radius', 'h', 'wall_distance'}
+        Which parameter: every target's circle radius or angular speed, the
+        first disc's radius, every robot's radius, the step size or the wall
+        distance function.
+    value : float or str
+        The new value.
+
+    Returns
+    -------
+    Scenario
+        The changed scene (validated).
+    """
+    if parameter == "target_radius":
+        robots = tuple(
+            dataclasses.replace(r, target=dataclasses.replace(r.target, radius=float(value))) for r in scenario.robots
+        )
+        return scenario.replace(robots=robots)
+    if parameter == "target_omega":
+        robots = tuple(
+            dataclasses.replace(r, target=dataclasses.replace(r.target, omega=float(value))) for r in scenario.robots
+        )
+        return scenario.replace(robots=robots)
+    if parameter == "disc_radius":
+        discs = (dataclasses.replace(scenario.discs[0], radius=float(value)), *scenario.discs[1:])
+        return scenario.replace(discs=discs)
+    if parameter == "robot_radius":
+        return scenario.replace(robots=tuple(dataclasses.replace(r, radius=float(value)) for r in scenario.robots))
+    if parameter == "h":
+        return with_settings(scenario, h=float(value))
+    if parameter == "wall_distance":
+        return with_settings(scenario, wall_distance=str(value))
+    raise ValueError(f"parameter: expected one of {list(VARIABLE_PARAMETERS)}, got {parameter!r}")
+
+
+__all__ = ["VARIABLE_PARAMETERS", "scale_lengths", "vary", "with_settings"]

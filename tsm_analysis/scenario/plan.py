@@ -1,0 +1,389 @@
+"""From a scene to what the engines run: the one scene builder.
+
+:func:`build_plan` turns a :class:`~tsm_analysis.scenario.Scenario` into a
+:class:`Plan`: the time grid, the law's gains and, per robot, the obstacles
+it sees (in its configuration space), its direction field and its Kalman
+filter. The python-control engine wires blocks around a plan; the batch
+engine stacks the plans of many scenes. Neither builds a core object from a
+scene in any other way.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tsm_analysis.core.direction import DirectionField
+from tsm_analysis.core.field import direction_field
+from tsm_analysis.core.kalman import KalmanModel, motion_model
+from tsm_analysis.core.obstacles import Obstacles, clearance, obstacle_terms
+from tsm_analysis.core.sensor import windows_array
+from tsm_analysis.core.targets import Target
+from tsm_analysis.core.tsm import TSMGains
+from tsm_analysis.scenario.spec import WALL_DISTANCES, Scenario
+
+
+def n_steps(scenario: Scenario) -> int:
+    """Steps of the scene's time grid, ``round(horizon / h)``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    int
+        The number of steps; the grid has one more sample.
+    """
+    return int(round(scenario.simulation.horizon / scenario.simulation.h))
+
+
+def time_grid(scenario: Scenario) -> np.ndarray:
+    """Sample times ``0, h, 2h, ...`` up to the horizon.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    ndarray
+        Times stepping by exactly ``h`` (a discrete simulation requires it).
+    """
+    return np.arange(n_steps(scenario) + 1) * scenario.simulation.h
+
+
+def controller_gains(scenario: Scenario) -> TSMGains:
+    """The controller's gains as the core law takes them.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    TSMGains
+        K, m, n, switching, phi, feed-forward, the hold radius in force and
+        the sample time.
+    """
+    c = scenario.controller
+    return TSMGains(c.K, c.m, c.n, c.switching, c.phi, c.feedforward, scenario.hold_radius, scenario.simulation.h)
+
+
+def robot_obstacles(scenario: Scenario, index: int) -> Obstacles:
+    """The obstacles robot `index` sees, in its configuration space.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+    index : int
+        Robot index.
+
+    Returns
+    -------
+    Obstacles
+        Walls moved in and discs grown by the robot's radius; the other
+        robots as mobile discs of radius ``a_j + a_i``.
+    """
+    me = scenario.robots[index]
+    lam = scenario.field.lam
+    others = [r for j, r in enumerate(scenario.robots) if j != index]
+    walls, discs = scenario.walls, scenario.discs
+    power = WALL_DISTANCES[scenario.field.wall_distance]
+    return Obstacles(
+        wall_points=np.array([np.add(w.point, me.radius * np.asarray(w.normal)) for w in walls]).reshape(-1, 2),
+        wall_normals=np.array([w.normal for w in walls]).reshape(-1, 2),
+        wall_power=np.full(len(walls), power),
+        disc_centres=np.array([d.centre for d in discs]).reshape(-1, 2),
+        disc_radii=np.array([d.radius + me.radius for d in discs]),
+        mobile_radii=np.array([o.radius + me.radius for o in others]),
+        wall_lambda=np.array([lam if w.lam is None else w.lam for w in walls]),
+        disc_lambda=np.array([lam if d.lam is None else d.lam for d in discs]),
+        mobile_lambda=np.full(len(others), lam),
+    )
+
+
+@dataclass(frozen=True)
+class FieldParameters:
+    """What :func:`~tsm_analysis.core.field.direction_field` takes, from ``[field]``.
+
+    Attributes
+    ----------
+    kind, b_scaling : str
+        Field kind and scaling rule.
+    beta_r, grad_tolerance, scaling_distance : float or ndarray
+        Numeric parameters: floats for one scene, ``(N, R)`` arrays where the
+        batch engine stacks scenes.
+    """
+
+    kind: str
+    b_scaling: str
+    beta_r: float | np.ndarray
+    grad_tolerance: float | np.ndarray
+    scaling_distance: float | np.ndarray
+
+    @classmethod
+    def of(cls, scenario: Scenario) -> FieldParameters:
+        """The field parameters of a scene.
+
+        Parameters
+        ----------
+        scenario : Scenario
+            The scene.
+
+        Returns
+        -------
+        FieldParameters
+            From ``scenario.field``.
+        """
+        f = scenario.field
+        return cls(f.kind, f.b_scaling, f.beta_r, f.grad_tolerance, f.scaling_distance)
+
+    def build(self, obstacles: Obstacles) -> DirectionField:
+        """Build the field on `obstacles`.
+
+        Parameters
+        ----------
+        obstacles : Obstacles
+            The robot's (or a stack of robots') obstacles.
+
+        Returns
+        -------
+        DirectionField
+            :func:`~tsm_analysis.core.field.direction_field` of these parameters.
+        """
+        return direction_field(
+            self.kind, obstacles, self.beta_r, self.grad_tolerance, self.b_scaling, self.scaling_distance
+        )
+
+
+def robot_field(scenario: Scenario, index: int) -> DirectionField:
+    """The direction field of robot `index`.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+    index : int
+        Robot index.
+
+    Returns
+    -------
+    DirectionField
+        As :func:`~tsm_analysis.core.field.direction_field` builds it from
+        ``scenario.field`` on :func:`robot_obstacles`.
+    """
+    return FieldParameters.of(scenario).build(robot_obstacles(scenario, index))
+
+
+def initial_clearance(scenario: Scenario, index: int) -> float:
+    """Clearance of robot `index` at ``t = 0``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+    index : int
+        Robot index.
+
+    Returns
+    -------
+    float
+        Smallest distance to an obstacle surface (``CLEARANCE_FAR`` with none).
+    """
+    others = np.array([r.position for j, r in enumerate(scenario.robots) if j != index]).reshape(-1, 2)
+    position = np.asarray(scenario.robots[index].position)
+    return float(clearance(obstacle_terms(position, others, robot_obstacles(scenario, index))))
+
+
+@dataclass(frozen=True)
+class EstimatorPlan:
+    """A robot's target sensor and Kalman filter, ready to build or stack.
+
+    Attributes
+    ----------
+    kind : str
+        ``kf-cv`` or ``kf-ca``.
+    model : KalmanModel
+        ``F, H, Q, R`` at the loop's ``h``.
+    P0 : ndarray
+        Covariance at initialisation, ``(n, n)``.
+    std : float
+        Measurement noise ``sigma_z``.
+    process_noise : float
+        Intensity ``q``.
+    seed : int
+        Seed of the measurement noise on the grid.
+    windows : ndarray
+        Drop-out windows, ``(w, 2)``.
+    los_centres, los_radii : ndarray
+        Discs that hide the target (line of sight), ``(d, 2)`` and ``(d,)``;
+        empty when line of sight is off.
+    """
+
+    kind: str
+    model: KalmanModel
+    P0: np.ndarray
+    std: float
+    process_noise: float
+    seed: int
+    windows: np.ndarray
+    los_centres: np.ndarray
+    los_radii: np.ndarray
+
+    @property
+    def line_of_sight(self) -> bool:
+        """Whether some disc can hide the target."""
+        return bool(self.los_radii.size)
+
+
+def estimator_plan(scenario: Scenario, index: int) -> EstimatorPlan | None:
+    """The filter of robot `index`, or None for the oracle.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+    index : int
+        Robot index.
+
+    Returns
+    -------
+    EstimatorPlan or None
+        The filter's model and sensor settings.
+    """
+    e = scenario.robots[index].estimator
+    if not e.is_filter:
+        return None
+    discs = scenario.discs if e.line_of_sight else ()
+    return EstimatorPlan(
+        kind=e.kind,
+        model=motion_model(e.kind, scenario.simulation.h, e.process_noise, e.measurement_std),
+        P0=e.covariance(),
+        std=e.measurement_std,
+        process_noise=e.process_noise,
+        seed=e.seed,
+        windows=windows_array(e.dropout_windows),
+        los_centres=np.array([d.centre for d in discs], dtype=float).reshape(-1, 2),
+        los_radii=np.array([d.radius for d in discs], dtype=float),
+    )
+
+
+@dataclass(frozen=True)
+class RobotPlan:
+    """One robot of a plan.
+
+    Attributes
+    ----------
+    name : str
+        Robot name.
+    position, velocity : tuple of float
+        Initial state.
+    target : Target
+        The target's motion.
+    others : tuple of int
+        Indices of the other robots (its mobile obstacles), in order.
+    obstacles : Obstacles
+        What it sees.
+    field : DirectionField
+        Its direction field.
+    estimator : EstimatorPlan or None
+        Its filter (None: oracle).
+    """
+
+    name: str
+    position: tuple[float, float]
+    velocity: tuple[float, float]
+    target: Target
+    others: tuple[int, ...]
+    obstacles: Obstacles
+    field: DirectionField
+    estimator: EstimatorPlan | None
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Everything the engines need to run one scene.
+
+    Attributes
+    ----------
+    scenario : Scenario
+        The scene.
+    time : ndarray
+        The time grid, ``(T,)``.
+    gains : TSMGains
+        The law's gains.
+    field : FieldParameters
+        The field settings every robot's field was built from.
+    robots : tuple of RobotPlan
+        Per robot, in order.
+    """
+
+    scenario: Scenario
+    time: np.ndarray
+    gains: TSMGains
+    field: FieldParameters
+    robots: tuple[RobotPlan, ...]
+
+    @property
+    def h(self) -> float:
+        """Sample time."""
+        return self.scenario.simulation.h
+
+    @property
+    def n_steps(self) -> int:
+        """Steps of the grid."""
+        return len(self.time) - 1
+
+
+def build_plan(scenario: Scenario) -> Plan:
+    """Build every core object a scene needs.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    Plan
+        Grid, gains and per-robot obstacles, field and filter.
+    """
+    params = FieldParameters.of(scenario)
+    robots = []
+    for i, rob in enumerate(scenario.robots):
+        obstacles = robot_obstacles(scenario, i)
+        robots.append(
+            RobotPlan(
+                name=rob.name,
+                position=rob.position,
+                velocity=rob.velocity,
+                target=rob.target,
+                others=tuple(j for j in range(len(scenario.robots)) if j != i),
+                obstacles=obstacles,
+                field=params.build(obstacles),
+                estimator=estimator_plan(scenario, i),
+            )
+        )
+    return Plan(scenario, time_grid(scenario), controller_gains(scenario), params, tuple(robots))
+
+
+__all__ = [
+    "EstimatorPlan",
+    "FieldParameters",
+    "Plan",
+    "RobotPlan",
+    "build_plan",
+    "controller_gains",
+    "estimator_plan",
+    "initial_clearance",
+    "n_steps",
+    "robot_field",
+    "robot_obstacles",
+    "time_grid",
+]

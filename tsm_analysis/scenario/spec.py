@@ -1,0 +1,382 @@
+"""Scenarios as data: the dataclasses of a scene.
+
+A :class:`Scenario` holds everything about a scene: robots (initial state,
+radius, target motion), stationary discs, walls, the controller's gains, the
+direction field, and the simulation settings. It checks itself on
+construction against the rules of :mod:`tsm_analysis.scenario.validate`, so
+a bad scene raises :class:`ValueError` naming the field before any
+simulation starts. :mod:`tsm_analysis.scenario.loading` reads the TOML form
+(documented in the README), :mod:`tsm_analysis.scenario.plan` turns a scene
+into the core objects the engines run.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from tsm_analysis.core.kalman import KF_MODELS, initial_covariance
+from tsm_analysis.core.targets import Target
+from tsm_analysis.core.tsm import TSMGains
+
+#: Simulation modes: the sampled-data loop (exact zero-order hold) or solve_ivp.
+MODES = ("sampled", "continuous")
+#: Explicit Runge-Kutta solvers only: the implicit ones (Radau, BDF) return
+#: wrong answers with success=True on these switching laws.
+SOLVERS = ("RK45", "RK23", "DOP853")
+#: Wall distance functions by name, as the power of the signed distance.
+WALL_DISTANCES = {"abs": 1.0, "square": 2.0}
+#: Default hold radius in units of ``K h^2``, the distance a sampled sgn law
+#: moves the robot in one step: with less than ~10 a robot chattering into the
+#: target can cross the hold region in one step and leave it turning fast.
+HOLD_FACTOR = 30.0
+#: Estimator kinds: the true target signals, or a Kalman filter on noisy positions.
+ESTIMATOR_KINDS = ("oracle", *KF_MODELS)
+
+
+class SingularExponentWarning(UserWarning):
+    """Warned when a scenario opts in to ``2m <= n`` (singular ``u_r``)."""
+
+
+@dataclass(frozen=True)
+class EstimatorSpec:
+    """Where a robot's controller gets its target's position, velocity and acceleration.
+
+    TOML: the sub-table ``[robots.estimator]``.
+
+    Parameters
+    ----------
+    kind : {'oracle', 'kf-cv', 'kf-ca'}
+        ``oracle``: the true target signals (the paper's assumption);
+        ``kf-cv`` / ``kf-ca``: a constant-velocity / constant-acceleration
+        Kalman filter on noisy position measurements (``core.kalman``).
+    process_noise : float
+        Intensity ``q`` of the white noise on the model's highest derivative
+        (m^2/s^3 for cv, m^2/s^5 for ca), >= 0.
+    measurement_std : float
+        Standard deviation of each measured coordinate, > 0 for a filter.
+    seed : int
+        Seed of the measurement noise sequence, >= 0 (give robots distinct seeds).
+    dropout_windows : tuple of (start, stop)
+        Times ``[start, stop)`` without measurements.
+    line_of_sight : bool
+        Also drop the measurement while a stationary disc lies between the
+        robot and its target.
+    velocity_std, acceleration_std : float
+        Prior spread of the unmeasured velocity and acceleration at
+        initialisation, > 0 (used when `initial_covariance` is None).
+    initial_covariance : tuple or None
+        Covariance after initialisation from the first measurement:
+        ``n x n`` symmetric positive definite, or ``n`` positive variances
+        (the diagonal); ``n = 4`` (cv) or 6 (ca). None:
+        ``diag(measurement_std^2, velocity_std^2, acceleration_std^2)`` per axis.
+    h : float or None
+        Filter sample time; must equal ``simulation.h`` (None takes it).
+    """
+
+    kind: str = "oracle"
+    process_noise: float = 1.0
+    measurement_std: float = 0.01
+    seed: int = 0
+    dropout_windows: tuple[tuple[float, float], ...] = ()
+    line_of_sight: bool = False
+    velocity_std: float = 1.0
+    acceleration_std: float = 1.0
+    initial_covariance: tuple | None = None
+    h: float | None = None
+
+    def __post_init__(self) -> None:
+        def tup(v: Any) -> Any:
+            return tuple(tup(e) for e in v) if isinstance(v, (list, tuple, np.ndarray)) else v
+
+        object.__setattr__(self, "dropout_windows", tup(self.dropout_windows))
+        if self.initial_covariance is not None:
+            object.__setattr__(self, "initial_covariance", tup(self.initial_covariance))
+
+    @property
+    def is_filter(self) -> bool:
+        """Whether this is a Kalman filter (not the oracle)."""
+        return self.kind != "oracle"
+
+    def covariance(self) -> np.ndarray:
+        """The covariance ``P0`` at initialisation, ``(n, n)``.
+
+        Returns
+        -------
+        ndarray
+            `initial_covariance` as a matrix, or the default diagonal.
+        """
+        if self.initial_covariance is None:
+            return initial_covariance(self.kind, self.measurement_std, self.velocity_std, self.acceleration_std)
+        P = np.asarray(self.initial_covariance, dtype=float)
+        return np.diag(P) if P.ndim == 1 else P
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """One robot: initial state, size and target.
+
+    Parameters
+    ----------
+    name : str
+        Identifier, used in signal names (letters, digits, underscores).
+    position, velocity : tuple of float
+        Initial state.
+    target : Target
+        The target's motion (a ``core.targets`` object).
+    radius : float
+        Physical radius; 0 is the paper's point robot.
+    estimator : EstimatorSpec
+        How the controller learns the target's motion (default: oracle).
+    """
+
+    name: str
+    position: tuple[float, float]
+    velocity: tuple[float, float]
+    target: Target
+    radius: float = 0.0
+    estimator: EstimatorSpec = dataclasses.field(default_factory=EstimatorSpec)
+
+
+@dataclass(frozen=True)
+class DiscSpec:
+    """A stationary disc obstacle.
+
+    Parameters
+    ----------
+    centre : tuple of float
+        Centre.
+    radius : float
+        Radius, > 0.
+    lam : float or None
+        Penalty multiplier; None takes the field's ``lam``.
+    """
+
+    centre: tuple[float, float]
+    radius: float
+    lam: float | None = None
+
+
+@dataclass(frozen=True)
+class WallSpec:
+    """A straight wall: a point on it and the unit normal pointing inside.
+
+    Parameters
+    ----------
+    point : tuple of float
+        Any point on the wall.
+    normal : tuple of float
+        Normal towards the free side (normalised on construction).
+    lam : float or None
+        Penalty multiplier; None takes the field's ``lam``.
+    """
+
+    point: tuple[float, float]
+    normal: tuple[float, float]
+    lam: float | None = None
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """TSM law settings (paper eq. 4).
+
+    Parameters
+    ----------
+    K : float
+        Reaching gain, > 0.
+    m, n : int
+        Terminal exponent, integers ``n > m >= 1``.
+    switching : {'sign', 'sat', 'tanh'}
+        Switching function.
+    phi : float
+        Boundary-layer width (``sat``, ``tanh``), > 0.
+    feedforward : bool
+        Feed the target's acceleration forward.
+    allow_singular : bool
+        Accept ``2m <= n`` (singular ``u_r``), with a warning.
+    hold_radius : float or None
+        Range below which a captured robot is held on its target by the
+        Cartesian hold law (``core.tsm.hold_acceleration``); > 0 and below
+        ``simulation.capture_radius``. None (the default) takes
+        ``HOLD_FACTOR * K * h^2``: a sampled ``sgn`` law moves the robot by
+        about ``K h^2`` per step, and the polar frame needs several steps to
+        resolve the approach (see :attr:`Scenario.hold_radius`).
+    """
+
+    # The core law's own defaults, so a scene and TSMGains() agree.
+    K: float = TSMGains.K
+    m: int = TSMGains.m
+    n: int = TSMGains.n
+    switching: str = TSMGains.switching
+    phi: float = TSMGains.phi
+    feedforward: bool = TSMGains.feedforward
+    allow_singular: bool = False
+    hold_radius: float | None = None
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """Where ``beta_r, beta_theta`` come from.
+
+    Parameters
+    ----------
+    kind : {'directionless', 'paper', 'corrected'}
+        Constant ``beta_r`` (section 4), or steepest descent on the paper's or
+        the corrected potential.
+    beta_r : float
+        The constant ``beta_r`` of ``directionless``, > 0.
+    lam : float
+        Default penalty multiplier ``lambda_i``, > 0.
+    wall_distance : {'abs', 'square'}
+        Wall distance function ``|s|`` (eq. 10) or ``s^2`` (eq. 11).
+    grad_tolerance : float
+        ``|grad L| / r`` at or below which the robot counts as at a critical
+        point of L and is held still relative to its target
+        (``core.direction.steepest_descent_direction``).
+    b_scaling : {'none', 'clearance'}
+        Scale ``beta_r, beta_theta`` down near obstacles (the remedy of paper
+        section 6, ``core.scaling.ClearanceScaling``) or not.
+    scaling_distance : float
+        Clearance beyond which ``clearance`` scaling leaves the field
+        unchanged, > 0.
+    """
+
+    kind: str = "paper"
+    beta_r: float = 1.0
+    lam: float = 0.1
+    wall_distance: str = "abs"
+    grad_tolerance: float = 0.05
+    b_scaling: str = "none"
+    scaling_distance: float = 1.0
+
+
+@dataclass(frozen=True)
+class SimulationSpec:
+    """How to simulate and what counts as an outcome.
+
+    Parameters
+    ----------
+    mode : {'sampled', 'continuous'}
+        Sampled-data loop with exact zero-order hold (default) or solve_ivp.
+    h : float
+        Sample time (sampled) or maximum step (continuous), > 0.
+    horizon : float
+        Simulated time, >= h.
+    capture_radius : float
+        Range at which a robot counts as converged, > 0.
+    trap_tolerance : float
+        A robot not converged whose median ``|grad L| / r`` over the last 10 %
+        of the horizon is at most this is ``trapped`` (see ``metrics``).
+    solver : {'RK45', 'RK23', 'DOP853'}
+        solve_ivp method in continuous mode.
+    """
+
+    mode: str = "sampled"
+    h: float = 1e-3
+    horizon: float = 10.0
+    capture_radius: float = 1e-3
+    trap_tolerance: float = 0.1
+    solver: str = "RK45"
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A complete scene, validated on construction.
+
+    Parameters
+    ----------
+    name : str
+        Scenario name.
+    robots : tuple of RobotSpec
+        One or more robots; each is a mobile disc obstacle for the others.
+    discs : tuple of DiscSpec
+        Stationary disc obstacles.
+    walls : tuple of WallSpec
+        Walls.
+    controller : ControllerSpec
+        TSM law settings (shared by all robots).
+    field : FieldSpec
+        Direction field.
+    simulation : SimulationSpec
+        Simulation settings.
+    description : str
+        Free text.
+
+    Raises
+    ------
+    ValueError
+        Naming the offending field, for any invalid setting.
+    """
+
+    name: str
+    robots: tuple[RobotSpec, ...]
+    discs: tuple[DiscSpec, ...] = ()
+    walls: tuple[WallSpec, ...] = ()
+    controller: ControllerSpec = dataclasses.field(default_factory=ControllerSpec)
+    field: FieldSpec = dataclasses.field(default_factory=FieldSpec)
+    simulation: SimulationSpec = dataclasses.field(default_factory=SimulationSpec)
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "robots", tuple(self.robots))
+        object.__setattr__(self, "discs", tuple(self.discs))
+        object.__setattr__(self, "walls", tuple(self.walls))
+        for rule in SCENE_RULES:
+            rule(self)
+
+    def replace(self, **changes: Any) -> Scenario:
+        """Return a copy with top-level fields replaced (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Field names and new values, as for :func:`dataclasses.replace`.
+
+        Returns
+        -------
+        Scenario
+            The new scenario.
+        """
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def robot_names(self) -> list[str]:
+        """Names of the robots, in order."""
+        return [r.name for r in self.robots]
+
+    @property
+    def hold_radius(self) -> float:
+        """The hold radius in force: ``controller.hold_radius`` or ``HOLD_FACTOR K h^2``."""
+        c = self.controller
+        if c.hold_radius is not None:
+            return float(c.hold_radius)
+        return HOLD_FACTOR * c.K * self.simulation.h**2
+
+
+#: Checks a :class:`Scenario` runs on construction, each ``rule(scenario)``
+#: raising ValueError; :mod:`tsm_analysis.scenario.validate` adds them when
+#: the package is imported, so this module needs nothing from the builders.
+SCENE_RULES: list[Callable[[Scenario], None]] = []
+
+
+__all__ = [
+    "ESTIMATOR_KINDS",
+    "HOLD_FACTOR",
+    "MODES",
+    "SCENE_RULES",
+    "SOLVERS",
+    "WALL_DISTANCES",
+    "ControllerSpec",
+    "DiscSpec",
+    "EstimatorSpec",
+    "FieldSpec",
+    "RobotSpec",
+    "Scenario",
+    "SimulationSpec",
+    "SingularExponentWarning",
+    "WallSpec",
+]

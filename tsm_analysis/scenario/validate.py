@@ -1,0 +1,316 @@
+"""The rules a scene must satisfy, checked when a Scenario is built.
+
+Every failure is a :class:`ValueError` whose message starts with the field
+it names (``controller.K: ...``, ``robots[1].position: ...``), raised before
+any simulation. The rules are registered with
+:data:`tsm_analysis.scenario.spec.SCENE_RULES` when this package is imported.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+from typing import Any
+
+import numpy as np
+
+from tsm_analysis.core.field import FIELD_KINDS
+from tsm_analysis.core.kalman import state_dim
+from tsm_analysis.core.scaling import SCALING_RULES
+from tsm_analysis.core.sensor import line_of_sight_blocked
+from tsm_analysis.core.sliding import SWITCHING_LAWS
+from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
+from tsm_analysis.scenario.plan import initial_clearance
+from tsm_analysis.scenario.spec import (
+    ESTIMATOR_KINDS,
+    HOLD_FACTOR,
+    MODES,
+    SCENE_RULES,
+    SOLVERS,
+    WALL_DISTANCES,
+    EstimatorSpec,
+    Scenario,
+    SingularExponentWarning,
+)
+
+
+def finite(name: str, value: Any) -> None:
+    """Check that `value` holds finite numbers.
+
+    Parameters
+    ----------
+    name : str
+        The field, for the message.
+    value : array_like
+        The value.
+
+    Returns
+    -------
+    None
+        Raises ValueError otherwise.
+    """
+    arr = np.asarray(value, dtype=float)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: expected finite numbers, got {value!r}")
+
+
+def vec2(name: str, value: Any) -> tuple[float, float]:
+    """Check and convert a planar vector ``[x, y]``.
+
+    Parameters
+    ----------
+    name : str
+        The field, for the message.
+    value : array_like
+        Two finite numbers.
+
+    Returns
+    -------
+    tuple of float
+        ``(x, y)``.
+    """
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected two numbers [x, y], got {value!r}") from None
+    if arr.shape != (2,):
+        raise ValueError(f"{name}: expected two numbers [x, y], got {value!r}")
+    finite(name, arr)
+    return float(arr[0]), float(arr[1])
+
+
+def positive(name: str, value: Any, allow_zero: bool = False) -> None:
+    """Check that `value` is a finite number > 0 (or >= 0).
+
+    Parameters
+    ----------
+    name : str
+        The field, for the message.
+    value : float
+        The value.
+    allow_zero : bool
+        Accept 0.
+
+    Returns
+    -------
+    None
+        Raises ValueError otherwise.
+    """
+    finite(name, value)
+    if (value < 0) if allow_zero else (value <= 0):
+        raise ValueError(f"{name}: expected a number {'>= 0' if allow_zero else '> 0'}, got {value!r}")
+
+
+def normalise_walls(sc: Scenario) -> None:
+    """Check each wall's normal and store it as a unit vector.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scene (its walls are replaced by the normalised ones).
+
+    Returns
+    -------
+    None
+        Raises ValueError for a zero or malformed normal.
+    """
+    walls = []
+    for i, w in enumerate(sc.walls):
+        nrm = np.asarray(vec2(f"walls[{i}].normal", w.normal))
+        length = float(np.hypot(*nrm))
+        if length == 0.0:
+            raise ValueError(f"walls[{i}].normal: expected a non-zero vector, got {w.normal!r}")
+        walls.append(dataclasses.replace(w, normal=tuple(float(c) for c in nrm / length)))
+    object.__setattr__(sc, "walls", tuple(walls))
+
+
+def _validate_target(where: str, target: Any) -> None:
+    if isinstance(target, StationaryTarget):
+        vec2(f"{where}.position", target.position)
+    elif isinstance(target, CircleTarget):
+        vec2(f"{where}.centre", target.centre)
+        positive(f"{where}.radius", target.radius, allow_zero=True)
+        finite(f"{where}.omega", target.omega)
+        finite(f"{where}.phase", target.phase)
+    elif isinstance(target, LineTarget):
+        vec2(f"{where}.start", target.start)
+        vec2(f"{where}.velocity", target.velocity)
+    elif isinstance(target, WaypointTarget):
+        if len(target.points) < 2 or len(target.points) != len(target.times):
+            raise ValueError(f"{where}.points: expected at least two waypoints, one time each")
+        for k, pt in enumerate(target.points):
+            vec2(f"{where}.points[{k}]", pt)
+        finite(f"{where}.times", target.times)
+        if np.any(np.diff(target.times) <= 0):
+            raise ValueError(f"{where}.times: expected strictly increasing times, got {target.times!r}")
+    else:
+        raise ValueError(f"{where}: expected a stationary, circle, line or waypoints target, got {target!r}")
+
+
+def validate_scenario(sc: Scenario) -> None:
+    """Check every field of a scene and how they fit together.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scene.
+
+    Returns
+    -------
+    None
+        Raises ValueError naming the first field that is wrong.
+    """
+    c, f, s = sc.controller, sc.field, sc.simulation
+    for name in ("m", "n"):
+        val = getattr(c, name)
+        if isinstance(val, bool) or not isinstance(val, (int, np.integer)):
+            raise ValueError(f"controller.{name}: expected an integer, got {val!r}")
+    if c.m < 1:
+        raise ValueError(f"controller.m: expected an integer >= 1, got {c.m}")
+    if c.n <= c.m:
+        raise ValueError(f"controller.n: expected an integer greater than m={c.m}, got {c.n}")
+    if 2 * c.m <= c.n:
+        if not c.allow_singular:
+            raise ValueError(
+                f"controller.m: 2m > n is needed for a non-singular u_r (got m={c.m}, n={c.n}); "
+                "set controller.allow_singular = true to study the singular case"
+            )
+        warnings.warn(
+            f"{sc.name}: 2m <= n (m={c.m}, n={c.n}): u_r is singular as r -> 0", SingularExponentWarning, stacklevel=3
+        )
+    positive("controller.K", c.K)
+    if c.switching not in SWITCHING_LAWS:
+        raise ValueError(f"controller.switching: expected one of {tuple(SWITCHING_LAWS)}, got {c.switching!r}")
+    positive("controller.phi", c.phi)
+    if f.kind not in FIELD_KINDS:
+        raise ValueError(f"field.kind: expected one of {FIELD_KINDS}, got {f.kind!r}")
+    positive("field.beta_r", f.beta_r)
+    positive("field.lam", f.lam)
+    if f.wall_distance not in WALL_DISTANCES:
+        raise ValueError(f"field.wall_distance: expected one of {tuple(WALL_DISTANCES)}, got {f.wall_distance!r}")
+    positive("field.grad_tolerance", f.grad_tolerance, allow_zero=True)
+    if f.b_scaling not in SCALING_RULES:
+        raise ValueError(f"field.b_scaling: expected one of {SCALING_RULES}, got {f.b_scaling!r}")
+    positive("field.scaling_distance", f.scaling_distance)
+    if s.mode not in MODES:
+        raise ValueError(f"simulation.mode: expected one of {MODES}, got {s.mode!r}")
+    if s.solver not in SOLVERS:
+        raise ValueError(f"simulation.solver: expected one of {SOLVERS} (explicit Runge-Kutta), got {s.solver!r}")
+    if s.mode == "continuous" and c.switching == "sign":
+        raise ValueError(
+            "controller.switching: continuous mode needs a boundary-layer law ('sat' or 'tanh'); "
+            "with 'sign' the solver stalls on the discontinuity. Use simulation.mode = 'sampled'."
+        )
+    positive("simulation.h", s.h)
+    positive("simulation.horizon", s.horizon)
+    if s.horizon < s.h:
+        raise ValueError(f"simulation.horizon: expected at least one step h={s.h}, got {s.horizon}")
+    positive("simulation.capture_radius", s.capture_radius)
+    if c.hold_radius is not None:
+        positive("controller.hold_radius", c.hold_radius)
+        if c.hold_radius >= s.capture_radius:
+            raise ValueError(
+                f"controller.hold_radius: expected a radius below simulation.capture_radius={s.capture_radius}, "
+                f"got {c.hold_radius}"
+            )
+    elif sc.hold_radius >= s.capture_radius:
+        raise ValueError(
+            f"simulation.capture_radius: {s.capture_radius} is inside the hold radius "
+            f"{HOLD_FACTOR:g} K h^2 = {sc.hold_radius:.3g}, which a sampled law cannot resolve; "
+            "lower simulation.h or raise the capture radius"
+        )
+    positive("simulation.trap_tolerance", s.trap_tolerance, allow_zero=True)
+    if not sc.robots:
+        raise ValueError("robots: expected at least one robot")
+    names = [r.name for r in sc.robots]
+    for i, r in enumerate(sc.robots):
+        if not isinstance(r.name, str) or not r.name.isidentifier():
+            raise ValueError(f"robots[{i}].name: expected an identifier (letters, digits, _), got {r.name!r}")
+        if names.count(r.name) > 1:
+            raise ValueError(f"robots[{i}].name: duplicate robot name {r.name!r}")
+        vec2(f"robots[{i}].position", r.position)
+        vec2(f"robots[{i}].velocity", r.velocity)
+        positive(f"robots[{i}].radius", r.radius, allow_zero=True)
+        _validate_target(f"robots[{i}].target", r.target)
+        _validate_estimator(sc, i)
+    for i, d in enumerate(sc.discs):
+        vec2(f"discs[{i}].centre", d.centre)
+        positive(f"discs[{i}].radius", d.radius)
+        if d.lam is not None:
+            positive(f"discs[{i}].lam", d.lam)
+    for i, w in enumerate(sc.walls):
+        vec2(f"walls[{i}].point", w.point)
+        if w.lam is not None:
+            positive(f"walls[{i}].lam", w.lam)
+    for i, r in enumerate(sc.robots):
+        gap = initial_clearance(sc, i)
+        if gap <= 0.0:
+            raise ValueError(
+                f"robots[{i}].position: {r.name} starts inside an obstacle or outside the walls (clearance {gap:.3g})"
+            )
+
+
+def _validate_estimator(sc: Scenario, i: int) -> None:
+    e, where, sim = sc.robots[i].estimator, f"robots[{i}].estimator", sc.simulation
+    if not isinstance(e, EstimatorSpec):
+        raise ValueError(f"{where}: expected an EstimatorSpec, got {e!r}")
+    if e.kind not in ESTIMATOR_KINDS:
+        raise ValueError(f"{where}.kind: expected one of {ESTIMATOR_KINDS}, got {e.kind!r}")
+    if not e.is_filter:
+        return
+    if sim.mode != "sampled":
+        raise ValueError(
+            f"{where}.kind: a Kalman filter is a discrete block (dt = h); "
+            "use simulation.mode = 'sampled' or estimator kind 'oracle'"
+        )
+    positive(f"{where}.process_noise", e.process_noise, allow_zero=True)
+    positive(f"{where}.measurement_std", e.measurement_std)
+    positive(f"{where}.velocity_std", e.velocity_std)
+    positive(f"{where}.acceleration_std", e.acceleration_std)
+    if isinstance(e.seed, bool) or not isinstance(e.seed, (int, np.integer)) or e.seed < 0:
+        raise ValueError(f"{where}.seed: expected an integer >= 0, got {e.seed!r}")
+    if not isinstance(e.line_of_sight, bool):
+        raise ValueError(f"{where}.line_of_sight: expected true or false, got {e.line_of_sight!r}")
+    if e.h is not None:
+        positive(f"{where}.h", e.h)
+        if not np.isclose(e.h, sim.h, rtol=1e-12, atol=0.0):
+            raise ValueError(f"{where}.h: the filter's sample time {e.h} differs from the loop's simulation.h={sim.h}")
+    for k, w in enumerate(e.dropout_windows):
+        start, stop = vec2(f"{where}.dropout_windows[{k}]", w)
+        if not start < stop:
+            raise ValueError(f"{where}.dropout_windows[{k}]: expected start < stop, got {w!r}")
+        if start <= 0.0:
+            raise ValueError(
+                f"{where}.dropout_windows[{k}]: the filter initialises from the measurement at t = 0, "
+                f"so a window must start after 0, got {w!r}"
+            )
+    if e.initial_covariance is not None:
+        n = state_dim(e.kind)
+        try:
+            P = np.asarray(e.initial_covariance, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"{where}.initial_covariance: expected numbers, got {e.initial_covariance!r}") from None
+        if P.shape not in ((n,), (n, n)):
+            raise ValueError(
+                f"{where}.initial_covariance: expected shape ({n}, {n}) or ({n},) for {e.kind}, got {P.shape}"
+            )
+        finite(f"{where}.initial_covariance", P)
+        P = np.diag(P) if P.ndim == 1 else P
+        if not np.allclose(P, P.T, rtol=1e-12, atol=1e-12 * np.max(np.abs(P))):
+            raise ValueError(f"{where}.initial_covariance: expected a symmetric matrix")
+        if np.min(np.linalg.eigvalsh(0.5 * (P + P.T))) <= 0.0:
+            raise ValueError(f"{where}.initial_covariance: expected a positive definite matrix")
+    if e.line_of_sight and sc.discs:
+        r = sc.robots[i]
+        centres = np.array([d.centre for d in sc.discs])
+        radii = np.array([d.radius for d in sc.discs])
+        if line_of_sight_blocked(np.asarray(r.position), r.target(0.0).position, centres, radii):
+            raise ValueError(
+                f"{where}.line_of_sight: a disc hides the target at t = 0, and the filter initialises "
+                "from that first measurement"
+            )
+
+
+SCENE_RULES.extend([normalise_walls, validate_scenario])
+
+__all__ = ["finite", "normalise_walls", "positive", "validate_scenario", "vec2"]

@@ -1,0 +1,133 @@
+"""Chunk files: a sweep's finished chunks on disk, written atomically, read back on resume.
+
+Each finished chunk is written at once (a temporary file, then
+:func:`os.replace`) with a digest of its cases and engine; a chunk whose file
+exists with the same digest is read back instead of evaluated.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import pickle
+from collections.abc import Sequence
+from pathlib import Path
+
+Rows = list[dict]
+
+
+def chunk_digest(chunk: Sequence, engine: str) -> str:
+    """A digest that names what a chunk file holds.
+
+    Parameters
+    ----------
+    chunk : sequence
+        The chunk's cases (their ``repr`` must describe them, as dataclasses
+        and tuples of numbers do).
+    engine : str
+        Engine name.
+
+    Returns
+    -------
+    str
+        Hex SHA-256 of the engine and the cases.
+    """
+    return hashlib.sha256(repr((engine, list(chunk))).encode()).hexdigest()
+
+
+def chunk_path(folder: Path, index: int) -> Path:
+    """The file of chunk `index` in `folder`.
+
+    Parameters
+    ----------
+    folder : Path
+        Chunk folder.
+    index : int
+        Chunk number (0-based).
+
+    Returns
+    -------
+    Path
+        ``folder / 'chunk-00000.pkl'`` etc.
+    """
+    return Path(folder) / f"chunk-{index:05d}.pkl"
+
+
+def write_atomic(path: Path, data: bytes) -> None:
+    """Write `data` to `path` so that readers see all of it or nothing.
+
+    Parameters
+    ----------
+    path : Path
+        Destination (its folder is created).
+    data : bytes
+        Contents.
+
+    Returns
+    -------
+    None
+        The file is in place when this returns.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    with open(tmp, "wb") as fh:
+        fh.write(data)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def save_chunk(folder: Path, index: int, digest: str, rows: Rows) -> Path:
+    """Write one finished chunk atomically.
+
+    Parameters
+    ----------
+    folder : Path
+        Chunk folder.
+    index : int
+        Chunk number.
+    digest : str
+        From :func:`chunk_digest`.
+    rows : list of dict
+        The chunk's rows.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    path = chunk_path(folder, index)
+    write_atomic(path, pickle.dumps({"digest": digest, "rows": rows}, protocol=pickle.HIGHEST_PROTOCOL))
+    return path
+
+
+def load_chunk(folder: Path, index: int, digest: str) -> Rows | None:
+    """Read a chunk written by an earlier run, if it holds these cases.
+
+    Parameters
+    ----------
+    folder : Path
+        Chunk folder.
+    index : int
+        Chunk number.
+    digest : str
+        Digest of the cases the caller wants.
+
+    Returns
+    -------
+    list of dict or None
+        The rows, or None if there is no file, it is unreadable, or it holds
+        other cases (a stale file from a different sweep).
+    """
+    path = chunk_path(folder, index)
+    try:
+        payload = pickle.loads(path.read_bytes())
+    except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError, IndexError, TypeError):
+        return None
+    if not isinstance(payload, dict) or payload.get("digest") != digest:
+        return None
+    return payload["rows"]
+
+
+__all__ = ["Rows", "chunk_digest", "chunk_path", "load_chunk", "save_chunk", "write_atomic"]

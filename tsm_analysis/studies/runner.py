@@ -1,0 +1,255 @@
+"""Run a study's chunks on an executor, keeping every finished chunk on disk.
+
+A study (:class:`~tsm_analysis.studies.study.Study`) is split into chunks of cases;
+each chunk is evaluated where the caller says:
+
+* in this process (``executor=None``);
+* on any :class:`concurrent.futures.Executor`, e.g. a local
+  :class:`~concurrent.futures.ProcessPoolExecutor` (``--workers N``);
+* on a dask.distributed cluster through its ``concurrent.futures`` facade,
+  ``Client.get_executor()`` (``--dask ADDRESS``, or ``--dask local`` for a
+  LocalCluster of two single-threaded worker processes).
+
+Rows come back in input order whatever order the chunks finish in, so the
+table equals that of a single-process run. Each finished chunk is written to
+the chunk folder at once (:mod:`~tsm_analysis.studies.chunks`); with
+``resume=True`` a chunk already on disk with the same cases and engine is
+read back instead of evaluated, so a killed sweep resumes where it stopped.
+This is the one way studies run: the CLI's ``sweep``, the notebooks and each
+study module's ``run`` all call :func:`run_study`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor, Future, as_completed
+from pathlib import Path
+
+import pandas as pd
+
+from tsm_analysis.engines import check_engine
+from tsm_analysis.studies.chunks import Rows, chunk_digest, load_chunk, save_chunk
+from tsm_analysis.studies.study import Study
+
+#: Cases per chunk unless a caller says otherwise. The batch engine advances
+#: a chunk's scenes of one shape together, so a chunk must hold many of each
+#: shape; the largest chunks' results (every case's signals, until
+#: ``evaluate`` reduces them to rows) stay under about 1 GB.
+DEFAULT_CHUNK_SIZE = 256
+
+
+def chunked(items: Sequence, size: int) -> list[list]:
+    """Split `items` into consecutive chunks of at most `size`.
+
+    Parameters
+    ----------
+    items : sequence
+        The cases.
+    size : int
+        Chunk size, >= 1.
+
+    Returns
+    -------
+    list of list
+        Chunks in input order.
+    """
+    if size < 1:
+        raise ValueError(f"size: expected a chunk size >= 1, got {size}")
+    return [list(items[i : i + size]) for i in range(0, len(items), size)]
+
+
+def run_chunks(
+    evaluate: Callable[[list, str], Rows],
+    chunks: Sequence[list],
+    engine: str = "batch",
+    executor: Executor | None = None,
+    folder: Path | None = None,
+    resume: bool = False,
+    progress: bool = False,
+    desc: str = "chunks",
+) -> list[Rows]:
+    """Evaluate chunks, in this process or on an executor, saving each as it ends.
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(chunk, engine) -> rows``; a module-level function when an
+        executor in other processes runs it (it is pickled by reference).
+    chunks : sequence of list
+        The chunks, in order.
+    engine : {'batch', 'control'}
+        Engine passed to `evaluate`.
+    executor : concurrent.futures.Executor, optional
+        Where to run; None runs in this process, chunk after chunk.
+    folder : Path, optional
+        Chunk folder; None keeps nothing on disk.
+    resume : bool
+        Read back the chunks already in `folder` (same cases and engine)
+        instead of evaluating them.
+    progress : bool
+        Show a tqdm bar.
+    desc : str
+        Label of the bar.
+
+    Returns
+    -------
+    list of list of dict
+        Each chunk's rows, in the order of `chunks`.
+    """
+    from tqdm.auto import tqdm
+
+    check_engine(engine)
+    if resume and folder is None:
+        raise ValueError("resume: needs a chunk folder")
+    digests = [chunk_digest(chunk, engine) for chunk in chunks]
+    done: list[Rows | None] = [None] * len(chunks)
+    if resume:
+        for i, digest in enumerate(digests):
+            done[i] = load_chunk(folder, i, digest)
+    pending = [i for i, rows in enumerate(done) if rows is None]
+    bar = tqdm(total=len(chunks), initial=len(chunks) - len(pending), desc=desc, disable=not progress, unit="chunk")
+
+    def finish(i: int, rows: Rows) -> None:
+        if folder is not None:
+            save_chunk(folder, i, digests[i], rows)
+        done[i] = rows
+        bar.update(1)
+
+    try:
+        if executor is None:
+            for i in pending:
+                finish(i, evaluate(chunks[i], engine))
+        else:
+            futures: dict[Future, int] = {executor.submit(evaluate, chunks[i], engine): i for i in pending}
+            for fut in as_completed(futures):
+                finish(futures[fut], fut.result())
+    finally:
+        bar.close()
+    return done  # type: ignore[return-value]
+
+
+def chunk_folder(out: Path, study: Study, quick: bool) -> Path:
+    """Where a study's chunk files go under an output folder.
+
+    Parameters
+    ----------
+    out : Path
+        The sweep's output folder.
+    study : Study
+        The study.
+    quick : bool
+        Quick size (kept apart from the full size).
+
+    Returns
+    -------
+    Path
+        ``out / 'chunks' / NAME`` (``NAME-quick`` for the quick size).
+    """
+    return Path(out) / "chunks" / (f"{study.name}-quick" if quick else study.name)
+
+
+def run_study(
+    study: Study,
+    quick: bool = False,
+    engine: str = "batch",
+    chunk_size: int = DEFAULT_CHUNK_SIZE,
+    executor: Executor | None = None,
+    out: Path | None = None,
+    resume: bool = False,
+    progress: bool = True,
+) -> pd.DataFrame:
+    """Run a study chunk by chunk (see :func:`run_chunks`) and tabulate.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    quick : bool
+        Use the study's quick size.
+    engine : {'batch', 'control'}
+        Simulation engine.
+    chunk_size : int
+        Cases per chunk, >= 1 (:data:`DEFAULT_CHUNK_SIZE`).
+    executor : concurrent.futures.Executor, optional
+        Where chunks run; None: this process.
+    out : Path, optional
+        Output folder; chunk files go to :func:`chunk_folder`. None keeps none.
+    resume : bool
+        Skip chunks already written under `out`.
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``study.tabulate`` of all rows in case order, whatever the executor.
+    """
+    chunks = chunked(study.cases(quick), chunk_size)
+    folder = None if out is None else chunk_folder(out, study, quick)
+    per_chunk = run_chunks(study.evaluate, chunks, engine, executor, folder, resume, progress, desc=study.name)
+    return study.tabulate([row for rows in per_chunk for row in rows])
+
+
+def run_study_chunked(*args, **kwargs) -> pd.DataFrame:
+    """Deprecated name of :func:`run_study` (removed in 0.3).
+
+    Parameters
+    ----------
+    *args, **kwargs
+        As for :func:`run_study`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The study's table.
+    """
+    import warnings
+
+    warnings.warn("run_study_chunked is now run_study", DeprecationWarning, stacklevel=2)
+    return run_study(*args, **kwargs)
+
+
+def quick_runner(study: Study) -> Callable[..., pd.DataFrame]:
+    """A ``run(quick=True, engine='batch')`` function for a study module.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+
+    Returns
+    -------
+    callable
+        ``run(quick=True, engine='batch') -> DataFrame``: the whole study in
+        this process, without a progress bar.
+    """
+
+    def run(quick: bool = True, engine: str = "batch") -> pd.DataFrame:
+        return run_study(study, quick=quick, engine=engine, progress=False)
+
+    run.__doc__ = f"""Run the ``{study.name}`` study in this process: {study.description}.
+
+    Parameters
+    ----------
+    quick : bool
+        The study's quick size.
+    engine : {{'batch', 'control'}}
+        Simulation engine.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The study's table.
+    """
+    return run
+
+
+__all__ = [
+    "DEFAULT_CHUNK_SIZE",
+    "chunk_folder",
+    "chunked",
+    "quick_runner",
+    "run_chunks",
+    "run_study",
+    "run_study_chunked",
+]

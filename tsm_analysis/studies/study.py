@@ -1,0 +1,48 @@
+"""A parameter study, as data about work.
+
+A study lists its *cases* (small, picklable items), evaluates a *chunk* of
+cases into table rows, and turns all rows into a table and a figure. Because
+chunks are independent, the runner (:mod:`tsm_analysis.studies.runner`) can
+hand them to any executor, write each chunk as it finishes and resume; and an
+engine that vectorises (the batch engine) can take a whole chunk at once.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import pandas as pd
+
+
+@dataclass(frozen=True)
+class Study:
+    """A parameter study.
+
+    Parameters
+    ----------
+    name : str
+        CLI name (``tsm-analysis sweep NAME``).
+    description : str
+        One line for ``--help``.
+    cases : callable
+        ``cases(quick: bool) -> list``: the items to evaluate (picklable).
+    evaluate : callable
+        ``evaluate(chunk: list, engine: str) -> list[dict]``: rows for a chunk,
+        in the chunk's order; must be a module-level function (picklable).
+    tabulate : callable
+        ``tabulate(rows: list[dict]) -> pandas.DataFrame``: the study's table.
+    figure : callable, optional
+        ``figure(table) -> matplotlib.figure.Figure``.
+    """
+
+    name: str
+    description: str
+    cases: Callable[[bool], list]
+    evaluate: Callable[[list, str], list[dict]]
+    tabulate: Callable[[list[dict]], pd.DataFrame] = pd.DataFrame
+    figure: Callable[[pd.DataFrame], Any] | None = None
+
+
+__all__ = ["Study"]
