@@ -1,9 +1,9 @@
 """Closed-form results of the paper, with argument validation.
 
 * :func:`convergence_time`: sliding time to the target (paper section 4,
-  SPEC section 3), ``t_f = n/(n-m) (r0^((n-m)/n) - eps^((n-m)/n)) / beta_r``.
+  eqs. 8-9), ``t_f = n/(n-m) (r0^((n-m)/n) - eps^((n-m)/n)) / beta_r``.
 * :func:`reaching_time`, :func:`reaching_time_bound`: time to the tracking
-  mode ``S = 0`` under ``S_i' = -K sgn(S_i)`` (SPEC section 2).
+  mode ``S = 0`` under ``S_i' = -K sgn(S_i)`` (paper eq. 5).
 * :func:`singularity_exponent`, :func:`is_nonsingular`: the ``2m > n``
   condition of paper section 3.3.
 """

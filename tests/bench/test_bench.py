@@ -22,6 +22,7 @@ TINY = BenchConfig(
 )
 
 
+@pytest.mark.slow
 def test_bench_quick_json_structure(tmp_path, capsys):
     path = tmp_path / "bench.json"
     assert main(["bench", "--quick", "--json", str(path)]) == 0

@@ -1,5 +1,3 @@
-import dataclasses
-
 import control as ct
 import numpy as np
 import pytest
@@ -9,7 +7,6 @@ from tsm_analysis.core.kalman import (
     initial_covariance,
     state_dim,
 )
-from tsm_analysis.scenario import EstimatorSpec, load_scenario
 
 
 def _run_block(kind, h, q, sz, z, valid):
@@ -57,26 +54,3 @@ def test_block_rejects_bad_arguments():
 
 
 # ------------------------------------------------------------ scenarios ----
-
-
-def _disc(horizon=2.0, h=0.01, **estimator):
-    sc = load_scenario("disc")
-    sc = sc.replace(simulation=dataclasses.replace(sc.simulation, horizon=horizon, h=h, capture_radius=0.05))
-    rob = dataclasses.replace(sc.robots[0], estimator=EstimatorSpec(**estimator)) if estimator else sc.robots[0]
-    return sc.replace(robots=(rob,))
-
-
-def _doc(**estimator):
-    return {
-        "name": "kf",
-        "simulation": {"h": 0.01, "horizon": 1.0, "capture_radius": 0.05},
-        "robots": [
-            {
-                "name": "robot1",
-                "position": [-4.0, 0.3],
-                "target": {"kind": "circle", "centre": [0.0, 0.0], "radius": 1.6, "omega": 0.1},
-                "estimator": estimator,
-            }
-        ],
-        "discs": [{"centre": [0.0, 0.0], "radius": 1.0}],
-    }

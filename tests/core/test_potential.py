@@ -77,7 +77,7 @@ def test_gradient_and_hessians_match_finite_differences(name, power, data):
 @pytest.mark.parametrize("name", ["paper", "corrected"])
 @given(data=st.data())
 def test_beta_rates_match_finite_differences(name, data):
-    """beta_r', beta_theta' (SPEC 4) against d/ds of beta along straight-line motion of everything."""
+    """beta_r', beta_theta' (docs/method.md section 5) against d/ds of beta along straight-line motion of everything."""
     obs = scene(1.0)
     p, t, c = draw_configuration(data)
     speed = st.floats(-1.5, 1.5)

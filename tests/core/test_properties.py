@@ -7,7 +7,7 @@ Simulations use the batch engine at h = 1e-3.
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from tsm_analysis.core.direction import SteepestDescent
@@ -22,9 +22,7 @@ from tsm_analysis.core.potential import make_potential
 from tsm_analysis.studies import convergence
 
 H = 1e-3
-SIM = settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 unit = st.floats(-1.0, 1.0)
-vec = st.tuples(unit, unit).map(np.array)
 
 
 # ------------------------------------------------------------ kinematics ----

@@ -1,4 +1,4 @@
-"""ClearanceScaling: the SPEC 4 remedy, its beta' terms against finite differences."""
+"""ClearanceScaling: the paper's section 6 remedy, its beta' terms against finite differences."""
 
 import dataclasses
 

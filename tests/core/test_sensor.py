@@ -4,11 +4,6 @@ import pytest
 from tsm_analysis.core.sensor import in_windows, is_dropout, line_of_sight_blocked, measure, noise_sequence, step_index
 
 
-def _spd(rng, n):
-    A = rng.standard_normal((n, n))
-    return A @ A.T + 0.1 * np.eye(n)
-
-
 def test_line_of_sight():
     centres, radii = np.array([[0.0, 0.0]]), np.array([1.0])
     observers = np.array([[-3.0, 0.0], [-3.0, 1.5], [-3.0, 0.0], [2.0, 0.0]])

@@ -20,6 +20,7 @@ def test_stored_without_outputs(path):
     assert not any(cell.get("outputs") for cell in nb["cells"] if cell["cell_type"] == "code")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
 def test_notebook_executes(path, monkeypatch):
     monkeypatch.setenv("MPLBACKEND", "Agg")

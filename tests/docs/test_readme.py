@@ -4,6 +4,8 @@ import re
 import tomllib
 from pathlib import Path
 
+import pytest
+
 from tsm_analysis.scenario import scenario_from_dict
 
 README = Path(__file__).resolve().parents[2] / "README.md"
@@ -13,6 +15,7 @@ def blocks(lang: str) -> list[str]:
     return re.findall(rf"```{lang}\n(.*?)```", README.read_text(), flags=re.S)
 
 
+@pytest.mark.slow
 def test_python_blocks_run():
     code = blocks("python")
     assert code
@@ -20,6 +23,7 @@ def test_python_blocks_run():
         exec(compile(block, "README.md", "exec"), {})
 
 
+@pytest.mark.slow
 def test_console_examples_match_the_commands(capsys):
     from tsm_analysis.cli import main
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 import warnings
 
 import numpy as np
@@ -121,30 +120,6 @@ def scenes(draw, horizon: float = 0.8):
 
 def _short(sc: Scenario, horizon: float) -> Scenario:
     return sc.replace(simulation=dataclasses.replace(sc.simulation, h=H, horizon=horizon))
-
-
-def _assert_equivalent(ref, got) -> None:
-    assert got.output_labels == ref.output_labels
-    np.testing.assert_array_equal(got.time, ref.time)
-    for name in ref.scenario.robot_names:
-        a, b = ref.robot(name), got.robot(name)
-        assert np.max(np.abs(a.position - b.position)) <= 1e-9
-        assert np.max(np.abs(a.velocity - b.velocity)) <= 1e-9
-    filtered = any(rob.estimator.is_filter for rob in ref.scenario.robots)
-    if not filtered:
-        # Oracle targets: the same arithmetic in the same order, bit for bit.
-        np.testing.assert_array_equal(got.outputs, ref.outputs)
-        assert got.metrics == ref.metrics
-        return
-    # Kalman filters: the block runs filterpy (np.dot), the batch core.kalman
-    # (einsum): equal to rounding, so float metrics agree to 1e-9.
-    for name, metrics in ref.metrics.items():
-        for key, value in metrics.items():
-            other = got.metrics[name][key]
-            if isinstance(value, float) and isinstance(other, float):
-                assert math.isclose(other, value, rel_tol=1e-9, abs_tol=1e-12), (name, key, value, other)
-            else:
-                assert other == value, (name, key)
 
 
 # No shrinking: each example runs python-control for a few seconds; the failing

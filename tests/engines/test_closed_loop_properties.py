@@ -12,7 +12,6 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from tsm_analysis import theory
-from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.polar import (
     polar_state,
 )
@@ -34,17 +33,6 @@ unit = st.floats(-1.0, 1.0)
 
 
 vec = st.tuples(unit, unit).map(np.array)
-
-
-OBSTACLES = Obstacles(
-    wall_points=np.array([[6.0, 0.0], [0.0, -6.0]]),
-    wall_normals=np.array([[-1.0, 0.0], [0.0, 1.0]]),
-    wall_power=np.array([1.0, 1.0]),
-    disc_centres=np.array([[0.0, 0.0]]),
-    disc_radii=np.array([0.5]),
-    wall_lambda=np.full(2, 0.1),
-    disc_lambda=np.full(1, 0.1),
-)
 
 
 @SIM

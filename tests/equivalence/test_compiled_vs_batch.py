@@ -7,19 +7,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from tsm_analysis.bench import BenchConfig, bench_scene, numpy_loop
+from tsm_analysis.bench import bench_scene, numpy_loop
 from tsm_analysis.engines.batch import advance, prepare
-
-TINY = BenchConfig(
-    control_steps=5,
-    loop_n=2,
-    loop_steps=5,
-    batch_n=(1, 3),
-    batch_steps=5,
-    discs=1,
-    obstacle_discs=(0, 3),
-    obstacle_n=2,
-)
 
 
 def test_numpy_loop_steps_the_same_scenes_as_the_batch():

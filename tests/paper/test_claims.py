@@ -138,6 +138,7 @@ def _readme_table() -> str:
     return found.group(1)
 
 
+@pytest.mark.slow
 def test_report_claims_table_is_current():
     """paper/README.md embeds the full-mode claims.md: recompute it and compare.
 

@@ -59,6 +59,7 @@ def test_gain_and_flaw_scenarios():
     assert flaws["h-0.008"].simulation.h == 8e-3
 
 
+@pytest.mark.slow
 def test_reproduce_writes_every_output(tmp_path):
     out = tmp_path / "out"
     paths = reproduce(out, TINY, animate=False, progress=False, log=lambda s: None)

@@ -1,10 +1,13 @@
 import re
 from pathlib import Path
 
+import pytest
+
 from tsm_analysis.cli import main
 from tsm_analysis.paper.verification import Check, run_checks
 
 
+@pytest.mark.slow
 def test_verify_passes_and_prints_the_table(capsys):
     assert main(["verify"]) == 0
     out = capsys.readouterr().out

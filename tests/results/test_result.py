@@ -7,8 +7,6 @@ import pytest
 
 from tsm_analysis import load_scenario, simulate
 
-EPS = 1e-3  # capture radius of the convergence-time tests
-
 
 @pytest.fixture(scope="module")
 def disc_runs():

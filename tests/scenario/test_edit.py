@@ -3,11 +3,9 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from tsm_analysis.paper.examples import Mode, example_scenario
+from tsm_analysis.paper.examples import example_scenario
 from tsm_analysis.scenario.edit import scale_lengths
 from tsm_analysis.scenario.plan import robot_field
-
-TINY = Mode("tiny", 4e-3, 1.5, (1.0, 2.0), (1.0, 2.0), 0.5, (4e-3, 8e-3))
 
 
 @given(st.floats(0.25, 4.0), st.floats(-3.0, 3.0), st.floats(-3.0, 3.0))

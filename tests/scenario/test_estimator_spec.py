@@ -1,32 +1,7 @@
-import dataclasses
-
-import control as ct
 import numpy as np
 import pytest
 
-from tsm_analysis.blocks.estimator import estimator_initial_state, kalman_estimator
-from tsm_analysis.core.kalman import (
-    initial_covariance,
-    state_dim,
-)
-from tsm_analysis.scenario import EstimatorSpec, load_scenario, scenario_from_dict
-
-
-def _run_block(kind, h, q, sz, z, valid):
-    n = state_dim(kind)
-    P0 = initial_covariance(kind, sz, 1.0, 1.0)
-    est = kalman_estimator(kind, h, q, sz, P0, name="est")
-    T = np.arange(len(z)) * h
-    U = np.vstack([z.T, valid[None, :].astype(float)])
-    resp = ct.input_output_response(est, T, U, X0=estimator_initial_state(kind, P0), return_x=True)
-    return resp, n, P0
-
-
-def _disc(horizon=2.0, h=0.01, **estimator):
-    sc = load_scenario("disc")
-    sc = sc.replace(simulation=dataclasses.replace(sc.simulation, horizon=horizon, h=h, capture_radius=0.05))
-    rob = dataclasses.replace(sc.robots[0], estimator=EstimatorSpec(**estimator)) if estimator else sc.robots[0]
-    return sc.replace(robots=(rob,))
+from tsm_analysis.scenario import EstimatorSpec, scenario_from_dict
 
 
 def _doc(**estimator):

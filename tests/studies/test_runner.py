@@ -38,6 +38,7 @@ def test_registered_and_in_order_on_a_process_pool(reference):
     pd.testing.assert_frame_equal(table, reference)
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_single_process_table(reference):
     """``--dask local``: a LocalCluster of two worker processes, same table."""
     distributed = pytest.importorskip("distributed")
@@ -118,6 +119,7 @@ def _sweep_command(out, *extra):
     ]
 
 
+@pytest.mark.slow
 def test_killed_sweep_resumes_to_the_uninterrupted_table(tmp_path, reference):
     out = tmp_path / "sweep"
     folder = chunk_folder(out, STUDY, quick=True)

@@ -1,7 +1,7 @@
 """Direction fields: where the sliding parameters ``beta_r, beta_theta`` come from.
 
 A direction field maps the configuration to ``(beta_r, beta_theta)`` and their
-time derivatives, which the control law needs (SPEC section 4):
+time derivatives, which the control law needs (docs/method.md section 5):
 
     l = -g / |g| = l_r e_r + l_theta e_theta,  beta_r = -l_r,  beta_theta = l_theta
     l' = -(I - l l^T) g' / |g|
@@ -123,7 +123,7 @@ def steepest_descent_direction(
     polar: PolarState,
     grad_tolerance: float = 0.0,
 ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """``beta_r, beta_theta`` and their rates from ``g`` and ``g'`` (SPEC 4).
+    """``beta_r, beta_theta`` and their rates from ``g`` and ``g'`` (docs/method.md section 5).
 
     Parameters
     ----------

@@ -32,7 +32,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from filterpy.common import Q_discrete_white_noise
 from numpy.typing import ArrayLike, NDArray
 
 #: Filter model names, as the scenario's ``estimator.kind`` spells them.
@@ -113,6 +112,9 @@ def motion_model(kind: str, h: float, process_noise: float, measurement_std: flo
         raise ValueError(f"process_noise: expected an intensity >= 0, got {process_noise!r}")
     if not measurement_std >= 0:
         raise ValueError(f"measurement_std: expected a standard deviation >= 0, got {measurement_std!r}")
+    # filterpy imports matplotlib on import: load it only when a filter is built.
+    from filterpy.common import Q_discrete_white_noise
+
     axis = np.array([[1.0, h, 0.5 * h * h], [0.0, 1.0, h], [0.0, 0.0, 1.0]])[:order, :order]
     F = np.kron(axis, np.eye(2))
     H = np.zeros((2, n))

@@ -1,4 +1,4 @@
-"""Relative polar coordinates of a robot about its target (SPEC section 1).
+"""Relative polar coordinates of a robot about its target (paper section 2; docs/method.md section 1).
 
 All functions are pure and vectorised: Cartesian vectors carry their two
 components on the last axis and any leading axes broadcast, so the same call
@@ -41,10 +41,10 @@ def dot2(a: NDArray, b: NDArray) -> NDArray:
 def norm2(x: NDArray, y: NDArray) -> NDArray:
     """Length ``sqrt(x^2 + y^2)`` of planar vectors given by components.
 
-    ``np.hypot`` guards against overflow and underflow of the squares, and
-    costs several times as much (measured on a controller step); the controller's lengths (positions,
-    velocities, gradients up to ``lambda / V_FLOOR^2``) are far inside the
-    range where the squares are exact to rounding.
+    ``np.hypot`` also guards against overflow and underflow of the squares,
+    at a higher cost; the controller's lengths (positions, velocities,
+    gradients up to ``lambda / V_FLOOR^2``) are far inside the range where
+    the squares are exact to rounding.
 
     Parameters
     ----------
@@ -63,7 +63,7 @@ def vec2(x: ArrayLike, y: ArrayLike) -> NDArray:
     """Planar vectors ``(..., 2)`` from their components.
 
     The same as ``np.stack(np.broadcast_arrays(x, y), axis=-1)``, written into
-    one allocated array (half the cost of ``np.stack`` on a controller step).
+    one allocated array (cheaper than ``np.stack`` on the small arrays of a step).
 
     Parameters
     ----------
@@ -75,8 +75,7 @@ def vec2(x: ArrayLike, y: ArrayLike) -> NDArray:
     ndarray
         ``(..., 2)`` with ``[..., 0] = x`` and ``[..., 1] = y``.
     """
-    # np.broadcast: the shape alone, in C (np.broadcast_shapes costs three
-    # times as much, and vec2 runs several times per controller call).
+    # np.broadcast gives the shape alone, in C: vec2 runs several times per step.
     out = np.empty(np.broadcast(x, y).shape + (2,))
     out[..., 0] = x
     out[..., 1] = y
@@ -155,8 +154,7 @@ def polar_state(
     """
     pos, tgt = np.asarray(position, dtype=float), np.asarray(target_position, dtype=float)
     vel, tvel = np.asarray(velocity, dtype=float), np.asarray(target_velocity, dtype=float)
-    # Contiguous components: each is used several times, and arithmetic on
-    # the strided views of (..., 2) arrays costs about three times as much.
+    # Contiguous components: each is used several times, and strided views are slow operands.
     dx, dy = pos[..., 0] - tgt[..., 0], pos[..., 1] - tgt[..., 1]
     wx, wy = vel[..., 0] - tvel[..., 0], vel[..., 1] - tvel[..., 1]
     r = norm2(dx, dy)
@@ -211,7 +209,7 @@ def cartesian_acceleration(
 ) -> NDArray:
     """Map the polar controls back to the robot's Cartesian acceleration.
 
-    From the polar kinematics of ``d = r e_r`` (SPEC section 1)::
+    From the polar kinematics of ``d = r e_r`` (docs/method.md section 1)::
 
         a = t'' + (u_r - r theta'^2) e_r + (r u_theta + 2 r' theta') e_theta
 

@@ -1,4 +1,4 @@
-"""The terrain's Liapunov function ``L`` with analytic derivatives (SPEC 4, 6).
+"""The terrain's Liapunov function ``L`` with analytic derivatives (paper section 5; docs/method.md sections 5, 8).
 
 Two potentials, chosen by name (:func:`make_potential`):
 
@@ -20,9 +20,9 @@ Hessian blocks the time derivative of the gradient needs,
 their own. A potential may also offer ``gradient_and_rate(p, v, t, t', c,
 c')`` returning :class:`PotentialRate` (``L``, ``g``, ``g'``) computed by
 Hessian-vector products; :class:`~tsm_analysis.core.direction.SteepestDescent`
-uses it when present (the built-in potentials do: it costs half as much, and
-a test holds it equal to ``evaluate`` + :func:`gradient_rate`) and falls back
-to ``evaluate`` otherwise.
+uses it when present (the built-in potentials do, because it avoids forming
+the Hessians; a test holds it equal to ``evaluate`` + :func:`gradient_rate`)
+and falls back to ``evaluate`` otherwise.
 """
 
 from __future__ import annotations
@@ -69,7 +69,7 @@ def gradient_rate(
 ) -> NDArray:
     """Total time derivative of the gradient along the motion.
 
-    ``g' = H_pp v + H_pt t' + sum_i H_pc_i c_i'`` (SPEC section 4).
+    ``g' = H_pp v + H_pt t' + sum_i H_pc_i c_i'`` (docs/method.md section 5).
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""Scaling ``beta`` down near obstacles: the remedy of paper section 6 (SPEC 4).
+"""Scaling ``beta`` down near obstacles: the remedy of paper section 6 (docs/method.md section 6).
 
 The paper proposes, against collisions before the tracking mode, "scaling the
 b parameters down as an obstacle gets near". :class:`ClearanceScaling` wraps

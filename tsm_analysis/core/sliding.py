@@ -1,4 +1,4 @@
-"""Terminal sliding surface and the TSM control law (SPEC section 2).
+"""Terminal sliding surface and the TSM control law (paper section 3).
 
 Notation of the paper (eqs. 1-5)::
 
@@ -10,7 +10,7 @@ Notation of the paper (eqs. 1-5)::
     u_theta = -K sw(S2) + beta_theta'
 
 The extracted text prints ``- beta_theta`` in ``u_theta``; ``S2' = u_theta -
-beta_theta'`` shows the term is ``+ beta_theta'`` (SPEC section 2).
+beta_theta'`` shows the term is ``+ beta_theta'`` (docs/method.md section 9).
 """
 
 from __future__ import annotations
@@ -173,7 +173,7 @@ def tsm_control(
     *,
     r_power: ArrayLike | None = None,
 ) -> tuple[NDArray, NDArray]:
-    """The terminal sliding mode control law (paper eq. 4, SPEC section 2).
+    """The terminal sliding mode control law (paper eq. 4).
 
     Parameters
     ----------
@@ -208,7 +208,7 @@ def tsm_control(
     evaluated with ``r`` floored at ``R_FLOOR`` so that the law stays finite.
     On the sliding surface it behaves like ``r^((2m-n)/n)`` (bounded only for
     ``2m >= n``); off the surface it grows like ``r^((m-n)/n)`` whatever
-    ``m, n`` (SPEC section 6).
+    ``m, n`` (docs/method.md section 3).
     """
     r = np.asarray(r, dtype=float)
     beta_r = np.asarray(beta_r, dtype=float)

@@ -2,7 +2,7 @@
 
 This is the single source of truth for the control law: the python-control
 controller block and the batch engine both call :func:`tsm_controller`.
-Pipeline (SPEC sections 1, 2, 4): polar state -> direction field ``beta`` ->
+Pipeline (docs/method.md sections 1, 2, 5): polar state -> direction field ``beta`` ->
 sliding surface -> control law -> Cartesian acceleration with feed-forward.
 """
 
@@ -35,7 +35,7 @@ class TSMGains:
     phi : float
         Boundary-layer width for ``sat`` and ``tanh``.
     feedforward : bool
-        Add the target's acceleration to the command (SPEC section 1).
+        Add the target's acceleration to the command (docs/method.md section 1).
     hold_radius : float
         Range below which the polar law gives way to the hold law
         (:func:`hold_acceleration`), because the polar frame is singular at

@@ -228,9 +228,8 @@ class BatchLoop:
 
 
 def _per_robot(scenarios: Sequence[Scenario], values: list[float]) -> np.ndarray:
-    # One value per scene, repeated for each of its robots: (N, R), contiguous.
-    # An (N, 1) column would broadcast over the robot axis inside every
-    # product it enters, which costs numpy three times an equal-shape product.
+    # One value per scene, repeated for each of its robots: (N, R), contiguous,
+    # because equal-shape products are numpy's fast path and broadcasts are not.
     n_robots = len(scenarios[0].robots)
     return np.repeat(np.asarray(values, dtype=float).reshape(-1, 1), n_robots, axis=1)
 
@@ -393,11 +392,10 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
                     est.acceleration,
                 )
                 rec[k][:, bank.robots, RECORDED_PER_ROBOT:] = est.signals
-        # np.take: the same (N, R, R - 1, 2) copy as p[:, others], at a quarter of the cost.
+        # np.take: the same (N, R, R - 1, 2) copy as p[:, others], by a faster route.
         centres, centre_velocities = np.take(p, others, axis=1), np.take(v, others, axis=1)
         out = tsm_controller(p, v, tp, tv, ta, centres, centre_velocities, loop.field, loop.obstacles, loop.gains)
-        # Signal-major staging, then one transposing copy: writing each signal
-        # straight into its strided column of the record costs twice as much.
+        # Signal-major staging, then one transposing copy: strided writes are slower.
         column = 0
         for signal in _recorded(p, v, out):
             stage[column] = signal

@@ -1,6 +1,6 @@
 """The ``paper-sensitivity`` study: how each claim's measured value moves with the unstated parameters.
 
-Every parameter the paper leaves unstated (SPEC 5) is varied one at a time
+Every parameter the paper leaves unstated (docs/method.md, section 7) is varied one at a time
 about the assumption set of the built-in ``paper-7.x`` scenarios, for every
 example and both potentials, and every claim of :mod:`tsm_analysis.claims`
 is measured again. ``tsm-analysis sweep paper-sensitivity`` runs it.

@@ -4,7 +4,7 @@
 * :mod:`.scene`: walls, discs, paths, cross-hairs and robot discs to scale;
 * :mod:`.controls`: ``u_r``, ``u_th`` and ``|a|`` against time, switch marked;
 * :mod:`.animation`: the 7.3 animation (matplotlib.animation);
-* :mod:`.flaws`: one figure per unnamed flaw of the paper (SPEC 6).
+* :mod:`.flaws`: one figure per unnamed flaw of the paper (docs/method.md section 8).
 """
 
 from tsm_analysis.plotting.controls import control_figure

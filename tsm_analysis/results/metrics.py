@@ -16,8 +16,8 @@ Rules
     the horizon is at most ``trap_tolerance`` (``|grad L| ~ r`` in open
     space, so the ratio is scale-free): the robot sits at (or, for a
     moving target, chases) a critical point of L away from the target: a
-    local minimum, a saddle, or the paper potential's offset minimum (SPEC
-    section 6). The median, because a sampled law chatters about the point.
+    local minimum, a saddle, or the paper potential's offset minimum
+    (docs/method.md section 8). The median, because a sampled law chatters about the point.
 ``timeout``
     None of the above within the horizon.
 

@@ -10,14 +10,16 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from tsm_analysis.core.signals import CONTROLLER, OLD_NAMES, PLANT, TARGET, Signal
 from tsm_analysis.results.metrics import METRIC_KEYS, robot_metrics, sliding_band
 from tsm_analysis.scenario import Scenario
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 @dataclass(frozen=True)
@@ -206,6 +208,8 @@ class SimulationResult:
         pandas.DataFrame
             One column per output label, index ``time``.
         """
+        import pandas as pd
+
         frame = pd.DataFrame(self.outputs.T, columns=self.output_labels)
         frame.index = pd.Index(self.time, name="time")
         return frame
@@ -218,6 +222,8 @@ class SimulationResult:
         pandas.DataFrame
             One row per robot (index ``robot``), columns the metric keys.
         """
+        import pandas as pd
+
         rows = [{"robot": name, **self.metrics[name]} for name in self.scenario.robot_names]
         return pd.DataFrame(rows, columns=["robot", *METRIC_KEYS]).set_index("robot")
 

@@ -1,4 +1,4 @@
-"""Study 4, chattering: the sliding band and the control's variation (SPEC 6).
+"""Study 4, chattering: the sliding band and the control's variation (docs/method.md section 8, flaw 6).
 
 A sampled ``sgn`` law holds ``S`` only to ``O(K h)``: between samples the
 held command moves ``S1`` by ``K h``, so the band of ``|S1|`` about the surface
@@ -13,7 +13,7 @@ without (then ``t''`` is a matched disturbance of size ``omega^2 R`` that the
 switching term must dominate: a boundary layer then settles at ``S ~ phi d /
 K`` instead of 0). Over the sliding window (``r >= R_WINDOW``, away from the
 terminal region where the unfed tangential disturbance ``t''.e_theta / r``
-outgrows ``K``, SPEC 6) the study measures the band ``max |S1|`` (and
+outgrows ``K``, flaw 3 of docs/method.md section 8) the study measures the band ``max |S1|`` (and
 ``max |S2|``), the total variation per second of ``u_r`` and ``u_theta``, and
 the costs: the convergence time against ``t_f`` and the residual range (the
 largest ``r`` over the last second of the run, after the theoretical

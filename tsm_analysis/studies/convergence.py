@@ -6,17 +6,17 @@ Three kinds of case, each one directionless single-robot simulation
 ``t_f``
     Start on the sliding surface at range ``r0``; the time to the capture
     radius ``eps`` against ``t_f = n/(n-m) (r0^((n-m)/n) - eps^((n-m)/n)) / beta_r``
-    (SPEC 3), for stationary and moving (line, circle) targets.
+    (paper eq. 9), for stationary and moving (line, circle) targets.
 ``reaching``
     Start at rest off the surface; the time to the tracking mode against the
     exact ``max(|S1(0)|, |S2(0)|) / K`` and the Liapunov bound
-    ``sqrt(2 S(0)) / K`` (SPEC 2).
+    ``sqrt(2 S(0)) / K`` (paper eq. 5).
 ``order``
     The ``t_f`` case at several step sizes ``h``: the relative error against
     ``h`` on a log-log plot, whose slope is the order of convergence of the
     sampled-data loop.
 
-Every reported time states ``h`` and the capture radius (SPEC 6).
+Every reported time states ``h`` and the capture radius (docs/method.md section 8, flaw 6).
 """
 
 from __future__ import annotations

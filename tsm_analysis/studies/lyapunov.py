@@ -11,14 +11,14 @@ time is at most ``sqrt(2 S(0)) / K``. The study measures the largest excess of
          relative   target motion           mobile obstacles
 
 with ``g = grad_p L``, ``w = v - t'`` (``dL/dt_pos`` and ``dL/dc_j`` are
-central differences of :meth:`Potential.evaluate`). SPEC 4 shows the relative
+central differences of :meth:`Potential.evaluate`). Paper eq. 17 shows the relative
 term is ``-|g| (l_r^2 r^(m/n) + l_theta^2 r) < 0`` in the tracking mode; the
 other two are not controlled. Every sample where ``L`` rises by more than
 the sliding band allows (``L' > |g| band (1 + r)``: ``w`` is off the surface by
 at most ``band`` in ``r'`` and ``r band`` across) gets one cause, in order:
 ``captured`` (within the capture radius), ``reaching`` (before the tracking
 mode), ``offset minimum`` (after reaching, at the paper potential's offset
-minimum, SPEC 6: within ``OFFSET_FACTOR`` offsets of the target, the offset
+minimum, docs/method.md section 8: within ``OFFSET_FACTOR`` offsets of the target, the offset
 being ``|grad L(t)|`` at the target, or ``beta_r <= 0``, or held at a critical
 point, ``|g| <= grad_tolerance r``), ``off surface`` (left the band
 after reaching it), then whichever term of ``L'`` is largest: ``mobile

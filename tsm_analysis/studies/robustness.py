@@ -1,4 +1,4 @@
-"""Study 5, robustness: random initial velocities near obstacles (SPEC 5, paper 7.1 remark).
+"""Study 5, robustness: random initial velocities near obstacles (paper section 6 and the 7.1 remark).
 
 Before the tracking mode the robot is not steered, so a poor initial velocity
 can carry it into an obstacle. The paper says raising ``K`` widens the range of

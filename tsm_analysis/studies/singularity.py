@@ -1,4 +1,4 @@
-"""Study 2, singularity: how ``u_r`` behaves as ``r -> 0`` (paper 3.3, SPEC 2 and 6).
+"""Study 2, singularity: how ``u_r`` behaves as ``r -> 0`` (paper section 3.3, eqs. 6-7).
 
 The last term of the radial law, the *range term*
 
@@ -9,7 +9,7 @@ it is ``beta_r^2 (m/n) r^((2m-n)/n)``: vanishing for ``2m > n``, bounded but not
 vanishing for ``2m = n``, unbounded for ``2m < n``. Off the surface (the
 reaching phase, with ``S1 < 0`` so the robot closes at least at ``|S1|``) it
 is ``~ |S1| beta_r (m/n) r^((m-n)/n)``, unbounded for every ``m < n``: the
-``2m > n`` condition does not cure it (SPEC 6).
+``2m > n`` condition does not cure it (docs/method.md section 8, flaw 2).
 
 Four kinds of case per ``(m, n)``, each fitted on log-log for the exponent of
 ``|q|`` against ``r``:

@@ -7,11 +7,6 @@ from tsm_analysis.core.kalman import (
 from tsm_analysis.studies.kalman.consistency import chi2_interval, filter_monte_carlo
 
 
-def _spd(rng, n):
-    A = rng.standard_normal((n, n))
-    return A @ A.T + 0.1 * np.eye(n)
-
-
 @pytest.mark.parametrize("kind", KF_MODELS)
 def test_filter_is_consistent_on_its_own_model(kind):
     """Time-averaged NEES and NIS over 100 seeded runs lie in the two-sided 95 % chi-square interval.

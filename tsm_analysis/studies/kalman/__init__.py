@@ -8,7 +8,7 @@ Three studies, each registered for ``tsm-analysis sweep NAME``:
     oracle: convergence time, peak control, steady tracking error and the
     estimate's RMS error against the true target. The field is the
     corrected potential, so the steady error measures the estimate and not
-    the paper potential's offset minimum (SPEC 6); ``h = 0.01`` (a 100 Hz
+    the paper potential's offset minimum (docs/method.md section 8, flaw 1); ``h = 0.01`` (a 100 Hz
     sensor and filter), capture radius 0.05. Two hold radii: the toolkit's
     default ``HOLD_FACTOR K h^2``, enough for true target signals, and
     :data:`ROBUST_HOLD`, a few noise levels wide (see there why it matters).
@@ -24,7 +24,7 @@ Three studies, each registered for ``tsm-analysis sweep NAME``:
     table is the run's time series; the figure shows the position
     covariance growing during each drop-out and shrinking after.
 
-Every time stated is at the study's ``h`` and capture radius (SPEC 6). All
+Every time stated is at the study's ``h`` and capture radius (docs/method.md section 8, flaw 6). All
 ranges called *true* are measured to the true target, while the
 controller's own ``r`` is measured to the estimate.
 """

@@ -23,12 +23,8 @@ STEADY_FRACTION = 0.3
 SETTLE_TIME = 1.0
 #: A hold radius of a few noise levels: below it the Cartesian hold law
 #: (``core.tsm.hold_acceleration``) replaces the polar law. A noisy estimate
-#: makes ``theta' ~ noise / r`` near the target; once ``|theta'| h`` is of
-#: order 1 the sampled polar law no longer cancels ``r theta'^2`` and
-#: ``2 r' theta'`` and the robot spirals out. The controller now also switches
-#: to the hold law wherever ``|theta'| h > core.tsm.MAX_BEARING_STEP``, which
-#: removed those blow-ups at the default hold radius too; the studies keep
-#: both radii so the table shows what the wider hold region still changes.
+#: makes ``theta' ~ noise / r`` near the target, which the sampled polar law
+#: cannot follow; the studies compare this wider hold region with the default.
 ROBUST_HOLD = 0.02
 #: Hold radii the studies compare: the toolkit default (None) and ROBUST_HOLD.
 HOLDS = {"default": None, "robust": ROBUST_HOLD}

@@ -94,7 +94,7 @@ def acceleration_disturbance(result: SimulationResult, name: str) -> dict:
     With ``a_ff`` the acceleration fed forward (true, estimated or 0), the
     residual ``delta = t'' - a_ff`` enters the relative motion as
     ``r'' = u_r - delta . e_r`` and ``theta'' = u_theta - delta . e_theta / r``
-    (SPEC 1, 6), in the controller's frame (about the target it sees).
+    (docs/method.md sections 1 and 8), in the controller's frame (about the target it sees).
 
     Parameters
     ----------
