@@ -8,6 +8,7 @@ default and unknown keys are errors. The built-in scenes are TOML files in
 from __future__ import annotations
 
 import dataclasses
+import os
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -24,7 +25,7 @@ from tsm_analysis.scenario.spec import (
     SimulationSpec,
     WallSpec,
 )
-from tsm_analysis.scenario.validate import vec2
+from tsm_analysis.scenario.validate import describe, vec2
 
 
 def _check_keys(where: str, table: dict, allowed: set[str]) -> None:
@@ -33,32 +34,57 @@ def _check_keys(where: str, table: dict, allowed: set[str]) -> None:
         raise ValueError(f"{where}: unknown key(s) {sorted(unknown)}; expected some of {sorted(allowed)}")
 
 
+def _tuples(value: Any) -> Any:
+    # TOML arrays are lists; the dataclasses hold tuples (hashable, comparable).
+    return tuple(_tuples(v) for v in value) if isinstance(value, list) else value
+
+
+def _table(where: str, value: Any, header: str) -> dict:
+    if isinstance(value, dict):
+        return value
+    if isinstance(value, list):
+        raise ValueError(f"{where}: expected one table {header}, got an array of {len(value)}")
+    raise ValueError(f"{where}: expected a table {header}, got {describe(value)}")
+
+
+def _array_of_tables(data: dict, key: str, what: str) -> list[dict]:
+    value = data.get(key, [])
+    if isinstance(value, dict):
+        raise ValueError(
+            f"{key}: expected an array of tables [[{key}]] (one per {what}), got a single table [{key}]; "
+            f"write [[{key}]] with double brackets"
+        )
+    if not isinstance(value, list):
+        raise ValueError(f"{key}: expected an array of tables [[{key}]] (one per {what}), got {describe(value)}")
+    for i, item in enumerate(value):
+        if not isinstance(item, dict):
+            raise ValueError(f"{key}[{i}]: expected a table (one {what}), got {describe(item)}")
+    return value
+
+
 def _target_from_dict(where: str, table: Any) -> Target:
-    if not isinstance(table, dict) or "kind" not in table:
-        raise ValueError(f"{where}: expected a table with a 'kind' of {sorted(TARGET_KINDS)}")
-    kind = table["kind"]
-    if kind not in TARGET_KINDS:
-        raise ValueError(f"{where}.kind: expected one of {sorted(TARGET_KINDS)}, got {kind!r}")
-    cls = TARGET_KINDS[kind]
-    keys = {f.name for f in dataclasses.fields(cls)}
-    body = {k: v for k, v in table.items() if k != "kind"}
-    _check_keys(where, body, keys)
-    if kind == "waypoints":
-        body = {"points": tuple(tuple(p) for p in body.get("points", ())), "times": tuple(body.get("times", ()))}
-    else:
-        body = {k: tuple(v) if isinstance(v, list) else v for k, v in body.items()}
-    try:
-        return cls(**body)
-    except TypeError as exc:
-        raise ValueError(f"{where}: {exc}") from None
-
-
-def _section(cls: type, where: str, table: Any) -> Any:
+    kinds = sorted(TARGET_KINDS)
     if not isinstance(table, dict):
-        raise ValueError(f"{where}: expected a table")
-    names = {f.name for f in dataclasses.fields(cls)}
-    _check_keys(where, table, names)
-    return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in table.items()})
+        raise ValueError(f"{where}: expected a table [robots.target] with a 'kind' of {kinds}, got {describe(table)}")
+    if "kind" not in table:
+        raise ValueError(f"{where}: expected a table with a 'kind' of {kinds}")
+    kind = table["kind"]
+    if not isinstance(kind, str) or kind not in TARGET_KINDS:
+        raise ValueError(f"{where}.kind: expected one of {kinds}, got {describe(kind)}")
+    cls = TARGET_KINDS[kind]
+    fields = dataclasses.fields(cls)
+    body = {k: _tuples(v) for k, v in table.items() if k != "kind"}
+    _check_keys(where, body, {f.name for f in fields})
+    missing = [f.name for f in fields if f.default is dataclasses.MISSING and f.name not in body]
+    if missing:
+        raise ValueError(f"{where}: a {kind} target needs {missing}")
+    return cls(**body)
+
+
+def _section(cls: type, where: str, table: Any, header: str) -> Any:
+    table = _table(where, table, header)
+    _check_keys(where, table, {f.name for f in dataclasses.fields(cls)})
+    return cls(**{k: _tuples(v) for k, v in table.items()})
 
 
 def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:
@@ -79,37 +105,43 @@ def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:
     Raises
     ------
     ValueError
-        Naming the field, for unknown keys or invalid values.
+        Naming the field, for unknown keys, values of the wrong type (a
+        string where a number belongs, a table where an array of tables
+        does) or invalid values.
     """
+    if not isinstance(data, dict):
+        raise ValueError(f"scenario: expected a table of sections, got {describe(data)}")
     top = {"name", "description", "robots", "discs", "walls", "controller", "field", "simulation"}
     _check_keys("scenario", data, top)
     robots = []
-    for i, rob in enumerate(data.get("robots", [])):
+    for i, rob in enumerate(_array_of_tables(data, "robots", "robot")):
         where = f"robots[{i}]"
         _check_keys(where, rob, {"name", "position", "velocity", "radius", "target", "estimator"})
         if "target" not in rob:
             raise ValueError(f"{where}.target: every robot needs a target table")
+        if "position" not in rob:
+            raise ValueError(f"{where}.position: every robot needs a position [x, y]")
         robots.append(
             RobotSpec(
                 name=rob.get("name", f"robot{i + 1}"),
-                position=vec2(f"{where}.position", rob.get("position")),
+                position=vec2(f"{where}.position", rob["position"]),
                 velocity=vec2(f"{where}.velocity", rob.get("velocity", [0.0, 0.0])),
                 target=_target_from_dict(f"{where}.target", rob["target"]),
                 radius=rob.get("radius", 0.0),
-                estimator=_section(EstimatorSpec, f"{where}.estimator", rob.get("estimator", {})),
+                estimator=_section(EstimatorSpec, f"{where}.estimator", rob.get("estimator", {}), "[robots.estimator]"),
             )
         )
-    discs = [_section(DiscSpec, f"discs[{i}]", d) for i, d in enumerate(data.get("discs", []))]
-    walls = [_section(WallSpec, f"walls[{i}]", w) for i, w in enumerate(data.get("walls", []))]
+    discs = [_section(DiscSpec, f"discs[{i}]", d, "") for i, d in enumerate(_array_of_tables(data, "discs", "disc"))]
+    walls = [_section(WallSpec, f"walls[{i}]", w, "") for i, w in enumerate(_array_of_tables(data, "walls", "wall"))]
     return Scenario(
         name=data.get("name", name or "scenario"),
         description=data.get("description", ""),
         robots=tuple(robots),
         discs=tuple(discs),
         walls=tuple(walls),
-        controller=_section(ControllerSpec, "controller", data.get("controller", {})),
-        field=_section(FieldSpec, "field", data.get("field", {})),
-        simulation=_section(SimulationSpec, "simulation", data.get("simulation", {})),
+        controller=_section(ControllerSpec, "controller", data.get("controller", {}), "[controller]"),
+        field=_section(FieldSpec, "field", data.get("field", {}), "[field]"),
+        simulation=_section(SimulationSpec, "simulation", data.get("simulation", {}), "[simulation]"),
     )
 
 
@@ -143,18 +175,27 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     ValueError
         If the name is unknown, the file is not valid TOML, or a field is invalid.
     """
+    if not isinstance(name_or_path, (str, os.PathLike)):
+        raise ValueError(f"name_or_path: expected a scenario name or a path, got {describe(name_or_path)}")
     path = Path(name_or_path)
     if path.suffix == ".toml" or path.exists():
         if not path.is_file():
             raise ValueError(f"name_or_path: no scenario file at {str(path)!r}")
-        text = path.read_text()
+        source: Any = path
         default_name = path.stem
     else:
         name = str(name_or_path)
         if name not in builtin_scenarios():
             raise ValueError(f"name_or_path: unknown scenario {name!r}; built-ins are {builtin_scenarios()}")
-        text = (resources.files("tsm_analysis.scenario") / "builtin" / f"{name}.toml").read_text()
+        source = resources.files("tsm_analysis.scenario") / "builtin" / f"{name}.toml"
         default_name = name
+    try:
+        # utf-8-sig: editors on Windows start UTF-8 files with a byte-order mark, which TOML forbids.
+        text = source.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"name_or_path: {name_or_path} is not UTF-8 text: {exc}") from None
+    except OSError as exc:
+        raise ValueError(f"name_or_path: cannot read {name_or_path}: {exc.strerror or exc}") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

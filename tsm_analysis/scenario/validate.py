@@ -9,6 +9,7 @@ any simulation. The rules are registered with
 from __future__ import annotations
 
 import dataclasses
+import numbers
 import warnings
 from typing import Any
 
@@ -28,14 +29,64 @@ from tsm_analysis.scenario.spec import (
     SCENE_RULES,
     SOLVERS,
     WALL_DISTANCES,
+    ControllerSpec,
+    DiscSpec,
     EstimatorSpec,
+    FieldSpec,
+    RobotSpec,
     Scenario,
+    SimulationSpec,
     SingularExponentWarning,
+    WallSpec,
 )
 
 
+def describe(value: Any) -> str:
+    """How a message shows a value the user gave: its repr and its type.
+
+    Parameters
+    ----------
+    value : object
+        The value.
+
+    Returns
+    -------
+    str
+        ``'1.5' (str)``, ``True (bool)``, ...
+    """
+    return f"{value!r} ({type(value).__name__})"
+
+
+def is_number(value: Any) -> bool:
+    """Whether `value` is a real number: int, float or a numpy number, not a bool.
+
+    Parameters
+    ----------
+    value : object
+        The value.
+
+    Returns
+    -------
+    bool
+        True for ``1``, ``1.5``, ``np.float64(1)``, a 0-d numeric array;
+        False for ``True``, ``'1.5'``, None.
+    """
+    if isinstance(value, np.ndarray):
+        return value.ndim == 0 and value.dtype.kind in "iuf"
+    # bool is an Integral, but a switch given where a gain belongs is a mistake.
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
+def _numeric_leaves(value: Any) -> bool:
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind in "iuf"
+    if isinstance(value, (tuple, list)):
+        return all(_numeric_leaves(v) for v in value)
+    return is_number(value)
+
+
 def finite(name: str, value: Any) -> None:
-    """Check that `value` holds finite numbers.
+    """Check that `value` holds finite numbers (a number, or nested sequences of them).
 
     Parameters
     ----------
@@ -49,9 +100,18 @@ def finite(name: str, value: Any) -> None:
     None
         Raises ValueError otherwise.
     """
+    if not _numeric_leaves(value):
+        what = "a number" if not isinstance(value, (tuple, list, np.ndarray)) else "numbers"
+        raise ValueError(f"{name}: expected {what}, got {describe(value)}")
     arr = np.asarray(value, dtype=float)
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name}: expected finite numbers, got {value!r}")
+
+
+def _is_pair(value: Any) -> bool:
+    if isinstance(value, np.ndarray):
+        return value.shape == (2,) and value.dtype.kind in "iuf"
+    return isinstance(value, (tuple, list)) and len(value) == 2 and all(is_number(v) for v in value)
 
 
 def vec2(name: str, value: Any) -> tuple[float, float]:
@@ -62,21 +122,17 @@ def vec2(name: str, value: Any) -> tuple[float, float]:
     name : str
         The field, for the message.
     value : array_like
-        Two finite numbers.
+        Two finite numbers (a list, tuple or array; not bools or strings).
 
     Returns
     -------
     tuple of float
         ``(x, y)``.
     """
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected two numbers [x, y], got {value!r}") from None
-    if arr.shape != (2,):
-        raise ValueError(f"{name}: expected two numbers [x, y], got {value!r}")
-    finite(name, arr)
-    return float(arr[0]), float(arr[1])
+    if not _is_pair(value):
+        raise ValueError(f"{name}: expected two numbers [x, y], got {describe(value)}")
+    finite(name, value)
+    return float(value[0]), float(value[1])
 
 
 def positive(name: str, value: Any, allow_zero: bool = False) -> None:
@@ -99,6 +155,172 @@ def positive(name: str, value: Any, allow_zero: bool = False) -> None:
     finite(name, value)
     if (value < 0) if allow_zero else (value <= 0):
         raise ValueError(f"{name}: expected a number {'>= 0' if allow_zero else '> 0'}, got {value!r}")
+
+
+#: The targets a robot can follow, as the message names them.
+TARGET_CLASSES = (StationaryTarget, CircleTarget, LineTarget, WaypointTarget)
+
+#: The type of every field of a scene's dataclasses, checked before any
+#: rule compares values: ``number``, ``integer``, ``bool``, ``str``,
+#: ``pair`` (two numbers), ``pairs`` (a sequence of pairs), ``numbers``
+#: (a sequence of numbers), ``matrix`` (numbers or rows of numbers),
+#: ``target`` (one of :data:`TARGET_CLASSES`); a trailing ``?`` also
+#: accepts None; a class is a nested dataclass, a 1-tuple ``(cls,)`` a
+#: sequence of them.
+FIELD_TYPES: dict[type, dict[str, Any]] = {
+    Scenario: {
+        "name": "str",
+        "robots": (RobotSpec,),
+        "discs": (DiscSpec,),
+        "walls": (WallSpec,),
+        "controller": ControllerSpec,
+        "field": FieldSpec,
+        "simulation": SimulationSpec,
+        "description": "str",
+    },
+    RobotSpec: {
+        "name": "str",
+        "position": "pair",
+        "velocity": "pair",
+        "target": "target",
+        "radius": "number",
+        "estimator": EstimatorSpec,
+    },
+    EstimatorSpec: {
+        "kind": "str",
+        "process_noise": "number",
+        "measurement_std": "number",
+        "seed": "integer",
+        "dropout_windows": "pairs",
+        "line_of_sight": "bool",
+        "velocity_std": "number",
+        "acceleration_std": "number",
+        "initial_covariance": "matrix?",
+        "h": "number?",
+    },
+    DiscSpec: {"centre": "pair", "radius": "number", "lam": "number?"},
+    WallSpec: {"point": "pair", "normal": "pair", "lam": "number?"},
+    ControllerSpec: {
+        "K": "number",
+        "m": "integer",
+        "n": "integer",
+        "switching": "str",
+        "phi": "number",
+        "feedforward": "bool",
+        "allow_singular": "bool",
+        "hold_radius": "number?",
+    },
+    FieldSpec: {
+        "kind": "str",
+        "beta_r": "number",
+        "lam": "number",
+        "wall_distance": "str",
+        "grad_tolerance": "number",
+        "b_scaling": "str",
+        "scaling_distance": "number",
+    },
+    SimulationSpec: {
+        "mode": "str",
+        "h": "number",
+        "horizon": "number",
+        "capture_radius": "number",
+        "trap_tolerance": "number",
+        "solver": "str",
+    },
+    StationaryTarget: {"position": "pair"},
+    CircleTarget: {"centre": "pair", "radius": "number", "omega": "number", "phase": "number"},
+    LineTarget: {"start": "pair", "velocity": "pair"},
+    WaypointTarget: {"points": "pairs", "times": "numbers"},
+}
+
+
+def _is_sequence(value: Any) -> bool:
+    return isinstance(value, (tuple, list)) or (isinstance(value, np.ndarray) and value.ndim >= 1)
+
+
+def _check_value(name: str, kind: Any, value: Any) -> None:
+    if isinstance(kind, str) and kind.endswith("?"):
+        if value is None:
+            return
+        kind = kind[:-1]
+    if isinstance(kind, type):
+        check_fields(name, value, kind)
+    elif isinstance(kind, tuple):
+        if not isinstance(value, (tuple, list)):
+            raise ValueError(f"{name}: expected a sequence of {kind[0].__name__}, got {describe(value)}")
+        for k, item in enumerate(value):
+            check_fields(f"{name}[{k}]", item, kind[0])
+    elif kind == "number":
+        if not is_number(value):
+            raise ValueError(f"{name}: expected a number, got {describe(value)}")
+    elif kind == "integer":
+        if not (isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))):
+            raise ValueError(f"{name}: expected an integer, got {describe(value)}")
+    elif kind == "bool":
+        if not isinstance(value, (bool, np.bool_)):
+            raise ValueError(f"{name}: expected true or false, got {describe(value)}")
+    elif kind == "str":
+        if not isinstance(value, str):
+            raise ValueError(f"{name}: expected a string, got {describe(value)}")
+    elif kind == "pair":
+        if not _is_pair(value):
+            raise ValueError(f"{name}: expected two numbers [x, y], got {describe(value)}")
+    elif kind in ("pairs", "numbers"):
+        if not _is_sequence(value):
+            what = "[x, y] pairs" if kind == "pairs" else "numbers"
+            raise ValueError(f"{name}: expected a sequence of {what}, got {describe(value)}")
+        for k, item in enumerate(value):
+            _check_value(f"{name}[{k}]", kind[:-1] if kind == "pairs" else "number", item)
+    elif kind == "matrix":
+        if not (_is_sequence(value) and _numeric_leaves(value)):
+            raise ValueError(f"{name}: expected numbers or rows of numbers, got {describe(value)}")
+    elif kind == "target":
+        if not isinstance(value, TARGET_CLASSES):
+            raise ValueError(f"{name}: expected a stationary, circle, line or waypoints target, got {describe(value)}")
+        check_fields(name, value, type(value))
+    else:  # pragma: no cover - a typo in FIELD_TYPES
+        raise AssertionError(f"unknown field type {kind!r}")
+
+
+def check_fields(where: str, obj: Any, cls: type) -> None:
+    """Check that `obj` is a `cls` and each of its fields has the type :data:`FIELD_TYPES` gives.
+
+    Parameters
+    ----------
+    where : str
+        The object's place in the scene (``controller``, ``robots[0]``), for
+        the messages; empty for the scene itself.
+    obj : object
+        The object.
+    cls : type
+        The dataclass it must be.
+
+    Returns
+    -------
+    None
+        Raises ValueError naming the first field of the wrong type.
+    """
+    if not isinstance(obj, cls):
+        raise ValueError(f"{where or 'scenario'}: expected a {cls.__name__}, got {describe(obj)}")
+    for name, kind in FIELD_TYPES[cls].items():
+        _check_value(f"{where}.{name}" if where else name, kind, getattr(obj, name))
+
+
+def check_types(sc: Scenario) -> None:
+    """Check the type of every field of a scene, before any rule compares values.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scene.
+
+    Returns
+    -------
+    None
+        Raises ValueError naming the first field of the wrong type
+        (``controller.K: expected a number, got '1.5' (str)``).
+    """
+    check_fields("", sc, Scenario)
 
 
 def normalise_walls(sc: Scenario) -> None:
@@ -161,10 +383,6 @@ def validate_scenario(sc: Scenario) -> None:
         Raises ValueError naming the first field that is wrong.
     """
     c, f, s = sc.controller, sc.field, sc.simulation
-    for name in ("m", "n"):
-        val = getattr(c, name)
-        if isinstance(val, bool) or not isinstance(val, (int, np.integer)):
-            raise ValueError(f"controller.{name}: expected an integer, got {val!r}")
     if c.m < 1:
         raise ValueError(f"controller.m: expected an integer >= 1, got {c.m}")
     if c.n <= c.m:
@@ -252,8 +470,6 @@ def validate_scenario(sc: Scenario) -> None:
 
 def _validate_estimator(sc: Scenario, i: int) -> None:
     e, where, sim = sc.robots[i].estimator, f"robots[{i}].estimator", sc.simulation
-    if not isinstance(e, EstimatorSpec):
-        raise ValueError(f"{where}: expected an EstimatorSpec, got {e!r}")
     if e.kind not in ESTIMATOR_KINDS:
         raise ValueError(f"{where}.kind: expected one of {ESTIMATOR_KINDS}, got {e.kind!r}")
     if not e.is_filter:
@@ -267,10 +483,8 @@ def _validate_estimator(sc: Scenario, i: int) -> None:
     positive(f"{where}.measurement_std", e.measurement_std)
     positive(f"{where}.velocity_std", e.velocity_std)
     positive(f"{where}.acceleration_std", e.acceleration_std)
-    if isinstance(e.seed, bool) or not isinstance(e.seed, (int, np.integer)) or e.seed < 0:
+    if e.seed < 0:
         raise ValueError(f"{where}.seed: expected an integer >= 0, got {e.seed!r}")
-    if not isinstance(e.line_of_sight, bool):
-        raise ValueError(f"{where}.line_of_sight: expected true or false, got {e.line_of_sight!r}")
     if e.h is not None:
         positive(f"{where}.h", e.h)
         if not np.isclose(e.h, sim.h, rtol=1e-12, atol=0.0):
@@ -311,6 +525,18 @@ def _validate_estimator(sc: Scenario, i: int) -> None:
             )
 
 
-SCENE_RULES.extend([normalise_walls, validate_scenario])
+SCENE_RULES.extend([check_types, normalise_walls, validate_scenario])
 
-__all__ = ["finite", "normalise_walls", "positive", "validate_scenario", "vec2"]
+__all__ = [
+    "FIELD_TYPES",
+    "TARGET_CLASSES",
+    "check_fields",
+    "check_types",
+    "describe",
+    "finite",
+    "is_number",
+    "normalise_walls",
+    "positive",
+    "validate_scenario",
+    "vec2",
+]
