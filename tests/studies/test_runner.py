@@ -8,6 +8,7 @@ import subprocess
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -146,3 +147,137 @@ def test_killed_sweep_resumes_to_the_uninterrupted_table(tmp_path, reference):
     resumed = pd.read_csv(out / "runner-demo.csv")
     reference.to_csv(tmp_path / "reference.csv", index=False)
     pd.testing.assert_frame_equal(resumed, pd.read_csv(tmp_path / "reference.csv"))
+
+
+def test_resume_removes_the_temporary_files_of_cut_short_writes(tmp_path):
+    chunks = chunked(list(range(6)), 3)
+    run_chunks(_square, chunks, "batch", folder=tmp_path)
+    # What a kill during write_atomic leaves: one per writer, whatever its process id.
+    stale = [tmp_path / ".chunk-00001.pkl.4242.tmp", tmp_path / f".chunk-00002.pkl.{os.getpid()}.tmp"]
+    for path in stale:
+        path.write_bytes(b"torn")
+    other = tmp_path / "notes.tmp"
+    other.write_text("not a chunk")
+    assert run_chunks(_square, chunks, "batch", folder=tmp_path, resume=True) == [_square(c, "batch") for c in chunks]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["chunk-00000.pkl", "chunk-00001.pkl", "notes.tmp"]
+
+
+def _descendants(pid: int) -> list[int]:
+    """Process ids of every descendant of `pid` (psutil if installed, else /proc)."""
+    try:
+        import psutil
+    except ImportError:
+        psutil = None
+    if psutil is not None:
+        return [p.pid for p in psutil.Process(pid).children(recursive=True)]
+    parents = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                status = (entry / "status").read_text()
+            except OSError:
+                continue
+            parents[int(entry.name)] = int(next(ln for ln in status.splitlines() if ln.startswith("PPid:")).split()[1])
+    found, frontier = [], [pid]
+    while frontier:
+        kids = [p for p, ppid in parents.items() if ppid in frontier]
+        found += kids
+        frontier = kids
+    return found
+
+
+def _running(pid: int) -> bool:
+    """Whether `pid` is a live process (a zombie, dead but not reaped, is not)."""
+    try:
+        import psutil
+    except ImportError:
+        psutil = None
+    if psutil is not None:
+        try:
+            return psutil.Process(pid).status() != psutil.STATUS_ZOMBIE
+        except psutil.NoSuchProcess:
+            return False
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return False
+    return stat.rsplit(")", 1)[1].split()[0] not in ("Z", "X")
+
+
+def _wait_until_gone(pids: list[int], seconds: float) -> list[int]:
+    """The `pids` still running after waiting up to `seconds` for them to end."""
+    deadline = time.monotonic() + seconds
+    alive = list(pids)
+    while alive and time.monotonic() < deadline:
+        time.sleep(0.05)
+        alive = [p for p in alive if _running(p)]
+    return alive
+
+
+posix_only = pytest.mark.skipif(
+    not hasattr(signal, "SIGKILL") or not Path("/proc").is_dir(), reason="SIGKILL and /proc"
+)
+
+
+@posix_only
+@pytest.mark.slow
+def test_workers_end_when_a_killed_sweep_leaves_them(tmp_path):
+    out = tmp_path / "sweep"
+    folder = chunk_folder(out, STUDY, quick=True)
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    proc = subprocess.Popen(
+        _sweep_command(out, "--workers", "2"), env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    workers: list[int] = []
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and proc.poll() is None:
+            workers = _descendants(proc.pid)
+            if len(workers) >= 2 and folder.is_dir() and list(folder.glob("chunk-*.pkl")):
+                break
+            time.sleep(0.005)
+        assert proc.poll() is None, "the sweep ended before it could be killed"
+        assert len(workers) >= 2, workers
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait(timeout=30)
+    left = _wait_until_gone(workers, 10.0)
+    for pid in left:  # do not leave them to the next test
+        os.kill(pid, signal.SIGKILL)
+    assert left == []
+
+
+_ORPHAN = """
+import multiprocessing as mp, os, sys, time
+from tsm_analysis.studies import executors
+
+def child(ready):
+    sys.platform = "darwin"  # no prctl: the polling thread must do it
+    executors.exit_with_parent(os.getppid())
+    ready.set()
+    time.sleep(120)
+
+if __name__ == "__main__":
+    ready = mp.get_context("fork").Event()
+    p = mp.get_context("fork").Process(target=child, args=(ready,))
+    p.start()
+    ready.wait(60)
+    print(p.pid, flush=True)
+    time.sleep(120)
+"""
+
+
+@posix_only
+def test_without_prctl_a_worker_polls_its_parent_and_ends_with_it():
+    proc = subprocess.Popen([sys.executable, "-c", _ORPHAN], stdout=subprocess.PIPE, text=True)
+    try:
+        child = int(proc.stdout.readline())
+        assert _running(child)
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait(timeout=30)
+        proc.stdout.close()
+    left = _wait_until_gone([child], 10.0)
+    for pid in left:
+        os.kill(pid, signal.SIGKILL)
+    assert left == []

@@ -3,6 +3,12 @@
 Each finished chunk is written at once (a temporary file, then
 :func:`os.replace`) with a digest of its cases and engine; a chunk whose file
 exists with the same digest is read back instead of evaluated.
+
+A write cut short (the sweep killed) leaves its temporary file behind;
+:func:`remove_temporaries` deletes every such file of a chunk folder, which
+the runner does when a run starts: one sweep owns its chunk folder, so no
+other writer can be half-way through a file there (checking the writer's
+process id instead would trust ids that the system reuses).
 """
 
 from __future__ import annotations
@@ -53,6 +59,47 @@ def chunk_path(folder: Path, index: int) -> Path:
     return Path(folder) / f"chunk-{index:05d}.pkl"
 
 
+def temporary_path(path: Path) -> Path:
+    """Where :func:`write_atomic` writes `path` before renaming it.
+
+    Parameters
+    ----------
+    path : Path
+        Destination.
+
+    Returns
+    -------
+    Path
+        ``.NAME.PID.tmp`` next to it (hidden, and unique to this process).
+    """
+    path = Path(path)
+    return path.with_name(f".{path.name}.{os.getpid()}.tmp")
+
+
+def remove_temporaries(folder: Path) -> list[Path]:
+    """Delete the temporary files that interrupted chunk writes left in `folder`.
+
+    Parameters
+    ----------
+    folder : Path
+        Chunk folder (it need not exist).
+
+    Returns
+    -------
+    list of Path
+        The files removed.
+    """
+    removed = []
+    # temporary_path of chunk_path: .chunk-NNNNN.pkl.PID.tmp
+    for tmp in sorted(Path(folder).glob(".chunk-*.pkl.*.tmp")):
+        try:
+            tmp.unlink()
+        except FileNotFoundError:  # pragma: no cover - removed by someone else meanwhile
+            continue
+        removed.append(tmp)
+    return removed
+
+
 def write_atomic(path: Path, data: bytes) -> None:
     """Write `data` to `path` so that readers see all of it or nothing.
 
@@ -70,7 +117,7 @@ def write_atomic(path: Path, data: bytes) -> None:
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp = temporary_path(path)
     with open(tmp, "wb") as fh:
         fh.write(data)
         fh.flush()
@@ -130,4 +177,13 @@ def load_chunk(folder: Path, index: int, digest: str) -> Rows | None:
     return payload["rows"]
 
 
-__all__ = ["Rows", "chunk_digest", "chunk_path", "load_chunk", "save_chunk", "write_atomic"]
+__all__ = [
+    "Rows",
+    "chunk_digest",
+    "chunk_path",
+    "load_chunk",
+    "remove_temporaries",
+    "save_chunk",
+    "temporary_path",
+    "write_atomic",
+]

@@ -14,7 +14,9 @@ Rows come back in input order whatever order the chunks finish in, so the
 table equals that of a single-process run. Each finished chunk is written to
 the chunk folder at once (:mod:`~tsm_analysis.studies.chunks`); with
 ``resume=True`` a chunk already on disk with the same cases and engine is
-read back instead of evaluated, so a killed sweep resumes where it stopped.
+read back instead of evaluated, so a killed sweep resumes where it stopped;
+the temporary files of writes the kill cut short are removed when a run
+starts (:func:`~tsm_analysis.studies.chunks.remove_temporaries`).
 This is the one way studies run: the CLI's ``sweep``, the notebooks and each
 study module's ``run`` all call :func:`run_study`.
 """
@@ -28,7 +30,7 @@ from pathlib import Path
 import pandas as pd
 
 from tsm_analysis.engines import check_engine
-from tsm_analysis.studies.chunks import Rows, chunk_digest, load_chunk, save_chunk
+from tsm_analysis.studies.chunks import Rows, chunk_digest, load_chunk, remove_temporaries, save_chunk
 from tsm_analysis.studies.study import Study
 
 #: Cases per chunk unless a caller says otherwise. The batch engine advances
@@ -82,7 +84,8 @@ def run_chunks(
     executor : concurrent.futures.Executor, optional
         Where to run; None runs in this process, chunk after chunk.
     folder : Path, optional
-        Chunk folder; None keeps nothing on disk.
+        Chunk folder; None keeps nothing on disk. Temporary files left in it
+        by an interrupted run are removed first.
     resume : bool
         Read back the chunks already in `folder` (same cases and engine)
         instead of evaluating them.
@@ -101,6 +104,8 @@ def run_chunks(
     check_engine(engine)
     if resume and folder is None:
         raise ValueError("resume: needs a chunk folder")
+    if folder is not None:
+        remove_temporaries(folder)
     digests = [chunk_digest(chunk, engine) for chunk in chunks]
     done: list[Rows | None] = [None] * len(chunks)
     if resume:
