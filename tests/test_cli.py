@@ -1,6 +1,8 @@
 import json
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -64,3 +66,127 @@ def test_sweep_chunk_size_defaults_agree():
     assert args.chunk_size == DEFAULT_CHUNK_SIZE
     assert inspect.signature(run_study).parameters["chunk_size"].default == DEFAULT_CHUNK_SIZE
     assert DEFAULT_CHUNK_SIZE >= 1
+
+
+@pytest.fixture
+def no_work(monkeypatch):
+    """Every entry point that simulates raises if a command reaches it."""
+    import tsm_analysis.bench
+    import tsm_analysis.engines.control
+    import tsm_analysis.paper.reproduce
+    import tsm_analysis.studies
+    import tsm_analysis.studies.demo  # noqa: F401  (registers runner-demo)
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the command ran before its arguments were checked")
+
+    monkeypatch.setattr(tsm_analysis.engines.control, "simulate", refuse)
+    monkeypatch.setattr(tsm_analysis.studies, "run_study", refuse)
+    monkeypatch.setattr(tsm_analysis.bench, "run_bench", refuse)
+    monkeypatch.setattr(tsm_analysis.paper.reproduce, "reproduce", refuse)
+
+
+@pytest.fixture
+def read_only(tmp_path, monkeypatch):
+    """A folder nobody may write to."""
+    folder = tmp_path / "locked"
+    folder.mkdir()
+    folder.chmod(0o555)
+    if getattr(os, "geteuid", lambda: -1)() == 0:
+        # root writes anywhere, so os.access says yes: answer as it does for a user.
+        real = os.access
+        monkeypatch.setattr(
+            os, "access", lambda p, mode, **kw: False if Path(p) == folder and mode & os.W_OK else real(p, mode, **kw)
+        )
+    yield folder
+    folder.chmod(0o755)
+
+
+def _error_line(capsys) -> str:
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err
+    return err.rstrip("\n")
+
+
+def _outputs(tmp_path, read_only):
+    file = tmp_path / "plain.txt"
+    file.write_text("x")
+    missing = tmp_path / "missing"
+    return [
+        (
+            ["simulate", "directionless", "--json", f"{missing}/m.json"],
+            f"--json: {missing}/m.json: no such folder {missing}",
+        ),
+        (["simulate", "directionless", "--json", str(tmp_path)], f"--json: {tmp_path}: is a folder"),
+        (["simulate", "directionless", "--json", f"{file}/m.json"], f"--json: {file}/m.json: {file} is not a folder"),
+        (["simulate", "directionless", "--json", f"{read_only}/m.json"], f"--json: {read_only}/m.json: the folder"),
+        (["bench", "--quick", "--json", f"{missing}/b.json"], f"--json: {missing}/b.json: no such folder {missing}"),
+        (["bench", "--quick", "--json", f"{read_only}/b.json"], f"--json: {read_only}/b.json: the folder"),
+        (["sweep", "runner-demo", "--quick", "--out", str(file)], f"--out: {file}: is a file, not a folder"),
+        (["sweep", "runner-demo", "--out", f"{file}/sub/dir"], f"--out: {file}/sub/dir: {file} is a file"),
+        (
+            ["sweep", "runner-demo", "--out", str(read_only)],
+            f"--out: {read_only}: the folder {read_only} is not writable",
+        ),
+        (
+            ["sweep", "runner-demo", "--out", f"{read_only}/new"],
+            f"--out: {read_only}/new: the folder {read_only} is not",
+        ),
+        (["reproduce", "--quick", "--out", str(file)], f"--out: {file}: is a file, not a folder"),
+        (["reproduce", "--quick", "--out", f"{read_only}/figs"], f"--out: {read_only}/figs: the folder {read_only}"),
+    ]
+
+
+def test_unwritable_outputs_are_refused_before_any_work(tmp_path, read_only, no_work, capsys):
+    for argv, message in _outputs(tmp_path, read_only):
+        assert main(argv) == 2, argv
+        assert _error_line(capsys).startswith(f"error: {message}"), argv
+    assert not (tmp_path / "missing").exists() and not (read_only / "new").exists()
+
+
+def test_outputs_that_do_not_exist_yet_are_accepted(tmp_path):
+    from tsm_analysis.cli import check_output_file, check_output_folder
+
+    check_output_file("--json", str(tmp_path / "new.json"))
+    check_output_folder("--out", str(tmp_path / "a" / "b"))
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["sweep", "runner-demo", "--workers", "0"], "error: --workers: expected an integer >= 1, got 0"),
+        (["sweep", "runner-demo", "--chunk-size", "0"], "error: --chunk-size: expected an integer >= 1, got 0"),
+        (["sweep", "no-such-study"], "error: STUDY: unknown study 'no-such-study'"),
+        (["simulate", "no-such-scene"], "error: SCENARIO: unknown scenario 'no-such-scene'"),
+    ],
+)
+def test_errors_name_the_flag_the_user_gave(argv, message, tmp_path, no_work, capsys):
+    assert main([*argv, *(["--out", str(tmp_path)] if argv[0] == "sweep" else [])]) == 2
+    assert _error_line(capsys).startswith(message)
+
+
+def test_a_missing_scenario_file_is_named(tmp_path, no_work, capsys):
+    missing = tmp_path / "x.toml"
+    assert main(["simulate", str(missing)]) == 2
+    assert _error_line(capsys) == f"error: SCENARIO: no scenario file at {str(missing)!r}"
+
+
+def test_a_bad_scenario_field_is_prefixed_with_the_file(tmp_path, no_work, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(
+        '[controller]\nK = "1.5"\n'
+        '[[robots]]\nposition = [1, 1]\n[robots.target]\nkind = "stationary"\nposition = [0, 0]\n'
+    )
+    assert main(["simulate", str(bad)]) == 2
+    assert _error_line(capsys) == f"error: {bad}: controller.K: expected a number, got '1.5' (str)"
+
+
+def test_an_unreachable_dask_scheduler_is_one_line(tmp_path, no_work, monkeypatch, capsys):
+    pytest.importorskip("distributed")
+    from tsm_analysis.studies import executors
+
+    monkeypatch.setattr(executors, "DASK_TIMEOUT", "1s")
+    argv = ["sweep", "runner-demo", "--quick", "--out", str(tmp_path), "--dask", "tcp://127.0.0.1:1"]
+    assert main(argv) == 2
+    assert _error_line(capsys).startswith("error: --dask: cannot reach scheduler at 'tcp://127.0.0.1:1'")

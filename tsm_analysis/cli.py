@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -16,6 +17,104 @@ from pathlib import Path
 import pandas as pd
 
 from tsm_analysis.results.metrics import METRIC_KEYS
+
+
+def _scenario_message(message: str, given: str) -> str:
+    # The library names its parameter; the user gave the SCENARIO argument.
+    if message.startswith("name_or_path: "):
+        return "SCENARIO: " + message.removeprefix("name_or_path: ")
+    return f"{given}: {message}"
+
+
+def check_output_file(flag: str, value: str) -> None:
+    """Check that a file can be written at `value` before any work starts.
+
+    Parameters
+    ----------
+    flag : str
+        The option that names it (``--json``), for the message.
+    value : str
+        The path the user gave.
+
+    Returns
+    -------
+    None
+        Raises ValueError (``--json: /x/y.json: no such folder /x``) if the
+        path is a folder, its folder is missing or not a folder, or the file
+        or its folder is not writable.
+    """
+    path = Path(value)
+    parent = path.parent
+    try:
+        if path.is_dir():
+            raise ValueError(f"{flag}: {value}: is a folder, not a file")
+        if not parent.exists():
+            raise ValueError(f"{flag}: {value}: no such folder {parent}")
+        if not parent.is_dir():
+            raise ValueError(f"{flag}: {value}: {parent} is not a folder")
+        if path.exists():
+            if not os.access(path, os.W_OK):
+                raise ValueError(f"{flag}: {value}: the file is not writable")
+        elif not os.access(parent, os.W_OK | os.X_OK):
+            raise ValueError(f"{flag}: {value}: the folder {parent} is not writable")
+    except OSError as exc:
+        raise ValueError(f"{flag}: {value}: {exc.strerror or exc}") from None
+
+
+def check_output_folder(flag: str, value: str) -> None:
+    """Check that files can be written under the folder `value` before any work starts.
+
+    Parameters
+    ----------
+    flag : str
+        The option that names it (``--out``), for the message.
+    value : str
+        The folder the user gave; it and its parents may not exist yet (they
+        are created), but the nearest one that exists must be a writable folder.
+
+    Returns
+    -------
+    None
+        Raises ValueError (``--out: x: is a file, not a folder``) otherwise.
+    """
+    path = Path(value)
+    try:
+        if path.exists() and not path.is_dir():
+            raise ValueError(f"{flag}: {value}: is a file, not a folder")
+        existing = path
+        while not existing.exists() and existing != existing.parent:
+            existing = existing.parent
+        if not existing.is_dir():
+            raise ValueError(f"{flag}: {value}: {existing} is a file, not a folder")
+        if not os.access(existing, os.W_OK | os.X_OK):
+            raise ValueError(f"{flag}: {value}: the folder {existing} is not writable")
+    except OSError as exc:
+        raise ValueError(f"{flag}: {value}: {exc.strerror or exc}") from None
+
+
+def check_arguments(args: argparse.Namespace) -> None:
+    """Check the options of any subcommand before it runs, naming each by its flag.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments: ``json`` (an output file), ``out`` (an output
+        folder), ``workers`` and ``chunk_size`` (integers >= 1) where the
+        subcommand has them.
+
+    Returns
+    -------
+    None
+        Raises ValueError naming the flag and the value.
+    """
+    if getattr(args, "json", None) is not None:
+        check_output_file("--json", args.json)
+    if getattr(args, "out", None) is not None:
+        check_output_folder("--out", args.out)
+    for flag, dest in (("--workers", "workers"), ("--chunk-size", "chunk_size")):
+        value = getattr(args, dest, None)
+        if value is not None and value < 1:
+            raise ValueError(f"{flag}: expected an integer >= 1, got {value}")
 
 
 def _print_frame(frame: pd.DataFrame) -> None:
@@ -27,7 +126,10 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     from tsm_analysis.engines.control import simulate
     from tsm_analysis.scenario import load_scenario
 
-    scenario = load_scenario(args.scenario)
+    try:
+        scenario = load_scenario(args.scenario)
+    except ValueError as exc:
+        raise ValueError(_scenario_message(str(exc), args.scenario)) from None
     result = simulate(scenario)
     _print_frame(result.metrics_frame())
     if args.json:
@@ -61,7 +163,7 @@ def add_simulate(sub: argparse._SubParsersAction) -> None:
         description="Simulate a scenario through the python-control closed loop and print each robot's metrics.",
         epilog="example: tsm-analysis simulate disc --json disc.json",
     )
-    p.add_argument("scenario", help="a built-in name (directionless, disc, ...) or a TOML path")
+    p.add_argument("scenario", metavar="SCENARIO", help="a built-in name (directionless, disc, ...) or a TOML path")
     p.add_argument("--json", metavar="FILE", help="also write the metrics as JSON to FILE")
     p.set_defaults(func=_cmd_simulate)
 
@@ -103,7 +205,10 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     from tsm_analysis.studies import get_study, run_study, write_outputs
     from tsm_analysis.studies.executors import make_executor
 
-    study = get_study(args.study)
+    try:
+        study = get_study(args.study)
+    except ValueError as exc:
+        raise ValueError("STUDY: " + str(exc).removeprefix("study: ")) from None
     with make_executor(args.workers, args.dask) as executor:
         table = run_study(
             study,
@@ -143,7 +248,7 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
         description=f"Run a registered parameter study. Studies: {names}.",
         epilog="example: tsm-analysis sweep convergence --quick --out out/sweeps",
     )
-    p.add_argument("study", help="study name")
+    p.add_argument("study", metavar="STUDY", help="study name")
     p.add_argument("--quick", action="store_true", help="the small size the tests use")
     p.add_argument("--out", default="out/sweeps", metavar="DIR", help="output folder (default out/sweeps)")
     p.add_argument("--engine", choices=tuple(ENGINES), default="batch", help="simulation engine (default batch)")
@@ -288,6 +393,8 @@ def main(argv: list[str] | None = None) -> int:
     """
     args = build_parser().parse_args(argv)
     try:
+        # Before anything runs: a typo in an output path must not cost a whole sweep.
+        check_arguments(args)
         return int(args.func(args) or 0)
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
