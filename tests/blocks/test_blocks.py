@@ -14,22 +14,38 @@ def test_zoh_plant_is_exact_for_constant_acceleration():
     h = 0.01
     plant = point_mass("robot1", dt=h)
     assert isinstance(plant, ct.NonlinearIOSystem) and plant.isdtime(strict=True)
-    assert plant.input_labels == ["a[0]", "a[1]"]
-    assert plant.output_labels == ["p[0]", "p[1]", "v[0]", "v[1]"]
+    assert plant.input_labels == ["a[0]", "a[1]", "halt_at"]
+    assert plant.output_labels == ["p[0]", "p[1]", "v[0]", "v[1]", "halted"]
     T = np.arange(101) * h
     a = np.array([0.3, -0.7])
-    resp = ct.input_output_response(plant, T, np.tile(a[:, None], (1, 101)), X0=[1.0, 2.0, 0.5, 0.0])
+    U = np.vstack([np.tile(a[:, None], (1, 101)), np.full((1, 101), 2.0)])  # halt_at 2: never halts
+    resp = ct.input_output_response(plant, T, U, X0=[1.0, 2.0, 0.5, 0.0, 0.0])
     t = T[-1]
     np.testing.assert_allclose(
         resp.outputs[:2, -1], [1.0, 2.0] + np.array([0.5, 0.0]) * t + 0.5 * a * t * t, atol=1e-12
     )
-    np.testing.assert_allclose(resp.outputs[2:, -1], [0.5, 0.0] + a * t, atol=1e-12)
+    np.testing.assert_allclose(resp.outputs[2:4, -1], [0.5, 0.0] + a * t, atol=1e-12)
+    assert not resp.outputs[4].any()
+
+
+def test_zoh_plant_halts_along_its_step_and_stays():
+    h = 0.1
+    plant = point_mass("robot1", dt=h)
+    T = np.arange(6) * h
+    # halt_at 0.25 at the third sample: a quarter of the way along that step, then still.
+    halt = np.array([2.0, 2.0, 0.25, 0.0, 0.0, 0.0])
+    U = np.vstack([np.zeros((2, 6)), halt])
+    resp = ct.input_output_response(plant, T, U, X0=[0.0, 0.0, 1.0, 0.0, 0.0])
+    np.testing.assert_allclose(resp.outputs[0], [0.0, 0.1, 0.2, 0.225, 0.225, 0.225], atol=1e-15)
+    np.testing.assert_array_equal(resp.outputs[2], [1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(resp.outputs[4], [0, 0, 0, 1, 1, 1])
 
 
 def test_continuous_plant():
     plant = point_mass("robot1")
     assert plant.isctime(strict=True)
-    np.testing.assert_allclose(plant._rhs(0.0, np.array([0, 0, 1.0, 2.0]), np.array([3.0, 4.0])), [1, 2, 3, 4])
+    rhs = plant._rhs(0.0, np.array([0, 0, 1.0, 2.0, 0.0]), np.array([3.0, 4.0, 2.0]))
+    np.testing.assert_allclose(rhs, [1, 2, 3, 4, 0])
 
 
 @pytest.mark.parametrize(
@@ -74,5 +90,5 @@ def test_controller_is_safe_on_all_zero_inputs(name):
 
 def test_controller_inputs_name_every_other_robot():
     names = controller_inputs(2)
-    assert names[:4] == ["p[0]", "p[1]", "v[0]", "v[1]"]
-    assert "obs2_v[1]" in names and len(names) == 10 + 8
+    assert names[:5] == ["p[0]", "p[1]", "v[0]", "v[1]", "halted"]
+    assert "obs2_v[1]" in names and len(names) == 11 + 8

@@ -10,8 +10,9 @@ import pytest
 from hypothesis import assume
 from hypothesis import strategies as st
 
+from tsm_analysis.core.signals import robot_signal_labels
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
-from tsm_analysis.engines.batch import advance, group_by_shape, prepare, shape_key, simulate_batch
+from tsm_analysis.engines.batch import RECORDED_PER_ROBOT, advance, group_by_shape, prepare, shape_key, simulate_batch
 from tsm_analysis.engines.control import simulate
 from tsm_analysis.scenario import (
     ControllerSpec,
@@ -136,16 +137,16 @@ def test_mixed_shapes_keep_input_order():
     out = simulate_batch(scenes_in)
     assert [r.scenario.name for r in out] == [sc.name for sc in scenes_in]
     np.testing.assert_array_equal(out[0].outputs, out[4].outputs)
-    assert out[2].outputs.shape[0] == 44
+    assert out[2].outputs.shape[0] == 2 * len(robot_signal_labels("r"))
 
 
 def test_record_layout_and_validation():
     sc = _short(load_scenario("paper-7.1"), 0.01)
     loop = prepare([sc, sc])
     rec = advance(loop)
-    assert rec.shape == (11, 2, 2, 16)
+    assert rec.shape == (11, 2, 2, RECORDED_PER_ROBOT)
     np.testing.assert_array_equal(rec[0, 0, :, 0:2], [rob.position for rob in sc.robots])
-    assert advance(loop, steps=3).shape == (3, 2, 2, 16)
+    assert advance(loop, steps=3).shape == (3, 2, 2, RECORDED_PER_ROBOT)
     with pytest.raises(ValueError, match="steps"):
         advance(loop, steps=0)
     with pytest.raises(ValueError, match="scenarios"):

@@ -129,11 +129,19 @@ def test_collision_is_reported_with_its_time():
     m = result.metrics["robot1"]
     assert m["status"] == "collision"
     tr = result.robot("robot1")
-    k = int(np.flatnonzero(tr.clearance <= 0)[0])
-    assert m["collision_time"] == pytest.approx(tr.time[k])
+    # The robot stops where its path met the wall, x = 6, and stays there.
+    k = int(np.flatnonzero(tr.halted > 0.5)[0])
+    np.testing.assert_allclose(tr.position[k:, 0], 6.0, atol=1e-12)
+    np.testing.assert_array_equal(tr.velocity[k:], 0.0)
+    np.testing.assert_array_equal(tr.position[k:], np.broadcast_to(tr.position[k], tr.position[k:].shape))
+    # The contact lies on the step before: the time is interpolated along it.
+    assert tr.time[k - 1] <= m["collision_time"] <= tr.time[k]
+    x0, x1 = tr.position[k - 1, 0], tr.position[k - 1, 0] + 1e-3 * tr.velocity[k - 1, 0]
+    x1 += 0.5 * 1e-6 * tr.acceleration[k - 1, 0]
+    assert m["collision_time"] == pytest.approx(tr.time[k - 1] + 1e-3 * (6.0 - x0) / (x1 - x0), rel=1e-9)
     assert 0.2 < m["collision_time"] < 0.4
-    assert m["min_clearance"] <= 0
-    # After contact the command is zero: the robot coasts.
+    assert m["min_clearance"] <= 1e-12
+    # From the halt on the command is zero.
     np.testing.assert_array_equal(tr.acceleration[k:], 0.0)
 
 

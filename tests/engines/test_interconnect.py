@@ -27,7 +27,7 @@ def test_closed_loop_is_made_of_named_blocks():
     assert isinstance(cl, ct.InterconnectedSystem)
     assert [s.name for s in cl.syslist] == ["robot1", "target1", "ctrl1"]
     assert all(isinstance(s, ct.NonlinearIOSystem) for s in cl.syslist)
-    assert cl.state_labels == ["robot1_p[0]", "robot1_p[1]", "robot1_v[0]", "robot1_v[1]"]
+    assert cl.state_labels == ["robot1_p[0]", "robot1_p[1]", "robot1_v[0]", "robot1_v[1]", "robot1_halted"]
     assert "robot1_u_r" in cl.output_labels and "robot1_target_p[0]" in cl.output_labels
 
 
@@ -46,7 +46,7 @@ def test_two_robot_loop_wires_each_as_the_others_obstacle():
         warnings.simplefilter("error")  # an unused-signal warning is a wiring bug
         cl = closed_loop(sc)
     assert [s.name for s in cl.syslist] == ["r1", "target1", "ctrl1", "r2", "target2", "ctrl2"]
-    x = np.array([3.0, 0.0, 0.0, 0.0, -3.0, 0.5, 0.0, 0.0])
+    x = np.array([3.0, 0.0, 0.0, 0.0, 0.0, -3.0, 0.5, 0.0, 0.0, 0.0])
     y = cl._out(0.0, x, [])
     labels = cl.output_labels
     # ctrl1 sees r2 as obstacle 1: its clearance is the distance between the robots.

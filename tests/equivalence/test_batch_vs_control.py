@@ -9,6 +9,7 @@ import numpy as np
 from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
+from tsm_analysis.core.signals import robot_signal_labels
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
 from tsm_analysis.engines.batch import group_by_shape, prepare, simulate_batch
 from tsm_analysis.engines.control import simulate
@@ -230,7 +231,8 @@ def test_kalman_filters_in_the_batch_match_the_estimator_blocks():
     )
     one = base.replace(robots=(base.robots[0], dataclasses.replace(base.robots[1], estimator=e2)))
     got = simulate_batch([both, one])
-    assert len(got[0].output_labels) == 2 * (22 + 15) and len(got[1].output_labels) == 22 + 37
+    plain, filtered = len(robot_signal_labels("r")), len(robot_signal_labels("r", estimator=True))
+    assert len(got[0].output_labels) == 2 * filtered and len(got[1].output_labels) == plain + filtered
     valid = got[0].signal("robot1_meas_valid")
     assert not np.all(valid) and np.any(valid)
     for sc, res in zip([both, one], got, strict=True):

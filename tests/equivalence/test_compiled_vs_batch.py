@@ -1,4 +1,4 @@
-"""The benchmark command: JSON structure on tiny sizes (no timing asserted)."""
+"""The benchmark's other paths (the numpy loop, the compiled floor) compute what the batch engine computes."""
 
 from __future__ import annotations
 
@@ -8,7 +8,10 @@ import numpy as np
 import pytest
 
 from tsm_analysis.bench import bench_scene, numpy_loop
+from tsm_analysis.core.signals import RECORDED, offsets
 from tsm_analysis.engines.batch import advance, prepare
+
+RECORDED_OFFSETS = {name: cols.start for name, cols in offsets(RECORDED).items()}
 
 
 def test_numpy_loop_steps_the_same_scenes_as_the_batch():
@@ -23,8 +26,18 @@ def test_compiled_floor_computes_what_the_batch_engine_computes():
     pytest.importorskip("numba")
     from tsm_analysis.bench.compiled import compiled_advance
 
-    loop = prepare([bench_scene(s, 3, 40) for s in range(3)])
-    np.testing.assert_allclose(compiled_advance(loop), advance(loop), rtol=0, atol=1e-9)
+    scenes = [bench_scene(s, 3, 40) for s in range(3)]
+    # A fourth scene whose robots crash within the run: robot1 into the wall, robot2 into the disc.
+    fast = scenes[0].robots
+    crash = (
+        dataclasses.replace(fast[0], velocity=(150.0, 0.0)),
+        dataclasses.replace(fast[1], velocity=(800.0, -600.0)),
+    )
+    scenes.append(scenes[0].replace(name="crash", robots=crash))
+    loop = prepare(scenes)
+    expected = advance(loop)
+    assert expected[-1, 3, :, RECORDED_OFFSETS["halted"]].all()
+    np.testing.assert_allclose(compiled_advance(loop), expected, rtol=1e-9, atol=1e-9)
     directionless = bench_scene(0).replace(field=dataclasses.replace(bench_scene(0).field, kind="directionless"))
     with pytest.raises(ValueError, match="compiled floor"):
         compiled_advance(prepare([directionless]))

@@ -1,3 +1,4 @@
+import dataclasses
 import json
 import re
 from pathlib import Path
@@ -28,11 +29,16 @@ README = Path(__file__).resolve().parents[2] / "paper" / "README.md"
 TINY = Mode("tiny", 4e-3, 6.0, (1.0,), (1.0,), 1.0, (4e-3,))
 
 
+VECTORS = {"position", "velocity", "target_position", "target_velocity", "target_acceleration", "acceleration"}
+
+
 def _trace(t, u):
     n = len(t)
     z = np.zeros(n)
     v = np.zeros((n, 2))
-    return RobotTrace("robot1", t, v, v, v, v, v, np.stack([u, z], -1), z, z, z, u, -u, z, z, z, z, z)
+    fields = {f.name: (v if f.name in VECTORS else z) for f in dataclasses.fields(RobotTrace)[2:]}
+    fields.update(acceleration=np.stack([u, z], -1), u_r=u, u_theta=-u)
+    return RobotTrace("robot1", t, **fields)
 
 
 @pytest.fixture(scope="module")

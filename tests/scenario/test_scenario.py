@@ -95,6 +95,7 @@ def test_wall_normal_is_normalised():
         ({"simulation__h": 0.0}, "simulation.h"),
         ({"simulation__h": -1e-3}, "simulation.h"),
         ({"simulation__horizon": math.inf}, "simulation.horizon"),
+        ({"simulation__divergence_limit": 0.0}, "simulation.divergence_limit"),
         ({"simulation__capture_radius": 0.0}, "simulation.capture_radius"),
         ({"simulation__solver": "Radau"}, "simulation.solver"),
         ({"simulation__mode": "continuous"}, "controller.switching"),

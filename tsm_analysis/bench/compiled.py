@@ -3,11 +3,12 @@
 Not part of the toolkit: this is a benchmark *reference*, a hand-fused copy of
 the law for the benchmark's scenes (paper potential on walls, discs and the
 other robots as mobile discs; ``sign``, ``sat`` or ``tanh``; feed-forward;
-the hold law; zero command on contact), compiled per step, scenario and
-robot, recording the same signals per robot, in the same columns, as the batch engine. It shows
-how far the vectorised numpy engine is from compiled code; the simulations of
-the project never use it. ``tests/bench/test_compiled.py`` checks it against the
-batch engine (to rounding) when numba is installed.
+the hold law; contact along the step, halting and divergence), compiled per
+step, scenario and robot, recording the same signals per robot, in the same
+columns, as the batch engine. It shows how far the vectorised numpy engine
+is from compiled code; the simulations of the project never use it.
+``tests/equivalence/test_compiled_vs_batch.py`` checks it against the batch
+engine (to rounding) when numba is installed.
 
 Importing this module raises ImportError without numba; ``tsm_analysis.bench``
 then skips the row.
@@ -21,10 +22,11 @@ import numba
 import numpy as np
 
 from tsm_analysis.bench.timing import best_cpu_seconds
+from tsm_analysis.core.contact import NO_CONTACT
 from tsm_analysis.core.obstacles import CLEARANCE_FAR, V_FLOOR
 from tsm_analysis.core.polar import R_FLOOR
 from tsm_analysis.core.signals import RECORDED, offsets, width
-from tsm_analysis.core.tsm import MAX_BEARING_STEP
+from tsm_analysis.core.tsm import DIVERGED
 from tsm_analysis.engines.batch import BatchLoop, prepare
 from tsm_analysis.scenario import Scenario
 
@@ -36,6 +38,22 @@ _WIDTH = width(RECORDED)
 _P, _V, _A = _AT["p"], _AT["v"], _AT["a"]
 _R, _S1, _S2, _UR, _UT = _AT["r"], _AT["S1"], _AT["S2"], _AT["u_r"], _AT["u_theta"]
 _BR, _BT, _L, _GL, _GAP = _AT["beta_r"], _AT["beta_theta"], _AT["L"], _AT["grad_L"], _AT["clearance"]
+_HALTED, _HALT_AT = _AT["halted"], _AT["halt_at"]
+
+
+@numba.njit(cache=False)
+def _disc_entry(dx: float, dy: float, sx: float, sy: float, rad: float) -> float:
+    # First s in [0, 1] with |d + s step| = rad (core.contact's rule).
+    A = sx * sx + sy * sy
+    B = dx * sx + dy * sy
+    C = dx * dx + dy * dy - rad * rad
+    if C <= 0.0:
+        return 0.0
+    disc = B * B - A * C
+    if disc < 0.0 or not A > 0.0:
+        return NO_CONTACT
+    root = (-B - math.sqrt(disc)) / A
+    return root if 0.0 <= root <= 1.0 else NO_CONTACT
 
 
 @numba.njit(cache=False)
@@ -49,7 +67,31 @@ def _sw(s: float, law: int, phi: float) -> float:
 
 @numba.njit(cache=False)
 def _kernel(
-    p0, v0, tp, tv, ta, wq, wn, wpw, wlam, dc, drad, dlam, mrad, mlam, others, K, phi, hold, gtol, law, mn, ff, h, steps
+    p0,
+    v0,
+    tp,
+    tv,
+    ta,
+    wq,
+    wn,
+    wpw,
+    wlam,
+    dc,
+    drad,
+    dlam,
+    mrad,
+    mlam,
+    others,
+    K,
+    phi,
+    hold,
+    gtol,
+    law,
+    mn,
+    ff,
+    h,
+    lim,
+    steps,
 ):
     N, R = p0.shape[0], p0.shape[1]
     nw, nd, nm = wq.shape[2], dc.shape[2], others.shape[1]
@@ -57,7 +99,8 @@ def _kernel(
     v = v0.copy()
     rec = np.empty((steps, N, R, _WIDTH))
     acc = np.empty((R, 2))
-    o = 0
+    halt = np.empty(R)
+    halted = np.zeros((N, R))
     for k in range(steps):
         for i in range(N):
             for j in range(R):
@@ -136,27 +179,69 @@ def _kernel(
                 ur = -K[i] * _sw(s1, law, phi[i]) - brd * rp - br * mn * max(r, R_FLOOR) ** (mn - 1.0) * rd
                 ut = -K[i] * _sw(s2, law, phi[i]) + btd
                 fx, fy = (ta[k, i, j, 0], ta[k, i, j, 1]) if ff else (0.0, 0.0)
-                radial, tang = ur - r * thd * thd, r * ut + 2.0 * rd * thd
-                ax, ay = fx + radial * erx + tang * etx, fy + radial * ery + tang * ety
-                if r < hold[i] or abs(thd) * h > MAX_BEARING_STEP:
-                    c = max(abs(br), 1e-3) * max(r, hold[i]) ** (mn - 1.0)
-                    hx = -c * wx - K[i] * _sw(wx + c * dx, law, phi[i])
-                    hy = -c * wy - K[i] * _sw(wy + c * dy, law, phi[i])
+                # The command held over the step that gives the polar motion's end velocity.
+                rd1, r1 = rd + h * ur, r + h * rd + 0.5 * h * h * ur
+                sw, turn = r1 * (thd + h * ut), h * thd + 0.5 * h * h * ut
+                c, sn = math.cos(turn), math.sin(turn)
+                e1x, e1y = c * erx - sn * ery, sn * erx + c * ery
+                ax = fx + (rd1 * e1x - sw * e1y - (rd * erx + r * thd * etx)) / h
+                ay = fy + (rd1 * e1y + sw * e1x - (rd * ery + r * thd * ety)) / h
+                # Held below the hold radius, or where the step passes that close to the target.
+                ss = h * h * (wx * wx + wy * wy)
+                tq = min(1.0, max(0.0, -(dx * wx + dy * wy) * h / ss)) if ss > 0.0 else 0.0
+                qx, qy = dx + tq * h * wx, dy + tq * h * wy
+                if r < hold[i] or math.sqrt(qx * qx + qy * qy) < hold[i]:
+                    cc = max(abs(br), 1e-3) * max(r, hold[i]) ** (mn - 1.0)
+                    hx = -cc * wx - K[i] * _sw(wx + cc * dx, law, phi[i])
+                    hy = -cc * wy - K[i] * _sw(wy + cc * dy, law, phi[i])
                     ax, ay = fx + hx, fy + hy
                     ur, ut = hx * erx + hy * ery, 0.0
-                if not gap > 0.0:
+                diverged = not (r <= lim and math.sqrt(wx * wx + wy * wy) <= lim)
+                stopped = halted[i, j] > 0.5 or diverged or not gap > 0.0
+                if stopped:
                     ax, ay = 0.0, 0.0
+                # Contact along the step's chord: walls, discs, and the others moving at their velocity.
+                stx, sty = h * vx + 0.5 * h * h * ax, h * vy + 0.5 * h * h * ay
+                hit = NO_CONTACT
+                for w in range(nw):
+                    nx, ny = wn[i, j, w, 0], wn[i, j, w, 1]
+                    f0 = (px - wq[i, j, w, 0]) * nx + (py - wq[i, j, w, 1]) * ny
+                    f1 = f0 + stx * nx + sty * ny
+                    if f0 <= 0.0:
+                        hit = 0.0
+                    elif f1 <= 0.0:
+                        hit = min(hit, f0 / (f0 - f1))
+                for q in range(nd + nm):
+                    if q < nd:
+                        ex, ey, rad = px - dc[i, j, q, 0], py - dc[i, j, q, 1], drad[i, j, q]
+                        mx, my = stx, sty
+                    else:
+                        o = others[j, q - nd]
+                        ex, ey, rad = px - p[i, o, 0], py - p[i, o, 1], mrad[i, j, q - nd]
+                        mx, my = stx - h * v[i, o, 0], sty - h * v[i, o, 1]
+                    hit = min(hit, _disc_entry(ex, ey, mx, my, rad))
+                halt[j] = DIVERGED if diverged else (0.0 if stopped else hit)
                 acc[j, 0], acc[j, 1] = ax, ay
                 out = rec[k, i, j]
                 out[_P], out[_P + 1], out[_V], out[_V + 1], out[_A], out[_A + 1] = px, py, vx, vy, ax, ay
                 out[_R], out[_S1], out[_S2], out[_UR], out[_UT] = r, s1, s2, ur, ut
                 out[_BR], out[_BT], out[_L], out[_GL], out[_GAP] = br, bt, L, gn, gap
+                out[_HALTED], out[_HALT_AT] = halted[i, j], halt[j]
             if k + 1 < steps:
                 for j in range(R):
-                    p[i, j, 0] += h * v[i, j, 0] + 0.5 * h * h * acc[j, 0]
-                    p[i, j, 1] += h * v[i, j, 1] + 0.5 * h * h * acc[j, 1]
-                    v[i, j, 0] += h * acc[j, 0]
-                    v[i, j, 1] += h * acc[j, 1]
+                    dpx = h * v[i, j, 0] + 0.5 * h * h * acc[j, 0]
+                    dpy = h * v[i, j, 1] + 0.5 * h * h * acc[j, 1]
+                    if halt[j] <= 1.0:
+                        frac = max(halt[j], 0.0)
+                        p[i, j, 0] += frac * dpx
+                        p[i, j, 1] += frac * dpy
+                        v[i, j, 0], v[i, j, 1] = 0.0, 0.0
+                        halted[i, j] = 1.0
+                    else:
+                        p[i, j, 0] += dpx
+                        p[i, j, 1] += dpy
+                        v[i, j, 0] += h * acc[j, 0]
+                        v[i, j, 1] += h * acc[j, 1]
     return rec
 
 
@@ -215,6 +300,7 @@ def compiled_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
         g.m / g.n,
         bool(g.feedforward),
         float(loop.h),
+        float(g.divergence_limit),
         n_t,
     )
 

@@ -26,9 +26,9 @@ def controller_inputs(n_others: int) -> list[str]:
     Returns
     -------
     list of str
-        ``p, v`` (own), ``tp, tv, ta`` (target), then ``obs{k}_p, obs{k}_v``.
+        ``p, v, halted`` (own), ``tp, tv, ta`` (target), then ``obs{k}_p, obs{k}_v``.
     """
-    names = ["p[0]", "p[1]", "v[0]", "v[1]"]
+    names = ["p[0]", "p[1]", "v[0]", "v[1]", "halted"]
     names += [f"t{s}[{i}]" for s in "pva" for i in (0, 1)]
     for k in range(1, n_others + 1):
         names += [f"obs{k}_{s}[{i}]" for s in "pv" for i in (0, 1)]
@@ -85,18 +85,19 @@ def tsm_controller_block(
         # A batch of one: numpy's power of a 0-d scalar can differ in the last
         # bit from an array's, and the batch engine must reproduce this block.
         u1 = u[None, :]
-        obs = u1[:, 10:].reshape(1, n_others, 2, 2)
+        obs = u1[:, 11:].reshape(1, n_others, 2, 2)
         out = tsm_controller(
             u1[:, 0:2],
             u1[:, 2:4],
-            u1[:, 4:6],
-            u1[:, 6:8],
-            u1[:, 8:10],
+            u1[:, 5:7],
+            u1[:, 7:9],
+            u1[:, 9:11],
             obs[:, :, 0, :],
             obs[:, :, 1, :],
             field,
             obstacles,
             gains,
+            halted=u1[:, 4] > 0.5,
         )
         y = np.concatenate([np.asarray(getattr(out, s.attribute), dtype=float).reshape(-1) for s in CONTROLLER])
         if len(memo) >= 2:

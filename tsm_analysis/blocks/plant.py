@@ -5,7 +5,7 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from tsm_analysis.core.plant import zoh_step
+from tsm_analysis.core.plant import halting_step
 
 POSITION = ["p[0]", "p[1]"]
 VELOCITY = ["v[0]", "v[1]"]
@@ -13,7 +13,7 @@ ACCELERATION = ["a[0]", "a[1]"]
 
 
 def point_mass(name: str = "robot", dt: float = 0.0) -> ct.NonlinearIOSystem:
-    """A planar point mass with acceleration input.
+    """A planar point mass with acceleration input, which halts where it is told.
 
     Parameters
     ----------
@@ -21,30 +21,29 @@ def point_mass(name: str = "robot", dt: float = 0.0) -> ct.NonlinearIOSystem:
         System name (use the robot's name).
     dt : float
         0 for continuous time (``p' = v``, ``v' = a``); ``h > 0`` for the
-        exact zero-order-hold update of :func:`~tsm_analysis.core.plant.zoh_step`.
+        exact zero-order-hold update, stopping where the input ``halt_at``
+        says (:func:`~tsm_analysis.core.plant.halting_step`).
 
     Returns
     -------
     control.NonlinearIOSystem
-        Inputs ``a[0], a[1]``; states and outputs ``p[0], p[1], v[0], v[1]``.
+        Inputs ``a[0], a[1], halt_at``; states ``p[0], p[1], v[0], v[1],
+        halted``; outputs the states. ``halted`` becomes 1 at the first step
+        with ``halt_at <= 1`` and stays 1 (with ``halt_at = 0`` from the
+        controller the robot then stays where it stopped). In continuous
+        time python-control has no events, so ``halt_at`` is ignored there:
+        the controller's zero command in contact is all that acts.
     """
     if dt:
         h = float(dt)
 
         def update(t, x, u, params):
-            p, v = zoh_step(x[:2], x[2:], u[:2], h)
-            return np.concatenate([p, v])
+            p, v, halts = halting_step(x[:2], x[2:4], u[:2], h, u[2])
+            return np.concatenate([p, v, [max(x[4], float(halts))]])
     else:
 
         def update(t, x, u, params):
-            return np.concatenate([x[2:], u[:2]])
+            return np.concatenate([x[2:4], u[:2], [0.0]])
 
-    return ct.nlsys(
-        update,
-        None,
-        inputs=ACCELERATION,
-        states=POSITION + VELOCITY,
-        outputs=POSITION + VELOCITY,
-        dt=dt,
-        name=name,
-    )
+    states = POSITION + VELOCITY + ["halted"]
+    return ct.nlsys(update, None, inputs=ACCELERATION + ["halt_at"], states=states, outputs=states, dt=dt, name=name)

@@ -206,14 +206,33 @@ def cartesian_acceleration(
     u_theta: ArrayLike,
     polar: PolarState,
     target_acceleration: ArrayLike = 0.0,
+    h: float = 0.0,
 ) -> NDArray:
     """Map the polar controls back to the robot's Cartesian acceleration.
 
-    From the polar kinematics of ``d = r e_r`` (docs/method.md section 1)::
+    In continuous time (``h = 0``) this is the polar kinematics of
+    ``d = r e_r`` (docs/method.md section 1)::
 
         a = t'' + (u_r - r theta'^2) e_r + (r u_theta + 2 r' theta') e_theta
 
     so that ``r'' = u_r`` and ``theta'' = u_theta`` hold exactly.
+
+    A sampled loop holds the command over a step ``h > 0`` while the polar
+    frame turns by ``theta' h``; the formula above, frozen at the start of
+    the step, then gains relative speed ``O((theta' h)^2)`` per step (the
+    same error as an explicit step of a circular orbit), which a small ``K``
+    cannot dominate when ``theta'`` is large. With ``h > 0`` the command is
+    instead the one that makes the *relative velocity at the end of the
+    step* equal that of the polar motion with ``r'' = u_r``,
+    ``theta'' = u_theta`` held over the step::
+
+        r_h = r + h r' + h^2 u_r / 2,      r'_h = r' + h u_r
+        dtheta = h theta' + h^2 u_theta / 2,  theta'_h = theta' + h u_theta
+        w_h = r'_h e_r(theta + dtheta) + r_h theta'_h e_theta(theta + dtheta)
+        a = t'' + (w_h - w) / h
+
+    which tends to the continuous formula as ``h -> 0`` (and leaves the
+    end-of-step position within ``O(h^3 theta'^2 r)`` of the polar motion's).
 
     Parameters
     ----------
@@ -225,6 +244,8 @@ def cartesian_acceleration(
         The target's acceleration ``t''`` (feed-forward), shape ``(..., 2)``;
         0 when it is not known, in which case it acts as a matched
         disturbance.
+    h : float, optional
+        Sample time of a zero-order hold; 0 (default) for continuous time.
 
     Returns
     -------
@@ -233,17 +254,27 @@ def cartesian_acceleration(
     """
     u_r = np.asarray(u_r, dtype=float)
     u_theta = np.asarray(u_theta, dtype=float)
-    radial = u_r - polar.r * polar.theta_dot**2
-    tangential = polar.r * u_theta + 2.0 * polar.r_dot * polar.theta_dot
-    # By components: a per-robot factor times a vector would broadcast over
-    # a length-2 axis, numpy's slowest case.
-    e_r, e_th = polar.e_r, polar.e_theta
     ff = np.asarray(target_acceleration, dtype=float)
     fx, fy = (ff[..., 0], ff[..., 1]) if ff.ndim else (ff, ff)
-    return vec2(
-        fx + radial * e_r[..., 0] + tangential * e_th[..., 0],
-        fy + radial * e_r[..., 1] + tangential * e_th[..., 1],
-    )
+    # By components: a per-robot factor times a vector would broadcast over
+    # a length-2 axis, numpy's slowest case.
+    erx, ery = polar.e_r[..., 0], polar.e_r[..., 1]
+    etx, ety = polar.e_theta[..., 0], polar.e_theta[..., 1]
+    r, r_dot, theta_dot = polar.r, polar.r_dot, polar.theta_dot
+    if not h:
+        radial = u_r - r * theta_dot**2
+        tangential = r * u_theta + 2.0 * r_dot * theta_dot
+        return vec2(fx + radial * erx + tangential * etx, fy + radial * ery + tangential * ety)
+    r_dot_h = r_dot + h * u_r
+    r_h = r + h * r_dot + 0.5 * h * h * u_r
+    swing = r_h * (theta_dot + h * u_theta)
+    turn = h * theta_dot + 0.5 * h * h * u_theta
+    c, s = np.cos(turn), np.sin(turn)
+    # e_r and e_theta turned by `turn`, then w_h = r'_h e_r + r_h theta'_h e_theta there.
+    e1x, e1y = c * erx - s * ery, s * erx + c * ery
+    wx = r_dot_h * e1x - swing * e1y - (r_dot * erx + r * theta_dot * etx)
+    wy = r_dot_h * e1y + swing * e1x - (r_dot * ery + r * theta_dot * ety)
+    return vec2(fx + wx / h, fy + wy / h)
 
 
 def polar_acceleration(

@@ -11,11 +11,11 @@ diagnostics, also the field of :class:`~tsm_analysis.core.tsm.ControlOutput`.
 =================  =====  ======================================================
 group              width  signals
 =================  =====  ======================================================
-``plant``          2      ``p`` position, ``v`` velocity
+``plant``          2, 1   ``p`` position, ``v`` velocity; ``halted``
 ``target``         2      ``target_p``, ``target_v``, ``target_a``: the true target
 ``controller``     2, 1   ``a`` command; ``r``, ``S1``, ``S2``, ``u_r``,
                           ``u_theta``, ``beta_r``, ``beta_theta``, ``L``,
-                          ``grad_L`` (``|grad L|``), ``clearance``
+                          ``grad_L`` (``|grad L|``), ``clearance``, ``halt_at``
 ``estimator``      2, 1   ``est_p``, ``est_v``, ``est_a``, ``est_var_p``,
                           ``est_var_v``, ``est_var_a``, ``meas_z``; ``meas_valid``
 =================  =====  ======================================================
@@ -64,6 +64,7 @@ class Signal(NamedTuple):
 PLANT: tuple[Signal, ...] = (
     Signal("p", 2, "plant", "p", "position", "robot position"),
     Signal("v", 2, "plant", "v", "velocity", "robot velocity"),
+    Signal("halted", 1, "plant", "halted", "halted", "1 once the robot has stopped (contact or divergence), else 0"),
 )
 TARGET: tuple[Signal, ...] = (
     Signal("target_p", 2, "target", "p", "target_position", "true target position"),
@@ -82,6 +83,14 @@ CONTROLLER: tuple[Signal, ...] = (
     Signal("L", 1, "controller", "L", "L", "potential L at the robot (0 without one)"),
     Signal("grad_L", 1, "controller", "grad_L", "grad_L", "|grad L| at the robot (0 without a potential)"),
     Signal("clearance", 1, "controller", "clearance", "clearance", "smallest clearance to an obstacle"),
+    Signal(
+        "halt_at",
+        1,
+        "controller",
+        "halt_at",
+        "halt_at",
+        "where the robot stops in the coming step: 0-1 on contact, -1 diverged, 2 goes on",
+    ),
 )
 ESTIMATOR: tuple[Signal, ...] = (
     Signal("est_p", 2, "estimator", "p", "position", "estimated target position"),

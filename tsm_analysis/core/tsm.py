@@ -14,6 +14,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from tsm_analysis.core.contact import NO_CONTACT, closest_approach, step_contact
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles, nearest_clearance
 from tsm_analysis.core.polar import cartesian_acceleration, norm2, polar_state, vec2
@@ -41,11 +42,15 @@ class TSMGains:
         (:func:`hold_acceleration`), because the polar frame is singular at
         ``r = 0``.
     sample_time : float
-        The loop's sample time ``h``. Where the bearing would turn by more
-        than :data:`MAX_BEARING_STEP` in one step (``|theta'| h``), the
-        sampled polar law cannot cancel its own ``r theta'^2`` and
-        ``2 r' theta'`` terms and the robot spirals out, so the hold law
-        takes over there too. 0 disables that test.
+        The loop's sample time ``h`` (0 in continuous time). With ``h > 0``
+        the polar controls are mapped to the Cartesian command held over
+        the step (:func:`~tsm_analysis.core.polar.cartesian_acceleration`),
+        the hold law also takes over where the coming step passes within
+        the hold radius of the target, and the coming step is tested for
+        contact along its path (:func:`~tsm_analysis.core.contact.step_contact`).
+    divergence_limit : float
+        Range or relative speed beyond which the robot counts as diverged:
+        its command is zero and it halts (no number grows without bound).
     """
 
     K: float = 1.0
@@ -56,10 +61,11 @@ class TSMGains:
     feedforward: bool = True
     hold_radius: float = 1e-6
     sample_time: float = 0.0
+    divergence_limit: float = 1e6
 
 
-#: Largest bearing change per sample (rad) at which the polar law is used.
-MAX_BEARING_STEP = 0.1
+#: ``halt_at`` of a robot that diverged: it stops where it is.
+DIVERGED = -1.0
 
 
 class ControlOutput(NamedTuple):
@@ -75,6 +81,11 @@ class ControlOutput(NamedTuple):
         The potential ``L`` and ``|grad L|`` at the robot (from the direction field).
     clearance : ndarray
         Smallest clearance to an obstacle (``CLEARANCE_FAR`` with none).
+    halt_at : ndarray
+        Where the robot stops during the coming step: the fraction ``s`` in
+        ``[0, 1]`` of the step at which its path touches an obstacle (0 in
+        contact now, or halted already), :data:`DIVERGED` when it diverged,
+        :data:`~tsm_analysis.core.contact.NO_CONTACT` when it goes on.
     """
 
     acceleration: NDArray
@@ -88,6 +99,7 @@ class ControlOutput(NamedTuple):
     L: NDArray
     grad_L: NDArray
     clearance: NDArray
+    halt_at: NDArray
 
 
 def hold_acceleration(
@@ -151,6 +163,7 @@ def tsm_controller(
     field: DirectionField,
     obstacles: Obstacles,
     gains: TSMGains,
+    halted: ArrayLike = False,
 ) -> ControlOutput:
     """Evaluate the TSM controller of one robot (or a batch).
 
@@ -170,6 +183,9 @@ def tsm_controller(
         obstacles they were built on, the same set).
     gains : TSMGains
         Gains of the law.
+    halted : array_like of bool, optional
+        ``(...)``: the robot has stopped (a collision or a divergence earlier
+        in the run); its command is then zero.
 
     Returns
     -------
@@ -178,14 +194,16 @@ def tsm_controller(
 
     Notes
     -----
-    Defined outcomes of the singular cases: below ``gains.hold_radius``, and
-    wherever the bearing turns by more than ``MAX_BEARING_STEP`` per sample,
-    the hold law of :func:`hold_acceleration` replaces the polar law, so a
-    captured robot keeps tracking its moving target with finite commands
-    (there ``u_r`` reports the radial part of the hold command and ``u_theta``
-    is 0); at a critical point of ``L`` the direction is zero
-    (``core.direction``); in contact with an obstacle (clearance ``<= 0``) the
-    command is zero, so the robot coasts.
+    Defined outcomes of the singular cases (docs/method.md section 10):
+    below ``gains.hold_radius``, or where the coming step passes within it of
+    the target, the hold law of :func:`hold_acceleration` replaces the polar
+    law, so a captured robot keeps tracking its moving target with finite
+    commands (there ``u_r`` reports the radial part of the hold command and
+    ``u_theta`` is 0); at a critical point of ``L`` the direction is zero
+    (``core.direction``); in contact with an obstacle (clearance ``<= 0``),
+    halted, or diverged (range or relative speed above
+    ``gains.divergence_limit``, or not finite) the command is zero and
+    ``halt_at`` tells the plant to stop.
     """
     p = np.asarray(position, dtype=float)
     v = np.asarray(velocity, dtype=float)
@@ -221,25 +239,38 @@ def tsm_controller(
         gains.phi,
         r_power=r_power,
     )
+    h = gains.sample_time
     ff = np.asarray(target_acceleration, dtype=float) if gains.feedforward else 0.0
-    polar_accel = cartesian_acceleration(u_r, u_theta, polar, ff)
-    held = (polar.r < gains.hold_radius) | (np.abs(polar.theta_dot) * gains.sample_time > MAX_BEARING_STEP)
-    hold_rel = hold_acceleration(p - tp, v - tv, direction.beta_r, gains)
+    polar_accel = cartesian_acceleration(u_r, u_theta, polar, ff, h)
+    d, w = p - tp, v - tv
+    held = polar.r < gains.hold_radius
+    if h:
+        # The polar frame is singular at the target: hold where this step passes through it.
+        held = held | (closest_approach(d, h * w) < gains.hold_radius)
+    hold_rel = hold_acceleration(d, w, direction.beta_r, gains)
     hx, hy = hold_rel[..., 0], hold_rel[..., 1]
     u_r = np.where(held, hx * polar.e_r[..., 0] + hy * polar.e_r[..., 1], u_r)
     u_theta = np.where(held, 0.0, u_theta)
     # The built-in fields report the clearance they computed from the same
     # obstacles; only a field that does not is followed by a second pass.
     gap = direction.clearance if direction.clearance is not None else nearest_clearance(p, centres, obstacles)
-    # Hold law where held, zero command in contact; per component (a
-    # per-robot mask over a length-2 axis is numpy's slowest broadcast).
-    free = gap > 0.0
+    limit = gains.divergence_limit
+    # Written so that NaN counts as diverged too.
+    diverged = ~((polar.r <= limit) & (norm2(w[..., 0], w[..., 1]) <= limit))
+    stopped = np.asarray(halted, dtype=bool) | diverged | ~(gap > 0.0)
     if gains.feedforward:
         hx, hy = hx + ff[..., 0], hy + ff[..., 1]
-    accel = vec2(
-        np.where(free, np.where(held, hx, polar_accel[..., 0]), 0.0),
-        np.where(free, np.where(held, hy, polar_accel[..., 1]), 0.0),
-    )
+    # Hold law where held, zero command when stopped; per component (a
+    # per-robot mask over a length-2 axis is numpy's slowest broadcast).
+    ax = np.where(stopped, 0.0, np.where(held, hx, polar_accel[..., 0]))
+    ay = np.where(stopped, 0.0, np.where(held, hy, polar_accel[..., 1]))
+    accel = vec2(ax, ay)
+    if h:
+        step = h * v + (0.5 * h * h) * accel
+        contact = step_contact(p, step, centres, h * cvel, obstacles)
+    else:
+        contact = np.where(gap > 0.0, NO_CONTACT, 0.0)
+    halt_at = np.where(diverged, DIVERGED, np.where(stopped, 0.0, contact))
     return ControlOutput(
         accel,
         polar.r,
@@ -252,4 +283,5 @@ def tsm_controller(
         direction.L,
         direction.grad_L,
         gap,
+        halt_at,
     )

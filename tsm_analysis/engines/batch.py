@@ -11,7 +11,7 @@ python-control blocks call, so there is one control law in the project:
   stacked :class:`~tsm_analysis.core.obstacles.Obstacles`, the same direction
   field classes and :class:`~tsm_analysis.core.tsm.TSMGains` whose ``K`` and
   ``phi`` are arrays where scenarios differ;
-* :func:`tsm_analysis.core.plant.zoh_step` for the plant.
+* :func:`tsm_analysis.core.plant.halting_step` for the plant.
 
 Each scene is first turned into a :class:`~tsm_analysis.scenario.plan.Plan`
 by the same builder the python-control engine uses; the batch stacks the
@@ -19,7 +19,7 @@ plans (obstacle arrays, field parameters, gains, filters) along the batch axis.
 
 The discrete semantics are python-control's (``input_output_response`` on a
 ``dt = h`` loop): at step ``k`` the controller sees the plant state ``x_k`` and
-the target at ``t_k = k h``; ``x_{k+1} = zoh_step(x_k, a_k)``; signals are
+the target at ``t_k = k h``; ``x_{k+1} = halting_step(x_k, a_k)``; signals are
 recorded at every grid point, the last one included. Target motions are
 evaluated on the whole time grid before stepping (vectorised over time, one
 call per robot), so a step has no Python loop over scenarios or robots.
@@ -46,7 +46,7 @@ import numpy as np
 
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles
-from tsm_analysis.core.plant import zoh_step
+from tsm_analysis.core.plant import halting_step
 from tsm_analysis.core.signals import PLANT, RECORDED, robot_signal_labels, width
 from tsm_analysis.core.tsm import TSMGains, tsm_controller
 from tsm_analysis.engines.batch_filters import (
@@ -329,9 +329,9 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
     )
 
 
-def _recorded(p: np.ndarray, v: np.ndarray, out) -> list[np.ndarray]:
+def _recorded(p: np.ndarray, v: np.ndarray, halted: np.ndarray, out) -> list[np.ndarray]:
     # The components of the RECORDED signals, in table order.
-    values = {"position": p, "velocity": v}
+    values = {"position": p, "velocity": v, "halted": halted}
     parts = []
     for s in RECORDED:
         x = values[s.attribute] if s.group == "plant" else getattr(out, s.attribute)
@@ -350,7 +350,7 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     At grid point ``k``: the sensors read and the filters give their estimate
     (robots with a Kalman filter), ``out = tsm_controller(x_k, target_k,
     others_k)``, record, the filters update; then
-    ``x_{k+1} = zoh_step(x_k, out.acceleration, h)`` (not after the last
+    ``x_{k+1} = halting_step(x_k, out.acceleration, h, out.halt_at)`` (not after the last
     point), exactly as python-control's discrete simulation does.
 
     Parameters
@@ -375,6 +375,7 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     width = _record_width(bool(loop.filters))
     rec = np.zeros((n_t, N, R, width)) if loop.filters else np.empty((n_t, N, R, width))
     p, v = loop.position, loop.velocity
+    halted = np.zeros((N, R), dtype=bool)
     others = loop.others
     stage = np.empty((RECORDED_PER_ROBOT, N, R))
     states = [initial_filter_state(bank) for bank in loop.filters]
@@ -394,15 +395,18 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
                 rec[k][:, bank.robots, RECORDED_PER_ROBOT:] = est.signals
         # np.take: the same (N, R, R - 1, 2) copy as p[:, others], by a faster route.
         centres, centre_velocities = np.take(p, others, axis=1), np.take(v, others, axis=1)
-        out = tsm_controller(p, v, tp, tv, ta, centres, centre_velocities, loop.field, loop.obstacles, loop.gains)
+        out = tsm_controller(
+            p, v, tp, tv, ta, centres, centre_velocities, loop.field, loop.obstacles, loop.gains, halted=halted
+        )
         # Signal-major staging, then one transposing copy: strided writes are slower.
         column = 0
-        for signal in _recorded(p, v, out):
+        for signal in _recorded(p, v, halted, out):
             stage[column] = signal
             column += 1
         rec[k, :, :, :RECORDED_PER_ROBOT] = stage.transpose(1, 2, 0)
         if k + 1 < n_t:
-            p, v = zoh_step(p, v, out.acceleration, loop.h)
+            p, v, halts = halting_step(p, v, out.acceleration, loop.h, out.halt_at)
+            halted = halted | halts
     return rec
 
 

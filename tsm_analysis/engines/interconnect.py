@@ -4,10 +4,10 @@ For robot ``i`` (1-based) with name ``R``: the plant ``R`` (a point mass),
 the target generator ``target{i}`` and the controller ``ctrl{i}``, wired by
 signal name::
 
-    ctrl{i}.p, ctrl{i}.v        <- R.p, R.v
+    ctrl{i}.p, .v, .halted      <- R.p, R.v, R.halted
     ctrl{i}.tp, .tv, .ta        <- target{i}.p, .v, .a
     ctrl{i}.obs{k}_p, _v        <- (k-th other robot).p, .v
-    R.a                         <- ctrl{i}.a
+    R.a, R.halt_at              <- ctrl{i}.a, ctrl{i}.halt_at
 
 A robot with a Kalman filter gets a sensor ``measurement{i}`` and a filter
 ``estimator{i}`` between its target and its controller::
@@ -147,8 +147,10 @@ def closed_loop(scenario: Scenario, fields: Mapping[str, DirectionField] | None 
             source = names["estimator"]
         connections += [
             [f"{plant}.a", f"{ctrl}.a"],
+            [f"{plant}.halt_at", f"{ctrl}.halt_at"],
             [f"{ctrl}.p", f"{plant}.p"],
             [f"{ctrl}.v", f"{plant}.v"],
+            [f"{ctrl}.halted", f"{plant}.halted"],
             [f"{ctrl}.tp", f"{source}.p"],
             [f"{ctrl}.tv", f"{source}.v"],
             [f"{ctrl}.ta", f"{source}.a"],
@@ -192,6 +194,7 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.nda
         for k in (0, 1):
             values[f"{rob.name}_p[{k}]"] = rob.position[k]
             values[f"{rob.name}_v[{k}]"] = rob.velocity[k]
+        values[f"{rob.name}_halted"] = 0.0
         if rob.estimator is not None:
             kf = block_names(plan, i)["estimator"]
             x0 = estimator_initial_state(rob.estimator.kind, rob.estimator.P0)

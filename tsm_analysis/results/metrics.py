@@ -1,16 +1,27 @@
 """Per-robot outcome metrics from sampled signals (pure numpy).
 
-Shared by :func:`tsm_analysis.simulate` and any other engine that produces the
-same signals, so every engine reports outcomes by the same rules.
+Shared by every engine, so every engine reports outcomes by the same rules.
 
 Rules
 -----
+A robot *halts* at the first sample whose ``halt_at`` is at most 1 (the
+controller's verdict on the coming step, docs/method.md section 10): it
+touched an obstacle, or it diverged. Every metric stops at the sample where
+it stands stopped (the next one, after a contact along the step).
+
 ``collision``
-    Clearance to some obstacle (or another robot) reached 0; ``collision_time``
-    is the first sample at which it did. Peaks and effort stop there.
+    It touched an obstacle, a wall or another robot (``0 <= halt_at <= 1``,
+    or a clearance ``<= 0``); ``collision_time`` is the time along the step at
+    which its path reached the obstacle, ``t_k + halt_at h``.
+``diverged``
+    Its range or relative speed passed the divergence limit, or a signal
+    stopped being finite (``halt_at < 0``); ``diverged_time`` is that sample.
 ``converged``
-    Range reached ``capture_radius``; ``convergence_time`` is interpolated
-    linearly between the two samples that straddle it.
+    Captured and held: the range is within ``capture_radius`` at the last
+    sample and has been since ``convergence_time``, the entry into the
+    capture disc that began that stay (interpolated linearly between the two
+    samples that straddle it). A robot that passes through the disc and
+    leaves is not converged.
 ``trapped``
     Not converged and the median of ``|grad L| / r`` over the last 10 % of
     the horizon is at most ``trap_tolerance`` (``|grad L| ~ r`` in open
@@ -24,6 +35,8 @@ Rules
 ``reaching_time`` is the first time ``max(|S1|, |S2|)`` falls inside the
 sliding band: ``2 K h`` for ``sign`` (a sampled ``sgn`` law holds S only to
 ``O(K h)``), ``max(2 K h, phi)`` for the boundary-layer laws.
+``tracking_error`` is the largest range after the robot first entered the
+capture disc (at most ``capture_radius`` for a robot that never left it).
 """
 
 from __future__ import annotations
@@ -34,7 +47,7 @@ import numpy as np
 
 from tsm_analysis.core.polar import R_FLOOR
 
-STATUSES = ("converged", "collision", "trapped", "timeout")
+STATUSES = ("converged", "collision", "diverged", "trapped", "timeout")
 METRIC_KEYS = (
     "status",
     "convergence_time",
@@ -45,6 +58,7 @@ METRIC_KEYS = (
     "min_clearance",
     "control_effort",
     "collision_time",
+    "diverged_time",
     "final_range",
     "tracking_error",
 )
@@ -78,6 +92,15 @@ def _first_index(mask: np.ndarray) -> int | None:
     return int(idx[0]) if idx.size else None
 
 
+def _entry_time(t: np.ndarray, r: np.ndarray, k: int, radius: float) -> float:
+    # When the range crossed `radius` between samples k - 1 and k (linearly).
+    if k == 0:
+        return float(t[0])
+    r0, r1 = r[k - 1], r[k]
+    frac = (r0 - radius) / (r0 - r1) if r0 != r1 else 1.0
+    return float(t[k - 1] + frac * (t[k] - t[k - 1]))
+
+
 def robot_metrics(
     time: np.ndarray,
     r: np.ndarray,
@@ -92,6 +115,7 @@ def robot_metrics(
     band: float,
     trap_tolerance: float,
     sampled: bool,
+    halt_at: np.ndarray | None = None,
 ) -> dict[str, Any]:
     """Outcome metrics of one robot's run.
 
@@ -114,49 +138,77 @@ def robot_metrics(
     sampled : bool
         Whether the command is held over each step (effort is then the exact
         zero-order-hold integral ``sum h |a_k|^2``) or continuous (trapezoid).
+    halt_at : ndarray, optional
+        The controller's ``halt_at``, ``(T,)``; default: halts only where the
+        clearance is ``<= 0``.
 
     Returns
     -------
     dict
         Keys of :data:`METRIC_KEYS`; times are None when the event never occurs.
     """
-    k_hit = _first_index(clearance <= 0.0)
-    end = len(time) if k_hit is None else k_hit + 1
-    t, rr = time[:end], r[:end]
-    k_conv = _first_index(rr <= capture_radius)
+    n = len(time)
+    halt = np.where(clearance <= 0.0, 0.0, 2.0) if halt_at is None else np.asarray(halt_at, dtype=float)
+    finite = np.isfinite(r) & np.isfinite(S1) & np.isfinite(S2) & np.isfinite(u_r) & np.isfinite(u_theta)
+    finite &= np.all(np.isfinite(acceleration), axis=-1) & np.isfinite(clearance)
+    halts = (halt <= 1.0) | (clearance <= 0.0) | ~finite
+    k_halt = _first_index(halts)
+    diverged = k_halt is not None and (halt[k_halt] < 0.0 or not finite[k_halt])
+    # The record read runs to the sample at which the robot stands stopped
+    # (the one after the halting step); a non-finite sample is not read at all.
+    if k_halt is None:
+        end = n
+    elif not finite[k_halt]:
+        end = max(k_halt, 1)
+    else:
+        end = min(k_halt + (1 if diverged else 2), n)
+    t, rr = time[:end], np.where(finite[:end], r[:end], np.inf)
+    inside = rr <= capture_radius
+    k_first = _first_index(inside)
     conv_time = None
-    if k_conv is not None:
-        if k_conv == 0:
-            conv_time = float(t[0])
-        else:
-            r0, r1 = rr[k_conv - 1], rr[k_conv]
-            frac = (r0 - capture_radius) / (r0 - r1) if r0 != r1 else 1.0
-            conv_time = float(t[k_conv - 1] + frac * (t[k_conv] - t[k_conv - 1]))
+    if inside[-1]:
+        k_entry = end - int(np.argmax(~inside[::-1])) if not inside.all() else 0
+        conv_time = _entry_time(t, rr, k_entry, capture_radius)
     k_reach = _first_index(np.maximum(np.abs(S1[:end]), np.abs(S2[:end])) <= band)
-    acc2 = np.sum(acceleration[:end] ** 2, axis=-1)
+    acc = np.where(np.isfinite(acceleration[:end]), acceleration[:end], 0.0)
+    acc2 = np.sum(acc**2, axis=-1)
     if sampled:
         effort = float(np.sum(acc2[:-1] * np.diff(t))) if end > 1 else 0.0
     else:
         effort = float(np.trapezoid(acc2, t)) if end > 1 else 0.0
+    collision_time = diverged_time = None
+    if k_halt is not None and not diverged:
+        step = time[k_halt + 1] - time[k_halt] if sampled and k_halt + 1 < n else 0.0
+        collision_time = float(time[k_halt] + max(min(halt[k_halt], 1.0), 0.0) * step)
+    elif diverged:
+        diverged_time = float(time[k_halt])
     tail = time >= time[0] + 0.9 * (time[-1] - time[0])
-    if k_hit is not None:
+    if collision_time is not None:
         status = "collision"
+    elif diverged:
+        status = "diverged"
     elif conv_time is not None:
         status = "converged"
     elif np.median(grad_L[tail] / np.maximum(r[tail], R_FLOOR)) <= trap_tolerance:
         status = "trapped"
     else:
         status = "timeout"
+
+    def peak(x: np.ndarray) -> float:
+        x = np.abs(x[:end])
+        return float(np.max(np.where(np.isfinite(x), x, 0.0)))
+
     return {
         "status": status,
         "convergence_time": conv_time,
         "reaching_time": None if k_reach is None else float(t[k_reach]),
-        "peak_u_r": float(np.max(np.abs(u_r[:end]))),
-        "peak_u_theta": float(np.max(np.abs(u_theta[:end]))),
+        "peak_u_r": peak(u_r),
+        "peak_u_theta": peak(u_theta),
         "peak_accel": float(np.max(np.sqrt(acc2))),
-        "min_clearance": float(np.min(clearance[:end])),
+        "min_clearance": float(np.min(np.where(np.isfinite(clearance[:end]), clearance[:end], np.inf))),
         "control_effort": effort,
-        "collision_time": None if k_hit is None else float(time[k_hit]),
-        "final_range": float(r[end - 1]),
-        "tracking_error": None if k_conv is None else float(np.max(rr[k_conv:])),
+        "collision_time": collision_time,
+        "diverged_time": diverged_time,
+        "final_range": float(rr[-1]) if np.isfinite(rr[-1]) else float(np.max(rr[np.isfinite(rr)], initial=0.0)),
+        "tracking_error": None if k_first is None else float(np.max(rr[k_first:])),
     }

@@ -34,6 +34,7 @@ class RobotTrace:
     time: np.ndarray
     position: np.ndarray
     velocity: np.ndarray
+    halted: np.ndarray
     target_position: np.ndarray
     target_velocity: np.ndarray
     target_acceleration: np.ndarray
@@ -48,6 +49,7 @@ class RobotTrace:
     L: np.ndarray
     grad_L: np.ndarray
     clearance: np.ndarray
+    halt_at: np.ndarray
 
 
 #: The controls a claim or a plot may name, and how to read each from a trace.
@@ -198,6 +200,7 @@ class SimulationResult:
             # Without a potential there is no critical point to be trapped at.
             trap_tolerance=-1.0 if self.scenario.field.kind == "directionless" else sim.trap_tolerance,
             sampled=sim.mode == "sampled",
+            halt_at=tr.halt_at,
         )
 
     def to_pandas(self) -> pd.DataFrame:

@@ -67,11 +67,12 @@ def controller_gains(scenario: Scenario) -> TSMGains:
     Returns
     -------
     TSMGains
-        K, m, n, switching, phi, feed-forward, the hold radius in force and
-        the sample time.
+        K, m, n, switching, phi, feed-forward, the hold radius in force, the
+        sample time (0 outside sampled mode) and the divergence limit.
     """
-    c = scenario.controller
-    return TSMGains(c.K, c.m, c.n, c.switching, c.phi, c.feedforward, scenario.hold_radius, scenario.simulation.h)
+    c, sim = scenario.controller, scenario.simulation
+    h = sim.h if sim.mode == "sampled" else 0.0
+    return TSMGains(c.K, c.m, c.n, c.switching, c.phi, c.feedforward, scenario.hold_radius, h, sim.divergence_limit)
 
 
 def robot_obstacles(scenario: Scenario, index: int) -> Obstacles:

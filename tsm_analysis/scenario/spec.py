@@ -273,6 +273,9 @@ class SimulationSpec:
         of the horizon is at most this is ``trapped`` (see ``metrics``).
     solver : {'RK45', 'RK23', 'DOP853'}
         solve_ivp method in continuous mode.
+    divergence_limit : float
+        Range or relative speed beyond which a robot counts as ``diverged``
+        and halts, so that nothing grows without bound, > 0.
     """
 
     mode: str = "sampled"
@@ -281,6 +284,7 @@ class SimulationSpec:
     capture_radius: float = 1e-3
     trap_tolerance: float = 0.1
     solver: str = "RK45"
+    divergence_limit: float = TSMGains.divergence_limit
 
 
 @dataclass(frozen=True)

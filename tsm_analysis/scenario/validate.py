@@ -226,6 +226,7 @@ FIELD_TYPES: dict[type, dict[str, Any]] = {
         "capture_radius": "number",
         "trap_tolerance": "number",
         "solver": "str",
+        "divergence_limit": "number",
     },
     StationaryTarget: {"position": "pair"},
     CircleTarget: {"centre": "pair", "radius": "number", "omega": "number", "phase": "number"},
@@ -438,6 +439,7 @@ def validate_scenario(sc: Scenario) -> None:
             "lower simulation.h or raise the capture radius"
         )
     positive("simulation.trap_tolerance", s.trap_tolerance, allow_zero=True)
+    positive("simulation.divergence_limit", s.divergence_limit)
     if not sc.robots:
         raise ValueError("robots: expected at least one robot")
     names = [r.name for r in sc.robots]
