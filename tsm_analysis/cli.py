@@ -130,7 +130,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         scenario = load_scenario(args.scenario)
     except ValueError as exc:
         raise ValueError(_scenario_message(str(exc), args.scenario)) from None
-    result = simulate(scenario)
+    result = simulate(scenario, progress=True)
     _print_frame(result.metrics_frame())
     if args.json:
         doc = {

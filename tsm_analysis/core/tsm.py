@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from tsm_analysis.core.contact import NO_CONTACT, closest_approach, step_contact
 from tsm_analysis.core.direction import DirectionField
-from tsm_analysis.core.obstacles import Obstacles, nearest_clearance
+from tsm_analysis.core.obstacles import CLEARANCE_FAR, Obstacles, nearest_clearance
 from tsm_analysis.core.polar import cartesian_acceleration, norm2, polar_state, vec2
 from tsm_analysis.core.sliding import sliding_surface, switching_function, tsm_control
 
@@ -205,6 +205,36 @@ def tsm_controller(
     ``gains.divergence_limit``, or not finite) the command is zero and
     ``halt_at`` tells the plant to stop.
     """
+    # Absurd inputs overflow; the outcome is handled below (diverged), not warned about.
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        return _tsm_controller(
+            position,
+            velocity,
+            target_position,
+            target_velocity,
+            target_acceleration,
+            mobile_centres,
+            mobile_velocities,
+            field,
+            obstacles,
+            gains,
+            halted,
+        )
+
+
+def _tsm_controller(
+    position,
+    velocity,
+    target_position,
+    target_velocity,
+    target_acceleration,
+    mobile_centres,
+    mobile_velocities,
+    field,
+    obstacles,
+    gains,
+    halted,
+) -> ControlOutput:
     p = np.asarray(position, dtype=float)
     v = np.asarray(velocity, dtype=float)
     tp = np.asarray(target_position, dtype=float)
@@ -255,33 +285,26 @@ def tsm_controller(
     # obstacles; only a field that does not is followed by a second pass.
     gap = direction.clearance if direction.clearance is not None else nearest_clearance(p, centres, obstacles)
     limit = gains.divergence_limit
+    lx = np.where(held, hx + (ff[..., 0] if gains.feedforward else 0.0), polar_accel[..., 0])
+    ly = np.where(held, hy + (ff[..., 1] if gains.feedforward else 0.0), polar_accel[..., 1])
+    # One sum is non-finite wherever any term is: the law overflowed (absurd inputs).
+    overflow = ~np.isfinite(lx + ly + s1 + s2 + u_r + u_theta + direction.L + direction.grad_L + gap)
     # Written so that NaN counts as diverged too.
-    diverged = ~((polar.r <= limit) & (norm2(w[..., 0], w[..., 1]) <= limit))
+    diverged = ~((polar.r <= limit) & (norm2(w[..., 0], w[..., 1]) <= limit)) | overflow
     stopped = np.asarray(halted, dtype=bool) | diverged | ~(gap > 0.0)
-    if gains.feedforward:
-        hx, hy = hx + ff[..., 0], hy + ff[..., 1]
-    # Hold law where held, zero command when stopped; per component (a
-    # per-robot mask over a length-2 axis is numpy's slowest broadcast).
-    ax = np.where(stopped, 0.0, np.where(held, hx, polar_accel[..., 0]))
-    ay = np.where(stopped, 0.0, np.where(held, hy, polar_accel[..., 1]))
-    accel = vec2(ax, ay)
+    # Zero command when stopped; per component (a per-robot mask over a
+    # length-2 axis is numpy's slowest broadcast).
+    accel = vec2(np.where(stopped, 0.0, lx), np.where(stopped, 0.0, ly))
     if h:
         step = h * v + (0.5 * h * h) * accel
         contact = step_contact(p, step, centres, h * cvel, obstacles)
     else:
         contact = np.where(gap > 0.0, NO_CONTACT, 0.0)
     halt_at = np.where(diverged, DIVERGED, np.where(stopped, 0.0, contact))
-    return ControlOutput(
-        accel,
-        polar.r,
-        s1,
-        s2,
-        u_r,
-        u_theta,
-        direction.beta_r,
-        direction.beta_theta,
-        direction.L,
-        direction.grad_L,
-        gap,
-        halt_at,
-    )
+    diagnostics = (polar.r, s1, s2, u_r, u_theta, direction.beta_r, direction.beta_theta, direction.L, direction.grad_L)
+    if np.any(overflow):
+        # Finite stand-ins where the law overflowed: python-control cannot settle a
+        # NaN output, and the metrics stop before a diverged sample anyway.
+        diagnostics = tuple(np.where(overflow, 0.0, x) for x in diagnostics)
+        gap = np.where(overflow, CLEARANCE_FAR, gap)
+    return ControlOutput(accel, *diagnostics, gap, halt_at)

@@ -59,7 +59,7 @@ from tsm_analysis.engines.batch_filters import (
 )
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.scenario.plan import Plan, build_plan, controller_gains, n_steps
+from tsm_analysis.scenario.plan import Plan, build_plan, check_memory, controller_gains, n_steps
 
 #: Columns :func:`advance` records per robot: the signal table's plant and
 #: controller groups (the target's motion, known before stepping, is joined
@@ -485,12 +485,14 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
     Raises
     ------
     ValueError
-        If an item is not a :class:`~tsm_analysis.scenario.Scenario`.
+        If an item is not a :class:`~tsm_analysis.scenario.Scenario`, or its
+        record would exceed ``simulation.max_memory_mb``.
     """
     scenarios = list(scenarios)
     for i, sc in enumerate(scenarios):
         if not isinstance(sc, Scenario):
             raise ValueError(f"scenarios[{i}]: expected a Scenario, got {type(sc).__name__}")
+        check_memory(sc)
     results: list[SimulationResult | None] = [None] * len(scenarios)
     sampled = [i for i, sc in enumerate(scenarios) if batchable(sc)]
     for i, sc in enumerate(scenarios):

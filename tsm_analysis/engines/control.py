@@ -5,15 +5,49 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import control as ct
+import numpy as np
 
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.engines.interconnect import closed_loop, initial_state
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.scenario.plan import time_grid
+from tsm_analysis.scenario.plan import check_memory, time_grid
+
+#: Pieces a sampled run with a progress bar is cut into.
+PROGRESS_PIECES = 100
 
 
-def simulate(scenario: Scenario, fields: Mapping[str, DirectionField] | None = None) -> SimulationResult:
+def _sampled_in_pieces(system: ct.InterconnectedSystem, T: np.ndarray, x0: np.ndarray) -> ct.TimeResponseData:
+    # A discrete loop's state is all it carries from one sample to the next, so
+    # running the grid in pieces, each from the state the last one ended in,
+    # gives the same samples as one run.
+    from tqdm.auto import tqdm
+
+    edges = np.unique(np.linspace(0, len(T) - 1, PROGRESS_PIECES + 1).round().astype(int))
+    outputs, states, x = [], [], x0
+    pieces = list(zip(edges[:-1], edges[1:], strict=True))
+    for i, (a, b) in enumerate(tqdm(pieces, desc="simulate", unit="piece", delay=1.0)):
+        piece = ct.input_output_response(system, T[a : b + 1], 0, X0=x, return_x=True)
+        # Each piece's last sample is the next one's first, but for the last piece.
+        keep = slice(None) if i == len(pieces) - 1 else slice(None, -1)
+        outputs.append(piece.outputs[:, keep])
+        states.append(piece.states[:, keep])
+        x = piece.states[:, -1]
+    return ct.TimeResponseData(
+        T,
+        np.concatenate(outputs, axis=1),
+        np.concatenate(states, axis=1),
+        np.zeros((0, len(T))),
+        issiso=False,
+        output_labels=system.output_labels,
+        state_labels=system.state_labels,
+        sysname=system.name,
+    )
+
+
+def simulate(
+    scenario: Scenario, fields: Mapping[str, DirectionField] | None = None, progress: bool = False
+) -> SimulationResult:
     """Simulate a scenario with ``ct.input_output_response``.
 
     Sampled mode (default) steps the discrete loop on the grid of
@@ -29,18 +63,30 @@ def simulate(scenario: Scenario, fields: Mapping[str, DirectionField] | None = N
     fields : mapping of str to DirectionField, optional
         Your own direction fields by robot name, as for
         :func:`~tsm_analysis.engines.interconnect.closed_loop`.
+    progress : bool
+        Show a progress bar (tqdm) on runs that last more than a second
+        (sampled mode: the grid is run in pieces, with the same samples).
 
     Returns
     -------
     SimulationResult
         Time, signals, per-robot traces and metrics.
+
+    Raises
+    ------
+    ValueError
+        If the record would exceed ``simulation.max_memory_mb``.
     """
+    check_memory(scenario)
     system = closed_loop(scenario, fields)
     T = time_grid(scenario)
     x0 = initial_state(scenario, system)
     sim = scenario.simulation
     if sim.mode == "sampled":
-        resp = ct.input_output_response(system, T, 0, X0=x0)
+        if progress and len(T) > PROGRESS_PIECES:
+            resp = _sampled_in_pieces(system, T, x0)
+        else:
+            resp = ct.input_output_response(system, T, 0, X0=x0)
     else:
         resp = ct.input_output_response(
             system, T, 0, X0=x0, t_eval=T, solve_ivp_method=sim.solver, solve_ivp_kwargs={"max_step": sim.h}
@@ -64,4 +110,4 @@ def simulate_each(scenarios: list[Scenario]) -> list[SimulationResult]:
     return [simulate(sc) for sc in scenarios]
 
 
-__all__ = ["simulate", "simulate_each"]
+__all__ = ["PROGRESS_PIECES", "simulate", "simulate_each"]

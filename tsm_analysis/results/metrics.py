@@ -154,14 +154,14 @@ def robot_metrics(
     halts = (halt <= 1.0) | (clearance <= 0.0) | ~finite
     k_halt = _first_index(halts)
     diverged = k_halt is not None and (halt[k_halt] < 0.0 or not finite[k_halt])
-    # The record read runs to the sample at which the robot stands stopped
-    # (the one after the halting step); a non-finite sample is not read at all.
+    # The record read runs to the sample at which the robot stands stopped (the
+    # one after the halting step); a diverged sample itself is not read.
     if k_halt is None:
         end = n
-    elif not finite[k_halt]:
+    elif diverged:
         end = max(k_halt, 1)
     else:
-        end = min(k_halt + (1 if diverged else 2), n)
+        end = min(k_halt + 2, n)
     t, rr = time[:end], np.where(finite[:end], r[:end], np.inf)
     inside = rr <= capture_radius
     k_first = _first_index(inside)

@@ -19,6 +19,7 @@ from tsm_analysis.core.field import direction_field
 from tsm_analysis.core.kalman import KalmanModel, motion_model
 from tsm_analysis.core.obstacles import Obstacles, clearance, obstacle_terms
 from tsm_analysis.core.sensor import windows_array
+from tsm_analysis.core.signals import robot_signals, width
 from tsm_analysis.core.targets import Target
 from tsm_analysis.core.tsm import TSMGains
 from tsm_analysis.scenario.spec import WALL_DISTANCES, Scenario
@@ -38,6 +39,52 @@ def n_steps(scenario: Scenario) -> int:
         The number of steps; the grid has one more sample.
     """
     return int(round(scenario.simulation.horizon / scenario.simulation.h))
+
+
+#: Copies of the record an engine holds at once (its own arrays, python-control's
+#: response, the result object), for :func:`check_memory`.
+RECORD_COPIES = 3
+
+
+def record_bytes(scenario: Scenario) -> int:
+    """Bytes of one copy of a scene's record: every signal of every robot at every sample.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    int
+        ``(steps + 1) x signals x 8``.
+    """
+    signals = sum(width(robot_signals(rob.estimator.is_filter)) for rob in scenario.robots)
+    return (n_steps(scenario) + 1) * signals * 8
+
+
+def check_memory(scenario: Scenario) -> None:
+    """Refuse, before it starts, a simulation whose record would not fit ``simulation.max_memory_mb``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    None
+        Raises ValueError naming ``simulation.h`` and ``simulation.horizon``,
+        the estimated size and how to proceed.
+    """
+    sim = scenario.simulation
+    size = RECORD_COPIES * record_bytes(scenario)
+    if size > sim.max_memory_mb * 2**20:
+        raise ValueError(
+            f"simulation.h, simulation.horizon: {n_steps(scenario):,} steps ({sim.horizon:g} s at h = {sim.h:g}) "
+            f"would take about {size / 2**30:,.3g} GiB for the record, above simulation.max_memory_mb = "
+            f"{sim.max_memory_mb:g}; raise simulation.h, shorten simulation.horizon, or raise simulation.max_memory_mb"
+        )
 
 
 def time_grid(scenario: Scenario) -> np.ndarray:
@@ -379,11 +426,14 @@ __all__ = [
     "FieldParameters",
     "Plan",
     "RobotPlan",
+    "RECORD_COPIES",
     "build_plan",
+    "check_memory",
     "controller_gains",
     "estimator_plan",
     "initial_clearance",
     "n_steps",
+    "record_bytes",
     "robot_field",
     "robot_obstacles",
     "time_grid",

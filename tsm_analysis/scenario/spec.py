@@ -276,6 +276,11 @@ class SimulationSpec:
     divergence_limit : float
         Range or relative speed beyond which a robot counts as ``diverged``
         and halts, so that nothing grows without bound, > 0.
+    max_memory_mb : float
+        Largest memory a simulation may take for its record (every signal of
+        every robot at every sample, with the engine's copies), in MiB, > 0;
+        a longer or finer run is refused before it starts, naming ``h`` and
+        ``horizon``.
     """
 
     mode: str = "sampled"
@@ -285,6 +290,7 @@ class SimulationSpec:
     trap_tolerance: float = 0.1
     solver: str = "RK45"
     divergence_limit: float = TSMGains.divergence_limit
+    max_memory_mb: float = 2048.0
 
 
 @dataclass(frozen=True)

@@ -227,6 +227,7 @@ FIELD_TYPES: dict[type, dict[str, Any]] = {
         "trap_tolerance": "number",
         "solver": "str",
         "divergence_limit": "number",
+        "max_memory_mb": "number",
     },
     StationaryTarget: {"position": "pair"},
     CircleTarget: {"centre": "pair", "radius": "number", "omega": "number", "phase": "number"},
@@ -440,6 +441,7 @@ def validate_scenario(sc: Scenario) -> None:
         )
     positive("simulation.trap_tolerance", s.trap_tolerance, allow_zero=True)
     positive("simulation.divergence_limit", s.divergence_limit)
+    positive("simulation.max_memory_mb", s.max_memory_mb)
     if not sc.robots:
         raise ValueError("robots: expected at least one robot")
     names = [r.name for r in sc.robots]
