@@ -225,33 +225,10 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
-def add_sweep(sub: argparse._SubParsersAction) -> None:
-    """Register ``sweep STUDY [--quick] [--out DIR] [--engine ENGINE] [--workers N] [--dask ADDRESS] [--resume]``.
+def _runner_options(p: argparse.ArgumentParser) -> None:
+    # Where a study's chunks run and how they are kept: shared by sweep and fuzz.
+    from tsm_analysis.studies import DEFAULT_CHUNK_SIZE
 
-    Parameters
-    ----------
-    sub : argparse._SubParsersAction
-        The subparsers of the main parser.
-
-    Returns
-    -------
-    None
-        The parser is added to `sub`.
-    """
-    from tsm_analysis.engines import ENGINES
-    from tsm_analysis.studies import DEFAULT_CHUNK_SIZE, study_names
-
-    names = ", ".join(study_names())
-    p = sub.add_parser(
-        "sweep",
-        help="run a parameter study and write its table (CSV, JSON) and figure (PNG)",
-        description=f"Run a registered parameter study. Studies: {names}.",
-        epilog="example: tsm-analysis sweep convergence --quick --out out/sweeps",
-    )
-    p.add_argument("study", metavar="STUDY", help="study name")
-    p.add_argument("--quick", action="store_true", help="the small size the tests use")
-    p.add_argument("--out", default="out/sweeps", metavar="DIR", help="output folder (default out/sweeps)")
-    p.add_argument("--engine", choices=tuple(ENGINES), default="batch", help="simulation engine (default batch)")
     p.add_argument("--workers", type=int, default=1, metavar="N", help="local worker processes (default 1: this one)")
     p.add_argument(
         "--dask",
@@ -267,6 +244,90 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
         help=f"cases per chunk, the unit of --workers, --dask and --resume (default {DEFAULT_CHUNK_SIZE}; "
         "larger chunks batch more scenes and hold more results in memory)",
     )
+
+
+def _cmd_fuzz(args: argparse.Namespace) -> int:
+    import dataclasses
+    import functools
+
+    from tsm_analysis.studies import fuzz, run_study, write_outputs
+    from tsm_analysis.studies.executors import make_executor
+
+    if args.scenes < 1:
+        raise ValueError(f"--scenes: expected a number of scenes >= 1, got {args.scenes}")
+    cases = functools.partial(fuzz.cases, scenes=args.scenes, seed=args.seed)
+    study = dataclasses.replace(fuzz.STUDY, cases=lambda quick: cases(quick))
+    with make_executor(args.workers, args.dask) as executor:
+        table = run_study(study, chunk_size=args.chunk_size, executor=executor, out=Path(args.out), resume=args.resume)
+    summary = fuzz.summary(table)
+    _print_frame(summary)
+    out = Path(args.out)
+    paths = write_outputs(study, table, out)
+    summary.to_csv(out / "fuzz-summary.csv", index=False)
+    for path in [*paths, out / "fuzz-summary.csv"]:
+        print(f"wrote {path}")
+    return 0
+
+
+def add_fuzz(sub: argparse._SubParsersAction) -> None:
+    """Register ``fuzz [--scenes N] [--seed S] [--out DIR] [--workers N] [--dask ADDRESS] [--resume]``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the main parser.
+
+    Returns
+    -------
+    None
+        The parser is added to `sub`.
+    """
+    from tsm_analysis.studies import fuzz
+
+    p = sub.add_parser(
+        "fuzz",
+        help="run seeded random scenes of every kind on the batch engine and check them",
+        description="Draw valid random scenes of every kind (robots, discs, walls, targets, gains, exponents, laws, "
+        "fields, Kalman filters, step sizes) from a seed, run them on the batch engine and count, with 95 %% "
+        "intervals: statuses, non-finite values, peak commands above 1e3 and 1e6, tunnelling through obstacles "
+        "(an independent check of the recorded paths), commands after a halt, and captures lost again.",
+        epilog="example: tsm-analysis fuzz --scenes 4096 --seed 7 --workers 2 --out out/fuzz",
+    )
+    p.add_argument("--scenes", type=int, default=fuzz.QUICK_SCENES, metavar="N", help="scenes (default %(default)s)")
+    p.add_argument("--seed", type=int, default=fuzz.DEFAULT_SEED, metavar="S", help="seed (default %(default)s)")
+    p.add_argument("--out", default="out/fuzz", metavar="DIR", help="output folder (default out/fuzz)")
+    _runner_options(p)
+    p.set_defaults(func=_cmd_fuzz)
+
+
+def add_sweep(sub: argparse._SubParsersAction) -> None:
+    """Register ``sweep STUDY [--quick] [--out DIR] [--engine ENGINE] [--workers N] [--dask ADDRESS] [--resume]``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the main parser.
+
+    Returns
+    -------
+    None
+        The parser is added to `sub`.
+    """
+    from tsm_analysis.engines import ENGINES
+    from tsm_analysis.studies import study_names
+
+    names = ", ".join(study_names())
+    p = sub.add_parser(
+        "sweep",
+        help="run a parameter study and write its table (CSV, JSON) and figure (PNG)",
+        description=f"Run a registered parameter study. Studies: {names}.",
+        epilog="example: tsm-analysis sweep convergence --quick --out out/sweeps",
+    )
+    p.add_argument("study", metavar="STUDY", help="study name")
+    p.add_argument("--quick", action="store_true", help="the small size the tests use")
+    p.add_argument("--out", default="out/sweeps", metavar="DIR", help="output folder (default out/sweeps)")
+    p.add_argument("--engine", choices=tuple(ENGINES), default="batch", help="simulation engine (default batch)")
+    _runner_options(p)
     p.set_defaults(func=_cmd_sweep)
 
 
@@ -354,6 +415,7 @@ COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     add_simulate,
     add_verify,
     add_sweep,
+    add_fuzz,
     add_bench,
     add_reproduce,
 ]

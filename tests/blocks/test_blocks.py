@@ -91,4 +91,4 @@ def test_controller_is_safe_on_all_zero_inputs(name):
 def test_controller_inputs_name_every_other_robot():
     names = controller_inputs(2)
     assert names[:5] == ["p[0]", "p[1]", "v[0]", "v[1]", "halted"]
-    assert "obs2_v[1]" in names and len(names) == 11 + 8
+    assert "obs2_v[1]" in names and "obs2_a[1]" in names and len(names) == 11 + 2 * 6

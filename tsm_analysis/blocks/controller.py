@@ -8,7 +8,7 @@ import numpy as np
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.signals import CONTROLLER, expand
-from tsm_analysis.core.tsm import TSMGains, tsm_controller
+from tsm_analysis.core.tsm import ControlOutput, TSMGains, tsm_controller, with_others_steps
 
 #: Output labels of the controller block, from the signal table: ``a[0], a[1]``
 #: and the diagnostics ``r, S1, S2, u_r, u_theta, beta_r, beta_theta, L, grad_L, clearance``.
@@ -26,12 +26,13 @@ def controller_inputs(n_others: int) -> list[str]:
     Returns
     -------
     list of str
-        ``p, v, halted`` (own), ``tp, tv, ta`` (target), then ``obs{k}_p, obs{k}_v``.
+        ``p, v, halted`` (own), ``tp, tv, ta`` (target), then for each
+        other robot ``obs{k}_p, obs{k}_v`` and its command ``obs{k}_a``.
     """
     names = ["p[0]", "p[1]", "v[0]", "v[1]", "halted"]
     names += [f"t{s}[{i}]" for s in "pva" for i in (0, 1)]
     for k in range(1, n_others + 1):
-        names += [f"obs{k}_{s}[{i}]" for s in "pv" for i in (0, 1)]
+        names += [f"obs{k}_{s}[{i}]" for s in "pva" for i in (0, 1)]
     return names
 
 
@@ -68,41 +69,53 @@ def tsm_controller_block(
     evaluates every block with zero inputs on its first pass); the gains are
     closed over rather than passed as ``params``, because parameters share one
     flat namespace across an interconnect. The two most recently used
-    evaluations are memoised by input value (the law depends on neither t nor
-    any state), so python-control's repeated settling passes, the first of
-    them with all-zero inputs, cost one evaluation of the law per step.
+    evaluations of the law are memoised by input value (the law depends on
+    neither t nor any state), so python-control's repeated settling passes,
+    the first of them with all-zero inputs, cost one evaluation per step;
+    the other robots' commands enter only the contact test of the coming
+    step (:func:`~tsm_analysis.core.tsm.with_others_steps`), which has no
+    loop back to them.
     """
     n_others = obstacles.n_mobile
-    memo: dict[bytes, np.ndarray] = {}
+    memo: dict[bytes, ControlOutput] = {}
+
+    def law(u: np.ndarray) -> ControlOutput:
+        # The law sees everything but the other robots' commands; memoised by
+        # that part of the input (see the Notes).
+        key = u.tobytes()
+        hit = memo.pop(key, None)
+        if hit is None:
+            # A batch of one: numpy's power of a 0-d scalar can differ in the last
+            # bit from an array's, and the batch engine must reproduce this block.
+            u1 = u[None, :]
+            obs = u1[:, 11:].reshape(1, n_others, 2, 2)
+            hit = tsm_controller(
+                u1[:, 0:2],
+                u1[:, 2:4],
+                u1[:, 5:7],
+                u1[:, 7:9],
+                u1[:, 9:11],
+                obs[:, :, 0, :],
+                obs[:, :, 1, :],
+                field,
+                obstacles,
+                gains,
+                halted=u1[:, 4] > 0.5,
+            )
+            if len(memo) >= 2:
+                memo.pop(next(iter(memo)))
+        memo[key] = hit  # now the most recently used
+        return hit
 
     def output(t, x, u, params):
         u = np.asarray(u, dtype=float)
-        key = u.tobytes()
-        hit = memo.pop(key, None)
-        if hit is not None:
-            memo[key] = hit  # now the most recently used
-            return hit.copy()
-        # A batch of one: numpy's power of a 0-d scalar can differ in the last
-        # bit from an array's, and the batch engine must reproduce this block.
-        u1 = u[None, :]
-        obs = u1[:, 11:].reshape(1, n_others, 2, 2)
-        out = tsm_controller(
-            u1[:, 0:2],
-            u1[:, 2:4],
-            u1[:, 5:7],
-            u1[:, 7:9],
-            u1[:, 9:11],
-            obs[:, :, 0, :],
-            obs[:, :, 1, :],
-            field,
-            obstacles,
-            gains,
-            halted=u1[:, 4] > 0.5,
-        )
-        y = np.concatenate([np.asarray(getattr(out, s.attribute), dtype=float).reshape(-1) for s in CONTROLLER])
-        if len(memo) >= 2:
-            memo.pop(next(iter(memo)))
-        memo[key] = y
-        return y.copy()
+        obs = u[11:].reshape(n_others, 3, 2)
+        out = law(np.concatenate([u[:11], obs[:, :2].reshape(-1)]))
+        if n_others:
+            # The contact test along the others' true steps, once their commands are in.
+            out = with_others_steps(
+                out, u[None, 0:2], u[None, 2:4], obs[None, :, 0], obs[None, :, 1], obs[None, :, 2], obstacles, gains
+            )
+        return np.concatenate([np.asarray(getattr(out, s.attribute), dtype=float).reshape(-1) for s in CONTROLLER])
 
     return ct.nlsys(None, output, inputs=controller_inputs(n_others), outputs=CONTROLLER_OUTPUTS, dt=dt, name=name)

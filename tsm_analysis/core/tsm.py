@@ -297,6 +297,7 @@ def _tsm_controller(
     accel = vec2(np.where(stopped, 0.0, lx), np.where(stopped, 0.0, ly))
     if h:
         step = h * v + (0.5 * h * h) * accel
+        # The others taken to keep their velocity; with_others_steps refines it.
         contact = step_contact(p, step, centres, h * cvel, obstacles)
     else:
         contact = np.where(gap > 0.0, NO_CONTACT, 0.0)
@@ -308,3 +309,50 @@ def _tsm_controller(
         diagnostics = tuple(np.where(overflow, 0.0, x) for x in diagnostics)
         gap = np.where(overflow, CLEARANCE_FAR, gap)
     return ControlOutput(accel, *diagnostics, gap, halt_at)
+
+
+def with_others_steps(
+    out: ControlOutput,
+    position: ArrayLike,
+    velocity: ArrayLike,
+    mobile_centres: ArrayLike,
+    mobile_velocities: ArrayLike,
+    mobile_accelerations: ArrayLike,
+    obstacles: Obstacles,
+    gains: TSMGains,
+) -> ControlOutput:
+    """The controller's output with its contact test redone along the other robots' true steps.
+
+    :func:`tsm_controller` tests the coming step against the other robots as
+    if they kept their velocity; once every robot's command is known, this
+    redoes the test with their steps ``h c' + h^2 c'' / 2``. A robot already
+    stopping (``halt_at <= 0``) keeps its verdict.
+
+    Parameters
+    ----------
+    out : ControlOutput
+        From :func:`tsm_controller`.
+    position, velocity : array_like
+        The robot's state, ``(..., 2)``.
+    mobile_centres, mobile_velocities, mobile_accelerations : array_like
+        The other robots' states and commands, ``(..., nm, 2)``.
+    obstacles : Obstacles
+        What the robot sees.
+    gains : TSMGains
+        Gains of the law (``sample_time`` 0: nothing to redo).
+
+    Returns
+    -------
+    ControlOutput
+        `out` with ``halt_at`` refined.
+    """
+    h = gains.sample_time
+    if not h or not obstacles.n_mobile:
+        return out
+    v = np.asarray(velocity, dtype=float)
+    step = h * v + (0.5 * h * h) * out.acceleration
+    steps = h * np.asarray(mobile_velocities, dtype=float) + (0.5 * h * h) * np.asarray(
+        mobile_accelerations, dtype=float
+    )
+    contact = step_contact(position, step, mobile_centres, steps, obstacles)
+    return out._replace(halt_at=np.where(out.halt_at <= 0.0, out.halt_at, contact))

@@ -48,7 +48,7 @@ from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.plant import halting_step
 from tsm_analysis.core.signals import PLANT, RECORDED, robot_signal_labels, width
-from tsm_analysis.core.tsm import TSMGains, tsm_controller
+from tsm_analysis.core.tsm import TSMGains, tsm_controller, with_others_steps
 from tsm_analysis.engines.batch_filters import (
     ESTIMATOR_SIGNALS,
     FilterBank,
@@ -398,6 +398,17 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
         out = tsm_controller(
             p, v, tp, tv, ta, centres, centre_velocities, loop.field, loop.obstacles, loop.gains, halted=halted
         )
+        if R > 1:
+            out = with_others_steps(
+                out,
+                p,
+                v,
+                centres,
+                centre_velocities,
+                np.take(out.acceleration, others, axis=1),
+                loop.obstacles,
+                loop.gains,
+            )
         # Signal-major staging, then one transposing copy: strided writes are slower.
         column = 0
         for signal in _recorded(p, v, halted, out):

@@ -6,7 +6,7 @@ signal name::
 
     ctrl{i}.p, .v, .halted      <- R.p, R.v, R.halted
     ctrl{i}.tp, .tv, .ta        <- target{i}.p, .v, .a
-    ctrl{i}.obs{k}_p, _v        <- (k-th other robot).p, .v
+    ctrl{i}.obs{k}_p, _v, _a    <- (k-th other robot).p, .v, its controller's .a
     R.a, R.halt_at              <- ctrl{i}.a, ctrl{i}.halt_at
 
 A robot with a Kalman filter gets a sensor ``measurement{i}`` and a filter
@@ -156,8 +156,12 @@ def closed_loop(scenario: Scenario, fields: Mapping[str, DirectionField] | None 
             [f"{ctrl}.ta", f"{source}.a"],
         ]
         for j, other in enumerate(rob.others, start=1):
-            name = plan.robots[other].name
-            connections += [[f"{ctrl}.obs{j}_p", f"{name}.p"], [f"{ctrl}.obs{j}_v", f"{name}.v"]]
+            name, their_ctrl = plan.robots[other].name, block_names(plan, other)["controller"]
+            connections += [
+                [f"{ctrl}.obs{j}_p", f"{name}.p"],
+                [f"{ctrl}.obs{j}_v", f"{name}.v"],
+                [f"{ctrl}.obs{j}_a", f"{their_ctrl}.a"],
+            ]
         filtered = rob.estimator is not None
         outlist += [f"{names[s.group]}.{s.port}" for s in robot_signals(filtered)]
         outputs += robot_signal_labels(rob.name, estimator=filtered)

@@ -21,6 +21,7 @@ BUILTIN: dict[str, str] = {
     "kf-noise": "tsm_analysis.studies.kalman.noise",
     "kf-feedforward": "tsm_analysis.studies.kalman.feedforward",
     "kf-occlusion": "tsm_analysis.studies.kalman.occlusion",
+    "fuzz": "tsm_analysis.studies.fuzz",
     "paper-sensitivity": "tsm_analysis.paper.sensitivity",
 }
 
