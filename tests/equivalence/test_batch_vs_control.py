@@ -239,3 +239,29 @@ def test_kalman_filters_in_the_batch_match_the_estimator_blocks():
         ref = simulate(sc)
         assert np.max(np.abs(ref.outputs - res.outputs)) <= 1e-9
         _assert_equivalent(ref, res)
+
+
+#: What the README states for filtered scenes: the vectorised filter orders its matrix
+#: products differently from filterpy's, so the two engines agree to rounding, not bit for bit.
+FILTERED_POSITIONS, FILTERED_RELATIVE = 1e-12, 1e-9
+
+
+def test_filtered_random_scenes_agree_to_the_stated_rounding():
+    from tsm_analysis.studies import fuzz
+
+    checked = 0
+    for family in range(40):
+        shape = fuzz.draw_shape(11, family)
+        if all(e == "oracle" for e in shape.estimators) or shape.horizon > 2.0 or shape.h < 1e-3:
+            continue
+        sc = fuzz.draw_scene(fuzz.FuzzCase(11, family * fuzz.FAMILY_SIZE))
+        (batch,) = simulate_batch([sc])
+        ref = simulate(sc)
+        rows = [k for k, label in enumerate(ref.output_labels) if label.endswith(("_p[0]", "_p[1]"))]
+        assert np.max(np.abs(batch.outputs[rows] - ref.outputs[rows])) <= FILTERED_POSITIONS
+        np.testing.assert_allclose(batch.outputs, ref.outputs, rtol=FILTERED_RELATIVE, atol=FILTERED_POSITIONS)
+        assert [m["status"] for m in batch.metrics.values()] == [m["status"] for m in ref.metrics.values()]
+        checked += 1
+        if checked == 3:
+            break
+    assert checked == 3
