@@ -172,6 +172,7 @@ def tsm_control(
     phi: float = 0.0,
     *,
     r_power: ArrayLike | None = None,
+    switch: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> tuple[NDArray, NDArray]:
     """The terminal sliding mode control law (paper eq. 4).
 
@@ -195,6 +196,10 @@ def tsm_control(
         Boundary-layer width for ``sat`` and ``tanh``.
     r_power : array_like, optional
         ``r^(m/n)``, when the caller has computed it already.
+    switch : tuple of array_like, optional
+        The values of ``sw(S1)``, ``sw(S2)`` to use instead of evaluating the
+        switching function: the ideal engine passes a component's sign while
+        it reaches and its equivalent value while it slides (Filippov).
 
     Returns
     -------
@@ -214,10 +219,11 @@ def tsm_control(
     beta_r = np.asarray(beta_r, dtype=float)
     r_safe = np.maximum(r, R_FLOOR)
     rp = r ** (m / n) if r_power is None else np.asarray(r_power, dtype=float)
+    sw1, sw2 = (switching_function(s1, law, phi), switching_function(s2, law, phi)) if switch is None else switch
     u_r = (
-        -K * switching_function(s1, law, phi)
+        -K * sw1
         - np.asarray(beta_r_dot, dtype=float) * rp
         - beta_r * (m / n) * r_safe ** ((m - n) / n) * np.asarray(r_dot, dtype=float)
     )
-    u_theta = -K * switching_function(s2, law, phi) + np.asarray(beta_theta_dot, dtype=float)
+    u_theta = -K * np.asarray(sw2, dtype=float) + np.asarray(beta_theta_dot, dtype=float)
     return u_r, u_theta

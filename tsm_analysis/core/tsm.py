@@ -164,6 +164,7 @@ def tsm_controller(
     obstacles: Obstacles,
     gains: TSMGains,
     halted: ArrayLike = False,
+    switch: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> ControlOutput:
     """Evaluate the TSM controller of one robot (or a batch).
 
@@ -186,6 +187,9 @@ def tsm_controller(
     halted : array_like of bool, optional
         ``(...)``: the robot has stopped (a collision or a divergence earlier
         in the run); its command is then zero.
+    switch : tuple of array_like, optional
+        ``sw(S1)``, ``sw(S2)`` given instead of evaluated (see
+        :func:`~tsm_analysis.core.sliding.tsm_control`).
 
     Returns
     -------
@@ -219,6 +223,7 @@ def tsm_controller(
             obstacles,
             gains,
             halted,
+            switch,
         )
 
 
@@ -234,6 +239,7 @@ def _tsm_controller(
     obstacles,
     gains,
     halted,
+    switch,
 ) -> ControlOutput:
     p = np.asarray(position, dtype=float)
     v = np.asarray(velocity, dtype=float)
@@ -268,6 +274,7 @@ def _tsm_controller(
         gains.switching,
         gains.phi,
         r_power=r_power,
+        switch=switch,
     )
     h = gains.sample_time
     ff = np.asarray(target_acceleration, dtype=float) if gains.feedforward else 0.0

@@ -256,17 +256,40 @@ def stack_obstacles(plans: Sequence[Plan]) -> Obstacles:
     )
 
 
-def _stacked_field(plans: Sequence[Plan], obstacles: Obstacles) -> DirectionField:
-    # The plans' own field parameters, the numeric ones as (N, R) arrays, built
-    # by the same FieldParameters.build on the stacked obstacles.
+def stacked_field(plans: Sequence[Plan], obstacles: Obstacles) -> DirectionField:
+    """The direction field of every robot of the plans, on their stacked obstacles.
+
+    Parameters
+    ----------
+    plans : sequence of Plan
+        Plans of one shape.
+    obstacles : Obstacles
+        From :func:`stack_obstacles`.
+
+    Returns
+    -------
+    DirectionField
+        The plans' own field parameters, the numeric ones as ``(N, R)``
+        arrays, built by the same :meth:`FieldParameters.build`.
+    """
     scenes = [pl.scenario for pl in plans]
     columns = {name: _per_robot(scenes, [getattr(pl.field, name) for pl in plans]) for name in COLUMN_FIELD}
     return dataclasses.replace(plans[0].field, **columns).build(obstacles)
 
 
-def _gains(plans: Sequence[Plan]) -> TSMGains:
-    # The first plan's gains with those that may vary as (N, R) arrays; every
-    # other field is part of the shape key, so equal in the group.
+def stacked_gains(plans: Sequence[Plan]) -> TSMGains:
+    """The gains of the plans, those that may differ as ``(N, R)`` arrays.
+
+    Parameters
+    ----------
+    plans : sequence of Plan
+        Plans of one shape (every other gain is part of the shape key).
+
+    Returns
+    -------
+    TSMGains
+        The first plan's gains with :data:`COLUMN_GAINS` stacked.
+    """
     scenes = [pl.scenario for pl in plans]
     columns = {name: _per_robot(scenes, [getattr(pl.gains, name) for pl in plans]) for name in COLUMN_GAINS}
     return dataclasses.replace(plans[0].gains, **columns)
@@ -323,8 +346,8 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
         target_acceleration=ta,
         others=others,
         obstacles=obstacles,
-        field=_stacked_field(plans, obstacles),
-        gains=_gains(plans),
+        field=stacked_field(plans, obstacles),
+        gains=stacked_gains(plans),
         filters=filter_banks(plans, time),
     )
 
@@ -485,7 +508,8 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
         Any scenes. Those :func:`batchable` are grouped by :func:`shape_key`
         and each group is advanced as one batch (in blocks of
         :func:`block_size`); a scene of another mode runs on that mode's
-        engine (``continuous``: :func:`tsm_analysis.simulate`).
+        engine (``continuous``: :func:`tsm_analysis.simulate`; ``ideal``:
+        :func:`tsm_analysis.engines.ideal.simulate_ideal`).
 
     Returns
     -------
@@ -508,7 +532,7 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
     sampled = [i for i, sc in enumerate(scenarios) if batchable(sc)]
     for i, sc in enumerate(scenarios):
         if not batchable(sc):
-            from tsm_analysis.engines.control import simulate  # python-control: only when needed
+            from tsm_analysis.engines.control import simulate  # python-control or ideal: only when needed
 
             results[i] = simulate(sc)
     for indices in group_by_shape([scenarios[i] for i in sampled]).values():
@@ -538,4 +562,6 @@ __all__ = [
     "shape_key",
     "simulate_batch",
     "stack_obstacles",
+    "stacked_field",
+    "stacked_gains",
 ]

@@ -76,7 +76,16 @@ def simulate(
     ------
     ValueError
         If the record would exceed ``simulation.max_memory_mb``.
+
+    Notes
+    -----
+    A scene in ``ideal`` mode, which python-control cannot integrate (it has
+    no events), runs on :func:`tsm_analysis.engines.ideal.simulate_ideal`.
     """
+    if scenario.simulation.mode == "ideal":
+        from tsm_analysis.engines.ideal import simulate_ideal
+
+        return simulate_ideal(scenario)
     check_memory(scenario)
     system = closed_loop(scenario, fields)
     T = time_grid(scenario)

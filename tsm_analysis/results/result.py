@@ -93,6 +93,11 @@ class SimulationResult:
         One label per row (see :func:`~tsm_analysis.core.signals.robot_signal_labels`).
     response : control.TimeResponseData, optional
         python-control's own response, when it produced this result.
+    events : dict, optional
+        Robot name -> event-located times (``reaching_time``,
+        ``convergence_time``, ``collision_time``, ``diverged_time``), from an
+        engine that locates them (the ideal engine); they replace the values
+        read off the samples.
 
     Attributes
     ----------
@@ -107,8 +112,10 @@ class SimulationResult:
         outputs: np.ndarray,
         output_labels: list[str],
         response: Any = None,
+        events: dict[str, dict[str, Any]] | None = None,
     ) -> None:
         self.scenario = scenario
+        self.events = dict(events or {})
         self.time = np.asarray(time, dtype=float)
         self.outputs = np.asarray(outputs, dtype=float)
         self.output_labels = list(output_labels)
@@ -185,7 +192,8 @@ class SimulationResult:
     def _metrics(self, name: str) -> dict[str, Any]:
         tr = self.robot(name)
         c, sim = self.scenario.controller, self.scenario.simulation
-        return robot_metrics(
+        sampled = sim.mode == "sampled"
+        metrics = robot_metrics(
             tr.time,
             tr.r,
             tr.S1,
@@ -199,9 +207,19 @@ class SimulationResult:
             band=sliding_band(c.K, sim.h, c.switching, c.phi),
             # Without a potential there is no critical point to be trapped at.
             trap_tolerance=-1.0 if self.scenario.field.kind == "directionless" else sim.trap_tolerance,
-            sampled=sim.mode == "sampled",
+            sampled=sampled,
             halt_at=tr.halt_at,
         )
+        located = self.events.get(name)
+        if located:
+            metrics.update({key: located[key] for key in METRIC_KEYS if key in located})
+            if located.get("collision_time") is not None:
+                metrics["status"] = "collision"
+            elif located.get("diverged_time") is not None:
+                metrics["status"] = "diverged"
+            elif metrics["convergence_time"] is not None:
+                metrics["status"] = "converged"
+        return metrics
 
     def to_pandas(self) -> pd.DataFrame:
         """All signals as a DataFrame indexed by time.

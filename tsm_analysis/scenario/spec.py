@@ -23,8 +23,9 @@ from tsm_analysis.core.kalman import KF_MODELS, initial_covariance
 from tsm_analysis.core.targets import Target
 from tsm_analysis.core.tsm import TSMGains
 
-#: Simulation modes: the sampled-data loop (exact zero-order hold) or solve_ivp.
-MODES = ("sampled", "continuous")
+#: Simulation modes: the sampled-data loop (exact zero-order hold), solve_ivp on a
+#: boundary-layer law, or the ideal continuous-time system with exact sliding (events).
+MODES = ("sampled", "continuous", "ideal")
 #: Explicit Runge-Kutta solvers only: the implicit ones (Radau, BDF) return
 #: wrong answers with success=True on these switching laws.
 SOLVERS = ("RK45", "RK23", "DOP853")
@@ -260,10 +261,14 @@ class SimulationSpec:
 
     Parameters
     ----------
-    mode : {'sampled', 'continuous'}
-        Sampled-data loop with exact zero-order hold (default) or solve_ivp.
+    mode : {'sampled', 'continuous', 'ideal'}
+        Sampled-data loop with exact zero-order hold (default); solve_ivp on
+        a boundary-layer law (``continuous``); or the continuous-time system
+        the paper reasons about, the ``sign`` law with exact sliding located
+        by events (``ideal``, :mod:`tsm_analysis.engines.ideal`).
     h : float
-        Sample time (sampled) or maximum step (continuous), > 0.
+        Sample time (sampled), maximum step (continuous) or the spacing of
+        the output grid (ideal), > 0.
     horizon : float
         Simulated time, >= h.
     capture_radius : float
@@ -272,7 +277,9 @@ class SimulationSpec:
         A robot not converged whose median ``|grad L| / r`` over the last 10 %
         of the horizon is at most this is ``trapped`` (see ``metrics``).
     solver : {'RK45', 'RK23', 'DOP853'}
-        solve_ivp method in continuous mode.
+        solve_ivp method in continuous and ideal mode.
+    rtol, atol : float
+        solve_ivp's relative and absolute tolerances in ideal mode, > 0.
     divergence_limit : float
         Range or relative speed beyond which a robot counts as ``diverged``
         and halts, so that nothing grows without bound, > 0.
@@ -289,6 +296,8 @@ class SimulationSpec:
     capture_radius: float = 1e-3
     trap_tolerance: float = 0.1
     solver: str = "RK45"
+    rtol: float = 1e-10
+    atol: float = 1e-12
     divergence_limit: float = TSMGains.divergence_limit
     max_memory_mb: float = 2048.0
 

@@ -226,6 +226,8 @@ FIELD_TYPES: dict[type, dict[str, Any]] = {
         "capture_radius": "number",
         "trap_tolerance": "number",
         "solver": "str",
+        "rtol": "number",
+        "atol": "number",
         "divergence_limit": "number",
         "max_memory_mb": "number",
     },
@@ -419,7 +421,8 @@ def validate_scenario(sc: Scenario) -> None:
     if s.mode == "continuous" and c.switching == "sign":
         raise ValueError(
             "controller.switching: continuous mode needs a boundary-layer law ('sat' or 'tanh'); "
-            "with 'sign' the solver stalls on the discontinuity. Use simulation.mode = 'sampled'."
+            "with 'sign' the solver stalls on the discontinuity. Use simulation.mode = 'sampled', "
+            "or 'ideal' for exact sliding located by events."
         )
     positive("simulation.h", s.h)
     positive("simulation.horizon", s.horizon)
@@ -440,6 +443,8 @@ def validate_scenario(sc: Scenario) -> None:
             "lower simulation.h or raise the capture radius"
         )
     positive("simulation.trap_tolerance", s.trap_tolerance, allow_zero=True)
+    positive("simulation.rtol", s.rtol)
+    positive("simulation.atol", s.atol)
     positive("simulation.divergence_limit", s.divergence_limit)
     positive("simulation.max_memory_mb", s.max_memory_mb)
     if not sc.robots:

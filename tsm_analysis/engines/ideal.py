@@ -1,0 +1,547 @@
+"""The ideal engine: the continuous-time system the paper reasons about, with exact sliding.
+
+``simulation.mode = "ideal"`` integrates the closed loop with scipy's
+``solve_ivp`` (``simulation.solver``, ``simulation.rtol``, ``simulation.atol``)
+and the discontinuous ``sign`` law of eq. 4 as written. Each sliding
+component ``S_j`` of each robot is in one of two modes:
+
+reaching
+    ``sw(S_j)`` is the sign of ``S_j`` at the start of the segment, so the
+    right-hand side is smooth; an event at ``S_j = 0`` ends the segment.
+sliding
+    ``sw(S_j)`` is the *equivalent* value ``sigma_j`` that keeps
+    ``S_j' = 0`` (the Filippov solution on the surface). Every term of
+    ``S_j'`` but ``-K sigma_j`` is what the realised relative acceleration
+    adds to the command (``delta_j``, 0 when the target's acceleration is fed
+    forward), so ``sigma_j = delta_j / K``; the component slides while
+    ``|sigma_j| <= 1`` (a restoring ``S_j / (K tau)``, :data:`SLIDING_TIME`,
+    takes back the integrator's drift). An event at ``|sigma_j| = 1`` returns it to
+    reaching, and so does an event that makes the betas jump (a robot
+    trapped, a target's corner) if it leaves ``|S_j|`` above
+    :data:`SLIDING_TOLERANCE`; the result records each exit.
+
+Further events end a segment at the hold radius (the robot then rides its
+target at the offset it reached, where the polar frame would be singular),
+at contact (the robot halts where it touched, an obstacle to the others), at
+divergence, and where a robot enters the critical-point region of its
+potential (the field is discontinuous at the region's edge, which a sampled
+loop chatters across: the ideal robot is held there, ``trapped``); waypoint
+times split the integration too. Every
+evaluation is :func:`tsm_analysis.core.tsm.tsm_controller` on the robots
+stacked as in the batch engine; the only code here is the mode logic and
+the event functions. The dense output is resampled on the time grid, so
+results, plots and claims read as for the other engines; the reaching,
+convergence and collision times are the located event times themselves.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from tsm_analysis.core.polar import polar_acceleration, polar_state
+from tsm_analysis.core.signals import robot_signal_labels
+from tsm_analysis.core.targets import WaypointTarget
+from tsm_analysis.core.tsm import ControlOutput, tsm_controller
+from tsm_analysis.engines.batch import stack_obstacles, stacked_field, stacked_gains
+from tsm_analysis.results import SimulationResult
+from tsm_analysis.scenario import Scenario
+from tsm_analysis.scenario.plan import build_plan, check_memory, time_grid
+
+#: How far from 0 a sliding component may be when an event restarts the
+#: integration before it counts as knocked off its surface.
+SLIDING_TOLERANCE = 1e-8
+#: Time constant of the restoring term that keeps a sliding component on its
+#: surface against the integrator's drift (S' = -S / tau for the drift alone).
+SLIDING_TIME = 1e-2
+#: Segments (event restarts) beyond which a run is stopped as Zeno-like.
+MAX_SEGMENTS = 20_000
+
+REACHING, SLIDING = 0, 1
+
+
+@dataclass
+class Modes:
+    """The discrete state of the ideal loop between two events.
+
+    Attributes
+    ----------
+    surface : ndarray
+        ``(R, 2)``: :data:`REACHING` or :data:`SLIDING` per component.
+    sign : ndarray
+        ``(R, 2)``: the sign used while reaching.
+    riding, halted : ndarray of bool
+        ``(R,)``: riding its target below the hold radius; stopped.
+    diverged : ndarray of bool
+        ``(R,)``: stopped because it diverged.
+    trapped : ndarray of bool
+        ``(R,)``: entered the critical-point region of its potential and is
+        held there (the region's edge is a discontinuity of the field).
+    """
+
+    surface: np.ndarray
+    sign: np.ndarray
+    riding: np.ndarray
+    halted: np.ndarray
+    diverged: np.ndarray
+    trapped: np.ndarray
+
+    def copy(self) -> Modes:
+        """A copy.
+
+        Returns
+        -------
+        Modes
+            Independent arrays.
+        """
+        return Modes(
+            *(a.copy() for a in (self.surface, self.sign, self.riding, self.halted, self.diverged, self.trapped))
+        )
+
+
+@dataclass
+class Log:
+    """What the events located, per robot (times in seconds)."""
+
+    reached: list[list[float | None]]
+    exits: list[list[float]]
+    captures: list[list[tuple[float, bool]]]
+    collision: list[float | None]
+    diverged: list[float | None]
+    riding: list[float | None]
+    equivalent_exits: int = 0
+    segments: list = field(default_factory=list)
+
+
+class IdealLoop:
+    """The stacked closed loop of one scene in continuous time.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        An ideal-mode scene.
+    """
+
+    def __init__(self, scenario: Scenario) -> None:
+        self.scenario = scenario
+        plan = build_plan(scenario)
+        self.plan = plan
+        self.R = len(plan.robots)
+        self.obstacles = stack_obstacles([plan])
+        self.field = stacked_field([plan], self.obstacles)
+        # The polar law down to the riding radius: the Cartesian hold law of the
+        # sampled loop is not needed, so its radius sits below the riding event.
+        self.riding_radius = scenario.hold_radius
+        gains = stacked_gains([plan])
+        self.gains = dataclasses.replace(gains, hold_radius=np.asarray(gains.hold_radius) / 2)
+        self.others = np.array([rob.others for rob in plan.robots], dtype=int).reshape(self.R, self.R - 1)
+        self.sign_law = scenario.controller.switching == "sign"
+        inner = getattr(self.field, "field", self.field)
+        self.descent = inner if hasattr(inner, "grad_tolerance") else None
+        self.base_tolerance = None if self.descent is None else np.asarray(self.descent.grad_tolerance).copy()
+        self._cache: tuple | None = None
+        self.offset = np.zeros((self.R, 2))
+
+    def targets(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Every target's motion at times `t`.
+
+        Parameters
+        ----------
+        t : ndarray
+            ``(T,)`` times.
+
+        Returns
+        -------
+        position, velocity, acceleration : ndarray
+            ``(T, R, 2)`` each.
+        """
+        states = [rob.target(t) for rob in self.plan.robots]
+        return tuple(np.stack([st[k] for st in states], axis=1) for k in range(3))
+
+    def evaluate(self, t: np.ndarray, y: np.ndarray, modes: Modes) -> dict:
+        """The controller and the applied acceleration at states `y` (``(T, 4R)``) and times `t`.
+
+        Parameters
+        ----------
+        t : ndarray
+            ``(T,)``.
+        y : ndarray
+            ``(T, 4R)``: every robot's position, then every robot's velocity.
+        modes : Modes
+            The discrete state.
+
+        Returns
+        -------
+        dict
+            ``out`` (ControlOutput with the applied command and controls),
+            ``accel`` ``(T, R, 2)``, ``sigma`` ``(T, R, 2)`` (equivalent
+            switching values), ``targets`` and ``polar``.
+        """
+        R = self.R
+        p = y[:, : 2 * R].reshape(-1, R, 2)
+        v = y[:, 2 * R :].reshape(-1, R, 2)
+        tp, tv, ta = self.targets(t)
+        centres, cvel = np.take(p, self.others, axis=1), np.take(v, self.others, axis=1)
+        switch = None
+        if self.sign_law:
+            sw = np.where(modes.surface == SLIDING, 0.0, modes.sign)
+            switch = (np.broadcast_to(sw[:, 0], p.shape[:-1]), np.broadcast_to(sw[:, 1], p.shape[:-1]))
+        halted = np.broadcast_to(modes.halted, p.shape[:-1])
+        if self.descent is not None:
+            # A trapped robot's critical-point test always holds: beta = 0, held still.
+            self.descent.grad_tolerance = np.where(modes.trapped, np.inf, self.base_tolerance)
+        out = tsm_controller(p, v, tp, tv, ta, centres, cvel, self.field, self.obstacles, self.gains, halted, switch)
+        accel = out.acceleration
+        sigma = np.zeros(p.shape)
+        if self.sign_law and np.any(modes.surface == SLIDING):
+            polar = polar_state(p, v, tp, tv)
+            # delta: what the realised relative acceleration adds to the commanded (u_r, u_theta).
+            rdd, tdd = polar_acceleration(accel, polar, ta)
+            K = np.asarray(self.gains.K, dtype=float)
+            # The equivalent value, plus a restoring S / (K tau) against the integrator's drift.
+            drift = np.stack([out.S1, out.S2], axis=-1) / (K[..., None] * SLIDING_TIME)
+            sigma = np.stack([(rdd - out.u_r) / K, (tdd - out.u_theta) / K], axis=-1) + drift
+            sliding = (modes.surface == SLIDING) & ~modes.halted[:, None]
+            sigma = np.where(sliding, sigma, 0.0)
+            # The command with sw = sigma: -K sigma_1 e_r - K sigma_2 r e_theta (the continuous map).
+            dur, dut = -K * sigma[..., 0], -K * sigma[..., 1]
+            corr = dur[..., None] * polar.e_r + (polar.r * dut)[..., None] * polar.e_theta
+            accel = np.where(halted[..., None], 0.0, accel + corr)
+            out = out._replace(acceleration=accel, u_r=out.u_r + dur, u_theta=out.u_theta + dut)
+        riding = np.broadcast_to(modes.riding[:, None], accel.shape)
+        accel = np.where(riding, ta, accel)
+        out = out._replace(acceleration=accel)
+        return {"out": out, "accel": accel, "sigma": sigma, "targets": (tp, tv, ta), "p": p, "v": v}
+
+    def at(self, t: float, y: np.ndarray, modes: Modes) -> dict:
+        """:meth:`evaluate` at one state, memoised for the event functions.
+
+        Parameters
+        ----------
+        t : float
+            Time.
+        y : ndarray
+            ``(4R,)`` state.
+        modes : Modes
+            The discrete state.
+
+        Returns
+        -------
+        dict
+            As :meth:`evaluate`, with the leading axis of length 1.
+        """
+        key = (t, y.tobytes(), id(modes))
+        if self._cache is None or self._cache[0] != key:
+            self._cache = (key, self.evaluate(np.array([t]), y[None, :], modes))
+        return self._cache[1]
+
+    def rhs(self, t: float, y: np.ndarray, modes: Modes) -> np.ndarray:
+        """``(p', v') = (v, a)``, halted robots still.
+
+        Parameters
+        ----------
+        t : float
+            Time.
+        y : ndarray
+            ``(4R,)`` state.
+        modes : Modes
+            The discrete state.
+
+        Returns
+        -------
+        ndarray
+            ``(4R,)``.
+        """
+        ev = self.at(t, y, modes)
+        v = np.where(modes.halted[:, None], 0.0, ev["v"][0])
+        a = np.where(modes.halted[:, None], 0.0, ev["accel"][0])
+        return np.concatenate([v.reshape(-1), a.reshape(-1)])
+
+
+def _events(loop: IdealLoop, modes: Modes, sim) -> tuple[list, list]:
+    # Event functions of one segment and what each means.
+    R, events, kinds = loop.R, [], []
+    hold = loop.riding_radius
+
+    def add(fn, terminal: bool, direction: float, kind: tuple) -> None:
+        fn.terminal, fn.direction = terminal, direction
+        events.append(fn)
+        kinds.append(kind)
+
+    for i in range(R):
+        if modes.halted[i]:
+            continue
+        add(lambda t, y, i=i: loop.at(t, y, modes)["out"].r[0, i] - sim.capture_radius, False, 0.0, ("capture", i))
+        add(lambda t, y, i=i: loop.at(t, y, modes)["out"].clearance[0, i], True, -1.0, ("contact", i))
+        add(
+            lambda t, y, i=i: (
+                max(
+                    loop.at(t, y, modes)["out"].r[0, i],
+                    float(np.hypot(*(loop.at(t, y, modes)["v"][0, i] - loop.at(t, y, modes)["targets"][1][0, i]))),
+                )
+                - sim.divergence_limit
+            ),
+            True,
+            1.0,
+            ("diverge", i),
+        )
+        if modes.riding[i]:
+            continue
+        add(lambda t, y, i=i: loop.at(t, y, modes)["out"].r[0, i] - hold, True, -1.0, ("ride", i))
+        if loop.descent is not None and not modes.trapped[i]:
+            tol = loop.scenario.field.grad_tolerance
+            add(
+                lambda t, y, i=i, tol=tol: (
+                    loop.at(t, y, modes)["out"].grad_L[0, i] - tol * loop.at(t, y, modes)["out"].r[0, i]
+                ),
+                True,
+                -1.0,
+                ("critical", i),
+            )
+        if not loop.sign_law:
+            continue
+        for j, name in enumerate(("S1", "S2")):
+            if modes.surface[i, j] == REACHING:
+                add(
+                    lambda t, y, i=i, name=name: getattr(loop.at(t, y, modes)["out"], name)[0, i],
+                    True,
+                    0.0,
+                    ("reach", i, j),
+                )
+            else:
+                add(
+                    lambda t, y, i=i, j=j: abs(loop.at(t, y, modes)["sigma"][0, i, j]) - 1.0,
+                    True,
+                    1.0,
+                    ("equivalent", i, j),
+                )
+    return events, kinds
+
+
+def _breakpoints(loop: IdealLoop, horizon: float) -> list[float]:
+    # Times where a target's velocity jumps: the integration restarts there.
+    times = {0.0, horizon}
+    for rob in loop.plan.robots:
+        if isinstance(rob.target, WaypointTarget):
+            times |= {float(t) for t in rob.target.times if 0.0 < t < horizon}
+    return sorted(times)
+
+
+def _initial_modes(loop: IdealLoop, y0: np.ndarray) -> Modes:
+    R = loop.R
+    none = np.zeros(R, bool)
+    modes = Modes(np.zeros((R, 2), dtype=int), np.ones((R, 2)), none.copy(), none.copy(), none.copy(), none.copy())
+    out = loop.at(0.0, y0, modes)["out"]
+    # A component that starts on its surface slides from t = 0; a robot inside the riding radius rides.
+    S = np.stack([out.S1[0], out.S2[0]], axis=-1)
+    modes.surface = np.where(np.abs(S) <= SLIDING_TOLERANCE, SLIDING, REACHING)
+    modes.riding = out.r[0] <= loop.riding_radius
+    _resign(loop, 0.0, y0, modes)
+    return modes
+
+
+def _resign(loop: IdealLoop, t: float, y: np.ndarray, modes: Modes) -> list[int]:
+    # At the start of a segment: a sliding component that an event knocked off
+    # its surface (the betas jump where a robot is trapped, or a target's
+    # velocity jumps) reaches again; each reaching component's sign from S.
+    loop._cache = None
+    out = loop.at(t, y, modes)["out"]
+    S = np.stack([out.S1[0], out.S2[0]], axis=-1)
+    off = (modes.surface == SLIDING) & (np.abs(S) > SLIDING_TOLERANCE) & ~modes.halted[:, None]
+    modes.surface = np.where(off, REACHING, modes.surface)
+    modes.sign = np.where(S > 0.0, 1.0, np.where(S < 0.0, -1.0, modes.sign))
+    loop._cache = None
+    return [int(i) for i in np.flatnonzero(off.any(axis=1))]
+
+
+def run_ideal(scenario: Scenario) -> tuple[list[tuple], Log, IdealLoop]:
+    """Integrate an ideal-mode scene, segment by segment between events.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    segments : list of tuple
+        ``(t0, t1, dense, modes)`` per segment.
+    log : Log
+        Located event times.
+    loop : IdealLoop
+        The stacked loop.
+    """
+    loop = IdealLoop(scenario)
+    sim = scenario.simulation
+    R = loop.R
+    y = np.concatenate(
+        [
+            np.array([rob.position for rob in loop.plan.robots]).reshape(-1),
+            np.array([rob.velocity for rob in loop.plan.robots]).reshape(-1),
+        ]
+    ).astype(float)
+    modes = _initial_modes(loop, y)
+    log = Log(
+        reached=[[0.0 if modes.surface[i, j] == SLIDING else None for j in range(2)] for i in range(R)],
+        exits=[[] for _ in range(R)],
+        captures=[[] for _ in range(R)],
+        collision=[None] * R,
+        diverged=[None] * R,
+        riding=[0.0 if modes.riding[i] else None for i in range(R)],
+    )
+    segments = []
+    # To the grid's last sample (round(horizon / h) steps of h).
+    breaks = _breakpoints(loop, float(time_grid(scenario)[-1]))
+    t, last_fired = 0.0, None
+    for b in breaks[1:]:
+        while t < b:
+            if len(segments) >= MAX_SEGMENTS:
+                raise RuntimeError(f"{scenario.name}: more than {MAX_SEGMENTS} events: the modes switch without end")
+            events, kinds = _events(loop, modes, sim)
+            frozen = modes.copy()
+            loop._cache = None
+            sol = solve_ivp(
+                lambda tt, yy, frozen=frozen: loop.rhs(tt, yy, frozen),
+                (t, b),
+                y,
+                method=sim.solver,
+                rtol=sim.rtol,
+                atol=sim.atol,
+                events=events,
+                dense_output=True,
+            )
+            if sol.status == -1:
+                raise RuntimeError(f"{scenario.name}: solve_ivp failed at t = {sol.t[-1]:.6g}: {sol.message}")
+            t_end = float(sol.t[-1])
+            segments.append((t, t_end, sol.sol, frozen))
+            for k, kind in enumerate(kinds):
+                if kind[0] == "capture":
+                    for te, ye in zip(sol.t_events[k], sol.y_events[k], strict=True):
+                        # Entering where the range is falling through the capture radius.
+                        ev = loop.evaluate(np.array([te]), ye[None, :], frozen)
+                        i = kind[1]
+                        tp, tv, _ = ev["targets"]
+                        r_dot = polar_state(ev["p"][0, i], ev["v"][0, i], tp[0, i], tv[0, i]).r_dot
+                        log.captures[i].append((float(te), bool(r_dot < 0.0)))
+            y = sol.y[:, -1].copy()
+            fired = [kinds[k] for k in range(len(kinds)) if events[k].terminal and len(sol.t_events[k])]
+            if sol.status == 1 and t_end == t and fired == last_fired:
+                raise RuntimeError(f"{scenario.name}: event {fired} repeats at t = {t:.9g} without progress")
+            last_fired = fired
+            t = t_end
+            if sol.status == 1:
+                _apply(loop, modes, fired, t, y, log)
+            for i in _resign(loop, t, y, modes):
+                log.exits[i].append(t)
+    return segments, log, loop
+
+
+def _apply(loop: IdealLoop, modes: Modes, fired: list, t: float, y: np.ndarray, log: Log) -> None:
+    # The mode changes of the events that ended a segment.
+    R = loop.R
+    for kind in fired:
+        what, i = kind[0], kind[1]
+        if what == "reach":
+            modes.surface[i, kind[2]] = SLIDING
+            if log.reached[i][kind[2]] is None:
+                log.reached[i][kind[2]] = t
+        elif what == "equivalent":
+            modes.surface[i, kind[2]] = REACHING
+            log.exits[i].append(t)
+            log.equivalent_exits += what == "equivalent"
+        elif what == "ride":
+            modes.riding[i] = True
+            log.riding[i] = t
+            tv = loop.targets(np.array([t]))[1][0, i]
+            y[2 * R + 2 * i : 2 * R + 2 * i + 2] = tv  # rides with its target from here
+        elif what == "critical":
+            modes.trapped[i] = True
+        elif what == "contact":
+            modes.halted[i] = True
+            log.collision[i] = t
+            y[2 * R + 2 * i : 2 * R + 2 * i + 2] = 0.0
+        elif what == "diverge":
+            modes.halted[i] = modes.diverged[i] = True
+            log.diverged[i] = t
+            y[2 * R + 2 * i : 2 * R + 2 * i + 2] = 0.0
+
+
+def _record(loop: IdealLoop, segments: list, time: np.ndarray) -> np.ndarray:
+    # Every signal of every robot on the grid, from each segment's dense output.
+    R = loop.R
+    rows = []
+    for k, (t0, t1, dense, modes) in enumerate(segments):
+        last = k == len(segments) - 1
+        sel = (time >= t0) & ((time < t1) | (last & (time <= t1)))
+        if not sel.any():
+            continue
+        ts = time[sel]
+        ys = dense(ts).T
+        ev = loop.evaluate(ts, ys, modes)
+        out: ControlOutput = ev["out"]
+        tp, tv, ta = ev["targets"]
+        halted = np.broadcast_to(modes.halted, ts.shape + (R,)).astype(float)
+        halt_at = np.where(halted > 0.5, 0.0, 2.0)
+        per_robot = []
+        for i in range(R):
+            cols = [ev["p"][:, i], np.where(halted[:, i, None] > 0.5, 0.0, ev["v"][:, i]), halted[:, i, None]]
+            cols += [tp[:, i], tv[:, i], ta[:, i], out.acceleration[:, i]]
+            cols += [x[:, i, None] for x in out[1:-1]]
+            cols += [halt_at[:, i, None]]
+            per_robot.append(np.concatenate(cols, axis=1))
+        rows.append(np.concatenate(per_robot, axis=1))
+    return np.concatenate(rows, axis=0).T
+
+
+def simulate_ideal(scenario: Scenario) -> SimulationResult:
+    """Simulate a scene in ideal mode (see the module docstring).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A scene with ``simulation.mode = "ideal"`` and oracle targets.
+
+    Returns
+    -------
+    SimulationResult
+        Signals on the time grid; reaching, convergence, collision and
+        divergence times from the located events (``result.events``).
+
+    Raises
+    ------
+    ValueError
+        If the scene is not in ideal mode, or its record would exceed
+        ``simulation.max_memory_mb``.
+    """
+    if scenario.simulation.mode != "ideal":
+        raise ValueError(f"scenario: expected simulation.mode 'ideal', got {scenario.simulation.mode!r}")
+    check_memory(scenario)
+    segments, log, loop = run_ideal(scenario)
+    time = time_grid(scenario)
+    outputs = _record(loop, segments, time)
+    labels = [label for rob in scenario.robots for label in robot_signal_labels(rob.name)]
+    events = {}
+    eps = scenario.simulation.capture_radius
+    for i, rob in enumerate(scenario.robots):
+        reached = log.reached[i]
+        captures = log.captures[i]
+        end_inside = bool(outputs[labels.index(f"{rob.name}_r"), -1] <= eps)
+        entry = None
+        if end_inside:
+            entries = [te for te, inside in captures if inside]
+            entry = entries[-1] if entries else 0.0
+        events[rob.name] = {
+            "reaching_time": None if any(r is None for r in reached) else float(max(reached)),
+            "convergence_time": entry,
+            "collision_time": log.collision[i],
+            "diverged_time": log.diverged[i],
+            "riding_time": log.riding[i],
+            "surface_exits": len(log.exits[i]),
+        }
+    return SimulationResult(scenario, time, outputs, labels, events=events)
+
+
+__all__ = ["MAX_SEGMENTS", "SLIDING_TIME", "SLIDING_TOLERANCE", "IdealLoop", "Modes", "run_ideal", "simulate_ideal"]
