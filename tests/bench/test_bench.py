@@ -7,7 +7,7 @@ import json
 import pytest
 
 from tsm_analysis.bench import ROW_ENGINES as ENGINES
-from tsm_analysis.bench import ROW_KEYS, BenchConfig, run_bench
+from tsm_analysis.bench import ROW_KEYS, RUN_KEYS, BenchConfig, run_bench
 from tsm_analysis.cli import main
 
 TINY = BenchConfig(
@@ -19,6 +19,7 @@ TINY = BenchConfig(
     discs=1,
     obstacle_discs=(0, 3),
     obstacle_n=2,
+    run_horizon=0.05,
 )
 
 
@@ -27,8 +28,10 @@ def test_bench_quick_json_structure(tmp_path, capsys):
     path = tmp_path / "bench.json"
     assert main(["bench", "--quick", "--json", str(path)]) == 0
     doc = json.loads(path.read_text())
-    assert set(doc) == {"machine", "rows"}
+    assert set(doc) == {"machine", "rows", "runs"}
     assert {"cpu", "cores", "python", "numpy", "control"} <= set(doc["machine"])
+    assert [run["run"].split(",")[1].strip() for run in doc["runs"]] == ["ideal engine"] * 2 + ["sampled"] * 2
+    assert all(tuple(run) == RUN_KEYS and run["cpu_s"] > 0 and run["simulated_s"] == 0.5 for run in doc["runs"])
     rows = doc["rows"]
     assert all(tuple(row) == ROW_KEYS for row in rows)
     assert {row["engine"] for row in rows} <= set(ENGINES)
@@ -64,8 +67,9 @@ def test_readme_performance_table_is_the_recorded_run():
 
     root = Path(__file__).resolve().parents[2]
     doc = json.loads((root / "benchmarks" / "bench.json").read_text())
-    assert set(doc) == {"machine", "rows"}
+    assert set(doc) == {"machine", "rows", "runs"}
     assert all(tuple(row) == ROW_KEYS for row in doc["rows"])
+    assert {run["run"].split(",")[1].strip() for run in doc["runs"]} == {"ideal engine", "sampled"}
     readme = (root / "README.md").read_text()
     block = readme.split("<!-- bench-table -->")[1].split("<!-- /bench-table -->")[0].strip()
     assert block == format_markdown(doc)

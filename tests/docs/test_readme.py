@@ -47,7 +47,7 @@ def test_reproduce_example_counts_the_committed_claims():
     from tsm_analysis.paper.reproduce import summary
 
     (block,) = [b for b in blocks("console") if b.startswith("$ tsm-analysis reproduce")]
-    quoted = block.rstrip("\n").split("\n")[-3:]
+    quoted = block.rstrip("\n").split("\n")[-6:]
     assert quoted == summary(README.parent / "paper" / "figures").split("\n")
 
 

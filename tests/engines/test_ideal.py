@@ -134,3 +134,28 @@ def test_bad_inputs_name_the_field():
 
 def test_theory_helpers_agree_with_the_hand_formulas_used_here():
     assert theory.convergence_time(3.0, 1.0, 3, 5, 1e-3) == pytest.approx(2.5 * (3.0**0.4 - 1e-3**0.4))
+
+
+def test_a_latching_event_a_few_ulps_behind_the_one_that_ended_the_segment_fires_with_it():
+    from tsm_analysis.engines.ideal import EVENT_WINDOW, IdealLoop, _initial_modes, _simultaneous
+
+    sc = _ideal(sliding_scenario(3.0, 1.0, 3, 5, h=1e-3))
+    loop = IdealLoop(sc)
+    y = np.array([*sc.robots[0].position, *sc.robots[0].velocity], dtype=float)
+    modes = _initial_modes(loop, y)
+    t0 = 1.0
+
+    def crossing(at, direction):
+        fn = (lambda t, y: at - t) if direction < 0 else (lambda t, y: t - at)
+        fn.terminal, fn.direction = True, direction
+        return fn
+
+    events = [
+        crossing(t0 + 1e-14, -1.0),  # crosses 1e-14 s later: simultaneous
+        crossing(t0 + 10 * EVENT_WINDOW, -1.0),  # crosses well after: not
+        crossing(t0 + 1e-14, 1.0),  # a rising latch inside the window
+        crossing(t0 + 1e-14, -1.0),  # inside the window, but a reaching event: not a latch
+    ]
+    kinds = [("contact", 0), ("ride", 0), ("diverge", 0), ("reach", 0, 0)]
+    assert _simultaneous(loop, events, kinds, [], t0, y, modes) == [("contact", 0), ("diverge", 0)]
+    assert _simultaneous(loop, events, kinds, [("contact", 0)], t0, y, modes) == [("diverge", 0)]

@@ -20,6 +20,7 @@ from tsm_analysis.paper.claims import (
     gain_claim,
     path_diversion,
     rows_frame,
+    with_ideal,
 )
 from tsm_analysis.paper.examples import FULL, Mode, example_scenario
 from tsm_analysis.paper.reproduce import compute_claims
@@ -135,6 +136,19 @@ def test_markdown_escapes_pipes_and_has_one_line_per_row():
     assert len(md.strip().splitlines()) == 3
     assert rows_frame(rows).loc[0, "value"] == 1.0
     assert claims_records(rows)[0]["signal"] == "|a|"
+    assert md.splitlines()[0] == "| example | claim | paper | signal | potential | A: measured | holds |"
+
+
+def test_the_ideal_verdict_sits_beside_the_sampled_one_of_the_same_claim():
+    sampled = ClaimRow("7.1", "peak control", "< 6", "R1 9", "no", "A", "u_r", "paper", 9.0)
+    ideal = ClaimRow("7.1", "peak control", "< 6", "R1 2", "yes", "A", "u_r", "paper", 2.0)
+    row = with_ideal(sampled, ideal)
+    assert (row.holds, row.ideal_holds, row.ideal_value) == ("no", "yes", 2.0)
+    header, _, line = claims_markdown([row]).splitlines()
+    assert header.endswith("| A: measured | holds | A, ideal: measured | holds |")
+    assert line.endswith("| R1 9 | no | R1 2 | yes |")
+    with pytest.raises(ValueError, match="twin"):
+        with_ideal(sampled, ClaimRow("7.1", "peak control", "< 6", "R1 2", "yes", "A", "u_theta", "paper", 2.0))
 
 
 def _readme_table() -> str:

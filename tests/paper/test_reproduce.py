@@ -71,17 +71,23 @@ def test_reproduce_writes_every_output(tmp_path):
         "figure5-paper-7.3-paper",
         "figure6-paper-7.3-corrected",
         "controls-paper-7.2-paper",
+        "controls-paper-7.2-paper-sampled",
         "flaw-offset-minimum",
         "flaw-sampling",
     ):
         assert f"{stem}.png" in names and f"{stem}.pdf" in names
     assert (out / "runs" / "7.1-paper-metrics.csv").exists()
     assert (out / "runs" / "7.3-corrected-timeseries.csv.gz").exists()
+    assert (out / "runs" / "7.3-corrected-ideal-metrics.csv").exists()
     doc = json.loads((out / "claims.json").read_text())
     assert doc["mode"] == "tiny" and {r["potential"] for r in doc["rows"]} == {"paper", "corrected", "both"}
     md = (out / "claims.md").read_text()
     assert md.count("\n") == len(doc["rows"]) + 2
-    assert "paper:" in summary(out)
+    assert all(r["ideal_holds"] for r in doc["rows"])
+    lines = summary(out).splitlines()
+    assert [ln.split(":")[0] for ln in lines] == [
+        f"{pot} ({mode})" for mode in ("sampled", "ideal") for pot in ("paper", "corrected", "both")
+    ]
 
 
 def test_cli_has_reproduce_with_an_example():

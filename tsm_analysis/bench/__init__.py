@@ -6,8 +6,8 @@
 :mod:`~tsm_analysis.bench.compiled` (the numba floor, ``bench`` extra).
 """
 
-from tsm_analysis.bench.report import ROW_KEYS, format_markdown, format_report, print_report, write_json
-from tsm_analysis.bench.run import FULL, QUICK, ROW_ENGINES, BenchConfig, machine_info, run_bench
+from tsm_analysis.bench.report import ROW_KEYS, RUN_KEYS, format_markdown, format_report, print_report, write_json
+from tsm_analysis.bench.run import FULL, QUICK, ROW_ENGINES, BenchConfig, machine_info, run_bench, scene_runs
 from tsm_analysis.bench.scenes import bench_scene
 from tsm_analysis.bench.timing import best_cpu_seconds, numpy_loop, peak_rss_mb, time_control
 
@@ -16,6 +16,7 @@ __all__ = [
     "QUICK",
     "ROW_ENGINES",
     "ROW_KEYS",
+    "RUN_KEYS",
     "BenchConfig",
     "bench_scene",
     "best_cpu_seconds",
@@ -26,6 +27,7 @@ __all__ = [
     "peak_rss_mb",
     "print_report",
     "run_bench",
+    "scene_runs",
     "time_control",
     "write_json",
 ]

@@ -8,10 +8,12 @@ from typing import Any
 
 #: Keys of every row written to JSON.
 ROW_KEYS = ("engine", "N", "obstacles", "scenario_steps_per_s", "ratio_to_control", "peak_rss_mb")
+#: Keys of every whole-scene run written to JSON.
+RUN_KEYS = ("run", "simulated_s", "cpu_s")
 
 
 def write_json(report: dict[str, Any], path: Path) -> None:
-    """Write ``{"machine": ..., "rows": [...]}`` to `path`.
+    """Write ``{"machine": ..., "rows": [...], "runs": [...]}`` to `path`.
 
     Parameters
     ----------
@@ -25,7 +27,11 @@ def write_json(report: dict[str, Any], path: Path) -> None:
     None
         The file is written.
     """
-    doc = {"machine": report["machine"], "rows": [{k: row[k] for k in ROW_KEYS} for row in report["rows"]]}
+    doc = {
+        "machine": report["machine"],
+        "rows": [{k: row[k] for k in ROW_KEYS} for row in report["rows"]],
+        "runs": [{k: run[k] for k in RUN_KEYS} for run in report.get("runs", [])],
+    }
     Path(path).write_text(json.dumps(doc, indent=2) + "\n")
 
 
@@ -41,7 +47,8 @@ def format_report(report: dict[str, Any]) -> str:
     -------
     str
         Machine line, one line per row (engine, N, obstacles, rate, ratio,
-        cost per scenario-step, peak RSS, traced peak), skipped rows.
+        cost per scenario-step, peak RSS, traced peak), skipped rows, then
+        the whole-scene runs.
     """
     m = report["machine"]
     lines = [
@@ -57,6 +64,8 @@ def format_report(report: dict[str, Any]) -> str:
             f"{row['peak_rss_mb']:>12.1f} {'' if tr is None else f'{tr:.1f}':>10}"
         )
     lines += [f"skipped {s}" for s in report["notes"]["skipped"]]
+    for run in report.get("runs", []):
+        lines.append(f"{run['run']}: {run['simulated_s']:g} s simulated in {run['cpu_s']:.3g} CPU s")
     return "\n".join(lines)
 
 
@@ -112,7 +121,7 @@ def format_markdown(doc: dict[str, Any]) -> str:
     if at_1000 is not None:
         lines.append(
             f"At N = 1,000 the batch engine ran {at_1000['ratio_to_control']:.0f} times the interconnect path "
-            f"(target: 1000 times) and at N = {largest['N']:,} {largest['ratio_to_control']:.0f} times."
+            f"and at N = {largest['N']:,} {largest['ratio_to_control']:.0f} times."
         )
     if compiled is not None:
         slower = compiled["scenario_steps_per_s"] / largest["scenario_steps_per_s"]
@@ -127,6 +136,9 @@ def format_markdown(doc: dict[str, Any]) -> str:
             if row["engine"] == "batch" and row["obstacles"] == obstacles and row["N"] >= 100
         ]
         lines.append(f"Peak RSS above the control row's: {', '.join(growth)}.")
+    if doc.get("runs"):
+        lines += ["", "| whole run | simulated s | CPU s |", "|---|---|---|"]
+        lines += [f"| {run['run']} | {run['simulated_s']:g} | {run['cpu_s']:.3g} |" for run in doc["runs"]]
     return "\n".join(lines)
 
 
@@ -146,4 +158,4 @@ def print_report(report: dict[str, Any]) -> None:
     print(format_report(report))
 
 
-__all__ = ["ROW_KEYS", "format_markdown", "format_report", "print_report", "write_json"]
+__all__ = ["ROW_KEYS", "RUN_KEYS", "format_markdown", "format_report", "print_report", "write_json"]

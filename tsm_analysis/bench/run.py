@@ -21,6 +21,13 @@ of the initial states.
     A numba per-step loop (:mod:`tsm_analysis.bench.compiled`) as the
     floor, only when numba is installed (the ``bench`` extra).
 
+Beside the rows, ``runs`` times whole simulations of the built-in
+``paper-7.1`` scene (two robots, walls, the origin disc, 10 s): the ideal
+engine at the scenario's default tolerances and at the reproduction's, and
+the sampled loop in the batch and python-control engines, each from
+:func:`tsm_analysis.simulate` or :func:`tsm_analysis.simulate_batch` as a
+user calls them (scene building included).
+
 Rates are scenario-steps per second (one step of one whole scene), timed
 in CPU seconds of this process (``time.process_time``: every row runs on
 one core, and the machine may be shared), the best of
@@ -43,7 +50,7 @@ from typing import Any
 
 import numpy as np
 
-from tsm_analysis.bench.report import ROW_KEYS
+from tsm_analysis.bench.report import ROW_KEYS, RUN_KEYS
 from tsm_analysis.bench.scenes import bench_scene
 from tsm_analysis.bench.timing import best_cpu_seconds, numpy_loop, peak_rss_mb, time_control, traced_peak_mb
 
@@ -73,6 +80,8 @@ class BenchConfig:
         Batch size of the obstacle rows.
     repeat : int
         Timed runs per row; the fastest counts.
+    run_horizon : float
+        Simulated seconds of the whole-scene runs.
     """
 
     control_steps: int = 300
@@ -84,6 +93,7 @@ class BenchConfig:
     obstacle_discs: tuple[int, ...] = (0, 4, 8, 16)
     obstacle_n: int = 1000
     repeat: int = 3
+    run_horizon: float = 10.0
 
 
 FULL = BenchConfig()
@@ -96,6 +106,7 @@ QUICK = BenchConfig(
     obstacle_discs=(0, 4),
     obstacle_n=10,
     repeat=1,
+    run_horizon=0.5,
 )
 
 
@@ -108,6 +119,39 @@ def _row(engine: str, n: int, obstacles: int, rate: float, control_rate: float) 
         "ratio_to_control": float(rate / control_rate),
         "peak_rss_mb": round(peak_rss_mb(), 1),
     }
+
+
+def scene_runs(horizon: float, repeat: int) -> list[dict]:
+    """CPU seconds of whole ``paper-7.1`` simulations in every mode (see the module docstring).
+
+    Parameters
+    ----------
+    horizon : float
+        Simulated seconds.
+    repeat : int
+        Timed runs of each; the fastest counts.
+
+    Returns
+    -------
+    list of dict
+        One dict per run with the keys of :data:`RUN_KEYS`.
+    """
+    from tsm_analysis import load_scenario, simulate, simulate_batch
+    from tsm_analysis.paper.examples import FULL
+    from tsm_analysis.scenario.edit import with_settings
+
+    base = with_settings(load_scenario("paper-7.1"), horizon=horizon)
+    ideal_default = with_settings(base, mode="ideal")
+    rtol, atol = FULL.ideal_tolerances
+    ideal_repro = with_settings(ideal_default, rtol=rtol, atol=atol)
+    h = base.simulation.h
+    cases = [
+        (f"paper-7.1, ideal engine, rtol {ideal_default.simulation.rtol:g} (default)", lambda: simulate(ideal_default)),
+        (f"paper-7.1, ideal engine, rtol {rtol:g} (reproduce)", lambda: simulate(ideal_repro)),
+        (f"paper-7.1, sampled, batch engine, h = {h:g}", lambda: simulate_batch([base])),
+        (f"paper-7.1, sampled, python-control, h = {h:g}", lambda: simulate(base)),
+    ]
+    return [{"run": name, "simulated_s": float(horizon), "cpu_s": best_cpu_seconds(fn, repeat)} for name, fn in cases]
 
 
 def machine_info() -> dict[str, Any]:
@@ -152,8 +196,9 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
     Returns
     -------
     dict
-        ``{"machine": ..., "rows": [...], "notes": {...}}``; each row has the
-        keys of :data:`ROW_KEYS`; ``machine`` includes ``repeat``. ``notes`` (not written to JSON) holds the
+        ``{"machine": ..., "rows": [...], "runs": [...], "notes": {...}}``;
+        each row has the keys of :data:`ROW_KEYS`, each run those of
+        :data:`RUN_KEYS`; ``machine`` includes ``repeat``. ``notes`` (not written to JSON) holds the
         traced peaks and skipped rows for :func:`print_report`.
     """
     from tsm_analysis.engines.batch import advance, block_size, prepare
@@ -202,8 +247,19 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
         scenes = [bench_scene(s, cfg.discs, cfg.batch_steps) for s in range(n)]
         rows.append(_row("compiled", n, n_obs, compiled_rate(scenes, cfg.batch_steps, cfg.repeat), control_rate))
         traced.append(None)
+    runs = scene_runs(cfg.run_horizon, cfg.repeat)
     machine = {**machine_info(), "repeat": cfg.repeat}
-    return {"machine": machine, "rows": rows, "notes": {"traced_peak_mb": traced, "skipped": skipped}}
+    return {"machine": machine, "rows": rows, "runs": runs, "notes": {"traced_peak_mb": traced, "skipped": skipped}}
 
 
-__all__ = ["FULL", "QUICK", "ROW_ENGINES", "ROW_KEYS", "BenchConfig", "machine_info", "run_bench"]
+__all__ = [
+    "FULL",
+    "QUICK",
+    "ROW_ENGINES",
+    "ROW_KEYS",
+    "RUN_KEYS",
+    "BenchConfig",
+    "machine_info",
+    "run_bench",
+    "scene_runs",
+]

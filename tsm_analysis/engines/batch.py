@@ -57,6 +57,13 @@ from tsm_analysis.engines.batch_filters import (
     initial_filter_state,
     measurement,
 )
+from tsm_analysis.engines.stacking import (
+    COLUMN_FIELD,
+    COLUMN_GAINS,
+    stack_obstacles,
+    stacked_field,
+    stacked_gains,
+)
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.plan import Plan, build_plan, check_memory, controller_gains, n_steps
@@ -73,25 +80,6 @@ MAX_BLOCK = 4096
 #: Bytes one block's record may take: long horizons get smaller blocks, so
 #: a group of many long scenes does not allocate its whole record at once.
 RECORD_BUDGET = 512 * 2**20
-
-#: TSMGains fields that may differ inside a batch (passed as (N, R) arrays);
-#: all other fields of the plan's gains are part of :func:`shape_key`.
-COLUMN_GAINS = ("K", "phi", "hold_radius")
-
-#: Field parameters that may differ inside a batch, stacked as (N, R) arrays.
-COLUMN_FIELD = ("beta_r", "grad_tolerance", "scaling_distance")
-
-_OBSTACLE_FIELDS = (
-    "wall_points",
-    "wall_normals",
-    "wall_power",
-    "disc_centres",
-    "disc_radii",
-    "mobile_radii",
-    "wall_lambda",
-    "disc_lambda",
-    "mobile_lambda",
-)
 
 
 def shape_key(scenario: Scenario) -> tuple:
@@ -225,74 +213,6 @@ class BatchLoop:
     def n_robots(self) -> int:
         """Robots per scenario ``R``."""
         return int(self.position.shape[1])
-
-
-def _per_robot(scenarios: Sequence[Scenario], values: list[float]) -> np.ndarray:
-    # One value per scene, repeated for each of its robots: (N, R), contiguous,
-    # because equal-shape products are numpy's fast path and broadcasts are not.
-    n_robots = len(scenarios[0].robots)
-    return np.repeat(np.asarray(values, dtype=float).reshape(-1, 1), n_robots, axis=1)
-
-
-def stack_obstacles(plans: Sequence[Plan]) -> Obstacles:
-    """Stack what every robot of every plan sees into one Obstacles.
-
-    Parameters
-    ----------
-    plans : sequence of Plan
-        Plans of one shape (:func:`shape_key`).
-
-    Returns
-    -------
-    Obstacles
-        Each robot's obstacle arrays stacked to leading axes ``(N, R)``: e.g.
-        ``wall_points`` ``(N, R, nw, 2)``.
-    """
-    return Obstacles(
-        **{
-            name: np.stack([np.stack([getattr(rob.obstacles, name) for rob in pl.robots]) for pl in plans])
-            for name in _OBSTACLE_FIELDS
-        }
-    )
-
-
-def stacked_field(plans: Sequence[Plan], obstacles: Obstacles) -> DirectionField:
-    """The direction field of every robot of the plans, on their stacked obstacles.
-
-    Parameters
-    ----------
-    plans : sequence of Plan
-        Plans of one shape.
-    obstacles : Obstacles
-        From :func:`stack_obstacles`.
-
-    Returns
-    -------
-    DirectionField
-        The plans' own field parameters, the numeric ones as ``(N, R)``
-        arrays, built by the same :meth:`FieldParameters.build`.
-    """
-    scenes = [pl.scenario for pl in plans]
-    columns = {name: _per_robot(scenes, [getattr(pl.field, name) for pl in plans]) for name in COLUMN_FIELD}
-    return dataclasses.replace(plans[0].field, **columns).build(obstacles)
-
-
-def stacked_gains(plans: Sequence[Plan]) -> TSMGains:
-    """The gains of the plans, those that may differ as ``(N, R)`` arrays.
-
-    Parameters
-    ----------
-    plans : sequence of Plan
-        Plans of one shape (every other gain is part of the shape key).
-
-    Returns
-    -------
-    TSMGains
-        The first plan's gains with :data:`COLUMN_GAINS` stacked.
-    """
-    scenes = [pl.scenario for pl in plans]
-    columns = {name: _per_robot(scenes, [getattr(pl.gains, name) for pl in plans]) for name in COLUMN_GAINS}
-    return dataclasses.replace(plans[0].gains, **columns)
 
 
 def _target_motion(plans: Sequence[Plan], time: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -46,7 +46,7 @@ from tsm_analysis.core.polar import polar_acceleration, polar_state
 from tsm_analysis.core.signals import robot_signal_labels
 from tsm_analysis.core.targets import WaypointTarget
 from tsm_analysis.core.tsm import ControlOutput, tsm_controller
-from tsm_analysis.engines.batch import stack_obstacles, stacked_field, stacked_gains
+from tsm_analysis.engines.stacking import stack_obstacles, stacked_field, stacked_gains
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.plan import build_plan, check_memory, time_grid
@@ -57,6 +57,11 @@ SLIDING_TOLERANCE = 1e-8
 #: Time constant of the restoring term that keeps a sliding component on its
 #: surface against the integrator's drift (S' = -S / tau for the drift alone).
 SLIDING_TIME = 1e-2
+#: Latching events (contact, riding, divergence, the critical-point region)
+#: that cross within this many seconds of the event that ended a segment
+#: count as simultaneous with it: the solver reports one root per step, and
+#: one event's discontinuity can hide another's crossing by a few ulps.
+EVENT_WINDOW = 1e-10
 #: Segments (event restarts) beyond which a run is stopped as Zeno-like.
 MAX_SEGMENTS = 20_000
 
@@ -428,6 +433,8 @@ def run_ideal(scenario: Scenario) -> tuple[list[tuple], Log, IdealLoop]:
                         log.captures[i].append((float(te), bool(r_dot < 0.0)))
             y = sol.y[:, -1].copy()
             fired = [kinds[k] for k in range(len(kinds)) if events[k].terminal and len(sol.t_events[k])]
+            if sol.status == 1:
+                fired += _simultaneous(loop, events, kinds, fired, t_end, y, frozen)
             if sol.status == 1 and t_end == t and fired == last_fired:
                 raise RuntimeError(f"{scenario.name}: event {fired} repeats at t = {t:.9g} without progress")
             last_fired = fired
@@ -437,6 +444,23 @@ def run_ideal(scenario: Scenario) -> tuple[list[tuple], Log, IdealLoop]:
             for i in _resign(loop, t, y, modes):
                 log.exits[i].append(t)
     return segments, log, loop
+
+
+_LATCHES = ("contact", "ride", "diverge", "critical")
+
+
+def _simultaneous(loop: IdealLoop, events: list, kinds: list, fired: list, t: float, y: np.ndarray, modes: Modes):
+    # Latching events that cross within EVENT_WINDOW after t (Euler predictor).
+    y_next = y + EVENT_WINDOW * loop.rhs(t, y, modes)
+    extra = []
+    for fn, kind in zip(events, kinds, strict=True):
+        if kind[0] not in _LATCHES or kind in fired:
+            continue
+        now, then = fn(t, y), fn(t + EVENT_WINDOW, y_next)
+        if (now > 0.0 >= then) if fn.direction < 0 else (now < 0.0 <= then):
+            extra.append(kind)
+    loop._cache = None
+    return extra
 
 
 def _apply(loop: IdealLoop, modes: Modes, fired: list, t: float, y: np.ndarray, log: Log) -> None:

@@ -22,6 +22,7 @@ A collision fails every claim of its run: the metrics stop at contact.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
@@ -41,6 +42,8 @@ DROP_RATIO = 2.0
 #: Relative errors for "about" claims: yes within the first, partly within the second.
 ABOUT_TOLERANCE = (0.2, 0.5)
 COLUMNS = ("example", "claim", "paper", "measured", "holds", "assumptions", "signal", "potential")
+#: The ideal engine's columns of a row, beside :data:`COLUMNS`.
+IDEAL_COLUMNS = ("ideal_measured", "ideal_holds")
 
 
 @dataclass(frozen=True)
@@ -67,6 +70,10 @@ class ClaimRow:
         ``paper`` or ``corrected``.
     value : float or None
         The number behind `measured` (worst robot), for tables and sweeps.
+    ideal_measured, ideal_holds : str
+        The same claim measured in the ideal engine's run (empty when not run).
+    ideal_value : float or None
+        The number behind `ideal_measured`.
     """
 
     example: str
@@ -78,6 +85,34 @@ class ClaimRow:
     signal: str
     potential: str
     value: float | None = None
+    ideal_measured: str = ""
+    ideal_holds: str = ""
+    ideal_value: float | None = None
+
+
+def with_ideal(row: ClaimRow, twin: ClaimRow) -> ClaimRow:
+    """A claim row with the verdict of the same claim in the ideal engine's run.
+
+    Parameters
+    ----------
+    row : ClaimRow
+        The sampled run's row.
+    twin : ClaimRow
+        The ideal run's row of the same claim.
+
+    Returns
+    -------
+    ClaimRow
+        `row` with ``ideal_measured``, ``ideal_holds`` and ``ideal_value``.
+
+    Raises
+    ------
+    ValueError
+        If `twin` is another claim.
+    """
+    if (twin.example, twin.claim, twin.signal, twin.potential) != (row.example, row.claim, row.signal, row.potential):
+        raise ValueError(f"twin: {twin.claim!r} ({twin.signal}) is not the claim {row.claim!r} ({row.signal})")
+    return dataclasses.replace(row, ideal_measured=twin.measured, ideal_holds=twin.holds, ideal_value=twin.value)
 
 
 _PEAK_KEY = {"u_r": "peak_u_r", "u_theta": "peak_u_theta", "|a|": "peak_accel"}
@@ -463,7 +498,7 @@ def untestable_rows(assumptions: str) -> list[ClaimRow]:
 
 
 def rows_frame(rows: Sequence[ClaimRow]) -> pd.DataFrame:
-    """Claim rows as a DataFrame (the columns of the claims table plus ``value``).
+    """Claim rows as a DataFrame (the claims table's columns with the ``value`` numbers).
 
     Parameters
     ----------
@@ -475,7 +510,7 @@ def rows_frame(rows: Sequence[ClaimRow]) -> pd.DataFrame:
     pandas.DataFrame
         One row per claim row.
     """
-    return pd.DataFrame([asdict(r) for r in rows], columns=[*COLUMNS, "value"])
+    return pd.DataFrame([asdict(r) for r in rows], columns=[*COLUMNS, "value", *IDEAL_COLUMNS, "ideal_value"])
 
 
 def _cell(text: str) -> str:
@@ -493,12 +528,19 @@ def claims_markdown(rows: Sequence[ClaimRow]) -> str:
     Returns
     -------
     str
-        A pipe table with a header, ending in a newline.
+        A pipe table with a header, ending in a newline: the claim, then
+        what the sampled run measured and its verdict, then (when run) the
+        same in the ideal engine.
     """
-    header = ["example", "claim", "paper", "measured", "holds", "assumptions", "signal", "potential"]
+    setting = rows[0].assumptions if rows else "A"
+    header = ["example", "claim", "paper", "signal", "potential", f"{setting}: measured", "holds"]
+    fields = ["example", "claim", "paper", "signal", "potential", "measured", "holds"]
+    if any(r.ideal_holds for r in rows):
+        header += [f"{setting}, ideal: measured", "holds"]
+        fields += ["ideal_measured", "ideal_holds"]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for r in rows:
-        lines.append("| " + " | ".join(_cell(getattr(r, c)) for c in COLUMNS) + " |")
+        lines.append("| " + " | ".join(_cell(getattr(r, c)) for c in fields) + " |")
     return "\n".join(lines) + "\n"
 
 

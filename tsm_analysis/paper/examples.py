@@ -37,6 +37,9 @@ class Mode:
         Horizon of those runs (collisions come early).
     steps : tuple of float
         Step sizes of the sampling-flaw study.
+    ideal_tolerances : tuple of float
+        ``(rtol, atol)`` of the ideal engine's runs: event times to about
+        1e-9 s, a third of the cost of the scenario default.
     """
 
     name: str
@@ -46,6 +49,7 @@ class Mode:
     speeds: tuple[float, ...]
     gain_horizon: float
     steps: tuple[float, ...]
+    ideal_tolerances: tuple[float, float] = (1e-8, 1e-10)
 
     @property
     def assumptions(self) -> str:
@@ -57,7 +61,7 @@ FULL = Mode("full", None, None, (1.0, 2.0, 4.0), (1.0, 1.5, 2.0, 3.0), 4.0, (5e-
 QUICK = Mode("quick", 2e-3, 8.0, (1.0, 4.0), (1.0, 2.0, 3.0), 3.0, (1e-3, 2e-3, 4e-3))
 
 
-def example_scenario(example: str, potential: str, mode: Mode = FULL) -> Scenario:
+def example_scenario(example: str, potential: str, mode: Mode = FULL, simulation: str = "sampled") -> Scenario:
     """The built-in scenario of a paper example with one potential, in a mode.
 
     Parameters
@@ -68,6 +72,9 @@ def example_scenario(example: str, potential: str, mode: Mode = FULL) -> Scenari
         Which potential.
     mode : Mode
         Full or quick settings.
+    simulation : {'sampled', 'ideal'}
+        The scenario's sampled-data loop, or the continuous-time system the
+        paper reasons about (``simulation.mode = "ideal"``).
 
     Returns
     -------
@@ -80,6 +87,8 @@ def example_scenario(example: str, potential: str, mode: Mode = FULL) -> Scenari
         raise ValueError(f"potential: expected one of {POTENTIAL_KINDS}, got {potential!r}")
     sc = load_scenario(f"paper-{example}")
     changes: dict = {"kind": potential}
+    if simulation != "sampled":
+        changes.update(mode=simulation, rtol=mode.ideal_tolerances[0], atol=mode.ideal_tolerances[1])
     if mode.h is not None:
         changes["h"] = mode.h
     if mode.horizon is not None:
@@ -87,13 +96,15 @@ def example_scenario(example: str, potential: str, mode: Mode = FULL) -> Scenari
     return with_settings(sc, **changes)
 
 
-def gain_scenarios(mode: Mode) -> list[tuple[str, float, float, Scenario]]:
+def gain_scenarios(mode: Mode, simulation: str = "sampled") -> list[tuple[str, float, float, Scenario]]:
     """7.1 at each K and each multiple of the paper's initial velocities.
 
     Parameters
     ----------
     mode : Mode
         Gains, speeds and horizon.
+    simulation : {'sampled', 'ideal'}
+        As for :func:`example_scenario`.
 
     Returns
     -------
@@ -102,7 +113,7 @@ def gain_scenarios(mode: Mode) -> list[tuple[str, float, float, Scenario]]:
     """
     cases = []
     for pot in POTENTIAL_KINDS:
-        base = example_scenario("7.1", pot, mode)
+        base = example_scenario("7.1", pot, mode, simulation)
         for K in mode.gains:
             for v in mode.speeds:
                 robots = tuple(

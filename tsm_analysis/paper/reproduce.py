@@ -33,6 +33,7 @@ from tsm_analysis.paper.claims import (
     example_claims,
     gain_claim,
     untestable_rows,
+    with_ideal,
 )
 from tsm_analysis.paper.examples import FULL, Mode, example_scenario, flaw_scenarios, gain_scenarios
 from tsm_analysis.results import SimulationResult
@@ -43,7 +44,9 @@ def _run(scenarios: list[Scenario], engine: str) -> list[SimulationResult]:
     return run_scenarios(scenarios, engine) if scenarios else []
 
 
-def run_examples(mode: Mode = FULL, engine: str = "batch") -> dict[tuple[str, str], SimulationResult]:
+def run_examples(
+    mode: Mode = FULL, engine: str = "batch", simulation: str = "sampled"
+) -> dict[tuple[str, str], SimulationResult]:
     """Simulate every example with both potentials.
 
     Parameters
@@ -51,7 +54,9 @@ def run_examples(mode: Mode = FULL, engine: str = "batch") -> dict[tuple[str, st
     mode : Mode
         Full or quick settings.
     engine : {'batch', 'control'}
-        Simulation engine.
+        Simulation engine of the sampled runs.
+    simulation : {'sampled', 'ideal'}
+        The sampled-data loop or the ideal continuous-time one.
 
     Returns
     -------
@@ -59,11 +64,13 @@ def run_examples(mode: Mode = FULL, engine: str = "batch") -> dict[tuple[str, st
         ``(example, potential)`` -> result.
     """
     keys = [(ex, pot) for ex in EXAMPLES for pot in POTENTIAL_KINDS]
-    results = _run([example_scenario(ex, pot, mode) for ex, pot in keys], engine)
+    results = _run([example_scenario(ex, pot, mode, simulation) for ex, pot in keys], engine)
     return dict(zip(keys, results, strict=True))
 
 
-def run_gain_study(mode: Mode = FULL, engine: str = "batch") -> dict[str, dict[float, list[bool]]]:
+def run_gain_study(
+    mode: Mode = FULL, engine: str = "batch", simulation: str = "sampled"
+) -> dict[str, dict[float, list[bool]]]:
     """Run the 7.1 gain remark: which initial speeds stay collision-free at each K.
 
     Parameters
@@ -71,14 +78,16 @@ def run_gain_study(mode: Mode = FULL, engine: str = "batch") -> dict[str, dict[f
     mode : Mode
         Full or quick settings.
     engine : {'batch', 'control'}
-        Simulation engine.
+        Simulation engine of the sampled runs.
+    simulation : {'sampled', 'ideal'}
+        The sampled-data loop or the ideal continuous-time one.
 
     Returns
     -------
     dict
         Potential -> K -> one flag per speed multiple (True: no collision).
     """
-    cases = gain_scenarios(mode)
+    cases = gain_scenarios(mode, simulation)
     results = _run([c[3] for c in cases], engine)
     out: dict[str, dict[float, list[bool]]] = {pot: {K: [] for K in mode.gains} for pot in POTENTIAL_KINDS}
     for (pot, K, _v, _sc), res in zip(cases, results, strict=True):
@@ -90,6 +99,8 @@ def claim_rows(
     results: dict[tuple[str, str], SimulationResult],
     gain_outcomes: dict[str, dict[float, list[bool]]],
     mode: Mode = FULL,
+    ideal: dict[tuple[str, str], SimulationResult] | None = None,
+    ideal_gains: dict[str, dict[float, list[bool]]] | None = None,
 ) -> list[ClaimRow]:
     """The whole claims table: examples by potential, the gain remark, the untestable claims.
 
@@ -101,19 +112,29 @@ def claim_rows(
         From :func:`run_gain_study`.
     mode : Mode
         The mode the runs used (labels the assumption set).
+    ideal, ideal_gains : dict, optional
+        The same runs in the ideal engine; their verdicts fill each row's
+        ``ideal_*`` fields.
 
     Returns
     -------
     list of ClaimRow
         Ordered by example, then potential.
     """
-    rows: list[ClaimRow] = []
-    for ex in EXAMPLES:
-        for pot in POTENTIAL_KINDS:
-            rows += example_claims(ex, results[(ex, pot)], pot, mode.assumptions)
-            if ex == "7.1":
-                rows.append(gain_claim(gain_outcomes[pot], mode.speeds, pot, mode.assumptions))
-    return rows + untestable_rows(mode.assumptions)
+
+    def table(runs, gains) -> list[ClaimRow]:
+        rows: list[ClaimRow] = []
+        for ex in EXAMPLES:
+            for pot in POTENTIAL_KINDS:
+                rows += example_claims(ex, runs[(ex, pot)], pot, mode.assumptions)
+                if ex == "7.1":
+                    rows.append(gain_claim(gains[pot], mode.speeds, pot, mode.assumptions))
+        return rows + untestable_rows(mode.assumptions)
+
+    rows = table(results, gain_outcomes)
+    if ideal is None:
+        return rows
+    return [with_ideal(row, twin) for row, twin in zip(rows, table(ideal, ideal_gains), strict=True)]
 
 
 def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
@@ -129,9 +150,15 @@ def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
     Returns
     -------
     list of ClaimRow
-        The table :func:`reproduce` writes to ``claims.md``.
+        The table :func:`reproduce` writes to ``claims.md``, sampled and ideal.
     """
-    return claim_rows(run_examples(mode, engine), run_gain_study(mode, engine), mode)
+    return claim_rows(
+        run_examples(mode, engine),
+        run_gain_study(mode, engine),
+        mode,
+        run_examples(mode, engine, "ideal"),
+        run_gain_study(mode, engine, "ideal"),
+    )
 
 
 def write_run_data(result: SimulationResult, stem: Path) -> list[Path]:
@@ -167,15 +194,23 @@ TITLES = {
 }
 
 
-def example_figures(results: dict[tuple[str, str], SimulationResult], out: Path) -> list[Path]:
+def example_figures(
+    results: dict[tuple[str, str], SimulationResult],
+    out: Path,
+    ideal: dict[tuple[str, str], SimulationResult] | None = None,
+) -> list[Path]:
     """Figures 2-6 and the control plots, for each potential.
 
     Parameters
     ----------
     results : dict
-        From :func:`run_examples`.
+        From :func:`run_examples` (the sampled runs).
     out : Path
         Output folder.
+    ideal : dict, optional
+        The same runs in the ideal engine. When given, ``controls-<tag>`` is
+        the ideal run's controls (the continuous-time signals the paper
+        plots) and ``controls-<tag>-sampled`` the sampled run's.
 
     Returns
     -------
@@ -194,9 +229,16 @@ def example_figures(results: dict[tuple[str, str], SimulationResult], out: Path)
             for number, (event, t) in zip((4, 5, 6), snapshot_times(res).items(), strict=True):
                 fig = scene_figure(res, t=t, title=f"{TITLES[event]} ({pot} L, t = {t:.2f} s)")
                 paths += save_figure(fig, out / f"figure{number}-{tag}")
-        paths += save_figure(
-            control_figure(res, title=f"paper {ex}, {pot} potential: controls"), out / f"controls-{tag}"
+        if ideal is None:
+            fig = control_figure(res, title=f"paper {ex}, {pot} potential: controls")
+            paths += save_figure(fig, out / f"controls-{tag}")
+            continue
+        fig = control_figure(ideal[(ex, pot)], title=f"paper {ex}, {pot} potential: controls (ideal)")
+        paths += save_figure(fig, out / f"controls-{tag}")
+        fig = control_figure(
+            res, title=f"paper {ex}, {pot} potential: controls (sampled, h = {res.scenario.simulation.h:g} s)"
         )
+        paths += save_figure(fig, out / f"controls-{tag}-sampled")
     return paths
 
 
@@ -280,12 +322,18 @@ def reproduce(
     def gains() -> None:
         state["gains"] = run_gain_study(mode, engine)
 
+    def ideal_examples() -> None:
+        state["ideal"] = run_examples(mode, engine, "ideal")
+
+    def ideal_gains() -> None:
+        state["ideal_gains"] = run_gain_study(mode, engine, "ideal")
+
     def flaw_runs() -> None:
         scs = flaw_scenarios(mode)
         state["flaws"] = dict(zip(scs, _run(list(scs.values()), engine), strict=True))
 
     def tables() -> list[Path]:
-        rows = claim_rows(state["results"], state["gains"], mode)
+        rows = claim_rows(state["results"], state["gains"], mode, state["ideal"], state["ideal_gains"])
         md, js = out / "claims.md", out / "claims.json"
         md.write_text(claims_markdown(rows))
         doc = {"mode": mode.name, "assumptions": mode.assumptions, "engine": engine, "rows": claims_records(rows)}
@@ -293,10 +341,12 @@ def reproduce(
         files = [md, js]
         for (ex, pot), res in state["results"].items():
             files += write_run_data(res, out / "runs" / f"{ex}-{pot}")
+        for (ex, pot), res in state["ideal"].items():
+            files += write_run_data(res, out / "runs" / f"{ex}-{pot}-ideal")
         return files
 
     def figures() -> list[Path]:
-        return example_figures(state["results"], out)
+        return example_figures(state["results"], out, state["ideal"])
 
     def draw_flaws() -> list[Path]:
         r, f = state["results"], state["flaws"]
@@ -313,6 +363,8 @@ def reproduce(
     stages = [
         ("examples", examples),
         ("7.1 gain study", gains),
+        ("ideal examples", ideal_examples),
+        ("ideal 7.1 gain study", ideal_gains),
         ("flaw runs", flaw_runs),
         ("claims and run data", tables),
         ("figures", figures),
@@ -341,14 +393,16 @@ def summary(out: Path) -> str:
     Returns
     -------
     str
-        Counts of verdicts by potential.
+        Counts of verdicts by potential, sampled and (when run) ideal.
     """
     doc = json.loads((Path(out) / "claims.json").read_text())
     lines = []
-    for pot in (*POTENTIAL_KINDS, "both"):
-        verdicts = [r["holds"] for r in doc["rows"] if r["potential"] == pot]
-        counts = {v: verdicts.count(v) for v in ("yes", "partly", "no", "n/a") if v in verdicts}
-        lines.append(f"{pot}: " + ", ".join(f"{k} {n}" for k, n in counts.items()))
+    for key, label in (("holds", "sampled"), ("ideal_holds", "ideal")):
+        for pot in (*POTENTIAL_KINDS, "both"):
+            verdicts = [r.get(key, "") for r in doc["rows"] if r["potential"] == pot]
+            counts = {v: verdicts.count(v) for v in ("yes", "partly", "no", "n/a") if v in verdicts}
+            if counts:
+                lines.append(f"{pot} ({label}): " + ", ".join(f"{k} {n}" for k, n in counts.items()))
     return "\n".join(lines)
 
 

@@ -6,9 +6,11 @@ compares a measured time with the closed form of :mod:`tsm_analysis.theory`.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
 import pandas as pd
 
 from tsm_analysis import theory
@@ -58,53 +60,92 @@ def _reach_time(sc: Scenario) -> float:
     return float("inf") if t is None else t
 
 
-def theory_checks(h: float = 1e-3) -> list[Check]:
-    """The cases of ``tsm-analysis verify``.
+#: Relative tolerance of the theory checks in each mode: a sampled sgn law is
+#: accurate to O(h); the ideal engine to its integrator's tolerance.
+TOLERANCES = {"sampled": 1e-2, "ideal": 1e-6}
+
+
+def _in_mode(sc: Scenario, mode: str) -> Scenario:
+    return sc.replace(simulation=dataclasses.replace(sc.simulation, mode=mode))
+
+
+def _lyapunov_excess(sc: Scenario, K: float) -> float:
+    # Largest excess of sqrt(2 S) over sqrt(2 S0) - K t while reaching, relative to sqrt(2 S0).
+    res = simulate(sc)
+    tr = res.robot("robot1")
+    root = np.hypot(tr.S1, tr.S2)
+    reach = res.metrics["robot1"]["reaching_time"]
+    during = tr.time < (reach if reach is not None else tr.time[-1])
+    return float(np.max(root[during] - (root[0] - K * tr.time[during]), initial=0.0) / root[0])
+
+
+def theory_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
+    """The cases of ``tsm-analysis verify``, in one simulation mode.
 
     Parameters
     ----------
     h : float
-        Sample time of every simulation.
+        Sample time (sampled) or output spacing (ideal) of every simulation.
+    mode : {'sampled', 'ideal'}
+        The sampled-data loop, held to :data:`TOLERANCES` ``['sampled']``, or
+        the ideal continuous-time engine, held to ``['ideal']``.
 
     Returns
     -------
     list of Check
         Convergence time from the surface (stationary and moving targets,
-        two exponents), and reaching time against its exact value and bound.
+        two exponents), and reaching time against its exact value and bound
+        (and, in ideal mode, the Liapunov line ``sqrt(2 S0) - K t``).
     """
+    tol = TOLERANCES[mode]
     eps = 1e-3
     moving = LineTarget((0.0, 0.0), (0.3, 0.2))
     checks = []
     for r0, beta, m, n in ((5.0, 1.0, 3, 5), (2.0, 0.5, 3, 5), (3.0, 1.0, 2, 3)):
-        sc = sliding_scenario(r0, beta, m, n, h=h, capture_radius=eps)
+        sc = _in_mode(sliding_scenario(r0, beta, m, n, h=h, capture_radius=eps), mode)
         checks.append(
             Check(
-                f"t_f stationary r0={r0:g} beta_r={beta:g} m/n={m}/{n}",
+                f"{mode}: t_f stationary r0={r0:g} beta_r={beta:g} m/n={m}/{n}",
                 theory.convergence_time(r0, beta, m, n, eps),
                 lambda sc=sc: _conv_time(sc),
-                1e-2,
+                tol,
             )
         )
-    sc = sliding_scenario(5.0, 1.0, h=h, capture_radius=eps, target=moving)
+    sc = _in_mode(sliding_scenario(5.0, 1.0, h=h, capture_radius=eps, target=moving), mode)
     checks.append(
-        Check("t_f moving target r0=5", theory.convergence_time(5.0, 1.0, eps=eps), lambda: _conv_time(sc), 1e-2)
+        Check(
+            f"{mode}: t_f moving target r0=5", theory.convergence_time(5.0, 1.0, eps=eps), lambda: _conv_time(sc), tol
+        )
     )
     # A target crossing the robot's bearing gives both S1(0) and S2(0) weight.
     crossing = LineTarget((0.0, 0.0), (1.2, -0.9))
     off = sliding_scenario(4.0, 1.0, h=h, capture_radius=eps, target=crossing, on_surface=False, bearing=0.6)
+    off = _in_mode(off, mode)
     start, target = off.robots[0], crossing(0.0)
     s1, s2 = sliding_state(start.position, start.velocity, target.position, target.velocity, beta_r=1.0)
-    checks.append(Check("reaching time (exact)", theory.reaching_time(s1, s2, 1.0), lambda: _reach_time(off), 1e-2))
+    checks.append(
+        Check(f"{mode}: reaching time (exact)", theory.reaching_time(s1, s2, 1.0), lambda: _reach_time(off), tol)
+    )
     S0 = 0.5 * (s1**2 + s2**2)
     checks.append(
         Check(
-            "reaching time <= Liapunov bound",
+            f"{mode}: reaching time <= Liapunov bound",
             theory.reaching_time_bound(S0, 1.0),
             lambda: _reach_time(off),
             0.0,
             bound=True,
         )
     )
+    if mode == "ideal":
+        checks.append(
+            Check(
+                f"{mode}: sqrt(2 S) above sqrt(2 S0) - K t while reaching, relative",
+                0.0,
+                lambda: _lyapunov_excess(off, 1.0),
+                tol,
+                absolute=True,
+            )
+        )
     return checks
 
 
@@ -245,7 +286,7 @@ def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
     Parameters
     ----------
     checks : list of Check, optional
-        Default :func:`theory_checks` and :func:`study_checks`.
+        Default :func:`theory_checks` in both modes and :func:`study_checks`.
 
     Returns
     -------
@@ -254,7 +295,8 @@ def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
         (``relative_error`` is the absolute error for an ``absolute`` check).
     """
     rows = []
-    for chk in checks if checks is not None else theory_checks() + study_checks():
+    default = theory_checks() + theory_checks(mode="ideal") + study_checks()
+    for chk in checks if checks is not None else default:
         measured = chk.measure()
         err = abs(measured - chk.theory)
         rel = err if chk.absolute else err / abs(chk.theory)

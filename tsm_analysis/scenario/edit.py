@@ -19,8 +19,8 @@ def with_settings(scenario: Scenario, **changes: float | str | bool) -> Scenario
     scenario : Scenario
         The scene.
     **changes
-        ``kind``, ``lam``, ``wall_distance`` (field); ``h``, ``horizon``,
-        ``capture_radius`` (simulation); ``K``, ``feedforward``,
+        ``kind``, ``lam``, ``wall_distance`` (field); ``mode``, ``h``,
+        ``horizon``, ``capture_radius``, ``rtol``, ``atol`` (simulation); ``K``, ``feedforward``,
         ``hold_radius`` (controller).
 
     Returns
@@ -33,9 +33,12 @@ def with_settings(scenario: Scenario, **changes: float | str | bool) -> Scenario
         "kind": "field",
         "lam": "field",
         "wall_distance": "field",
+        "mode": "simulation",
         "h": "simulation",
         "horizon": "simulation",
         "capture_radius": "simulation",
+        "rtol": "simulation",
+        "atol": "simulation",
         "K": "controller",
         "feedforward": "controller",
         "hold_radius": "controller",

@@ -21,6 +21,7 @@ Every reported time states ``h`` and the capture radius (docs/method.md section 
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -204,7 +205,12 @@ def cases(quick: bool) -> list[ConvergenceCase]:
     return tf + reach + order
 
 
-def _row(case: ConvergenceCase, metrics: dict) -> dict:
+def _measured(case: ConvergenceCase, metrics: dict) -> float:
+    value = metrics["reaching_time" if case.kind == "reaching" else "convergence_time"]
+    return np.nan if value is None else float(value)
+
+
+def _row(case: ConvergenceCase, metrics: dict, ideal: dict) -> dict:
     row = {
         "kind": case.kind,
         "r0": case.r0,
@@ -234,11 +240,16 @@ def _row(case: ConvergenceCase, metrics: dict) -> dict:
         error = abs(measured - value) / value
     else:
         error = np.nan if captured_first else np.inf
+    ideal_value = _measured(case, ideal)
     row.update(
         theory=float(value),
         bound=float(bound),
         measured=measured,
         relative_error=error,
+        ideal=ideal_value,
+        ideal_error=abs(ideal_value - value) / value if np.isfinite(ideal_value) else np.nan,
+        # How far the sampled loop is from the continuous-time system it samples.
+        error_to_ideal=abs(measured - ideal_value) / ideal_value if np.isfinite(measured * ideal_value) else np.nan,
         captured_first=captured_first,
         # The sampled law holds S1 to about K h; against the surface speed at the capture radius:
         chatter_ratio=case.K * case.h / (case.beta_r * CAPTURE_RADIUS ** (case.m / case.n)),
@@ -260,15 +271,48 @@ def evaluate(chunk: list[ConvergenceCase], engine: str = "batch") -> list[dict]:
     -------
     list of dict
         One row per case: the case's parameters, ``theory``, ``bound``
-        (reaching only), ``measured``, ``relative_error`` (NaN for a reaching
+        (reaching only), ``measured``, ``ideal`` (the same time in the ideal
+        engine) with ``ideal_error`` against theory and ``error_to_ideal``
+        (the sampled value against the ideal one), ``relative_error`` (NaN for a reaching
         case ``captured_first``: the range closed before ``S2`` reached 0, so
         there is no tracking mode to time) and ``chatter_ratio``, ``K h`` over
         the surface speed ``beta_r eps^(m/n)`` at the capture radius: the
         ``t_f`` error grows with it (a sampled law holds ``S1`` only to
         ``O(K h)``).
     """
-    results = run_scenarios([scenario_for(c) for c in chunk], engine)
-    return [_row(c, res.metrics["robot1"]) for c, res in zip(chunk, results, strict=True)]
+    scenes = [scenario_for(c) for c in chunk]
+    # The same scenes in the ideal engine (event times), once per scene the chunk shares.
+    ideal_scenes = {}
+    for c, sc in zip(chunk, scenes, strict=True):
+        key = dataclasses.replace(c, h=IDEAL_H)
+        ideal_scenes.setdefault(key, ideal_scenario(sc))
+    keys = list(ideal_scenes)
+    results = run_scenarios(scenes + [ideal_scenes[k] for k in keys], engine)
+    ideal = dict(zip(keys, results[len(scenes) :], strict=True))
+    return [
+        _row(c, res.metrics["robot1"], ideal[dataclasses.replace(c, h=IDEAL_H)].metrics["robot1"])
+        for c, res in zip(chunk, results[: len(scenes)], strict=True)
+    ]
+
+
+#: Output spacing of the ideal runs (their event times do not depend on it).
+IDEAL_H = 1e-3
+
+
+def ideal_scenario(scenario: Scenario) -> Scenario:
+    """A case's scene in the ideal engine.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The sampled scene.
+
+    Returns
+    -------
+    Scenario
+        The same scene in ``ideal`` mode, output every :data:`IDEAL_H`.
+    """
+    return scenario.replace(simulation=dataclasses.replace(scenario.simulation, mode="ideal", h=IDEAL_H))
 
 
 def convergence_order(table: pd.DataFrame) -> pd.DataFrame:
@@ -358,10 +402,11 @@ def figure(table: pd.DataFrame):
     for (m, n, tgt), grp in od.groupby(["m", "n", "target"]):
         grp = grp.sort_values("h")
         order = grp["fitted_order"].iloc[0]
-        ax.loglog(grp["h"], grp["relative_error"], "o-", label=f"m/n={m}/{n} {tgt}: order {order:.2f}")
+        line = ax.loglog(grp["h"], grp["error_to_ideal"], "o-", label=f"m/n={m}/{n} {tgt}: order {order:.2f}")[0]
+        ax.axhline(max(grp["ideal_error"].max(), 1e-16), color=line.get_color(), ls=":", lw=0.8)
     ax.set_xlabel("step size h (s)")
-    ax.set_ylabel("relative error of $t_f$")
-    ax.set_title("order of convergence")
+    ax.set_ylabel("sampled $t_f$ against the ideal engine's")
+    ax.set_title("the sampled loop converging to the ideal one (dotted: ideal against theory)")
     ax.legend(fontsize=7)
     fig.tight_layout()
     return fig
