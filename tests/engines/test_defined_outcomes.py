@@ -118,3 +118,48 @@ def test_a_run_in_pieces_with_a_progress_bar_gives_the_same_samples():
     sc = load_scenario("paper-7.1")
     sc = sc.replace(simulation=dataclasses.replace(sc.simulation, horizon=0.5))
     np.testing.assert_array_equal(control_simulate(sc, progress=True).outputs, control_simulate(sc).outputs)
+
+
+def test_a_robot_that_stops_at_capture_stays_where_it_stopped_and_is_converged():
+    # Directionless approach along x to a target moving off along y at 0.3 m/s: the
+    # robot stops at its first sample inside the capture disc and the target leaves.
+    target = WaypointTarget(((0.0, 0.0), (0.0, 3.0)), (0.0, 10.0))
+    sc = _one((1.0, 0.0), (0.0, 0.0), target, horizon=6.0, capture=0.05)
+    stop = sc.replace(controller=dataclasses.replace(sc.controller, after_capture="stop"))
+    res = _both(stop)
+    tr, met = res.robot("robot1"), res.metrics["robot1"]
+    k = int(np.argmax(tr.r < 0.05))
+    # From the stop on: the same position, zero velocity, halted, whatever the target does.
+    np.testing.assert_array_equal(tr.position[k:], np.broadcast_to(tr.position[k], tr.position[k:].shape))
+    assert np.all(tr.velocity[k + 1 :] == 0.0) and np.all(tr.halted[k + 1 :] == 1.0)
+    assert tr.r[-1] > 1.0  # the target went on
+    assert met["status"] == "converged" and met["collision_time"] is None
+    assert tr.time[k - 1] < met["convergence_time"] <= tr.time[k]
+    tracking = _both(sc)
+    assert tracking.metrics["robot1"]["status"] == "converged" and tracking.robot("robot1").r[-1] < 0.05
+    ideal = simulate(stop.replace(simulation=dataclasses.replace(stop.simulation, mode="ideal")))
+    assert ideal.metrics["robot1"]["status"] == "converged"
+    assert ideal.metrics["robot1"]["convergence_time"] == pytest.approx(met["convergence_time"], abs=2e-2)
+    np.testing.assert_allclose(ideal.robot("robot1").position[-1], tr.position[-1], atol=2e-2)
+
+
+def test_contact_takes_precedence_over_a_stop_at_capture():
+    from tsm_analysis.core.tsm import CAPTURED, TSMGains, tsm_controller
+    from tsm_analysis.scenario.plan import build_plan
+
+    sc = _one((1.0, 0.0), (0.0, 0.0), StationaryTarget((0.0, 0.0)), discs=[DiscSpec((1.0, 0.3), 0.2)])
+    robot = build_plan(sc).robots[0]
+    field, obstacles = robot.field, robot.obstacles
+    gains = TSMGains(stop_radius=0.5, sample_time=1e-3)
+    none = np.zeros((0, 2))
+    # Inside the stop radius and clear of the disc: CAPTURED; touching the disc: contact (0).
+    clear = tsm_controller((0.3, 0.0), (0.0, 0.0), (0.0, 0.0), (0, 0), (0, 0), none, none, field, obstacles, gains)
+    touching = tsm_controller((0.9, 0.2), (0.0, 0.0), (1.2, 0.0), (0, 0), (0, 0), none, none, field, obstacles, gains)
+    assert clear.halt_at == CAPTURED and np.all(clear.acceleration == 0.0)
+    assert touching.halt_at == 0.0
+
+
+def test_after_capture_must_be_track_or_stop():
+    sc = _one((1.0, 0.0), (0.0, 0.0), StationaryTarget((0.0, 0.0)))
+    with pytest.raises(ValueError, match="controller.after_capture"):
+        sc.replace(controller=dataclasses.replace(sc.controller, after_capture="park"))

@@ -51,6 +51,11 @@ class TSMGains:
     divergence_limit : float
         Range or relative speed beyond which the robot counts as diverged:
         its command is zero and it halts (no number grows without bound).
+    stop_radius : float
+        Range below which a robot stops where it is for good (it has
+        captured its target and does not go on tracking it; it stays an
+        obstacle to the others): ``halt_at`` is :data:`CAPTURED`. 0, the
+        default, never stops: a captured robot keeps tracking.
     """
 
     K: float = 1.0
@@ -62,10 +67,13 @@ class TSMGains:
     hold_radius: float = 1e-6
     sample_time: float = 0.0
     divergence_limit: float = 1e6
+    stop_radius: float = 0.0
 
 
 #: ``halt_at`` of a robot that diverged: it stops where it is.
 DIVERGED = -1.0
+#: ``halt_at`` of a robot that captured its target with a ``stop_radius``: it stops where it is.
+CAPTURED = -2.0
 
 
 class ControlOutput(NamedTuple):
@@ -85,6 +93,7 @@ class ControlOutput(NamedTuple):
         Where the robot stops during the coming step: the fraction ``s`` in
         ``[0, 1]`` of the step at which its path touches an obstacle (0 in
         contact now, or halted already), :data:`DIVERGED` when it diverged,
+        :data:`CAPTURED` when it stops at its target (``stop_radius``),
         :data:`~tsm_analysis.core.contact.NO_CONTACT` when it goes on.
     """
 
@@ -298,7 +307,10 @@ def _tsm_controller(
     overflow = ~np.isfinite(lx + ly + s1 + s2 + u_r + u_theta + direction.L + direction.grad_L + gap)
     # Written so that NaN counts as diverged too.
     diverged = ~((polar.r <= limit) & (norm2(w[..., 0], w[..., 1]) <= limit)) | overflow
-    stopped = np.asarray(halted, dtype=bool) | diverged | ~(gap > 0.0)
+    already = np.asarray(halted, dtype=bool)
+    # Stopping at capture is the robot's own choice: contact and divergence take precedence.
+    captured = (polar.r < gains.stop_radius) & ~already & (gap > 0.0)
+    stopped = already | diverged | ~(gap > 0.0) | captured
     # Zero command when stopped; per component (a per-robot mask over a
     # length-2 axis is numpy's slowest broadcast).
     accel = vec2(np.where(stopped, 0.0, lx), np.where(stopped, 0.0, ly))
@@ -308,7 +320,7 @@ def _tsm_controller(
         contact = step_contact(p, step, centres, h * cvel, obstacles)
     else:
         contact = np.where(gap > 0.0, NO_CONTACT, 0.0)
-    halt_at = np.where(diverged, DIVERGED, np.where(stopped, 0.0, contact))
+    halt_at = np.where(diverged, DIVERGED, np.where(captured, CAPTURED, np.where(stopped, 0.0, contact)))
     diagnostics = (polar.r, s1, s2, u_r, u_theta, direction.beta_r, direction.beta_theta, direction.L, direction.grad_L)
     if np.any(overflow):
         # Finite stand-ins where the law overflowed: python-control cannot settle a

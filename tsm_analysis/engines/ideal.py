@@ -42,10 +42,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from tsm_analysis.core.contact import NO_CONTACT
 from tsm_analysis.core.polar import polar_acceleration, polar_state
 from tsm_analysis.core.signals import robot_signal_labels
 from tsm_analysis.core.targets import WaypointTarget
-from tsm_analysis.core.tsm import ControlOutput, tsm_controller
+from tsm_analysis.core.tsm import CAPTURED, ControlOutput, tsm_controller
 from tsm_analysis.engines.stacking import stack_obstacles, stacked_field, stacked_gains
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
@@ -82,6 +83,8 @@ class Modes:
         ``(R,)``: riding its target below the hold radius; stopped.
     diverged : ndarray of bool
         ``(R,)``: stopped because it diverged.
+    captured : ndarray of bool
+        ``(R,)``: stopped at its target (``controller.after_capture = "stop"``).
     trapped : ndarray of bool
         ``(R,)``: entered the critical-point region of its potential and is
         held there (the region's edge is a discontinuity of the field).
@@ -93,6 +96,7 @@ class Modes:
     halted: np.ndarray
     diverged: np.ndarray
     trapped: np.ndarray
+    captured: np.ndarray
 
     def copy(self) -> Modes:
         """A copy.
@@ -102,9 +106,8 @@ class Modes:
         Modes
             Independent arrays.
         """
-        return Modes(
-            *(a.copy() for a in (self.surface, self.sign, self.riding, self.halted, self.diverged, self.trapped))
-        )
+        arrays = (self.surface, self.sign, self.riding, self.halted, self.diverged, self.trapped, self.captured)
+        return Modes(*(a.copy() for a in arrays))
 
 
 @dataclass
@@ -117,6 +120,7 @@ class Log:
     collision: list[float | None]
     diverged: list[float | None]
     riding: list[float | None]
+    stopped: list[float | None] = field(default_factory=list)
     equivalent_exits: int = 0
     segments: list = field(default_factory=list)
 
@@ -279,7 +283,14 @@ def _events(loop: IdealLoop, modes: Modes, sim) -> tuple[list, list]:
     for i in range(R):
         if modes.halted[i]:
             continue
-        add(lambda t, y, i=i: loop.at(t, y, modes)["out"].r[0, i] - sim.capture_radius, False, 0.0, ("capture", i))
+        # With after_capture = "stop" the entry into the capture disc stops the robot.
+        stops = loop.scenario.controller.after_capture == "stop"
+        add(
+            lambda t, y, i=i: loop.at(t, y, modes)["out"].r[0, i] - sim.capture_radius,
+            stops,
+            -1.0 if stops else 0.0,
+            ("capture", i),
+        )
         add(lambda t, y, i=i: loop.at(t, y, modes)["out"].clearance[0, i], True, -1.0, ("contact", i))
         add(
             lambda t, y, i=i: (
@@ -338,12 +349,15 @@ def _breakpoints(loop: IdealLoop, horizon: float) -> list[float]:
 def _initial_modes(loop: IdealLoop, y0: np.ndarray) -> Modes:
     R = loop.R
     none = np.zeros(R, bool)
-    modes = Modes(np.zeros((R, 2), dtype=int), np.ones((R, 2)), none.copy(), none.copy(), none.copy(), none.copy())
+    modes = Modes(np.zeros((R, 2), dtype=int), np.ones((R, 2)), *(none.copy() for _ in range(5)))
     out = loop.at(0.0, y0, modes)["out"]
     # A component that starts on its surface slides from t = 0; a robot inside the riding radius rides.
     S = np.stack([out.S1[0], out.S2[0]], axis=-1)
     modes.surface = np.where(np.abs(S) <= SLIDING_TOLERANCE, SLIDING, REACHING)
     modes.riding = out.r[0] <= loop.riding_radius
+    if loop.scenario.controller.after_capture == "stop":
+        inside = out.r[0] < loop.scenario.simulation.capture_radius
+        modes.halted, modes.captured = inside.copy(), inside.copy()
     _resign(loop, 0.0, y0, modes)
     return modes
 
@@ -396,6 +410,7 @@ def run_ideal(scenario: Scenario) -> tuple[list[tuple], Log, IdealLoop]:
         collision=[None] * R,
         diverged=[None] * R,
         riding=[0.0 if modes.riding[i] else None for i in range(R)],
+        stopped=[0.0 if modes.captured[i] else None for i in range(R)],
     )
     segments = []
     # To the grid's last sample (round(horizon / h) steps of h).
@@ -446,7 +461,7 @@ def run_ideal(scenario: Scenario) -> tuple[list[tuple], Log, IdealLoop]:
     return segments, log, loop
 
 
-_LATCHES = ("contact", "ride", "diverge", "critical")
+_LATCHES = ("contact", "ride", "diverge", "critical", "capture")
 
 
 def _simultaneous(loop: IdealLoop, events: list, kinds: list, fired: list, t: float, y: np.ndarray, modes: Modes):
@@ -454,7 +469,7 @@ def _simultaneous(loop: IdealLoop, events: list, kinds: list, fired: list, t: fl
     y_next = y + EVENT_WINDOW * loop.rhs(t, y, modes)
     extra = []
     for fn, kind in zip(events, kinds, strict=True):
-        if kind[0] not in _LATCHES or kind in fired:
+        if kind[0] not in _LATCHES or not fn.terminal or kind in fired:
             continue
         now, then = fn(t, y), fn(t + EVENT_WINDOW, y_next)
         if (now > 0.0 >= then) if fn.direction < 0 else (now < 0.0 <= then):
@@ -487,6 +502,10 @@ def _apply(loop: IdealLoop, modes: Modes, fired: list, t: float, y: np.ndarray, 
             modes.halted[i] = True
             log.collision[i] = t
             y[2 * R + 2 * i : 2 * R + 2 * i + 2] = 0.0
+        elif what == "capture":
+            modes.halted[i] = modes.captured[i] = True
+            log.stopped[i] = t
+            y[2 * R + 2 * i : 2 * R + 2 * i + 2] = 0.0
         elif what == "diverge":
             modes.halted[i] = modes.diverged[i] = True
             log.diverged[i] = t
@@ -508,7 +527,8 @@ def _record(loop: IdealLoop, segments: list, time: np.ndarray) -> np.ndarray:
         out: ControlOutput = ev["out"]
         tp, tv, ta = ev["targets"]
         halted = np.broadcast_to(modes.halted, ts.shape + (R,)).astype(float)
-        halt_at = np.where(halted > 0.5, 0.0, 2.0)
+        captured = np.broadcast_to(modes.captured, ts.shape + (R,))
+        halt_at = np.where(captured, CAPTURED, np.where(halted > 0.5, 0.0, NO_CONTACT))
         per_robot = []
         for i in range(R):
             cols = [ev["p"][:, i], np.where(halted[:, i, None] > 0.5, 0.0, ev["v"][:, i]), halted[:, i, None]]
@@ -553,8 +573,8 @@ def simulate_ideal(scenario: Scenario) -> SimulationResult:
         reached = log.reached[i]
         captures = log.captures[i]
         end_inside = bool(outputs[labels.index(f"{rob.name}_r"), -1] <= eps)
-        entry = None
-        if end_inside:
+        entry = log.stopped[i]
+        if entry is None and end_inside:
             entries = [te for te, inside in captures if inside]
             entry = entries[-1] if entries else 0.0
         events[rob.name] = {

@@ -15,13 +15,15 @@ it stands stopped (the next one, after a contact along the step).
     which its path reached the obstacle, ``t_k + halt_at h``.
 ``diverged``
     Its range or relative speed passed the divergence limit, or a signal
-    stopped being finite (``halt_at < 0``); ``diverged_time`` is that sample.
+    stopped being finite (``halt_at = DIVERGED``); ``diverged_time`` is that sample.
 ``converged``
     Captured and held: the range is within ``capture_radius`` at the last
     sample and has been since ``convergence_time``, the entry into the
     capture disc that began that stay (interpolated linearly between the two
     samples that straddle it). A robot that passes through the disc and
-    leaves is not converged.
+    leaves is not converged. A robot that stops at capture
+    (``controller.after_capture = "stop"``, ``halt_at = CAPTURED``) is
+    converged from that entry: its record ends at the sample it stopped.
 ``trapped``
     Not converged and the median of ``|grad L| / r`` over the last 10 % of
     the horizon is at most ``trap_tolerance`` (``|grad L| ~ r`` in open
@@ -46,6 +48,7 @@ from typing import Any
 import numpy as np
 
 from tsm_analysis.core.polar import R_FLOOR
+from tsm_analysis.core.tsm import CAPTURED
 
 STATUSES = ("converged", "collision", "diverged", "trapped", "timeout")
 METRIC_KEYS = (
@@ -153,11 +156,14 @@ def robot_metrics(
     finite &= np.all(np.isfinite(acceleration), axis=-1) & np.isfinite(clearance)
     halts = (halt <= 1.0) | (clearance <= 0.0) | ~finite
     k_halt = _first_index(halts)
-    diverged = k_halt is not None and (halt[k_halt] < 0.0 or not finite[k_halt])
+    stopped_at_capture = k_halt is not None and halt[k_halt] == CAPTURED and bool(finite[k_halt])
+    diverged = k_halt is not None and not stopped_at_capture and (halt[k_halt] < 0.0 or not finite[k_halt])
     # The record read runs to the sample at which the robot stands stopped (the
     # one after the halting step); a diverged sample itself is not read.
     if k_halt is None:
         end = n
+    elif stopped_at_capture:
+        end = k_halt + 1
     elif diverged:
         end = max(k_halt, 1)
     else:
@@ -177,7 +183,7 @@ def robot_metrics(
     else:
         effort = float(np.trapezoid(acc2, t)) if end > 1 else 0.0
     collision_time = diverged_time = None
-    if k_halt is not None and not diverged:
+    if k_halt is not None and not diverged and not stopped_at_capture:
         step = time[k_halt + 1] - time[k_halt] if sampled and k_halt + 1 < n else 0.0
         collision_time = float(time[k_halt] + max(min(halt[k_halt], 1.0), 0.0) * step)
     elif diverged:

@@ -11,6 +11,7 @@
 from tsm_analysis.scenario import validate as _validate  # noqa: F401  (registers the rules)
 from tsm_analysis.scenario.loading import builtin_scenarios, load_scenario, scenario_from_dict
 from tsm_analysis.scenario.spec import (
+    AFTER_CAPTURE,
     ESTIMATOR_KINDS,
     HOLD_FACTOR,
     MODES,
@@ -28,6 +29,7 @@ from tsm_analysis.scenario.spec import (
 )
 
 __all__ = [
+    "AFTER_CAPTURE",
     "ESTIMATOR_KINDS",
     "HOLD_FACTOR",
     "MODES",

@@ -35,6 +35,8 @@ WALL_DISTANCES = {"abs": 1.0, "square": 2.0}
 #: moves the robot in one step: with less than ~10 a robot chattering into the
 #: target can cross the hold region in one step and leave it turning fast.
 HOLD_FACTOR = 30.0
+#: What a robot does once it has captured its target: keep tracking it, or stop.
+AFTER_CAPTURE = ("track", "stop")
 #: Estimator kinds: the true target signals, or a Kalman filter on noisy positions.
 ESTIMATOR_KINDS = ("oracle", *KF_MODELS)
 
@@ -206,6 +208,11 @@ class ControllerSpec:
         ``HOLD_FACTOR * K * h^2``: a sampled ``sgn`` law moves the robot by
         about ``K h^2`` per step, and the polar frame needs several steps to
         resolve the approach (see :attr:`Scenario.hold_radius`).
+    after_capture : {'track', 'stop'}
+        What a robot does once its range falls below
+        ``simulation.capture_radius``: keep tracking its target (the hold
+        law), or stop where it is for good (it stays an obstacle to the
+        others; its status is ``converged`` from that moment).
     """
 
     # The core law's own defaults, so a scene and TSMGains() agree.
@@ -217,6 +224,7 @@ class ControllerSpec:
     feedforward: bool = TSMGains.feedforward
     allow_singular: bool = False
     hold_radius: float | None = None
+    after_capture: str = "track"
 
 
 @dataclass(frozen=True)
@@ -383,6 +391,7 @@ SCENE_RULES: list[Callable[[Scenario], None]] = []
 
 
 __all__ = [
+    "AFTER_CAPTURE",
     "ESTIMATOR_KINDS",
     "HOLD_FACTOR",
     "MODES",

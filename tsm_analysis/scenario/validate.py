@@ -23,6 +23,7 @@ from tsm_analysis.core.sliding import SWITCHING_LAWS
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
 from tsm_analysis.scenario.plan import initial_clearance
 from tsm_analysis.scenario.spec import (
+    AFTER_CAPTURE,
     ESTIMATOR_KINDS,
     HOLD_FACTOR,
     MODES,
@@ -404,6 +405,8 @@ def validate_scenario(sc: Scenario) -> None:
     if c.switching not in SWITCHING_LAWS:
         raise ValueError(f"controller.switching: expected one of {tuple(SWITCHING_LAWS)}, got {c.switching!r}")
     positive("controller.phi", c.phi)
+    if c.after_capture not in AFTER_CAPTURE:
+        raise ValueError(f"controller.after_capture: expected one of {AFTER_CAPTURE}, got {c.after_capture!r}")
     if f.kind not in FIELD_KINDS:
         raise ValueError(f"field.kind: expected one of {FIELD_KINDS}, got {f.kind!r}")
     positive("field.beta_r", f.beta_r)
