@@ -3,6 +3,7 @@
 * :mod:`~tsm_analysis.scenario.spec`: the dataclasses (:class:`Scenario` and its parts);
 * :mod:`~tsm_analysis.scenario.validate`: the rules every scene is checked against;
 * :mod:`~tsm_analysis.scenario.loading`: TOML files and the built-in scenes;
+* :mod:`~tsm_analysis.scenario.writing`: scenes back to TOML files;
 * :mod:`~tsm_analysis.scenario.plan`: a scene to the core objects the engines run;
 * :mod:`~tsm_analysis.scenario.edit`, :mod:`~tsm_analysis.scenario.library`:
   changing scenes and scenes the studies are built from.
@@ -27,6 +28,7 @@ from tsm_analysis.scenario.spec import (
     SingularExponentWarning,
     WallSpec,
 )
+from tsm_analysis.scenario.writing import scenario_to_dict, scenario_to_toml, write_scenario
 
 __all__ = [
     "AFTER_CAPTURE",
@@ -47,4 +49,7 @@ __all__ = [
     "builtin_scenarios",
     "load_scenario",
     "scenario_from_dict",
+    "scenario_to_dict",
+    "scenario_to_toml",
+    "write_scenario",
 ]

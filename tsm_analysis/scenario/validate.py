@@ -210,6 +210,7 @@ FIELD_TYPES: dict[type, dict[str, Any]] = {
         "feedforward": "bool",
         "allow_singular": "bool",
         "hold_radius": "number?",
+        "after_capture": "str",
     },
     FieldSpec: {
         "kind": "str",
