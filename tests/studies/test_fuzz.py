@@ -61,3 +61,18 @@ def test_the_fuzz_command_writes_its_table_and_summary(tmp_path, capsys):
     summary = np.genfromtxt(tmp_path / "fuzz-summary.csv", delimiter=",", names=True, dtype=None, encoding=None)
     assert set(summary["robots"]) == {len(np.genfromtxt(tmp_path / "fuzz.csv", delimiter=",", skip_header=1))}
     assert fuzz.STUDY.name == "fuzz"
+
+
+def test_readme_fuzz_table_is_the_recorded_run():
+    from pathlib import Path
+
+    import pandas as pd
+
+    from tsm_analysis.studies.fuzz import summary_markdown
+
+    root = Path(__file__).resolve().parents[2]
+    recorded = pd.read_csv(root / "benchmarks" / "fuzz-summary.csv")
+    assert int(recorded["robots"].iloc[0]) > 190_000
+    readme = (root / "README.md").read_text()
+    block = readme.split("<!-- fuzz-table -->\n")[1].split("<!-- /fuzz-table -->")[0]
+    assert block == summary_markdown(recorded)

@@ -457,6 +457,9 @@ def summary(table: pd.DataFrame) -> pd.DataFrame:
     items = [(f"status {s}", int((table["status"] == s).sum())) for s in sorted(table["status"].unique())]
     items += [(c, int(table[c].fillna(False).astype(bool).sum())) for c in (*CHECKS, "converged_outside")]
     items.append(("exception", int((table["status"] == "exception").sum())))
+    # Where the largest peaks end: contact, divergence, or a transient.
+    big = table[table["blowup_1e6"].fillna(False).astype(bool)]
+    items += [(f"blowup_1e6, status {s}", int((big["status"] == s).sum())) for s in sorted(big["status"].unique())]
     lo, hi = wilson_interval([c for _, c in items], n)
     return pd.DataFrame(
         {
@@ -468,6 +471,26 @@ def summary(table: pd.DataFrame) -> pd.DataFrame:
             "high": hi,
         }
     )
+
+
+def summary_markdown(summary: pd.DataFrame) -> str:
+    """A fuzz summary as the README's table.
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        From :func:`summary` (or its CSV).
+
+    Returns
+    -------
+    str
+        A pipe table, rates in percent with their 95 % intervals.
+    """
+    lines = ["| item | robots | count | rate (95 % interval) |", "|---|---|---|---|"]
+    for _, r in summary.iterrows():
+        rate = f"{100 * r['rate']:.3g} % ({100 * r['low']:.3g}-{100 * r['high']:.3g} %)"
+        lines.append(f"| {r['item']} | {int(r['robots']):,} | {int(r['count']):,} | {rate} |")
+    return "\n".join(lines) + "\n"
 
 
 def figure(table: pd.DataFrame):
@@ -524,6 +547,7 @@ __all__ = [
     "robot_rows",
     "run",
     "summary",
+    "summary_markdown",
     "swept_overlap",
     "tabulate",
 ]

@@ -1,0 +1,136 @@
+"""Writing a joint search's outcome: tables, assumption set B as scenario files, figures.
+
+``OUT/paper-search.csv`` holds every evaluated setting; the smaller tables
+(``-best``, ``-shares``, ``-sobol``, ``-maps``) are what the report and the
+figures read; ``OUT/scenarios/paper-7.x-best[-corrected].toml`` are B's
+scenes with a header saying how they were found.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from tsm_analysis.paper.search import SearchOutcome, best_scenario, claim_keys, map_axes
+from tsm_analysis.paper.space import load_space
+from tsm_analysis.scenario import write_scenario
+
+#: Columns of the committed map table.
+MAP_COLUMNS = ("example", "potential", "index", "feasible", "map", "map_x", "map_y", "held", "score")
+
+
+def best_header(row: pd.Series, outcome: SearchOutcome) -> str:
+    """The comment header of a B scenario file.
+
+    Parameters
+    ----------
+    row : pandas.Series
+        The example's row of ``outcome.best``.
+    outcome : SearchOutcome
+        The search.
+
+    Returns
+    -------
+    str
+        Lines: what the file is, how it was found, what it makes hold.
+    """
+    cfg = outcome.config
+    d = len(load_space().of(str(row["example"])))
+    n = cfg.base_samples(d)
+    names = [c.removeprefix("p:") for c in row.index if c.startswith("p:") and pd.notna(row[c])]
+    values = ", ".join(f"{k} = {row['p:' + k]}" for k in names)
+    return "\n".join(
+        [
+            f"Assumption set B of section {row['example']} ({row['potential']} potential).",
+            "Found by `tsm-analysis sweep paper-search`: a Saltelli design of "
+            f"{n * (d + 2)} settings (n = {n}, scrambled Sobol', seed {cfg.seed}), then differential "
+            f"evolution ({cfg.population} x {cfg.generations} generations) on the continuous values; "
+            f"B is the {row['B_stage']} setting {row['B_index']}, of {row['evaluated']} evaluated.",
+            f"Claims held (partly = 1/2): B {row['B_held']:g}, A {row['A_held']:g}; score {row['B_score']:.4f}.",
+            f"Open values: {values}.",
+            "Everything else is the built-in paper scenario's (the values the paper states).",
+        ]
+    )
+
+
+def write_outcome(outcome: SearchOutcome, out: Path) -> list[Path]:
+    """Write a search's tables, B's scenario files and figures.
+
+    Parameters
+    ----------
+    outcome : SearchOutcome
+        The search.
+    out : Path
+        Output folder (created).
+
+    Returns
+    -------
+    list of Path
+        Every file written.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from tsm_analysis.plotting.search import map_figure, sobol_figure
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    tables = {
+        "paper-search.csv": outcome.table,
+        "paper-search-best.csv": outcome.best,
+        "paper-search-shares.csv": outcome.shares,
+        "paper-search-sobol.csv": outcome.sobol,
+        "paper-search-maps.csv": outcome.table[outcome.table["stage"] == "map"][
+            [*MAP_COLUMNS, *[c for c in outcome.table.columns if c.endswith(": x")]]
+        ],
+    }
+    for name, frame in tables.items():
+        frame.to_csv(out / name, index=False)
+        paths.append(out / name)
+    info = {
+        "seconds": round(outcome.seconds, 1),
+        "evaluated": int(len(outcome.table)),
+        "infeasible": int((~outcome.table["feasible"]).sum()),
+        "config": {k: (list(v) if isinstance(v, tuple) else v) for k, v in vars(outcome.config).items()},
+    }
+    (out / "paper-search.json").write_text(json.dumps(info, indent=2) + "\n")
+    paths.append(out / "paper-search.json")
+    for _, row in outcome.best.iterrows():
+        sc = best_scenario(row)
+        paths.append(write_scenario(sc, out / "scenarios" / f"{sc.name}.toml", best_header(row, outcome)))
+    space = load_space()
+    for ex in sorted(set(outcome.table["example"])):
+        pot = outcome.config.potentials[0]
+        b = outcome.best[(outcome.best["example"] == ex) & (outcome.best["potential"] == pot)]
+        ax, ay = map_axes(ex, outcome.sobol, space)
+        maps = outcome.table[(outcome.table["stage"] == "map") & (outcome.table["map"] == ex)]
+        if not maps.empty and not b.empty:
+            star = (0.0, float(b[f"p:{ay.names[0]}"].iloc[0])) if ax.shift else None
+            if star is None:
+                star = (float(b[f"p:{ax.names[0]}"].iloc[0]), float(b[f"p:{ay.names[0]}"].iloc[0]))
+            fig = map_figure(
+                outcome.table,
+                ex,
+                ax.label,
+                ay.label,
+                len(claim_keys(outcome.table, ex)),
+                star,
+                log_y=ay.names == ("target_speed",),
+            )
+            paths.append(out / f"search-map-{ex}.png")
+            fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
+            plt.close(fig)
+        if not outcome.sobol.empty and ((outcome.sobol["example"] == ex) & (outcome.sobol["potential"] == pot)).any():
+            fig = sobol_figure(outcome.sobol, ex, pot)
+            paths.append(out / f"search-sobol-{ex}.png")
+            fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
+            plt.close(fig)
+    return paths
+
+
+__all__ = ["MAP_COLUMNS", "best_header", "write_outcome"]
