@@ -209,6 +209,24 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         study = get_study(args.study)
     except ValueError as exc:
         raise ValueError("STUDY: " + str(exc).removeprefix("study: ")) from None
+    if study.run is None and args.samples is not None:
+        raise ValueError(f"--samples: {study.name} has no sample count (paper-search has)")
+    if study.run is not None:
+        with make_executor(args.workers, args.dask) as executor:
+            outcome = study.run(
+                quick=args.quick,
+                engine=args.engine,
+                chunk_size=args.chunk_size,
+                executor=executor,
+                out=Path(args.out),
+                resume=args.resume,
+                progress=True,
+                samples=args.samples,
+            )
+        _print_frame(outcome.best)
+        for path in outcome.write(Path(args.out)):
+            print(f"wrote {path}")
+        return 0
     with make_executor(args.workers, args.dask) as executor:
         table = run_study(
             study,
@@ -327,6 +345,13 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--quick", action="store_true", help="the small size the tests use")
     p.add_argument("--out", default="out/sweeps", metavar="DIR", help="output folder (default out/sweeps)")
     p.add_argument("--engine", choices=tuple(ENGINES), default="batch", help="simulation engine (default batch)")
+    p.add_argument(
+        "--samples",
+        type=int,
+        metavar="N",
+        help="paper-search only: base Sobol' samples per example (a power of two; default: the smallest giving "
+        "at least 4096 settings)",
+    )
     _runner_options(p)
     p.set_defaults(func=_cmd_sweep)
 

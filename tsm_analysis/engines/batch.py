@@ -400,26 +400,31 @@ def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResu
     return results
 
 
-def block_size(scenario: Scenario) -> int:
+def block_size(scenario: Scenario, record_budget: int | None = None) -> int:
     """Scenarios of this one's shape that are advanced together.
 
     Parameters
     ----------
     scenario : Scenario
         A sampled-mode scene (its group shares the grid and robot count).
+    record_budget : int, optional
+        Bytes a block's record may take (default :data:`RECORD_BUDGET`).
 
     Returns
     -------
     int
         :data:`MAX_BLOCK`, or fewer where one block's record would exceed
-        :data:`RECORD_BUDGET` (``T x block x R x S`` doubles); at least 1.
+        the budget (``T x block x R x S`` doubles); at least 1.
     """
+    budget = RECORD_BUDGET if record_budget is None else int(record_budget)
+    if budget < 1:
+        raise ValueError(f"record_budget: expected a positive number of bytes, got {record_budget!r}")
     width = _record_width(any(rob.estimator.is_filter for rob in scenario.robots))
     per_scene = (n_steps(scenario) + 1) * len(scenario.robots) * width * 8
-    return int(max(1, min(MAX_BLOCK, RECORD_BUDGET // per_scene)))
+    return int(max(1, min(MAX_BLOCK, budget // per_scene)))
 
 
-def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
+def simulate_batch(scenarios: Sequence[Scenario], record_budget: int | None = None) -> list[SimulationResult]:
     """Simulate many scenarios, advancing those of one shape together.
 
     Parameters
@@ -430,6 +435,10 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
         :func:`block_size`); a scene of another mode runs on that mode's
         engine (``continuous``: :func:`tsm_analysis.simulate`; ``ideal``:
         :func:`tsm_analysis.engines.ideal.simulate_ideal`).
+    record_budget : int, optional
+        Bytes one block's record may take (default :data:`RECORD_BUDGET`);
+        larger blocks cost less per scene (a step's numpy overhead is shared)
+        and hold more memory.
 
     Returns
     -------
@@ -457,7 +466,7 @@ def simulate_batch(scenarios: Sequence[Scenario]) -> list[SimulationResult]:
             results[i] = simulate(sc)
     for indices in group_by_shape([scenarios[i] for i in sampled]).values():
         members = [sampled[j] for j in indices]
-        size = block_size(scenarios[members[0]])
+        size = block_size(scenarios[members[0]], record_budget)
         for start in range(0, len(members), size):
             block = members[start : start + size]
             loop = prepare([scenarios[i] for i in block])

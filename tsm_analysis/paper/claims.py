@@ -44,6 +44,8 @@ ABOUT_TOLERANCE = (0.2, 0.5)
 COLUMNS = ("example", "claim", "paper", "measured", "holds", "assumptions", "signal", "potential")
 #: The ideal engine's columns of a row, beside :data:`COLUMNS`.
 IDEAL_COLUMNS = ("ideal_measured", "ideal_holds")
+#: Assumption set B's columns and the share of the plausible space where the claim holds.
+BEST_COLUMNS = ("best_measured", "best_holds", "share")
 
 
 @dataclass(frozen=True)
@@ -74,6 +76,14 @@ class ClaimRow:
         The same claim measured in the ideal engine's run (empty when not run).
     ideal_value : float or None
         The number behind `ideal_measured`.
+    best_measured, best_holds : str
+        The same claim measured under assumption set B, the joint search's
+        best setting (empty when not run).
+    best_value : float or None
+        The number behind `best_measured`.
+    share : str
+        The share of the plausible space where the claim holds, with its
+        95 % interval (empty where the search did not measure it).
     """
 
     example: str
@@ -88,6 +98,43 @@ class ClaimRow:
     ideal_measured: str = ""
     ideal_holds: str = ""
     ideal_value: float | None = None
+    best_measured: str = ""
+    best_holds: str = ""
+    best_value: float | None = None
+    share: str = ""
+
+
+def _same_claim(row: ClaimRow, twin: ClaimRow) -> None:
+    if (twin.example, twin.claim, twin.signal, twin.potential) != (row.example, row.claim, row.signal, row.potential):
+        raise ValueError(f"twin: {twin.claim!r} ({twin.signal}) is not the claim {row.claim!r} ({row.signal})")
+
+
+def with_best(row: ClaimRow, twin: ClaimRow, share: str = "") -> ClaimRow:
+    """A claim row with the verdict of the same claim under assumption set B.
+
+    Parameters
+    ----------
+    row : ClaimRow
+        The row under A.
+    twin : ClaimRow
+        The same claim measured in B's run.
+    share : str
+        The share of the space where it holds (formatted).
+
+    Returns
+    -------
+    ClaimRow
+        `row` with ``best_measured``, ``best_holds``, ``best_value``, ``share``.
+
+    Raises
+    ------
+    ValueError
+        If `twin` is another claim.
+    """
+    _same_claim(row, twin)
+    return dataclasses.replace(
+        row, best_measured=twin.measured, best_holds=twin.holds, best_value=twin.value, share=share
+    )
 
 
 def with_ideal(row: ClaimRow, twin: ClaimRow) -> ClaimRow:
@@ -110,8 +157,7 @@ def with_ideal(row: ClaimRow, twin: ClaimRow) -> ClaimRow:
     ValueError
         If `twin` is another claim.
     """
-    if (twin.example, twin.claim, twin.signal, twin.potential) != (row.example, row.claim, row.signal, row.potential):
-        raise ValueError(f"twin: {twin.claim!r} ({twin.signal}) is not the claim {row.claim!r} ({row.signal})")
+    _same_claim(row, twin)
     return dataclasses.replace(row, ideal_measured=twin.measured, ideal_holds=twin.holds, ideal_value=twin.value)
 
 
@@ -510,7 +556,8 @@ def rows_frame(rows: Sequence[ClaimRow]) -> pd.DataFrame:
     pandas.DataFrame
         One row per claim row.
     """
-    return pd.DataFrame([asdict(r) for r in rows], columns=[*COLUMNS, "value", *IDEAL_COLUMNS, "ideal_value"])
+    columns = [*COLUMNS, "value", *IDEAL_COLUMNS, "ideal_value", "best_measured", "best_holds", "best_value", "share"]
+    return pd.DataFrame([asdict(r) for r in rows], columns=columns)
 
 
 def _cell(text: str) -> str:
@@ -530,7 +577,8 @@ def claims_markdown(rows: Sequence[ClaimRow]) -> str:
     str
         A pipe table with a header, ending in a newline: the claim, then
         what the sampled run measured and its verdict, then (when run) the
-        same in the ideal engine.
+        same in the ideal engine, then under assumption set B and the share
+        of the plausible space where the claim holds.
     """
     setting = rows[0].assumptions if rows else "A"
     header = ["example", "claim", "paper", "signal", "potential", f"{setting}: measured", "holds"]
@@ -538,9 +586,12 @@ def claims_markdown(rows: Sequence[ClaimRow]) -> str:
     if any(r.ideal_holds for r in rows):
         header += [f"{setting}, ideal: measured", "holds"]
         fields += ["ideal_measured", "ideal_holds"]
+    if any(r.best_holds for r in rows):
+        header += ["B: measured", "holds", "share of the space holding (95 %)"]
+        fields += ["best_measured", "best_holds", "share"]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for r in rows:
-        lines.append("| " + " | ".join(_cell(getattr(r, c)) for c in fields) + " |")
+        lines.append("| " + " | ".join(_cell(getattr(r, c) or "-") for c in fields) + " |")
     return "\n".join(lines) + "\n"
 
 

@@ -61,7 +61,31 @@ FULL = Mode("full", None, None, (1.0, 2.0, 4.0), (1.0, 1.5, 2.0, 3.0), 4.0, (5e-
 QUICK = Mode("quick", 2e-3, 8.0, (1.0, 4.0), (1.0, 2.0, 3.0), 3.0, (1e-3, 2e-3, 4e-3))
 
 
-def example_scenario(example: str, potential: str, mode: Mode = FULL, simulation: str = "sampled") -> Scenario:
+#: Assumption sets: A, the hand-picked one, and B, the joint search's best setting.
+SETTINGS = ("A", "B")
+
+
+def best_name(example: str, potential: str) -> str:
+    """The built-in scenario of assumption set B for an example and potential.
+
+    Parameters
+    ----------
+    example : str
+        Paper section.
+    potential : str
+        ``paper`` or ``corrected``.
+
+    Returns
+    -------
+    str
+        ``paper-7.x-best``, or ``paper-7.x-best-corrected``.
+    """
+    return f"paper-{example}-best" + ("" if potential == "paper" else "-corrected")
+
+
+def example_scenario(
+    example: str, potential: str, mode: Mode = FULL, simulation: str = "sampled", setting: str = "A"
+) -> Scenario:
     """The built-in scenario of a paper example with one potential, in a mode.
 
     Parameters
@@ -75,17 +99,21 @@ def example_scenario(example: str, potential: str, mode: Mode = FULL, simulation
     simulation : {'sampled', 'ideal'}
         The scenario's sampled-data loop, or the continuous-time system the
         paper reasons about (``simulation.mode = "ideal"``).
+    setting : {'A', 'B'}
+        Assumption set A (``paper-7.x``) or B (:func:`best_name`).
 
     Returns
     -------
     Scenario
         The scene.
     """
+    if setting not in SETTINGS:
+        raise ValueError(f"setting: expected one of {SETTINGS}, got {setting!r}")
     if example not in EXAMPLES:
         raise ValueError(f"example: expected one of {EXAMPLES}, got {example!r}")
     if potential not in POTENTIAL_KINDS:
         raise ValueError(f"potential: expected one of {POTENTIAL_KINDS}, got {potential!r}")
-    sc = load_scenario(f"paper-{example}")
+    sc = load_scenario(f"paper-{example}" if setting == "A" else best_name(example, potential))
     changes: dict = {"kind": potential}
     if simulation != "sampled":
         changes.update(mode=simulation, rtol=mode.ideal_tolerances[0], atol=mode.ideal_tolerances[1])
@@ -171,7 +199,9 @@ __all__ = [
     "FAST_TARGET_OMEGA",
     "FULL",
     "QUICK",
+    "SETTINGS",
     "Mode",
+    "best_name",
     "example_scenario",
     "flaw_scenarios",
     "gain_scenarios",

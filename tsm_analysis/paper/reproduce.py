@@ -23,6 +23,8 @@ import json
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 
+import pandas as pd
+
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.paper.claims import (
     EXAMPLES,
@@ -33,9 +35,11 @@ from tsm_analysis.paper.claims import (
     example_claims,
     gain_claim,
     untestable_rows,
+    with_best,
     with_ideal,
 )
 from tsm_analysis.paper.examples import FULL, Mode, example_scenario, flaw_scenarios, gain_scenarios
+from tsm_analysis.paper.search_analysis import committed_table, share_text
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
 
@@ -45,7 +49,7 @@ def _run(scenarios: list[Scenario], engine: str) -> list[SimulationResult]:
 
 
 def run_examples(
-    mode: Mode = FULL, engine: str = "batch", simulation: str = "sampled"
+    mode: Mode = FULL, engine: str = "batch", simulation: str = "sampled", setting: str = "A"
 ) -> dict[tuple[str, str], SimulationResult]:
     """Simulate every example with both potentials.
 
@@ -57,6 +61,8 @@ def run_examples(
         Simulation engine of the sampled runs.
     simulation : {'sampled', 'ideal'}
         The sampled-data loop or the ideal continuous-time one.
+    setting : {'A', 'B'}
+        Assumption set A or the joint search's B.
 
     Returns
     -------
@@ -64,7 +70,7 @@ def run_examples(
         ``(example, potential)`` -> result.
     """
     keys = [(ex, pot) for ex in EXAMPLES for pot in POTENTIAL_KINDS]
-    results = _run([example_scenario(ex, pot, mode, simulation) for ex, pot in keys], engine)
+    results = _run([example_scenario(ex, pot, mode, simulation, setting) for ex, pot in keys], engine)
     return dict(zip(keys, results, strict=True))
 
 
@@ -101,6 +107,8 @@ def claim_rows(
     mode: Mode = FULL,
     ideal: dict[tuple[str, str], SimulationResult] | None = None,
     ideal_gains: dict[str, dict[float, list[bool]]] | None = None,
+    best: dict[tuple[str, str], SimulationResult] | None = None,
+    shares: pd.DataFrame | None = None,
 ) -> list[ClaimRow]:
     """The whole claims table: examples by potential, the gain remark, the untestable claims.
 
@@ -115,6 +123,11 @@ def claim_rows(
     ideal, ideal_gains : dict, optional
         The same runs in the ideal engine; their verdicts fill each row's
         ``ideal_*`` fields.
+    best : dict, optional
+        The examples under assumption set B (:func:`run_examples` with
+        ``setting='B'``); their verdicts fill the ``best_*`` fields.
+    shares : pandas.DataFrame, optional
+        The joint search's share table; fills ``share``.
 
     Returns
     -------
@@ -132,9 +145,21 @@ def claim_rows(
         return rows + untestable_rows(mode.assumptions)
 
     rows = table(results, gain_outcomes)
-    if ideal is None:
-        return rows
-    return [with_ideal(row, twin) for row, twin in zip(rows, table(ideal, ideal_gains), strict=True)]
+    if ideal is not None:
+        rows = [with_ideal(row, twin) for row, twin in zip(rows, table(ideal, ideal_gains), strict=True)]
+    if best is not None:
+        twins = {}
+        for ex in EXAMPLES:
+            for pot in POTENTIAL_KINDS:
+                for r in example_claims(ex, best[(ex, pot)], pot, "B"):
+                    twins[(ex, pot, r.claim, r.signal)] = r
+        rows = [
+            with_best(r, twins[key], share_text(shares, r))
+            if (key := (r.example, r.potential, r.claim, r.signal)) in twins
+            else r
+            for r in rows
+        ]
+    return rows
 
 
 def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
@@ -150,7 +175,8 @@ def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
     Returns
     -------
     list of ClaimRow
-        The table :func:`reproduce` writes to ``claims.md``, sampled and ideal.
+        The table :func:`reproduce` writes to ``claims.md``: sampled and
+        ideal under A, sampled under B, and the committed search's shares.
     """
     return claim_rows(
         run_examples(mode, engine),
@@ -158,6 +184,8 @@ def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
         mode,
         run_examples(mode, engine, "ideal"),
         run_gain_study(mode, engine, "ideal"),
+        run_examples(mode, engine, setting="B"),
+        committed_table("shares"),
     )
 
 
@@ -198,6 +226,7 @@ def example_figures(
     results: dict[tuple[str, str], SimulationResult],
     out: Path,
     ideal: dict[tuple[str, str], SimulationResult] | None = None,
+    setting: str = "A",
 ) -> list[Path]:
     """Figures 2-6 and the control plots, for each potential.
 
@@ -211,6 +240,8 @@ def example_figures(
         The same runs in the ideal engine. When given, ``controls-<tag>`` is
         the ideal run's controls (the continuous-time signals the paper
         plots) and ``controls-<tag>-sampled`` the sampled run's.
+    setting : {'A', 'B'}
+        Which assumption set the runs are; B's files are tagged ``best-7.x-<potential>``.
 
     Returns
     -------
@@ -221,16 +252,17 @@ def example_figures(
 
     paths: list[Path] = []
     for (ex, pot), res in results.items():
-        tag = f"paper-{ex}-{pot}"
+        tag = f"paper-{ex}-{pot}" if setting == "A" else f"best-{ex}-{pot}"
+        under = "" if setting == "A" else ", B"
         if ex in FIGURE_NUMBER:
-            fig = scene_figure(res, title=f"{TITLES[ex]} ({pot} L)")
+            fig = scene_figure(res, title=f"{TITLES[ex]} ({pot} L{under})")
             paths += save_figure(fig, out / f"{FIGURE_NUMBER[ex]}-{tag}")
         else:
             for number, (event, t) in zip((4, 5, 6), snapshot_times(res).items(), strict=True):
-                fig = scene_figure(res, t=t, title=f"{TITLES[event]} ({pot} L, t = {t:.2f} s)")
+                fig = scene_figure(res, t=t, title=f"{TITLES[event]} ({pot} L{under}, t = {t:.2f} s)")
                 paths += save_figure(fig, out / f"figure{number}-{tag}")
         if ideal is None:
-            fig = control_figure(res, title=f"paper {ex}, {pot} potential: controls")
+            fig = control_figure(res, title=f"paper {ex}, {pot} potential{under}: controls")
             paths += save_figure(fig, out / f"controls-{tag}")
             continue
         fig = control_figure(ideal[(ex, pot)], title=f"paper {ex}, {pot} potential: controls (ideal)")
@@ -328,12 +360,23 @@ def reproduce(
     def ideal_gains() -> None:
         state["ideal_gains"] = run_gain_study(mode, engine, "ideal")
 
+    def best_examples() -> None:
+        state["best"] = run_examples(mode, engine, setting="B")
+
     def flaw_runs() -> None:
         scs = flaw_scenarios(mode)
         state["flaws"] = dict(zip(scs, _run(list(scs.values()), engine), strict=True))
 
     def tables() -> list[Path]:
-        rows = claim_rows(state["results"], state["gains"], mode, state["ideal"], state["ideal_gains"])
+        rows = claim_rows(
+            state["results"],
+            state["gains"],
+            mode,
+            state["ideal"],
+            state["ideal_gains"],
+            state["best"],
+            committed_table("shares"),
+        )
         md, js = out / "claims.md", out / "claims.json"
         md.write_text(claims_markdown(rows))
         doc = {"mode": mode.name, "assumptions": mode.assumptions, "engine": engine, "rows": claims_records(rows)}
@@ -343,10 +386,15 @@ def reproduce(
             files += write_run_data(res, out / "runs" / f"{ex}-{pot}")
         for (ex, pot), res in state["ideal"].items():
             files += write_run_data(res, out / "runs" / f"{ex}-{pot}-ideal")
+        for (ex, pot), res in state["best"].items():
+            files += write_run_data(res, out / "runs" / f"{ex}-{pot}-best")
         return files
 
     def figures() -> list[Path]:
-        return example_figures(state["results"], out, state["ideal"])
+        return [
+            *example_figures(state["results"], out, state["ideal"]),
+            *example_figures(state["best"], out, setting="B"),
+        ]
 
     def draw_flaws() -> list[Path]:
         r, f = state["results"], state["flaws"]
@@ -365,6 +413,7 @@ def reproduce(
         ("7.1 gain study", gains),
         ("ideal examples", ideal_examples),
         ("ideal 7.1 gain study", ideal_gains),
+        ("examples under B", best_examples),
         ("flaw runs", flaw_runs),
         ("claims and run data", tables),
         ("figures", figures),

@@ -23,9 +23,9 @@ From the design come, per claim, the share of the space where it holds
 (over the ``2n`` points of ``A`` and ``B``, with a Wilson 95 % interval; a
 setting that breaks a constraint is outside the space and not counted) and
 first-order and total Sobol' indices of every claim's measured value with
-bootstrap 95 % intervals (:func:`scipy.stats.sobol_indices` on the
-evaluations; a base row with an infeasible setting anywhere in it is left
-out, and the count of those is reported).
+bootstrap 95 % intervals (SALib's estimators on the evaluations; a base row
+with an infeasible setting anywhere in it is left out, and the count of
+those is reported).
 
 Every stage runs on the sweep runner (:func:`~tsm_analysis.studies.runner.run_chunks`):
 chunks on an executor, written as they end, resumable. ``tsm-analysis sweep
@@ -44,20 +44,31 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from tsm_analysis.engines import run_scenarios
+from tsm_analysis.engines import run_scenarios, simulate_batch
 from tsm_analysis.paper.claims import EXAMPLES, POTENTIAL_KINDS, example_claims
 from tsm_analysis.paper.scoring import claim_key, claim_margin, claims_held, score, sensitivity_value
+from tsm_analysis.paper.search_analysis import (
+    SEARCH_SEED,
+    STAGES,
+    best_rows,
+    share_table,
+    sobol_table,
+    summary_frame,
+    unit_points,
+)
+from tsm_analysis.paper.search_maps import map_axes
+from tsm_analysis.paper.search_report import write_outcome
 from tsm_analysis.paper.space import PlausibleSpace, load_space, setting_scenario, violations
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.edit import with_settings
 from tsm_analysis.studies.runner import chunked, run_chunks
-from tsm_analysis.studies.stats import wilson_interval
+from tsm_analysis.studies.study import Study
 
 #: Fewest settings in an example's design (full mode).
 MIN_DESIGN = 4096
-#: The search's seed (design scrambling, evolution, bootstrap).
-SEARCH_SEED = 2004
-STAGES = ("A", "design", "refine", "map")
+#: Record budget of the search's batches: a whole chunk of one shape in one
+#: block (about 2.6 times cheaper per scene than blocks of 93 at h = 5e-4).
+SEARCH_RECORD_BUDGET = 2 * 2**30
 
 
 @dataclass(frozen=True)
@@ -114,8 +125,8 @@ class SearchConfig:
 
 
 FULL = SearchConfig()
-#: For tests and a first look: the paper potential, 4 base samples, 6 s runs.
-QUICK = SearchConfig(samples=4, potentials=("paper",), horizon=6.0, population=6, generations=2, map_size=(4, 3))
+#: For tests and a first look: the paper potential, 4 base samples, 5 s runs.
+QUICK = SearchConfig(samples=4, potentials=("paper",), horizon=5.0, population=5, generations=2, map_size=(3, 3))
 
 
 def check_samples(samples: int) -> int:
@@ -265,7 +276,9 @@ def evaluate(chunk: list[SearchCase], engine: str = "batch") -> list[dict]:
     space = load_space()
     built = [case_scenario(c, space) for c in chunk]
     runnable = [i for i, (_, sc, _) in enumerate(built) if sc is not None]
-    results = dict(zip(runnable, run_scenarios([built[i][1] for i in runnable], engine), strict=True))
+    scenes = [built[i][1] for i in runnable]
+    runs = simulate_batch(scenes, SEARCH_RECORD_BUDGET) if engine == "batch" else run_scenarios(scenes, engine)
+    results = dict(zip(runnable, runs, strict=True))
     rows = []
     for i, (case, (setting, _, broken)) in enumerate(zip(chunk, built, strict=True)):
         if i in results:
@@ -441,29 +454,6 @@ def refine(chunk: list[RefineCase], engine: str = "batch") -> list[dict]:
     return rows
 
 
-def _units(table: pd.DataFrame) -> np.ndarray:
-    return np.array([[float(x) for x in u.split()] for u in table["unit"]])
-
-
-def best_rows(table: pd.DataFrame) -> pd.DataFrame:
-    """The best feasible row of each example and potential (highest score; earliest on a tie).
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        Search rows.
-
-    Returns
-    -------
-    pandas.DataFrame
-        One row per (example, potential).
-    """
-    ok = table[table["feasible"]].copy()
-    ok["_order"] = ok["stage"].map({s: i for i, s in enumerate(STAGES)})
-    ok = ok.sort_values(["example", "potential", "score", "_order", "index"], ascending=[True, True, False, True, True])
-    return ok.groupby(["example", "potential"], sort=True).head(1).drop(columns="_order").reset_index(drop=True)
-
-
 def refine_cases(table: pd.DataFrame, config: SearchConfig) -> list[RefineCase]:
     """Differential-evolution runs started from the design's best settings.
 
@@ -483,7 +473,7 @@ def refine_cases(table: pd.DataFrame, config: SearchConfig) -> list[RefineCase]:
     ok = table[table["feasible"]]
     for (ex, pot), group in ok.groupby(["example", "potential"], sort=True):
         top = group.sort_values(["score", "index"], ascending=[False, True]).head(config.population)
-        units = _units(top)
+        units = unit_points(top)
         jobs.append(
             RefineCase(
                 str(ex),
@@ -496,239 +486,6 @@ def refine_cases(table: pd.DataFrame, config: SearchConfig) -> list[RefineCase]:
             )
         )
     return jobs
-
-
-@dataclass(frozen=True)
-class MapAxis:
-    """One axis of a map.
-
-    Parameters
-    ----------
-    names : tuple of str
-        Parameters moved together.
-    shift : bool
-        True: added to B's values (wrapping round the unit interval: for
-        phases); False: set.
-    label : str
-        Axis label.
-    """
-
-    names: tuple[str, ...]
-    shift: bool
-    label: str
-
-
-def map_axes(example: str, sobol: pd.DataFrame | None, space: PlausibleSpace) -> tuple[MapAxis, MapAxis]:
-    """The two axes of an example's map.
-
-    Parameters
-    ----------
-    example : str
-        The example.
-    sobol : pandas.DataFrame or None
-        The Sobol' table (for 7.2, 7.3: the two continuous parameters with
-        the largest summed total index of the paper potential).
-    space : PlausibleSpace
-        The space.
-
-    Returns
-    -------
-    tuple of MapAxis
-        x, then y.
-    """
-    if example == "7.1":
-        return (
-            MapAxis(("phase1", "phase2"), True, "shift of both targets' starting phases from B (deg)"),
-            MapAxis(("target_speed",), False, "target speed (rad/s)"),
-        )
-    continuous = [p.name for p in space.of(example) if p.kind != "choice"]
-    if sobol is None or sobol.empty:
-        ranked = continuous[:2]
-    else:
-        part = sobol[(sobol["example"] == example) & (sobol["parameter"].isin(continuous))]
-        if "paper" in set(part["potential"]):
-            part = part[part["potential"] == "paper"]
-        total = part.groupby("parameter")["ST"].sum().sort_values(ascending=False, kind="stable")
-        ranked = [*total.index[:2], *[c for c in continuous if c not in total.index[:2]]][:2]
-    return MapAxis((ranked[0],), False, ranked[0]), MapAxis((ranked[1],), False, ranked[1])
-
-
-def map_cases(best: pd.DataFrame, sobol: pd.DataFrame | None, config: SearchConfig) -> list[SearchCase]:
-    """Grids about B for every example (paper potential, or the first searched).
-
-    Parameters
-    ----------
-    best : pandas.DataFrame
-        :func:`best_rows`.
-    sobol : pandas.DataFrame or None
-        The Sobol' table.
-    config : SearchConfig
-        Grid size.
-
-    Returns
-    -------
-    list of SearchCase
-        In batch-shape order; ``label`` holds ``(example, x, y)`` in the
-        axes' own units (degrees of shift for phases).
-    """
-    space = load_space()
-    pot = config.potentials[0]
-    cases = []
-    nx, ny = config.map_size
-    for _, row in best[best["potential"] == pot].iterrows():
-        ex = str(row["example"])
-        names = space.names(ex)
-        b = _units(pd.DataFrame([row]))[0]
-        ax, ay = map_axes(ex, sobol, space)
-        xs = np.linspace(0.0, 1.0, nx, endpoint=not ax.shift)
-        ys = np.linspace(0.0, 1.0, ny)
-        for j, y in enumerate(ys):
-            for i, x in enumerate(xs):
-                u = b.copy()
-                for axis, v in ((ax, x), (ay, y)):
-                    for name in axis.names:
-                        k = names.index(name)
-                        u[k] = (b[k] + v) % 1.0 if axis.shift else v
-                setting = space.from_unit(ex, u)
-                lx = 360.0 * x if ax.shift else setting[ax.names[0]]
-                cases.append(
-                    SearchCase(ex, pot, "map", j * nx + i, tuple(map(float, u)), config.horizon, (ex, lx, setting[ay.names[0]]))
-                )
-    return sorted(cases, key=lambda c: _shape_order(space, c))
-
-
-def claim_keys(table: pd.DataFrame, example: str) -> list[str]:
-    """The claim keys measured for an example, in the claims table's order.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        Search rows.
-    example : str
-        The example.
-
-    Returns
-    -------
-    list of str
-        Keys (``claim [signal]``).
-    """
-    part = table[(table["example"] == example) & table["feasible"]]
-    return [c.removesuffix(": holds") for c in part.columns if c.endswith(": holds") and part[c].notna().any()]
-
-
-def _design(table: pd.DataFrame, ex: str, pot: str) -> pd.DataFrame:
-    part = table[(table["example"] == ex) & (table["potential"] == pot) & (table["stage"] == "design")]
-    return part.sort_values("index")
-
-
-def share_table(table: pd.DataFrame) -> pd.DataFrame:
-    """Per claim: the share of the space where it holds, with a Wilson 95 % interval.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        Search rows.
-
-    Returns
-    -------
-    pandas.DataFrame
-        ``example, potential, claim, settings, infeasible, holds, partly,
-        share, low, high, share_partly`` (shares of the feasible ``A`` and
-        ``B`` settings; ``share`` counts ``yes``, ``share_partly`` ``yes`` or
-        ``partly``).
-    """
-    out = []
-    for (ex, pot), _ in table.groupby(["example", "potential"], sort=True):
-        part = _design(table, str(ex), str(pot))
-        d = len(load_space().of(str(ex)))
-        n = len(part) // (d + 2)
-        base = part[part["index"] < 2 * n]
-        ok = base[base["feasible"]]
-        for key in claim_keys(table, str(ex)):
-            yes = int((ok[f"{key}: holds"] == "yes").sum())
-            partly = int((ok[f"{key}: holds"] == "partly").sum())
-            lo, hi = wilson_interval(yes, len(ok))
-            out.append(
-                {
-                    "example": ex,
-                    "potential": pot,
-                    "claim": key,
-                    "settings": len(ok),
-                    "infeasible": int(len(base) - len(ok)),
-                    "holds": yes,
-                    "partly": partly,
-                    "share": yes / max(len(ok), 1),
-                    "low": float(lo),
-                    "high": float(hi),
-                    "share_partly": (yes + partly) / max(len(ok), 1),
-                }
-            )
-    return pd.DataFrame(out)
-
-
-def sobol_table(table: pd.DataFrame, bootstrap: int = 999, seed: int = SEARCH_SEED) -> pd.DataFrame:
-    """First-order and total Sobol' indices of every claim's value to every parameter.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        Search rows (the design stage is used).
-    bootstrap : int
-        Resamples for the 95 % intervals.
-    seed : int
-        Bootstrap seed.
-
-    Returns
-    -------
-    pandas.DataFrame
-        ``example, potential, claim, parameter, S1, S1_low, S1_high, ST,
-        ST_low, ST_high, rows, dropped`` (``rows`` base rows used, ``dropped``
-        those left out for an infeasible setting). An output with no variance
-        has NaN indices.
-    """
-    from scipy.stats import sobol_indices
-
-    space = load_space()
-    out = []
-    for (ex, pot), _ in table.groupby(["example", "potential"], sort=True):
-        ex, pot = str(ex), str(pot)
-        part = _design(table, ex, pot)
-        names = space.names(ex)
-        d = len(names)
-        n = len(part) // (d + 2)
-        if n < 2:
-            continue
-        keys = claim_keys(table, ex)
-        feas = part["feasible"].to_numpy().reshape(d + 2, n)
-        keep = feas.all(axis=0)
-        m = int(keep.sum())
-        if m < 2:
-            continue
-        vals = np.stack([part[f"{k}: x"].to_numpy(dtype=float) for k in keys]).reshape(len(keys), d + 2, n)
-        vals = vals[:, :, keep]
-        f_a, f_b, f_ab = vals[:, 0, :], vals[:, 1, :], np.transpose(vals[:, 2:, :], (1, 0, 2))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            res = sobol_indices(func={"f_A": f_a, "f_B": f_b, "f_AB": f_ab}, n=m)
-            boot = res.bootstrap(confidence_level=0.95, n_resamples=bootstrap)
-        for s, key in enumerate(keys):
-            for i, name in enumerate(names):
-                out.append(
-                    {
-                        "example": ex,
-                        "potential": pot,
-                        "claim": key,
-                        "parameter": name,
-                        "S1": float(res.first_order[s, i]),
-                        "S1_low": float(boot.first_order.confidence_interval.low[s, i]),
-                        "S1_high": float(boot.first_order.confidence_interval.high[s, i]),
-                        "ST": float(res.total_order[s, i]),
-                        "ST_low": float(boot.total_order.confidence_interval.low[s, i]),
-                        "ST_high": float(boot.total_order.confidence_interval.high[s, i]),
-                        "rows": m,
-                        "dropped": n - m,
-                    }
-                )
-    return pd.DataFrame(out)
 
 
 @dataclass
@@ -772,45 +529,53 @@ class SearchOutcome:
         list of Path
             The files written.
         """
-        from tsm_analysis.paper.search_report import write_outcome
-
         return write_outcome(self, Path(out))
 
 
-def summary_frame(table: pd.DataFrame) -> pd.DataFrame:
-    """B beside A: per example and potential, the claims held and B's setting.
+def map_cases(best: pd.DataFrame, sobol: pd.DataFrame | None, config: SearchConfig) -> list[SearchCase]:
+    """Grids about B for every example (paper potential, or the first searched).
 
     Parameters
     ----------
-    table : pandas.DataFrame
-        Search rows.
+    best : pandas.DataFrame
+        :func:`best_rows`.
+    sobol : pandas.DataFrame or None
+        The Sobol' table.
+    config : SearchConfig
+        Grid size.
 
     Returns
     -------
-    pandas.DataFrame
-        ``example, potential, evaluated, infeasible, A_held, B_held, B_score,
-        B_stage, B_index`` and B's parameters (``p:NAME``) and ``unit``.
+    list of SearchCase
+        In batch-shape order; ``label`` holds ``(example, x, y)`` in the
+        axes' own units (degrees of shift for phases).
     """
-    best = best_rows(table)
-    rows = []
-    for _, b in best.iterrows():
-        sel = (table["example"] == b["example"]) & (table["potential"] == b["potential"])
-        a = table[sel & (table["stage"] == "A")]
-        row = {
-            "example": b["example"],
-            "potential": b["potential"],
-            "evaluated": int(sel.sum()),
-            "infeasible": int((sel & ~table["feasible"]).sum()),
-            "A_held": float(a["held"].iloc[0]) if len(a) else math.nan,
-            "B_held": float(b["held"]),
-            "B_score": float(b["score"]),
-            "B_stage": b["stage"],
-            "B_index": int(b["index"]),
-        }
-        row.update({c: b[c] for c in b.index if c.startswith("p:")})
-        row["unit"] = b["unit"]
-        rows.append(row)
-    return pd.DataFrame(rows)
+    space = load_space()
+    pot = config.potentials[0]
+    cases = []
+    nx, ny = config.map_size
+    for _, row in best[best["potential"] == pot].iterrows():
+        ex = str(row["example"])
+        names = space.names(ex)
+        b = unit_points(pd.DataFrame([row]))[0]
+        ax, ay = map_axes(ex, sobol, space)
+        xs = np.linspace(0.0, 1.0, nx, endpoint=not ax.shift)
+        ys = np.linspace(0.0, 1.0, ny)
+        for j, y in enumerate(ys):
+            for i, x in enumerate(xs):
+                u = b.copy()
+                for axis, v in ((ax, x), (ay, y)):
+                    for name in axis.names:
+                        k = names.index(name)
+                        u[k] = (b[k] + v) % 1.0 if axis.shift else v
+                setting = space.from_unit(ex, u)
+                lx = 360.0 * x if ax.shift else setting[ax.names[0]]
+                cases.append(
+                    SearchCase(
+                        ex, pot, "map", j * nx + i, tuple(map(float, u)), config.horizon, (ex, lx, setting[ay.names[0]])
+                    )
+                )
+    return sorted(cases, key=lambda c: _shape_order(space, c))
 
 
 def run_search(
@@ -878,29 +643,63 @@ def run_search(
     )
 
 
-def best_scenario(row: pd.Series) -> Scenario:
-    """The scene of a best row (at the scenarios' own horizon).
+def cases(quick: bool) -> list[SearchCase]:
+    """The first stage's cases (the study's ``cases``).
 
     Parameters
     ----------
-    row : pandas.Series
-        A row of :func:`summary_frame`.
+    quick : bool
+        :data:`QUICK` instead of :data:`FULL`.
 
     Returns
     -------
-    Scenario
-        Assumption set B's scene, named ``paper-7.x-best`` (``-corrected``
-        for the corrected potential).
+    list of SearchCase
+        A and the design.
     """
-    space = load_space()
-    ex, pot = str(row["example"]), str(row["potential"])
-    setting = space.from_unit(ex, [float(u) for u in str(row["unit"]).split()])
-    sc = setting_scenario(ex, pot, setting)
-    if sc is None:
-        raise ValueError(f"row: B of {ex} ({pot}) has no scene")
-    name = f"paper-{ex}-best" + ("" if pot == "paper" else "-corrected")
-    return sc.replace(name=name, description=f"Assumption set B of section {ex} ({pot} potential): the joint search's best setting")
+    return design_cases(QUICK if quick else FULL)
 
+
+def run_stages(
+    quick: bool = False,
+    engine: str = "batch",
+    chunk_size: int = 256,
+    executor: Executor | None = None,
+    out: Path | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    samples: int | None = None,
+) -> SearchOutcome:
+    """The study's ``run``: :func:`run_search` at the quick or full size.
+
+    Parameters
+    ----------
+    quick : bool
+        :data:`QUICK` instead of :data:`FULL`.
+    engine, chunk_size, executor, out, resume, progress
+        As :func:`run_search`.
+    samples : int, optional
+        Base Sobol' samples per example (a power of two).
+
+    Returns
+    -------
+    SearchOutcome
+        The search.
+    """
+    import dataclasses
+
+    config = QUICK if quick else FULL
+    if samples is not None:
+        config = dataclasses.replace(config, samples=check_samples(samples))
+    return run_search(config, engine, chunk_size, executor, out, resume, progress, quick)
+
+
+STUDY = Study(
+    "paper-search",
+    "the joint search of the paper's open values: design, refinement, maps, Sobol' indices, shares",
+    cases,
+    evaluate,
+    run=run_stages,
+)
 
 __all__ = [
     "FULL",
@@ -908,27 +707,22 @@ __all__ = [
     "QUICK",
     "SEARCH_SEED",
     "STAGES",
-    "MapAxis",
+    "STUDY",
     "RefineCase",
     "SearchCase",
     "SearchConfig",
     "SearchOutcome",
-    "best_rows",
-    "best_scenario",
     "case_scenario",
+    "cases",
     "check_samples",
-    "claim_keys",
     "design_cases",
     "design_matrices",
     "design_points",
     "evaluate",
-    "map_axes",
     "map_cases",
     "measure",
     "refine",
     "refine_cases",
     "run_search",
-    "share_table",
-    "sobol_table",
-    "summary_frame",
+    "run_stages",
 ]

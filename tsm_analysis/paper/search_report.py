@@ -10,18 +10,46 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 
-from tsm_analysis.paper.search import SearchOutcome, best_scenario, claim_keys, map_axes
-from tsm_analysis.paper.space import load_space
-from tsm_analysis.scenario import write_scenario
+from tsm_analysis.paper.search_analysis import claim_keys
+from tsm_analysis.paper.search_maps import map_axes
+from tsm_analysis.paper.space import load_space, setting_scenario
+from tsm_analysis.scenario import Scenario, write_scenario
 
 #: Columns of the committed map table.
 MAP_COLUMNS = ("example", "potential", "index", "feasible", "map", "map_x", "map_y", "held", "score")
 
 
-def best_header(row: pd.Series, outcome: SearchOutcome) -> str:
+def best_scenario(row: pd.Series) -> Scenario:
+    """The scene of a best row (at the scenarios' own horizon).
+
+    Parameters
+    ----------
+    row : pandas.Series
+        A row of :func:`summary_frame`.
+
+    Returns
+    -------
+    Scenario
+        Assumption set B's scene, named ``paper-7.x-best`` (``-corrected``
+        for the corrected potential).
+    """
+    space = load_space()
+    ex, pot = str(row["example"]), str(row["potential"])
+    setting = space.from_unit(ex, [float(u) for u in str(row["unit"]).split()])
+    sc = setting_scenario(ex, pot, setting)
+    if sc is None:
+        raise ValueError(f"row: B of {ex} ({pot}) has no scene")
+    name = f"paper-{ex}-best" + ("" if pot == "paper" else "-corrected")
+    return sc.replace(
+        name=name, description=f"Assumption set B of section {ex} ({pot} potential): the joint search's best setting"
+    )
+
+
+def best_header(row: pd.Series, outcome: Any) -> str:
     """The comment header of a B scenario file.
 
     Parameters
@@ -55,7 +83,7 @@ def best_header(row: pd.Series, outcome: SearchOutcome) -> str:
     )
 
 
-def write_outcome(outcome: SearchOutcome, out: Path) -> list[Path]:
+def write_outcome(outcome: Any, out: Path) -> list[Path]:
     """Write a search's tables, B's scenario files and figures.
 
     Parameters
@@ -133,4 +161,4 @@ def write_outcome(outcome: SearchOutcome, out: Path) -> list[Path]:
     return paths
 
 
-__all__ = ["MAP_COLUMNS", "best_header", "write_outcome"]
+__all__ = ["MAP_COLUMNS", "best_header", "best_scenario", "write_outcome"]

@@ -125,10 +125,15 @@ def sobol_figure(sobol: pd.DataFrame, example: str, potential: str = "paper") ->
         fig, axes = plt.subplots(rows, cols, figsize=(10, 2.2 * rows), sharex=True, squeeze=False)
         for ax, claim in zip(axes.flat, claims, strict=False):
             c = part[part["claim"] == claim].set_index("parameter").loc[params]
-            for col, lo, hi, shade, off in (("ST", "ST_low", "ST_high", "0.7", -0.2), ("S1", "S1_low", "S1_high", "0.2", 0.2)):
+            for col, lo, hi, shade, off in (
+                ("ST", "ST_low", "ST_high", "0.7", -0.2),
+                ("S1", "S1_low", "S1_high", "0.2", 0.2),
+            ):
                 v = c[col].to_numpy(dtype=float)
                 err = np.abs(np.vstack([v - c[lo].to_numpy(dtype=float), c[hi].to_numpy(dtype=float) - v]))
-                ax.bar(x + off, np.nan_to_num(v), width=0.4, color=shade, yerr=np.nan_to_num(err), capsize=1.5, label=col)
+                ax.bar(
+                    x + off, np.nan_to_num(v), width=0.4, color=shade, yerr=np.nan_to_num(err), capsize=1.5, label=col
+                )
             ax.set_title(claim, fontsize=8)
             ax.set_ylim(-0.1, 1.1)
         for ax in axes.flat[len(claims) :]:

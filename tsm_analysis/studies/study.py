@@ -35,6 +35,13 @@ class Study:
         ``tabulate(rows: list[dict]) -> pandas.DataFrame``: the study's table.
     figure : callable, optional
         ``figure(table) -> matplotlib.figure.Figure``.
+    run : callable, optional
+        For a study of several stages, each of which depends on the one
+        before (a search): ``run(quick, engine, chunk_size, executor, out,
+        resume, progress, samples) -> outcome``, the outcome having a
+        ``best`` DataFrame (printed) and ``write(out) -> list[Path]``. Its
+        stages go through the runner's chunks like any study's cases;
+        `cases` and `evaluate` are then its first stage.
     """
 
     name: str
@@ -43,6 +50,7 @@ class Study:
     evaluate: Callable[[list, str], list[dict]]
     tabulate: Callable[[list[dict]], pd.DataFrame] = pd.DataFrame
     figure: Callable[[pd.DataFrame], Any] | None = None
+    run: Callable[..., Any] | None = None
 
 
 __all__ = ["Study"]

@@ -1,0 +1,129 @@
+"""The joint search: its design, its analysis on functions with known answers, a quick run end to end."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from tsm_analysis.paper.search import FULL, QUICK, check_samples, design_matrices, design_points, run_stages
+from tsm_analysis.paper.search_analysis import best_rows, share_table, sobol_table
+from tsm_analysis.paper.space import load_space, setting_scenario, violations
+
+SPACE = load_space()
+
+
+def test_design_is_saltelli_a_b_and_the_radial_matrices():
+    d, n = 3, 8
+    A, B = design_matrices(d, n, seed=1)
+    pts = design_points(d, n, seed=1)
+    assert pts.shape == (n * (d + 2), d)
+    assert np.array_equal(pts[:n], A) and np.array_equal(pts[n : 2 * n], B)
+    for i in range(d):
+        ab = pts[(2 + i) * n : (3 + i) * n]
+        assert np.array_equal(ab[:, i], B[:, i])
+        assert np.array_equal(np.delete(ab, i, axis=1), np.delete(A, i, axis=1))
+    assert np.array_equal(design_points(d, n, seed=1), pts)  # seeded
+
+
+def test_full_design_has_at_least_4096_settings_per_example():
+    for ex in ("7.1", "7.2", "7.3"):
+        d = len(SPACE.of(ex))
+        n = FULL.base_samples(d)
+        assert n * (d + 2) >= 4096 and n & (n - 1) == 0 and (n // 2) * (d + 2) < 4096
+
+
+@pytest.mark.parametrize("bad", [0, 1, 3, 12, 2.0, True])
+def test_samples_must_be_a_power_of_two(bad):
+    with pytest.raises(ValueError, match="samples"):
+        check_samples(bad)
+
+
+def _synthetic(example: str, n: int, f) -> pd.DataFrame:
+    # A design table whose one "claim" is a known function of the unit point.
+    d = len(SPACE.of(example))
+    pts = design_points(d, n, seed=5)
+    rows = []
+    for i, u in enumerate(pts):
+        y = f(u)
+        rows.append(
+            {
+                "example": example,
+                "potential": "paper",
+                "stage": "design",
+                "index": i,
+                "feasible": True,
+                "unit": " ".join(map(str, u)),
+                "score": y,
+                "held": 0.0,
+                "fake [x]: x": y,
+                "fake [x]: holds": "yes" if u[0] < 0.3 else "no",
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def test_sobol_indices_of_a_linear_function_are_its_variance_shares():
+    # y = 3 u0 + u1 with independent uniform u: S1 = ST = 9/10 and 1/10, zero elsewhere.
+    table = _synthetic("7.1", 256, lambda u: 3 * u[0] + u[1])
+    s = sobol_table(table, bootstrap=99).set_index("parameter")
+    assert s.loc["target_radius", "S1"] == pytest.approx(0.9, abs=0.05)
+    assert s.loc["target_speed", "S1"] == pytest.approx(0.1, abs=0.05)
+    assert s.loc["target_radius", "ST"] == pytest.approx(0.9, abs=0.05)
+    assert s.drop(index=["target_radius", "target_speed"])["ST"].abs().max() < 0.02
+    assert (s["S1_low"] <= s["S1_high"]).all() and set(s["rows"]) == {256}
+
+
+def test_sobol_leaves_out_base_rows_with_an_infeasible_setting():
+    table = _synthetic("7.1", 64, lambda u: u[0])
+    d = len(SPACE.of("7.1"))
+    table.loc[(2 + 3) * 64 + 5, "feasible"] = False  # row 5 of AB_4
+    s = sobol_table(table, bootstrap=9)
+    assert set(s["rows"]) == {63} and set(s["dropped"]) == {1}
+    assert len(s) == d
+
+
+def test_share_is_the_fraction_of_base_points_where_a_claim_holds():
+    table = _synthetic("7.1", 512, lambda u: u[0])
+    share = share_table(table).iloc[0]
+    assert share["settings"] == 1024  # A and B, not the radial matrices
+    assert share["low"] <= 0.3 <= share["high"]
+    assert share["share"] == pytest.approx(0.3, abs=0.03)
+
+
+def test_best_row_is_the_highest_score_and_the_earliest_on_a_tie():
+    table = pd.DataFrame(
+        {
+            "example": ["7.1"] * 4,
+            "potential": ["paper"] * 4,
+            "stage": ["refine", "design", "design", "A"],
+            "index": [0, 7, 3, 0],
+            "feasible": [True, True, True, True],
+            "score": [2.0, 2.0, 1.0, 2.0],
+        }
+    )
+    best = best_rows(table).iloc[0]
+    assert (best["stage"], best["index"]) == ("A", 0)
+
+
+@pytest.mark.slow
+def test_quick_search_end_to_end(tmp_path):
+    outcome = run_stages(quick=True, out=tmp_path, progress=False)
+    table = outcome.table
+    assert set(table["stage"]) == {"A", "design", "refine", "map"}
+    # B makes at least as many claims hold as A, for every example searched.
+    assert (outcome.best["B_held"] >= outcome.best["A_held"]).all()
+    assert set(outcome.best["example"]) == {"7.1", "7.2", "7.3"}
+    # Every setting evaluated satisfies the space's constraints; the others are marked.
+    for _, r in table.iterrows():
+        u = [float(x) for x in r["unit"].split()]
+        sc = setting_scenario(r["example"], r["potential"], SPACE.from_unit(r["example"], u))
+        assert (violations(SPACE, r["example"], sc) == []) == bool(r["feasible"])
+    paths = {p.name for p in outcome.write(tmp_path / "out")}
+    assert {"paper-search-best.csv", "paper-7.1-best.toml", "search-map-7.1.png", "search-sobol-7.2.png"} <= paths
+    header = (tmp_path / "out" / "scenarios" / "paper-7.3-best.toml").read_text().splitlines()[0]
+    assert header == "# Assumption set B of section 7.3 (paper potential)."
+    # The chunks on disk give the same search back.
+    again = run_stages(quick=True, out=tmp_path, resume=True, progress=False)
+    pd.testing.assert_frame_equal(again.table, table)
+    assert QUICK.potentials == ("paper",)
