@@ -128,7 +128,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     try:
         scenario = load_scenario(args.scenario)
-    except ValueError as exc:
+    except (ValueError, OSError) as exc:
         raise ValueError(_scenario_message(str(exc), args.scenario)) from None
     result = simulate(scenario, progress=True)
     _print_frame(result.metrics_frame())
@@ -172,7 +172,7 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     from tsm_analysis.paper.verification import run_checks
 
     table = run_checks()
-    _print_frame(table)
+    _print_frame(table.drop(columns="passed"))
     failed = int((~table["passed"]).sum())
     print(f"{len(table) - failed} passed, {failed} failed")
     return 1 if failed else 0
@@ -194,8 +194,11 @@ def add_verify(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "verify",
         help="check simulation against the paper's theory; exit 1 on any failure",
-        description="Run the theory checks (convergence and reaching times) and print case, theory, measured, "
-        "relative error. Exits 1 if any check fails.",
+        description="Hold simulation against the paper's theory: convergence time from the sliding surface "
+        "(stationary and moving targets, two exponents), reaching time against its exact value and its Liapunov "
+        "bound, each in the sampled loop (to 1e-2) and in the ideal engine (to 1e-6), and the quick convergence, "
+        "singularity and Liapunov studies. Prints per check the case, the rule compared, theory, measured, the "
+        "error, the tolerance and PASS or FAIL; exits 1 if any check fails.",
         epilog="example: tsm-analysis verify",
     )
     p.set_defaults(func=_cmd_verify)

@@ -176,5 +176,12 @@ def test_hold_radius_defaults_to_the_sampling_scale_and_must_sit_inside_capture(
 def test_unknown_builtin():
     with pytest.raises(ValueError, match="name_or_path"):
         load_scenario("no-such-scene")
-    with pytest.raises(ValueError, match="name_or_path"):
+    with pytest.raises(FileNotFoundError, match="name_or_path: no scenario file at 'missing.toml'"):
         load_scenario("missing.toml")
+
+
+def test_a_folder_is_not_a_scenario_file(tmp_path):
+    folder = tmp_path / "scene.toml"
+    folder.mkdir()
+    with pytest.raises(IsADirectoryError, match="is a folder"):
+        load_scenario(folder)

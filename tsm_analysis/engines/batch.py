@@ -65,7 +65,7 @@ from tsm_analysis.engines.stacking import (
     stacked_gains,
 )
 from tsm_analysis.results import SimulationResult
-from tsm_analysis.scenario import Scenario
+from tsm_analysis.scenario import Scenario, as_scenario
 from tsm_analysis.scenario.plan import Plan, build_plan, check_memory, controller_gains, n_steps
 
 #: Columns :func:`advance` records per robot: the signal table's plant and
@@ -429,8 +429,8 @@ def simulate_batch(scenarios: Sequence[Scenario], record_budget: int | None = No
 
     Parameters
     ----------
-    scenarios : sequence of Scenario
-        Any scenes. Those :func:`batchable` are grouped by :func:`shape_key`
+    scenarios : sequence of Scenario, str or path
+        Any scenes (built-in names and TOML paths are loaded). Those :func:`batchable` are grouped by :func:`shape_key`
         and each group is advanced as one batch (in blocks of
         :func:`block_size`); a scene of another mode runs on that mode's
         engine (``continuous``: :func:`tsm_analysis.simulate`; ``ideal``:
@@ -452,10 +452,8 @@ def simulate_batch(scenarios: Sequence[Scenario], record_budget: int | None = No
         If an item is not a :class:`~tsm_analysis.scenario.Scenario`, or its
         record would exceed ``simulation.max_memory_mb``.
     """
-    scenarios = list(scenarios)
-    for i, sc in enumerate(scenarios):
-        if not isinstance(sc, Scenario):
-            raise ValueError(f"scenarios[{i}]: expected a Scenario, got {type(sc).__name__}")
+    scenarios = [as_scenario(sc, f"scenarios[{i}]") for i, sc in enumerate(scenarios)]
+    for sc in scenarios:
         check_memory(sc)
     results: list[SimulationResult | None] = [None] * len(scenarios)
     sampled = [i for i, sc in enumerate(scenarios) if batchable(sc)]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 
 import control as ct
@@ -10,7 +11,7 @@ import numpy as np
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.engines.interconnect import closed_loop, initial_state
 from tsm_analysis.results import SimulationResult
-from tsm_analysis.scenario import Scenario
+from tsm_analysis.scenario import Scenario, as_scenario
 from tsm_analysis.scenario.plan import check_memory, time_grid
 
 #: Pieces a sampled run with a progress bar is cut into.
@@ -46,7 +47,9 @@ def _sampled_in_pieces(system: ct.InterconnectedSystem, T: np.ndarray, x0: np.nd
 
 
 def simulate(
-    scenario: Scenario, fields: Mapping[str, DirectionField] | None = None, progress: bool = False
+    scenario: Scenario | str | os.PathLike,
+    fields: Mapping[str, DirectionField] | None = None,
+    progress: bool = False,
 ) -> SimulationResult:
     """Simulate a scenario with ``ct.input_output_response``.
 
@@ -58,8 +61,8 @@ def simulate(
 
     Parameters
     ----------
-    scenario : Scenario
-        The scene.
+    scenario : Scenario, str or path
+        The scene, a built-in scenario's name or a TOML file.
     fields : mapping of str to DirectionField, optional
         Your own direction fields by robot name, as for
         :func:`~tsm_analysis.engines.interconnect.closed_loop`.
@@ -82,6 +85,7 @@ def simulate(
     A scene in ``ideal`` mode, which python-control cannot integrate (it has
     no events), runs on :func:`tsm_analysis.engines.ideal.simulate_ideal`.
     """
+    scenario = as_scenario(scenario)
     if scenario.simulation.mode == "ideal":
         from tsm_analysis.engines.ideal import simulate_ideal
 

@@ -411,6 +411,28 @@ def _row(example, claim, paper, measured, holds, assumptions, signal, potential,
     return ClaimRow(example, claim, paper, measured, holds, assumptions, signal, potential, value)
 
 
+#: What section 7 states, per example: claim -> the paper's value (the ``paper`` column).
+PAPER_VALUES: dict[str, dict[str, str]] = {
+    "7.1": {
+        "peak control": "< 6",
+        "tracking mode reached": "within 2 s",
+        "convergence": "about 5 s",
+        "controls drop sharply at the switch to tracking mode": "sharp drop",
+    },
+    "7.2": {
+        "peak control": "< 4",
+        "convergence": "within 4 s",
+        "both robots divert round the origin disc": "both",
+        "controls drop sharply at the switch to tracking mode": "sharp drop",
+    },
+    "7.3": {
+        "robot2's angular-acceleration spike": "about 17",
+        "convergence": "under 4 s",
+        "controls drop sharply at the switch to tracking mode": "sharp drop",
+    },
+}
+
+
 def example_claims(example: str, result: SimulationResult, potential: str, assumptions: str) -> list[ClaimRow]:
     """Every claim of one example measured in one run.
 
@@ -434,29 +456,30 @@ def example_claims(example: str, result: SimulationResult, potential: str, assum
         raise ValueError(f"example: expected one of {EXAMPLES}, got {example!r}")
     rows: list[ClaimRow] = []
 
-    def add(claim: str, paper: str, signal: str, out: tuple) -> None:
+    def add(claim: str, signal: str, out: tuple) -> None:
+        paper = PAPER_VALUES[example][claim]
         rows.append(_row(example, claim, paper, out[0], out[1], assumptions, signal, potential, out[2]))
 
     if example in ("7.1", "7.2"):
         bound = 6.0 if example == "7.1" else 4.0
         for sig in SIGNALS:
-            add("peak control", f"< {bound:g}", sig, peak_claim(result, sig, bound))
+            add("peak control", sig, peak_claim(result, sig, bound))
     if example == "7.1":
-        add("tracking mode reached", "within 2 s", "S1, S2", time_claim(result, "reaching_time", bound=2.0))
-        add("convergence", "about 5 s", "r", time_claim(result, "convergence_time", about=5.0))
+        add("tracking mode reached", "S1, S2", time_claim(result, "reaching_time", bound=2.0))
+        add("convergence", "r", time_claim(result, "convergence_time", about=5.0))
     if example == "7.2":
-        add("convergence", "within 4 s", "r", time_claim(result, "convergence_time", bound=4.0))
-        add("both robots divert round the origin disc", "both", "path", diversion_claim(result))
+        add("convergence", "r", time_claim(result, "convergence_time", bound=4.0))
+        add("both robots divert round the origin disc", "path", diversion_claim(result))
     if example == "7.3":
         name = result.scenario.robot_names[1]
         for sig in SIGNALS:
             peak = result.metrics[name][_PEAK_KEY[sig]]
             measured = f"R2 {peak:.3g}" + (f" ({_collision_note(result)})" if _collided(result) else "")
             holds = "no" if _collided(result) else about_verdict(peak, 17.0)
-            add("robot2's angular-acceleration spike", "about 17", sig, (measured, holds, float(peak)))
-        add("convergence", "under 4 s", "r", time_claim(result, "convergence_time", bound=4.0))
+            add("robot2's angular-acceleration spike", sig, (measured, holds, float(peak)))
+        add("convergence", "r", time_claim(result, "convergence_time", bound=4.0))
     for sig in SIGNALS:
-        add("controls drop sharply at the switch to tracking mode", "sharp drop", sig, drop_claim(result, sig))
+        add("controls drop sharply at the switch to tracking mode", sig, drop_claim(result, sig))
     return rows
 
 

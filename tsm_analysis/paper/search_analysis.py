@@ -238,8 +238,51 @@ def summary_frame(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def evidence_table(table: pd.DataFrame) -> pd.DataFrame:
+    """Per claim, what the whole search saw: how often it held and the best value found.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        Search rows; A, the design and the refinement count (not the maps).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``example, potential, claim, paper, tried, yes, partly, best_value,
+        best_margin, best_stage, best_index``: the settings tried, those where
+        the claim held or partly held, and the value at the largest margin
+        (how near the space came to the claim's bound).
+    """
+    from tsm_analysis.paper.claims import PAPER_VALUES
+
+    rows = []
+    searched = table[(table["stage"] != "map") & table["feasible"]]
+    for (ex, pot), part in searched.groupby(["example", "potential"], sort=True):
+        for key in claim_keys(table, str(ex)):
+            margin = part[f"{key}: margin"].to_numpy(dtype=float)
+            k = int(np.nanargmax(margin))
+            at = part.iloc[k]
+            rows.append(
+                {
+                    "example": ex,
+                    "potential": pot,
+                    "claim": key,
+                    "paper": PAPER_VALUES[str(ex)][key.rsplit(" [", 1)[0]],
+                    "tried": len(part),
+                    "yes": int((part[f"{key}: holds"] == "yes").sum()),
+                    "partly": int((part[f"{key}: holds"] == "partly").sum()),
+                    "best_value": float(at[f"{key}: value"]),
+                    "best_margin": float(margin[k]),
+                    "best_stage": at["stage"],
+                    "best_index": int(at["index"]),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
 #: The committed outcome of the full search (``tsm-analysis sweep paper-search``), package data.
-COMMITTED = ("best", "shares", "sobol", "maps")
+COMMITTED = ("best", "shares", "sobol", "maps", "evidence")
 
 
 def committed_table(name: str) -> pd.DataFrame:
@@ -247,7 +290,7 @@ def committed_table(name: str) -> pd.DataFrame:
 
     Parameters
     ----------
-    name : {'best', 'shares', 'sobol', 'maps'}
+    name : {'best', 'shares', 'sobol', 'maps', 'evidence'}
         Which table (``tsm_analysis/paper/searched/paper-search-NAME.csv``).
 
     Returns
@@ -296,6 +339,7 @@ def share_text(shares: pd.DataFrame | None, row) -> str:
 
 __all__ = [
     "COMMITTED",
+    "evidence_table",
     "committed_table",
     "share_text",
     "SEARCH_SEED",

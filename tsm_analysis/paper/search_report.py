@@ -9,12 +9,13 @@ scenes with a header saying how they were found.
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from tsm_analysis.paper.search_analysis import claim_keys
+from tsm_analysis.paper.search_analysis import claim_keys, evidence_table
 from tsm_analysis.paper.search_maps import map_axes
 from tsm_analysis.paper.space import load_space, setting_scenario
 from tsm_analysis.scenario import Scenario, write_scenario
@@ -83,6 +84,78 @@ def best_header(row: pd.Series, outcome: Any) -> str:
     )
 
 
+def _fmt(v: Any) -> str:
+    if isinstance(v, bool | str):
+        return str(v)
+    if isinstance(v, float) and math.isnan(v):
+        return "-"
+    return f"{v:.4g}"
+
+
+def _cell(text: str) -> str:
+    return str(text).replace("|", "\\|")
+
+
+def search_markdown(best: pd.DataFrame, evidence: pd.DataFrame, sobol: pd.DataFrame, top: int = 3) -> str:
+    """The report's summary of a search: B against A, the evidence per claim, what drives each claim, B's values.
+
+    Parameters
+    ----------
+    best : pandas.DataFrame
+        The ``best`` table.
+    evidence : pandas.DataFrame
+        The ``evidence`` table.
+    sobol : pandas.DataFrame
+        The ``sobol`` table.
+    top : int
+        Parameters listed per claim, by total index.
+
+    Returns
+    -------
+    str
+        Markdown: four tables, ending in a newline.
+    """
+    out = [
+        "| example | potential | claims held under A | under B | settings evaluated | infeasible | B is |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for _, r in best.iterrows():
+        out.append(
+            f"| {r['example']} | {r['potential']} | {r['A_held']:g} | {r['B_held']:g} | {int(r['evaluated']):,} "
+            f"| {int(r['infeasible'])} | {r['B_stage']} setting {int(r['B_index'])} |"
+        )
+    out += [
+        "",
+        "| example | claim | paper | potential | settings tried | holds | partly | closest value found |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for _, r in evidence.iterrows():
+        out.append(
+            f"| {r['example']} | {_cell(r['claim'])} | {r['paper']} | {r['potential']} | {int(r['tried']):,} "
+            f"| {int(r['yes']):,} | {int(r['partly']):,} | {_fmt(float(r['best_value']))} |"
+        )
+    out += ["", "| example | claim | potential | largest total Sobol' indices (95 % interval) |", "|---|---|---|---|"]
+    for (ex, claim, pot), part in sobol.groupby(["example", "claim", "potential"], sort=False):
+        ranked = part.sort_values("ST", ascending=False, kind="stable").head(top)
+        cells = ", ".join(
+            f"{r['parameter']} {r['ST']:.2f} ({r['ST_low']:.2f}-{r['ST_high']:.2f})" for _, r in ranked.iterrows()
+        )
+        out.append(f"| {ex} | {_cell(claim)} | {pot} | {cells if ranked['ST'].notna().any() else 'no variance'} |")
+    space = load_space()
+    for ex in sorted(set(best["example"].astype(str))):
+        part = best[best["example"].astype(str) == ex]
+        pots = list(part["potential"])
+        out += [
+            "",
+            f"| {ex}: parameter | A | " + " | ".join(f"B ({p})" for p in pots) + " |",
+            "|---|---|" + "---|" * len(pots),
+        ]
+        for p in space.of(ex):
+            cells = " | ".join(_fmt(v) for v in part[f"p:{p.name}"])
+            out.append(f"| {p.name} | {_fmt(p.A)} | {cells} |")
+    return "\n".join(out) + "\n"
+
+
 def write_outcome(outcome: Any, out: Path) -> list[Path]:
     """Write a search's tables, B's scenario files and figures.
 
@@ -113,6 +186,7 @@ def write_outcome(outcome: Any, out: Path) -> list[Path]:
         "paper-search-best.csv": outcome.best,
         "paper-search-shares.csv": outcome.shares,
         "paper-search-sobol.csv": outcome.sobol,
+        "paper-search-evidence.csv": evidence_table(outcome.table),
         "paper-search-maps.csv": outcome.table[outcome.table["stage"] == "map"][
             [*MAP_COLUMNS, *[c for c in outcome.table.columns if c.endswith(": x")]]
         ],
@@ -128,6 +202,10 @@ def write_outcome(outcome: Any, out: Path) -> list[Path]:
     }
     (out / "paper-search.json").write_text(json.dumps(info, indent=2) + "\n")
     paths.append(out / "paper-search.json")
+    (out / "paper-search.md").write_text(
+        search_markdown(outcome.best, tables["paper-search-evidence.csv"], outcome.sobol)
+    )
+    paths.append(out / "paper-search.md")
     for _, row in outcome.best.iterrows():
         sc = best_scenario(row)
         paths.append(write_scenario(sc, out / "scenarios" / f"{sc.name}.toml", best_header(row, outcome)))
@@ -161,4 +239,4 @@ def write_outcome(outcome: Any, out: Path) -> list[Path]:
     return paths
 
 
-__all__ = ["MAP_COLUMNS", "best_header", "best_scenario", "write_outcome"]
+__all__ = ["MAP_COLUMNS", "best_header", "best_scenario", "search_markdown", "write_outcome"]

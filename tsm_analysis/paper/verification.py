@@ -291,8 +291,10 @@ def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Columns ``case, theory, measured, relative_error, tolerance, passed``
-        (``relative_error`` is the absolute error for an ``absolute`` check).
+        Columns ``case, rule, theory, measured, relative_error, tolerance,
+        passed, result``: ``rule`` says what is compared, in words;
+        ``relative_error`` is the absolute error for an ``absolute`` check;
+        ``result`` is ``PASS`` or ``FAIL``.
     """
     rows = []
     default = theory_checks() + theory_checks(mode="ideal") + study_checks()
@@ -304,11 +306,22 @@ def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
         rows.append(
             {
                 "case": chk.case,
+                "rule": _rule(chk),
                 "theory": chk.theory,
                 "measured": measured,
                 "relative_error": rel,
                 "tolerance": chk.tolerance,
                 "passed": bool(passed),
+                "result": "PASS" if passed else "FAIL",
             }
         )
     return pd.DataFrame(rows)
+
+
+def _rule(chk: Check) -> str:
+    # What "passed" compares, in words a reader of the table can check.
+    if chk.bound:
+        return "measured <= theory" if chk.tolerance == 0 else f"measured <= theory (1 + {chk.tolerance:g})"
+    if chk.absolute:
+        return f"|measured - theory| <= {chk.tolerance:g}"
+    return f"|measured - theory| / theory <= {chk.tolerance:g}"

@@ -39,6 +39,8 @@ sliding band: ``2 K h`` for ``sign`` (a sampled ``sgn`` law holds S only to
 ``O(K h)``), ``max(2 K h, phi)`` for the boundary-layer laws.
 ``tracking_error`` is the largest range after the robot first entered the
 capture disc (at most ``capture_radius`` for a robot that never left it).
+``min_clearance`` is the smallest clearance to any obstacle up to the halt,
+None in a scene without obstacles (walls, discs or other robots).
 """
 
 from __future__ import annotations
@@ -47,6 +49,7 @@ from typing import Any
 
 import numpy as np
 
+from tsm_analysis.core.obstacles import CLEARANCE_FAR
 from tsm_analysis.core.polar import R_FLOOR
 from tsm_analysis.core.tsm import CAPTURED
 
@@ -102,6 +105,12 @@ def _entry_time(t: np.ndarray, r: np.ndarray, k: int, radius: float) -> float:
     r0, r1 = r[k - 1], r[k]
     frac = (r0 - radius) / (r0 - r1) if r0 != r1 else 1.0
     return float(t[k - 1] + frac * (t[k] - t[k - 1]))
+
+
+def _min_clearance(clearance: np.ndarray) -> float | None:
+    # Without obstacles the clearance is CLEARANCE_FAR throughout: no figure to report.
+    low = float(np.min(np.where(np.isfinite(clearance), clearance, np.inf), initial=np.inf))
+    return None if low >= CLEARANCE_FAR else low
 
 
 def robot_metrics(
@@ -211,7 +220,7 @@ def robot_metrics(
         "peak_u_r": peak(u_r),
         "peak_u_theta": peak(u_theta),
         "peak_accel": float(np.max(np.sqrt(acc2))),
-        "min_clearance": float(np.min(np.where(np.isfinite(clearance[:end]), clearance[:end], np.inf))),
+        "min_clearance": _min_clearance(clearance[:end]),
         "control_effort": effort,
         "collision_time": collision_time,
         "diverged_time": diverged_time,

@@ -10,7 +10,7 @@
 """
 
 from tsm_analysis.scenario import validate as _validate  # noqa: F401  (registers the rules)
-from tsm_analysis.scenario.loading import builtin_scenarios, load_scenario, scenario_from_dict
+from tsm_analysis.scenario.loading import as_scenario, builtin_scenarios, load_scenario, scenario_from_dict
 from tsm_analysis.scenario.spec import (
     AFTER_CAPTURE,
     ESTIMATOR_KINDS,
@@ -46,6 +46,7 @@ __all__ = [
     "SimulationSpec",
     "SingularExponentWarning",
     "WallSpec",
+    "as_scenario",
     "builtin_scenarios",
     "load_scenario",
     "scenario_from_dict",

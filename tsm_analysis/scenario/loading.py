@@ -172,6 +172,8 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
 
     Raises
     ------
+    FileNotFoundError
+        If a ``.toml`` path names no file (``IsADirectoryError`` for a folder).
     ValueError
         If the name is unknown, the file is not valid TOML, or a field is invalid.
     """
@@ -180,7 +182,9 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     path = Path(name_or_path)
     if path.suffix == ".toml" or path.exists():
         if not path.is_file():
-            raise ValueError(f"name_or_path: no scenario file at {str(path)!r}")
+            if path.is_dir():
+                raise IsADirectoryError(f"name_or_path: {str(path)!r} is a folder, not a scenario file")
+            raise FileNotFoundError(f"name_or_path: no scenario file at {str(path)!r}")
         source: Any = path
         default_name = path.stem
     else:
@@ -203,4 +207,31 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     return scenario_from_dict(data, default_name)
 
 
-__all__ = ["builtin_scenarios", "load_scenario", "scenario_from_dict"]
+def as_scenario(scenario: Scenario | str | os.PathLike, where: str = "scenario") -> Scenario:
+    """A scenario, or the one a built-in name or a TOML path names.
+
+    Parameters
+    ----------
+    scenario : Scenario, str or path
+        The scene, a built-in name or a ``.toml`` path.
+    where : str
+        The argument's name, for messages.
+
+    Returns
+    -------
+    Scenario
+        The validated scenario.
+
+    Raises
+    ------
+    ValueError
+        If `scenario` is none of these (or as :func:`load_scenario`).
+    """
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, str | os.PathLike):
+        return load_scenario(scenario)
+    raise ValueError(f"{where}: expected a Scenario, a built-in name or a path, got {describe(scenario)}")
+
+
+__all__ = ["as_scenario", "builtin_scenarios", "load_scenario", "scenario_from_dict"]
