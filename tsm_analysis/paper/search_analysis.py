@@ -214,7 +214,8 @@ def summary_frame(table: pd.DataFrame) -> pd.DataFrame:
     -------
     pandas.DataFrame
         ``example, potential, evaluated, infeasible, A_held, B_held, B_score,
-        B_stage, B_index`` and B's parameters (``p:NAME``) and ``unit``.
+        B_stage, B_index``, B's parameters (``p:NAME``), ``unit``, and B's
+        measured value and verdict of every claim (``KEY: value``, ``KEY: holds``).
     """
     best = best_rows(table)
     rows = []
@@ -234,6 +235,7 @@ def summary_frame(table: pd.DataFrame) -> pd.DataFrame:
         }
         row.update({c: b[c] for c in b.index if c.startswith("p:")})
         row["unit"] = b["unit"]
+        row.update({c: b[c] for c in b.index if c.endswith((": value", ": holds")) and pd.notna(b[c])})
         rows.append(row)
     return pd.DataFrame(rows)
 
