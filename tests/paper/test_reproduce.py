@@ -59,6 +59,9 @@ def test_gain_and_flaw_scenarios():
     assert flaws["h-0.008"].simulation.h == 8e-3
 
 
+GAIN_CLAIM = "raising K widens the range of safe initial velocities"
+
+
 @pytest.mark.slow
 def test_reproduce_writes_every_output(tmp_path):
     out = tmp_path / "out"
@@ -87,7 +90,9 @@ def test_reproduce_writes_every_output(tmp_path):
     lines = summary(out).splitlines()
     assert [ln.split(":")[0] for ln in lines] == [
         f"{pot} ({mode})" for mode in ("sampled", "ideal") for pot in ("paper", "corrected", "both")
-    ]
+    ] + ["paper (B, sampled)", "corrected (B, sampled)"]
+    assert all(r["best_holds"] for r in doc["rows"] if r["potential"] != "both" and r["claim"] != GAIN_CLAIM)
+    assert (out / "figure2-best-7.1-paper.png").exists() and (out / "runs" / "7.2-corrected-best-metrics.csv").exists()
 
 
 def test_cli_has_reproduce_with_an_example():

@@ -79,3 +79,12 @@ def test_best_71_through_python_control_gives_what_the_search_recorded():
             assert np.isnan(recorded), key
         else:
             assert claim.value == pytest.approx(recorded, rel=1e-9, abs=1e-12), key
+
+
+def test_readme_search_cost_is_the_recorded_run():
+    from tsm_analysis.paper.search_report import cost_text
+
+    info = json.loads((resources.files("tsm_analysis.paper") / "searched" / "paper-search.json").read_text())
+    readme = (ROOT / "README.md").read_text()
+    block = readme.split("<!-- search-cost -->\n")[1].split("<!-- /search-cost -->")[0]
+    assert block == cost_text(info)

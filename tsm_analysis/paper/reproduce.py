@@ -442,11 +442,12 @@ def summary(out: Path) -> str:
     Returns
     -------
     str
-        Counts of verdicts by potential, sampled and (when run) ideal.
+        Counts of verdicts by potential: sampled and (when run) ideal under
+        assumption set A, then sampled under B.
     """
     doc = json.loads((Path(out) / "claims.json").read_text())
     lines = []
-    for key, label in (("holds", "sampled"), ("ideal_holds", "ideal")):
+    for key, label in (("holds", "sampled"), ("ideal_holds", "ideal"), ("best_holds", "B, sampled")):
         for pot in (*POTENTIAL_KINDS, "both"):
             verdicts = [r.get(key, "") for r in doc["rows"] if r["potential"] == pot]
             counts = {v: verdicts.count(v) for v in ("yes", "partly", "no", "n/a") if v in verdicts}

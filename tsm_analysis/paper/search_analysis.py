@@ -125,12 +125,39 @@ def share_table(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
+#: Claims whose values are peaks of a control: heavy-tailed (a near-contact
+#: spike dominates the variance), so their indices are of the logarithm.
+LOG_CLAIMS = ("peak control", "robot2's angular-acceleration spike")
+
+
+def sensitivity_output(key: str, x: np.ndarray) -> np.ndarray:
+    """The output whose variance the Sobol' indices split, for one claim.
+
+    Parameters
+    ----------
+    key : str
+        The claim key (``claim [signal]``).
+    x : ndarray
+        Its sensitivity values (:func:`~tsm_analysis.paper.scoring.sensitivity_value`).
+
+    Returns
+    -------
+    ndarray
+        ``log10(x)`` for a peak (:data:`LOG_CLAIMS`), `x` otherwise (times,
+        censored at the horizon; ratios; deviations).
+    """
+    if key.rsplit(" [", 1)[0] in LOG_CLAIMS:
+        return np.log10(np.maximum(x, 1e-12))
+    return x
+
+
 def sobol_table(table: pd.DataFrame, bootstrap: int = 999, seed: int = SEARCH_SEED) -> pd.DataFrame:
     """First-order and total Sobol' indices of every claim's value to every parameter.
 
     SALib's estimators (:func:`SALib.analyze.sobol.analyze`: Saltelli 2010
-    for first order, Jansen for total) on the design's evaluations, with
-    bootstrap 95 % intervals.
+    for first order, Jansen for total) on the design's evaluations
+    (:func:`sensitivity_output`: the logarithm of a peak), with bootstrap
+    95 % intervals.
 
     Parameters
     ----------
@@ -171,7 +198,7 @@ def sobol_table(table: pd.DataFrame, bootstrap: int = 999, seed: int = SEARCH_SE
         problem = {"num_vars": d, "names": names, "bounds": [[0.0, 1.0]] * d}
         for key in keys:
             # Our stacking is A; B; AB_1..AB_d; SALib's is, per base row, A, AB_1..AB_d, B.
-            v = part[f"{key}: x"].to_numpy(dtype=float).reshape(d + 2, n)[:, keep]
+            v = sensitivity_output(key, part[f"{key}: x"].to_numpy(dtype=float)).reshape(d + 2, n)[:, keep]
             y = np.concatenate([v[:1], v[2:], v[1:2]]).T.ravel()
             if np.nanstd(y) == 0:
                 res = {k: np.full(d, np.nan) for k in ("S1", "S1_conf", "ST", "ST_conf")}
@@ -341,6 +368,8 @@ def share_text(shares: pd.DataFrame | None, row) -> str:
 
 __all__ = [
     "COMMITTED",
+    "LOG_CLAIMS",
+    "sensitivity_output",
     "evidence_table",
     "committed_table",
     "share_text",

@@ -156,6 +156,28 @@ def search_markdown(best: pd.DataFrame, evidence: pd.DataFrame, sobol: pd.DataFr
     return "\n".join(out) + "\n"
 
 
+def cost_text(info: dict) -> str:
+    """The README's sentence on what the search costs, from its committed JSON.
+
+    Parameters
+    ----------
+    info : dict
+        ``paper-search.json`` with its ``full_run`` and ``quick_run`` records.
+
+    Returns
+    -------
+    str
+        One paragraph, ending in a newline.
+    """
+    full, quick = info["full_run"], info["quick_run"]
+    return (
+        f"The full search (`{full['command']}`: {info['evaluated']:,} settings, 3 examples x 2 potentials) "
+        f"took {full['wall_s'] / 60:.1f} min of wall time and {full['cpu_user_s'] / 60:.1f} CPU min on this "
+        f"2-core machine, shared with other jobs ({full['stages_wall_s']['design'] / 60:.0f} min the design, "
+        f"{full['stages_wall_s']['refine'] / 60:.1f} min the refinement); `--quick` took {quick['wall_s']:.0f} s.\n"
+    )
+
+
 def write_outcome(outcome: Any, out: Path) -> list[Path]:
     """Write a search's tables, B's scenario files and figures.
 
@@ -188,7 +210,7 @@ def write_outcome(outcome: Any, out: Path) -> list[Path]:
         "paper-search-sobol.csv": outcome.sobol,
         "paper-search-evidence.csv": evidence_table(outcome.table),
         "paper-search-maps.csv": outcome.table[outcome.table["stage"] == "map"][
-            [*MAP_COLUMNS, *[c for c in outcome.table.columns if c.endswith(": x")]]
+            [*MAP_COLUMNS, *[c for c in outcome.table.columns if c.endswith((": x", ": holds"))]]
         ],
     }
     for name, frame in tables.items():
@@ -219,14 +241,16 @@ def write_outcome(outcome: Any, out: Path) -> list[Path]:
             star = (0.0, float(b[f"p:{ay.names[0]}"].iloc[0])) if ax.shift else None
             if star is None:
                 star = (float(b[f"p:{ax.names[0]}"].iloc[0]), float(b[f"p:{ay.names[0]}"].iloc[0]))
+            keys = claim_keys(outcome.table, ex)
             fig = map_figure(
                 outcome.table,
                 ex,
                 ax.label,
                 ay.label,
-                len(claim_keys(outcome.table, ex)),
+                len(keys),
                 star,
                 log_y=ay.names == ("target_speed",),
+                together=tuple(k for k in keys if not k.startswith("controls drop")),
             )
             paths.append(out / f"search-map-{ex}.png")
             fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
@@ -239,4 +263,4 @@ def write_outcome(outcome: Any, out: Path) -> list[Path]:
     return paths
 
 
-__all__ = ["MAP_COLUMNS", "best_header", "best_scenario", "search_markdown", "write_outcome"]
+__all__ = ["MAP_COLUMNS", "best_header", "best_scenario", "cost_text", "search_markdown", "write_outcome"]

@@ -38,6 +38,7 @@ def map_figure(
     claims: int,
     b: tuple[float, float] | None = None,
     log_y: bool = False,
+    together: tuple[str, ...] = (),
 ) -> Figure:
     """Claims held over a map's grid, with 7.1's time contours.
 
@@ -56,13 +57,16 @@ def map_figure(
         Where assumption set B lies on the map (a star).
     log_y : bool
         Logarithmic y axis.
+    together : tuple of str
+        Claim keys whose joint region is hatched (where each holds,
+        ``KEY: holds == 'yes'``); empty: every claim.
 
     Returns
     -------
     Figure
-        Colour: claims held (``partly`` counts half); hatched: where all
-        hold; for 7.1 the reaching-time contour at 2 s and the convergence
-        band 4-6 s.
+        Colour: claims held (``partly`` counts half); hatched: where the
+        claims of `together` all hold; for 7.1 the reaching-time contour at
+        2 s and the convergence band 4-6 s.
     """
     part = table[(table["stage"] == "map") & (table["map"] == example) & table["feasible"]]
     if part.empty:
@@ -72,8 +76,14 @@ def map_figure(
         fig, ax = plt.subplots(figsize=(6.4, 4.6))
         mesh = ax.pcolormesh(xs, ys, held, shading="nearest", cmap="viridis", vmin=0, vmax=claims)
         fig.colorbar(mesh, ax=ax, label=f"claims held (of {claims})")
-        if np.nanmax(held) >= claims:
-            ax.contourf(xs, ys, (held >= claims).astype(float), levels=[0.5, 1.5], colors="none", hatches=["//"])
+        if together:
+            part = part.assign(_joint=np.all([part[f"{k}: holds"] == "yes" for k in together], axis=0).astype(float))
+            _, _, joint = _grid(part, "_joint")
+        else:
+            joint = (held >= claims).astype(float)
+        if np.nanmax(joint) > 0:
+            ax.contourf(xs, ys, joint, levels=[0.5, 1.5], colors="none", hatches=["//"])
+            ax.fill([], [], color="none", hatch="//", edgecolor="white", label="the claims but the drops all hold")
         if example == "7.1":
             for (key, level, half, label), colour in zip(TIME_LINES_71, ("white", "tab:red"), strict=True):
                 column = f"{key}: x"
@@ -84,7 +94,7 @@ def map_figure(
                 if np.nanmin(z) < max(levels) and np.nanmax(z) > min(levels):
                     ax.contour(xs, ys, z, levels=levels, colors=colour, linewidths=1.0)
                 ax.plot([], [], color=colour, label=label)
-            ax.legend(loc="upper right", fontsize=7)
+        ax.legend(loc="upper right", fontsize=7)
         if b is not None:
             ax.plot([b[0]], [b[1]], marker="*", color="white", mec="black", ms=12, ls="none")
         if log_y:
