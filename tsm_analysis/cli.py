@@ -118,8 +118,10 @@ def check_arguments(args: argparse.Namespace) -> None:
 
 
 def _print_frame(frame: pd.DataFrame) -> None:
+    # A value that does not exist (no collision, no obstacle to clear) reads "-", not None or NaN.
+    shown = frame.astype(object).where(frame.notna(), "-")
     with pd.option_context("display.width", 200, "display.max_columns", 50, "display.float_format", "{:.6g}".format):
-        print(frame.to_string())
+        print(shown.to_string())
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:

@@ -47,8 +47,10 @@ def test_reproduce_example_counts_the_committed_claims():
     from tsm_analysis.paper.reproduce import summary
 
     (block,) = [b for b in blocks("console") if b.startswith("$ tsm-analysis reproduce")]
-    quoted = block.rstrip("\n").split("\n")[-6:]
-    assert quoted == summary(README.parent / "paper" / "figures").split("\n")
+    lines = block.rstrip("\n").split("\n")
+    assert lines[-1].startswith("claims table: paper/figures/claims.md; took ")
+    counted = summary(README.parent / "paper" / "figures").split("\n")
+    assert lines[-1 - len(counted) : -1] == counted
 
 
 def test_toml_example_is_a_valid_scenario():

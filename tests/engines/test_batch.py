@@ -155,8 +155,9 @@ def test_record_layout_and_validation():
     assert shape_key(other) != shape_key(sc)
     with pytest.raises(ValueError, match=r"scenarios\[1\]"):
         prepare([sc, other])
-    with pytest.raises(ValueError, match=r"scenarios\[0\]"):
-        simulate_batch(["disc"])
+    with pytest.raises(ValueError, match=r"scenarios\[0\]: expected a Scenario, a built-in name or a path"):
+        simulate_batch([3.0])
+    assert simulate_batch(["disc"])[0].scenario == load_scenario("disc")
     assert simulate_batch([]) == []
 
 

@@ -94,7 +94,8 @@ def map_figure(
                 if np.nanmin(z) < max(levels) and np.nanmax(z) > min(levels):
                     ax.contour(xs, ys, z, levels=levels, colors=colour, linewidths=1.0)
                 ax.plot([], [], color=colour, label=label)
-        ax.legend(loc="upper right", fontsize=7)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="upper right", fontsize=7)
         if b is not None:
             ax.plot([b[0]], [b[1]], marker="*", color="white", mec="black", ms=12, ls="none")
         if log_y:
