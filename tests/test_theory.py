@@ -62,3 +62,37 @@ def test_singularity():
 def test_bad_arguments_name_the_argument(call, arg):
     with pytest.raises(ValueError, match=rf"^{arg}:"):
         call()
+
+
+@pytest.mark.parametrize(("r0", "beta_r", "m", "n"), [(5.0, 1.0, 3, 5), (2.0, 0.7, 2, 3), (0.5, 2.0, 5, 7)])
+def test_ideal_sliding_range_at_interior_times_against_an_integrated_ode(r0, beta_r, m, n):
+    # Independent of the closed form: integrate r' = -beta_r r^(m/n) numerically.
+    from scipy.integrate import solve_ivp
+
+    tf = theory.convergence_time(r0, beta_r, m, n)
+    times = np.array([0.1, 0.3, 0.5, 0.7, 0.9]) * tf
+    sol = solve_ivp(
+        lambda t, r: -beta_r * np.maximum(r, 0.0) ** (m / n), (0, times[-1]), [r0], t_eval=times, rtol=1e-11, atol=1e-13
+    )
+    assert np.allclose(theory.ideal_sliding_range(times, r0, beta_r, m, n), sol.y[0], rtol=1e-8, atol=1e-10)
+
+
+def test_wilson_interval_against_published_values():
+    from tsm_analysis.studies.stats import wilson_interval
+
+    # 95 % Wilson score intervals (Newcombe 1998, Table I, and the standard textbook cases).
+    lo, hi = wilson_interval([0, 5, 81, 10], [10, 10, 263, 10])
+    assert np.allclose(lo, [0.0, 0.2366, 0.2553, 0.7225], atol=1e-4)
+    assert np.allclose(hi, [0.2775, 0.7634, 0.3662, 1.0], atol=1e-4)
+
+
+def test_smoothstep_scaling_at_known_values():
+    from tsm_analysis.core.scaling import scaling_factor
+
+    c = np.array([-0.1, 0.0, 0.25, 0.5, 0.75, 1.0, 2.0])
+    sigma, dsigma = scaling_factor(c, 1.0)
+    # x^2 (3 - 2x) and 6 x (1 - x) / D by hand at x = 0.25, 0.5, 0.75.
+    assert np.allclose(sigma, [0, 0, 0.15625, 0.5, 0.84375, 1, 1])
+    assert np.allclose(dsigma, [0, 0, 1.125, 1.5, 1.125, 0, 0])
+    sigma2, dsigma2 = scaling_factor(np.array([1.0]), 2.0)
+    assert np.allclose([sigma2[0], dsigma2[0]], [0.5, 0.75])

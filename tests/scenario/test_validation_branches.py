@@ -1,0 +1,56 @@
+"""Every validation branch of the scenario rules gives a ValueError naming the field and what was expected."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+
+from tsm_analysis.scenario import load_scenario, scenario_from_dict, scenario_to_dict
+
+BASE = scenario_to_dict(load_scenario("disc"))
+
+CASES = {
+    "no robots": (lambda d: d.update(robots=[]), r"^robots: expected at least one robot"),
+    "phi <= 0": (lambda d: d["controller"].update(phi=0.0), r"^controller\.phi: expected a number > 0"),
+    "beta_r <= 0": (lambda d: d["field"].update(beta_r=0.0), r"^field\.beta_r: expected a number > 0"),
+    "negative grad tolerance": (
+        lambda d: d["field"].update(grad_tolerance=-1.0),
+        r"^field\.grad_tolerance: expected a number >= 0",
+    ),
+    "negative rtol": (lambda d: d["simulation"].update(rtol=-1.0), r"^simulation\.rtol: expected a number > 0"),
+    "horizon below h": (
+        lambda d: d["simulation"].update(horizon=1e-4),
+        r"^simulation\.horizon: expected at least one step",
+    ),
+    "one waypoint": (
+        lambda d: d["robots"][0].update(target={"kind": "waypoints", "points": [[0, 0]], "times": [0]}),
+        r"^robots\[0\]\.target\.points: expected at least two waypoints",
+    ),
+    "lam <= 0": (lambda d: d["field"].update(lam=0.0), r"^field\.lam: expected a number > 0"),
+    "disc lam <= 0": (lambda d: d["discs"][0].update(lam=-1.0), r"^discs\[0\]\.lam: expected a number > 0"),
+    "robot without a target": (lambda d: d["robots"][0].pop("target"), r"^robots\[0\]\.target: every robot needs"),
+    "duplicate robot names": (
+        lambda d: d["robots"].append(copy.deepcopy(d["robots"][0])),
+        r"^robots\[0\]\.name: duplicate robot name 'robot1'",
+    ),
+    "capture radius <= 0": (
+        lambda d: d["simulation"].update(capture_radius=0.0),
+        r"^simulation\.capture_radius: expected a number > 0",
+    ),
+    "K <= 0": (lambda d: d["controller"].update(K=0.0), r"^controller\.K: expected a number > 0"),
+    "m >= n": (lambda d: d["controller"].update(m=5, n=5), r"^controller\.n: expected an integer greater than m=5"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_each_rule_names_its_field(case):
+    change, message = CASES[case]
+    doc = copy.deepcopy(BASE)
+    change(doc)
+    with pytest.raises(ValueError, match=message):
+        scenario_from_dict(doc)
+
+
+def test_the_base_document_is_valid():
+    assert scenario_from_dict(copy.deepcopy(BASE)) == load_scenario("disc")
