@@ -21,6 +21,12 @@ def test_outputs_are_finite_and_the_result_converts_to_pandas(disc_runs):
     result = disc_runs["paper"]
     assert np.all(np.isfinite(result.outputs))
     frame = result.to_pandas()
-    assert frame.index.name == "time" and "robot1_S1" in frame.columns and len(frame) == len(result.time)
+    # As python-control's TimeResponseData.to_pandas(): time first, as a column.
+    assert list(frame.columns[:2]) == ["time", result.output_labels[0]] and len(frame) == len(result.time)
+    assert np.array_equal(frame["time"], result.time) and np.array_equal(frame["robot1_S1"], result.signal("robot1_S1"))
+    by_time = result.to_pandas(index="time")
+    assert by_time.index.name == "time" and "time" not in by_time.columns
+    with pytest.raises(ValueError, match="index"):
+        result.to_pandas(index="rows")
     metrics = result.metrics_frame()
     assert list(metrics.index) == ["robot1"] and metrics.loc["robot1", "status"] == "trapped"

@@ -208,7 +208,7 @@ def write_run_data(result: SimulationResult, stem: Path) -> list[Path]:
     metrics = stem.with_name(f"{stem.name}-metrics.csv")
     series = stem.with_name(f"{stem.name}-timeseries.csv.gz")
     result.metrics_frame().to_csv(metrics)
-    result.to_pandas().to_csv(series, float_format="%.9g")
+    result.to_pandas(index="time").to_csv(series, float_format="%.9g")
     return [metrics, series]
 
 

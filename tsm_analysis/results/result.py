@@ -221,18 +221,29 @@ class SimulationResult:
                 metrics["status"] = "converged"
         return metrics
 
-    def to_pandas(self) -> pd.DataFrame:
-        """All signals as a DataFrame indexed by time.
+    def to_pandas(self, index: str = "column") -> pd.DataFrame:
+        """All signals as a DataFrame, shaped like python-control's ``TimeResponseData.to_pandas()``.
+
+        Parameters
+        ----------
+        index : {'column', 'time'}
+            ``'column'`` (default, as python-control): a ``time`` column
+            first and a range index; ``'time'``: indexed by time.
 
         Returns
         -------
         pandas.DataFrame
-            One column per output label, index ``time``.
+            One column per output label, with the time as a column or the index.
         """
         import pandas as pd
 
+        if index not in ("column", "time"):
+            raise ValueError(f"index: expected 'column' or 'time', got {index!r}")
         frame = pd.DataFrame(self.outputs.T, columns=self.output_labels)
-        frame.index = pd.Index(self.time, name="time")
+        if index == "time":
+            frame.index = pd.Index(self.time, name="time")
+            return frame
+        frame.insert(0, "time", self.time)
         return frame
 
     def metrics_frame(self) -> pd.DataFrame:
