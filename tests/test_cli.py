@@ -158,6 +158,8 @@ def test_outputs_that_do_not_exist_yet_are_accepted(tmp_path):
         (["sweep", "runner-demo", "--workers", "0"], "error: --workers: expected an integer >= 1, got 0"),
         (["sweep", "runner-demo", "--chunk-size", "0"], "error: --chunk-size: expected an integer >= 1, got 0"),
         (["sweep", "no-such-study"], "error: STUDY: unknown study 'no-such-study'"),
+        (["sweep", "paper-search", "--samples", "12"], "error: --samples: expected a power of two >= 2"),
+        (["sweep", "convergence", "--samples", "8"], "error: --samples: convergence has no sample count"),
         (["simulate", "no-such-scene"], "error: SCENARIO: unknown scenario 'no-such-scene'"),
     ],
 )

@@ -100,7 +100,7 @@ def check_arguments(args: argparse.Namespace) -> None:
     args : argparse.Namespace
         The parsed arguments: ``json`` (an output file), ``out`` (an output
         folder), ``workers`` and ``chunk_size`` (integers >= 1) where the
-        subcommand has them.
+        subcommand has them; ``samples`` (a power of two).
 
     Returns
     -------
@@ -115,6 +115,9 @@ def check_arguments(args: argparse.Namespace) -> None:
         value = getattr(args, dest, None)
         if value is not None and value < 1:
             raise ValueError(f"{flag}: expected an integer >= 1, got {value}")
+    samples = getattr(args, "samples", None)
+    if samples is not None and (samples < 2 or samples & (samples - 1)):
+        raise ValueError(f"--samples: expected a power of two >= 2 (Sobol' points), got {samples}")
 
 
 def _print_frame(frame: pd.DataFrame) -> None:

@@ -69,3 +69,20 @@ def test_chunk_size_default_is_the_codes():
 
     stated = re.search(r"`--chunk-size`, (\d+) cases by\s+default", README.read_text())
     assert stated is not None and int(stated.group(1)) == DEFAULT_CHUNK_SIZE
+
+
+def test_readme_usage_lines_name_every_flag_and_argument_of_the_parser():
+    import argparse
+
+    from tsm_analysis.cli import build_parser
+
+    text = README.read_text()
+    usages = {m.split()[1]: m for m in re.findall(r"\*\*`(tsm-analysis [^`]+)`\*\*", text, flags=re.S)}
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    assert set(usages) == set(sub.choices), "every command has its usage line in the README"
+    for name, parser in sub.choices.items():
+        usage = " ".join(usages[name].split())
+        flags = {s for a in parser._actions for s in a.option_strings if s.startswith("--") and s != "--help"}
+        positionals = {a.metavar or a.dest.upper() for a in parser._actions if not a.option_strings}
+        assert set(re.findall(r"--[a-z][a-z-]*", usage)) == flags, name
+        assert {w for w in usage.split()[2:] if w.isupper()} >= positionals, name

@@ -30,3 +30,12 @@ def test_outputs_are_finite_and_the_result_converts_to_pandas(disc_runs):
         result.to_pandas(index="rows")
     metrics = result.metrics_frame()
     assert list(metrics.index) == ["robot1"] and metrics.loc["robot1", "status"] == "trapped"
+
+
+def test_a_vector_signal_is_addressable_by_its_base_name(disc_runs):
+    result = disc_runs["paper"]
+    p = result.signal("robot1_p")
+    assert p.shape == (2, len(result.time))
+    assert np.array_equal(p[0], result.signal("robot1_p[0]")) and np.array_equal(p[1], result.signal("robot1_p[1]"))
+    with pytest.raises(KeyError, match="robot1_nothing"):
+        result.signal("robot1_nothing")

@@ -54,3 +54,17 @@ def test_each_rule_names_its_field(case):
 
 def test_the_base_document_is_valid():
     assert scenario_from_dict(copy.deepcopy(BASE)) == load_scenario("disc")
+
+
+def test_the_singular_warning_points_at_the_users_line():
+    import dataclasses
+    import warnings
+
+    from tsm_analysis.scenario import SingularExponentWarning
+
+    scene = load_scenario("directionless")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        scene.replace(controller=dataclasses.replace(scene.controller, m=2, n=4, allow_singular=True))
+    (w,) = [w for w in caught if issubclass(w.category, SingularExponentWarning)]
+    assert w.filename == __file__

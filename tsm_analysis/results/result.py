@@ -142,13 +142,19 @@ class SimulationResult:
         Parameters
         ----------
         label : str
-            An output label, e.g. ``'robot1_r'``.
+            An output label, e.g. ``'robot1_r'``, or the base name of a
+            vector signal, e.g. ``'robot1_p'`` for ``robot1_p[0]``,
+            ``robot1_p[1]`` (as python-control names vector signals).
 
         Returns
         -------
         ndarray
-            Shape ``(T,)``.
+            Shape ``(T,)``; ``(k, T)`` for a vector signal of ``k`` components.
         """
+        if label not in self._index:
+            parts = [i for i, name in enumerate(self.output_labels) if name.startswith(f"{label}[")]
+            if parts:
+                return self.outputs[parts]
         return self.outputs[self._index[self._label(label)]]
 
     def series(self, robot: str, signal: Signal) -> np.ndarray:

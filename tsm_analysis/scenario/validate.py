@@ -161,6 +161,7 @@ def positive(name: str, value: Any, allow_zero: bool = False) -> None:
 #: The targets a robot can follow, as the message names them.
 TARGET_CLASSES = (StationaryTarget, CircleTarget, LineTarget, WaypointTarget)
 
+
 #: The type of every field of a scene's dataclasses, checked before any
 #: rule compares values: ``number``, ``integer``, ``bool``, ``str``,
 #: ``pair`` (two numbers), ``pairs`` (a sequence of pairs), ``numbers``
@@ -168,6 +169,33 @@ TARGET_CLASSES = (StationaryTarget, CircleTarget, LineTarget, WaypointTarget)
 #: ``target`` (one of :data:`TARGET_CLASSES`); a trailing ``?`` also
 #: accepts None; a class is a nested dataclass, a 1-tuple ``(cls,)`` a
 #: sequence of them.
+def user_stacklevel() -> int:
+    """The ``stacklevel`` that points a warning at the first caller outside this package.
+
+    Returns
+    -------
+    int
+        For :func:`warnings.warn` called in the function that calls this one:
+        frames in ``tsm_analysis`` and in code without a file (a dataclass's
+        generated ``__init__``, shown as ``<string>``, and ``dataclasses``
+        itself) are skipped, so the
+        warning names the user's file and line.
+    """
+    import dataclasses as _dataclasses
+    import sys
+    from pathlib import Path
+
+    package = str(Path(__file__).resolve().parents[1])
+    skipped = (package, _dataclasses.__file__)
+    frame, level = sys._getframe(1), 1
+    while frame is not None:
+        name = frame.f_code.co_filename
+        if not (name.startswith(skipped) or name.startswith("<")):
+            return level
+        frame, level = frame.f_back, level + 1
+    return 1
+
+
 FIELD_TYPES: dict[type, dict[str, Any]] = {
     Scenario: {
         "name": "str",
@@ -400,7 +428,9 @@ def validate_scenario(sc: Scenario) -> None:
                 "set controller.allow_singular = true to study the singular case"
             )
         warnings.warn(
-            f"{sc.name}: 2m <= n (m={c.m}, n={c.n}): u_r is singular as r -> 0", SingularExponentWarning, stacklevel=3
+            f"{sc.name}: 2m <= n (m={c.m}, n={c.n}): u_r is singular as r -> 0",
+            SingularExponentWarning,
+            stacklevel=user_stacklevel(),
         )
     positive("controller.K", c.K)
     if c.switching not in SWITCHING_LAWS:
@@ -542,6 +572,7 @@ SCENE_RULES.extend([check_types, normalise_walls, validate_scenario])
 
 __all__ = [
     "FIELD_TYPES",
+    "user_stacklevel",
     "TARGET_CLASSES",
     "check_fields",
     "check_types",
