@@ -100,3 +100,26 @@ def test_range_term_is_the_u_r_term_along_the_run(runs):
     fig = polar_singularity_figure(res, res)
     assert len(fig.axes) == 2
     plt.close(fig)
+
+
+def test_time_response_plot_draws_a_panel_per_quantity_and_a_column_per_robot():
+    import matplotlib.pyplot as plt
+
+    from tsm_analysis import load_scenario
+    from tsm_analysis.engines import simulate_batch
+    from tsm_analysis.plotting import time_response_plot
+    from tsm_analysis.scenario.edit import with_settings
+
+    result = simulate_batch([with_settings(load_scenario("paper-7.1"), horizon=1.0)])[0]
+    fig, axes = time_response_plot(result)
+    assert axes.shape == (4, 2) and [a.get_title() for a in axes[0]] == ["robot1", "robot2"]
+    assert axes[1, 0].get_yscale() == "log"
+    assert len(axes[0, 0].lines) == 2  # x and y of the position
+    plt.close(fig)
+    fig, axes = time_response_plot(result, signals=["clearance"], robots=["robot2"])
+    assert axes.shape == (1, 1)
+    plt.close(fig)
+    with pytest.raises(ValueError, match="signals"):
+        time_response_plot(result, signals=["speed"])
+    with pytest.raises(ValueError, match="robots"):
+        time_response_plot(result, robots=["robot9"])

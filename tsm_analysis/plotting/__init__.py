@@ -8,7 +8,8 @@
 """
 
 from tsm_analysis.plotting.controls import control_figure
+from tsm_analysis.plotting.response import time_response_plot
 from tsm_analysis.plotting.scene import scene_figure, snapshot_times
 from tsm_analysis.plotting.style import paper_style, save_figure
 
-__all__ = ["control_figure", "paper_style", "save_figure", "scene_figure", "snapshot_times"]
+__all__ = ["control_figure", "paper_style", "save_figure", "scene_figure", "snapshot_times", "time_response_plot"]
