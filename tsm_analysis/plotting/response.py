@@ -1,4 +1,7 @@
-"""A run's signals against time, a panel per quantity and a column per robot (python-control's ``time_response_plot``, for a toolkit result)."""
+"""A run's signals against time: a panel per quantity, a column per robot.
+
+Named after python-control's ``time_response_plot``, for a toolkit result.
+"""
 
 from __future__ import annotations
 
