@@ -1,7 +1,7 @@
 """Direction fields: where the sliding parameters ``beta_r, beta_theta`` come from.
 
 A direction field maps the configuration to ``(beta_r, beta_theta)`` and their
-time derivatives, which the control law needs (docs/method.md section 5):
+time derivatives, which the control law needs (docs/method.md section 5)::
 
     l = -g / |g| = l_r e_r + l_theta e_theta,  beta_r = -l_r,  beta_theta = l_theta
     l' = -(I - l l^T) g' / |g|

@@ -37,7 +37,7 @@ POTENTIAL_KINDS = ("paper", "corrected")
 SIGNALS = CONTROL_SIGNALS
 #: Seconds either side of the switch to tracking mode compared by the drop claim.
 DROP_WINDOW = 0.5
-#: Before/after ratio of the mean |control| that counts as a sharp drop.
+#: Before/after ratio of the mean ``|control|`` that counts as a sharp drop.
 DROP_RATIO = 2.0
 #: Relative errors for "about" claims: yes within the first, partly within the second.
 ABOUT_TOLERANCE = (0.2, 0.5)
@@ -171,8 +171,8 @@ def drop_ratio(trace: RobotTrace, signal: str, switch_time: float | None, window
     ----------
     trace : RobotTrace
         The robot's signals.
-    signal : {'u_r', 'u_theta', '|a|'}
-        Which control.
+    signal : str
+        Which control: ``'u_r'``, ``'u_theta'`` or ``'|a|'``.
     switch_time : float or None
         The reaching time; None if tracking mode was never reached.
     window : float
@@ -299,8 +299,8 @@ def peak_claim(result: SimulationResult, signal: str, bound: float) -> tuple[str
     ----------
     result : SimulationResult
         The run.
-    signal : {'u_r', 'u_theta', '|a|'}
-        Which control.
+    signal : str
+        Which control: ``'u_r'``, ``'u_theta'`` or ``'|a|'``.
     bound : float
         The paper's upper bound.
 
@@ -359,8 +359,8 @@ def drop_claim(result: SimulationResult, signal: str) -> tuple[str, str, float |
     ----------
     result : SimulationResult
         The run.
-    signal : {'u_r', 'u_theta', '|a|'}
-        Which control.
+    signal : str
+        Which control: ``'u_r'``, ``'u_theta'`` or ``'|a|'``.
 
     Returns
     -------

@@ -63,8 +63,9 @@ def control_signal(trace: RobotTrace, signal: str) -> np.ndarray:
     ----------
     trace : RobotTrace
         The robot's signals.
-    signal : {'u_r', 'u_theta', '|a|'}
-        The polar controls of eq. 4, or the length of the Cartesian command.
+    signal : str
+        ``'u_r'``, ``'u_theta'`` (the polar controls of eq. 4) or ``'|a|'``
+        (the length of the Cartesian command).
 
     Returns
     -------

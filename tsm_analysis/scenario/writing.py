@@ -82,7 +82,7 @@ def scenario_to_toml(scenario: Scenario, header: str = "") -> str:
     scenario : Scenario
         The scene.
     header : str
-        Comment lines to put first (each prefixed with ``# ``).
+        Comment lines to put first (each prefixed with ``#`` and a space).
 
     Returns
     -------

@@ -232,7 +232,8 @@ def quick_runner(study: Study) -> Callable[..., pd.DataFrame]:
     def run(quick: bool = True, engine: str = "batch") -> pd.DataFrame:
         return run_study(study, quick=quick, engine=engine, progress=False)
 
-    run.__doc__ = f"""Run the ``{study.name}`` study in this process: {study.description}.
+    described = study.description.replace("|", "\\|")  # a literal bar, not a reST substitution
+    run.__doc__ = f"""Run the ``{study.name}`` study in this process: {described}.
 
     Parameters
     ----------
