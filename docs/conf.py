@@ -1,4 +1,4 @@
-"""Sphinx configuration of the tsm-analysis documentation (``pip install '.[docs]'``; ``sphinx-build -W docs docs/_build``)."""
+"""Sphinx configuration of the documentation: ``pip install '.[docs]'``, then ``sphinx-build -W docs docs/_build``."""
 
 project = "tsm-analysis"
 author = "the tsm-analysis developers"
@@ -19,6 +19,5 @@ autosummary_generate = True
 autodoc_default_options = {"members": True, "undoc-members": False}
 numpydoc_show_class_members = False
 numpydoc_validation_checks: set[str] = set()
-# The docstrings cross-reference names that numpydoc cannot always resolve (numpy's own types).
 nitpicky = False
 suppress_warnings = ["myst.header", "myst.xref_missing", "ref.python", "autosummary.import_cycle"]
