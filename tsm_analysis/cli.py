@@ -201,7 +201,8 @@ def add_verify(sub: argparse._SubParsersAction) -> None:
         help="check simulation against the paper's theory; exit 1 on any failure",
         description="Hold simulation against the paper's theory: convergence time from the sliding surface "
         "(stationary and moving targets, two exponents), reaching time against its exact value and its Liapunov "
-        "bound, each in the sampled loop (to 1e-2) and in the ideal engine (to 1e-6), and the quick convergence, "
+        "bound, each in the sampled loop (to 1e-2) and in the ideal engine (to 1e-6), the reaching bound under a "
+        "matched disturbance D < K, and the quick convergence, "
         "singularity and Liapunov studies. Prints per check the case, the rule compared, theory, measured, the "
         "error, the tolerance and PASS or FAIL; exits 1 if any check fails.",
         epilog="example: tsm-analysis verify",

@@ -132,6 +132,66 @@ def reaching_time_bound(S0: ArrayLike, K: ArrayLike) -> float | np.ndarray:
     return _scalar_or_array(np.sqrt(2.0 * s0) / k)
 
 
+def rejects_disturbance(K: ArrayLike, D: ArrayLike) -> bool | np.ndarray:
+    """Whether the sliding law dominates a matched disturbance bounded by ``D``: ``D < K``.
+
+    With an acceleration disturbance ``d`` at the plant's input and
+    ``|d . e| <= D`` in each sliding direction ``e`` (``e_r`` for ``S1``,
+    ``e_theta / r`` for ``S2``), eq. 4 gives ``S_i' = -K sgn(S_i) + delta_i``
+    with ``|delta_i| <= D``: ``S_i S_i' <= -(K - D) |S_i|``, which drives
+    ``S_i`` to 0 and holds it there iff ``D < K``.
+
+    Parameters
+    ----------
+    K : array_like
+        Reaching gain, > 0.
+    D : array_like
+        Disturbance bound, >= 0.
+
+    Returns
+    -------
+    bool or ndarray
+        ``D < K``.
+    """
+    k = _check_positive("K", K)
+    d = _check_positive("D", D, allow_zero=True)
+    out = d < k
+    return bool(out) if np.ndim(out) == 0 else out
+
+
+def disturbed_reaching_time_bound(s0: ArrayLike, K: ArrayLike, D: ArrayLike) -> float | np.ndarray:
+    """Bound on the time for ``S_i`` to reach 0 under a matched disturbance ``|delta_i| <= D < K``.
+
+    From ``S_i S_i' <= -(K - D) |S_i|`` (:func:`rejects_disturbance`):
+    ``|S_i(t)| <= |S_i(0)| - (K - D) t``, so ``S_i = 0`` by ``|S_i(0)| / (K - D)``;
+    a constant disturbance opposing the law at ``D`` reaches the bound exactly.
+
+    Parameters
+    ----------
+    s0 : array_like
+        ``S_i(0)`` (finite).
+    K : array_like
+        Reaching gain, > 0.
+    D : array_like
+        Disturbance bound, ``0 <= D < K``.
+
+    Returns
+    -------
+    float or ndarray
+        The bound (s).
+
+    Raises
+    ------
+    ValueError
+        If ``D >= K``: the law then no longer reaches the surface in general.
+    """
+    k = _check_positive("K", K)
+    d = _check_positive("D", D, allow_zero=True)
+    if np.any(d >= k):
+        raise ValueError(f"D: expected a disturbance bound below K={K!r}, got {D!r}")
+    return _scalar_or_array(np.abs(np.asarray(s0, dtype=float)) / (k - d))
+
+
 def singularity_exponent(m: int, n: int) -> float:
     """Exponent of ``r`` in the last term of ``u_r`` on the sliding surface.
 
@@ -200,9 +260,11 @@ def ideal_sliding_range(t: ArrayLike, r0: float, beta_r: float = 1.0, m: int = 3
 
 __all__ = [
     "convergence_time",
+    "disturbed_reaching_time_bound",
     "ideal_sliding_range",
     "is_nonsingular",
     "reaching_time",
     "reaching_time_bound",
+    "rejects_disturbance",
     "singularity_exponent",
 ]

@@ -9,7 +9,7 @@ import control as ct
 import numpy as np
 
 from tsm_analysis.core.direction import DirectionField
-from tsm_analysis.engines.interconnect import closed_loop, initial_state
+from tsm_analysis.engines.interconnect import closed_loop, disturbance_inputs, initial_state
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario, as_scenario
 from tsm_analysis.scenario.plan import check_memory, time_grid
@@ -50,6 +50,7 @@ def simulate(
     scenario: Scenario | str | os.PathLike,
     fields: Mapping[str, DirectionField] | None = None,
     progress: bool = False,
+    disturbance=None,
 ) -> SimulationResult:
     """Simulate a scenario with ``ct.input_output_response``.
 
@@ -69,6 +70,12 @@ def simulate(
     progress : bool
         Show a progress bar (tqdm) on runs that last more than a second
         (sampled mode: the grid is run in pieces, with the same samples).
+    disturbance : callable, optional
+        ``disturbance(t, robot) -> (2,)``: an acceleration disturbance added
+        at each robot's plant input in the fixed frame (the loop is built
+        with ``closed_loop(scenario, disturbances=True)``; see
+        :func:`~tsm_analysis.engines.interconnect.disturbance_inputs`).
+        Sampled and continuous modes.
 
     Returns
     -------
@@ -86,23 +93,26 @@ def simulate(
     no events), runs on :func:`tsm_analysis.engines.ideal.simulate_ideal`.
     """
     scenario = as_scenario(scenario)
+    if disturbance is not None and scenario.simulation.mode == "ideal":
+        raise ValueError("disturbance: the ideal engine has no disturbance input; use mode 'sampled' or 'continuous'")
     if scenario.simulation.mode == "ideal":
         from tsm_analysis.engines.ideal import simulate_ideal
 
         return simulate_ideal(scenario)
     check_memory(scenario)
-    system = closed_loop(scenario, fields)
+    system = closed_loop(scenario, fields, disturbances=disturbance is not None)
     T = time_grid(scenario)
     x0 = initial_state(scenario, system)
+    U = 0 if disturbance is None else disturbance_inputs(scenario, system, T, disturbance)
     sim = scenario.simulation
     if sim.mode == "sampled":
-        if progress and len(T) > PROGRESS_PIECES:
+        if progress and len(T) > PROGRESS_PIECES and disturbance is None:
             resp = _sampled_in_pieces(system, T, x0)
         else:
-            resp = ct.input_output_response(system, T, 0, X0=x0)
+            resp = ct.input_output_response(system, T, U, X0=x0)
     else:
         resp = ct.input_output_response(
-            system, T, 0, X0=x0, t_eval=T, solve_ivp_method=sim.solver, solve_ivp_kwargs={"max_step": sim.h}
+            system, T, U, X0=x0, t_eval=T, solve_ivp_method=sim.solver, solve_ivp_kwargs={"max_step": sim.h}
         )
     return SimulationResult(scenario, resp.time, resp.outputs, system.output_labels, response=resp)
 

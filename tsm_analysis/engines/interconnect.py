@@ -104,7 +104,9 @@ def _estimator_blocks(plan: Plan, index: int, names: dict[str, str], dt: float) 
     return [sensor, filt], connections
 
 
-def closed_loop(scenario: Scenario, fields: Mapping[str, DirectionField] | None = None) -> ct.InterconnectedSystem:
+def closed_loop(
+    scenario: Scenario, fields: Mapping[str, DirectionField] | None = None, disturbances: bool = False
+) -> ct.InterconnectedSystem:
     """Build the closed loop of every robot, target, controller and filter.
 
     Parameters
@@ -116,11 +118,16 @@ def closed_loop(scenario: Scenario, fields: Mapping[str, DirectionField] | None 
         example :class:`~tsm_analysis.core.direction.SteepestDescent` on your
         own :class:`~tsm_analysis.core.potential.Potential`); the others use
         the scenario's ``field``. The controller is unchanged.
+    disturbances : bool
+        Expose, per robot ``R``, inputs ``R_d[0]``, ``R_d[1]``: an
+        acceleration disturbance added at the plant's input in the fixed
+        frame (:func:`~tsm_analysis.blocks.plant.point_mass`). False (the
+        default) builds exactly the system without them.
 
     Returns
     -------
     control.InterconnectedSystem
-        No external inputs; outputs labelled as
+        No external inputs (or the disturbances); outputs labelled as
         :func:`~tsm_analysis.core.signals.robot_signal_labels` gives, robot by robot.
     """
     fields = dict(fields or {})
@@ -129,13 +136,16 @@ def closed_loop(scenario: Scenario, fields: Mapping[str, DirectionField] | None 
         raise ValueError(f"fields: no robot named {sorted(unknown)}; robots are {scenario.robot_names}")
     plan = build_plan(scenario)
     dt = time_base(scenario)
-    systems, connections, outlist, outputs = [], [], [], []
+    systems, connections, outlist, outputs, inplist, inputs = [], [], [], [], [], []
     for i, rob in enumerate(plan.robots):
         names = block_names(plan, i)
         plant, ctrl = names["plant"], names["controller"]
         field = fields.get(rob.name) or rob.field
+        if disturbances:
+            inplist += [f"{plant}.d[{k}]" for k in (0, 1)]
+            inputs += [f"{rob.name}_d[{k}]" for k in (0, 1)]
         systems += [
-            point_mass(plant, dt),
+            point_mass(plant, dt, disturbance=disturbances),
             target_generator(rob.target, names["target"], dt),
             tsm_controller_block(field, rob.obstacles, plan.gains, ctrl, dt),
         ]
@@ -168,12 +178,47 @@ def closed_loop(scenario: Scenario, fields: Mapping[str, DirectionField] | None 
     return ct.interconnect(
         systems,
         connections=connections,
-        inplist=[],
+        inplist=inplist,
+        inputs=inputs or None,
         outlist=outlist,
         outputs=outputs,
         dt=dt,
         name=f"closed_loop_{scenario.name}".replace("-", "_").replace(".", "_"),
     )
+
+
+def disturbance_inputs(
+    scenario: Scenario, system: ct.InterconnectedSystem, time: np.ndarray, disturbance
+) -> np.ndarray:
+    """The input array ``U`` of a closed loop built with ``disturbances=True``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+    system : control.InterconnectedSystem
+        From ``closed_loop(scenario, disturbances=True)``.
+    time : ndarray
+        The time grid, ``(T,)``.
+    disturbance : callable
+        ``disturbance(t, robot) -> (2,)``: the acceleration disturbance on
+        robot ``robot`` (its name) at time ``t``, in the fixed frame.
+
+    Returns
+    -------
+    ndarray
+        ``(2 R, T)``, in the order of ``system.input_labels``, for
+        ``ct.input_output_response(system, time, U, X0)``.
+    """
+    time = np.asarray(time, dtype=float)
+    U = np.zeros((system.ninputs, time.size))
+    for name in scenario.robot_names:
+        rows = [system.input_labels.index(f"{name}_d[{k}]") for k in (0, 1)]
+        values = np.array([np.asarray(disturbance(float(t), name), dtype=float) for t in time])
+        if values.shape != (time.size, 2) or not np.all(np.isfinite(values)):
+            raise ValueError(f"disturbance: expected a finite (2,) value for {name} at every time")
+        U[rows] = values.T
+    return U
 
 
 def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.ndarray:
@@ -207,4 +252,4 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.nda
     return np.array([values[label] for label in system.state_labels], dtype=float)
 
 
-__all__ = ["block_names", "closed_loop", "initial_state", "time_base"]
+__all__ = ["block_names", "closed_loop", "disturbance_inputs", "initial_state", "time_base"]

@@ -153,6 +153,61 @@ def _value(x: object) -> Callable[[], float]:
     return lambda: float(x)  # type: ignore[arg-type]
 
 
+def disturbance_checks(D: float = 0.3, seed: int = 2004) -> list[Check]:
+    """Reaching under a matched disturbance ``|d| <= D < K`` against ``|S1(0)| / (K - D)``.
+
+    The directionless scene (a robot at rest 5 from a stationary target,
+    ``beta_r = 1``, ``K = 1``) with an acceleration disturbance at the
+    plant's input: constant and outward along the radius (the bound is then
+    met exactly, to 1e-2 in the sampled loop), and piecewise constant over
+    0.5 s in seeded random directions and sizes up to ``D`` (the bound holds).
+
+    Parameters
+    ----------
+    D : float
+        Disturbance bound, below ``K = 1``.
+    seed : int
+        Seed of the random disturbance.
+
+    Returns
+    -------
+    list of Check
+        Two checks.
+    """
+    from tsm_analysis.scenario import load_scenario
+    from tsm_analysis.scenario.edit import with_settings
+
+    scene = with_settings(load_scenario("directionless"), horizon=8.0)
+    bound = theory.disturbed_reaching_time_bound(5.0**0.6, 1.0, D)
+    outward = np.array([0.6, 0.8])
+    rng = np.random.default_rng(seed)
+    angles, sizes = rng.uniform(0.0, 2 * np.pi, 16), D * np.sqrt(rng.uniform(0.0, 1.0, 16))
+
+    def random_d(t: float, robot: str) -> np.ndarray:
+        k = min(int(t / 0.5), 15)
+        return sizes[k] * np.array([np.cos(angles[k]), np.sin(angles[k])])
+
+    def reach(disturbance) -> float:
+        t = simulate(scene, disturbance=disturbance).metrics["robot1"]["reaching_time"]
+        return float("inf") if t is None else t
+
+    return [
+        Check(
+            f"sampled: reaching time, constant disturbance D={D:g} against the law",
+            bound,
+            lambda: reach(lambda t, robot: D * outward),
+            1e-2,
+        ),
+        Check(
+            f"sampled: reaching time bound, random bounded disturbance D={D:g}",
+            bound,
+            lambda: reach(random_d),
+            1e-2,
+            bound=True,
+        ),
+    ]
+
+
 def study_checks(engine: str = "batch") -> list[Check]:
     """Checks from the quick form of the analysis studies 1-3.
 
@@ -286,7 +341,8 @@ def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
     Parameters
     ----------
     checks : list of Check, optional
-        Default :func:`theory_checks` in both modes and :func:`study_checks`.
+        Default :func:`theory_checks` in both modes, :func:`disturbance_checks`
+        and :func:`study_checks`.
 
     Returns
     -------
@@ -297,7 +353,7 @@ def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
         ``result`` is ``PASS`` or ``FAIL``.
     """
     rows = []
-    default = theory_checks() + theory_checks(mode="ideal") + study_checks()
+    default = theory_checks() + theory_checks(mode="ideal") + disturbance_checks() + study_checks()
     for chk in checks if checks is not None else default:
         measured = chk.measure()
         err = abs(measured - chk.theory)
