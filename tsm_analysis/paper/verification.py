@@ -353,8 +353,9 @@ def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
         ``result`` is ``PASS`` or ``FAIL``.
     """
     rows = []
-    default = theory_checks() + theory_checks(mode="ideal") + disturbance_checks() + study_checks()
-    for chk in checks if checks is not None else default:
+    if checks is None:  # the studies run when their checks are built: only when asked for
+        checks = theory_checks() + theory_checks(mode="ideal") + disturbance_checks() + study_checks()
+    for chk in checks:
         measured = chk.measure()
         err = abs(measured - chk.theory)
         rel = err if chk.absolute else err / abs(chk.theory)
