@@ -25,7 +25,7 @@ def test_closed_loop_is_made_of_named_blocks():
     sc = load_scenario("disc")
     cl = closed_loop(sc)
     assert isinstance(cl, ct.InterconnectedSystem)
-    assert [s.name for s in cl.syslist] == ["robot1", "target1", "ctrl1"]
+    assert [s.name for s in cl.syslist] == ["robot1", "robot1_target", "robot1_ctrl"]
     assert all(isinstance(s, ct.NonlinearIOSystem) for s in cl.syslist)
     assert cl.state_labels == ["robot1_p[0]", "robot1_p[1]", "robot1_v[0]", "robot1_v[1]", "robot1_halted"]
     assert "robot1_u_r" in cl.output_labels and "robot1_target_p[0]" in cl.output_labels
@@ -45,7 +45,7 @@ def test_two_robot_loop_wires_each_as_the_others_obstacle():
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # an unused-signal warning is a wiring bug
         cl = closed_loop(sc)
-    assert [s.name for s in cl.syslist] == ["r1", "target1", "ctrl1", "r2", "target2", "ctrl2"]
+    assert [s.name for s in cl.syslist] == ["r1", "r1_target", "r1_ctrl", "r2", "r2_target", "r2_ctrl"]
     x = np.array([3.0, 0.0, 0.0, 0.0, 0.0, -3.0, 0.5, 0.0, 0.0, 0.0])
     y = cl._out(0.0, x, [])
     labels = cl.output_labels
@@ -90,7 +90,7 @@ def test_oracle_loop_unchanged_and_filter_loop_wired():
     assert cl.output_labels == robot_signal_labels("robot1", estimator=True)
     assert cl.output_labels[: len(robot_signal_labels("robot1"))] == robot_signal_labels("robot1")
     assert "robot1_est_p[0]" in cl.output_labels and "robot1_est_var_p[1]" in cl.output_labels
-    assert {s.name for s in cl.syslist} >= {"measurement1", "estimator1", "target1", "ctrl1"}
+    assert {s.name for s in cl.syslist} >= {"robot1_measurement", "robot1_estimator", "robot1_target", "robot1_ctrl"}
 
 
 @pytest.mark.parametrize("kind", KF_MODELS)

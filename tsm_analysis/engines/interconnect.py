@@ -1,21 +1,21 @@
 """The closed loop of a scenario as one python-control interconnect.
 
-For robot ``i`` (1-based) with name ``R``: the plant ``R`` (a point mass),
-the target generator ``target{i}`` and the controller ``ctrl{i}``, wired by
+For the robot named ``R``: the plant ``R`` (a point mass),
+the target generator ``R_target`` and the controller ``R_ctrl``, wired by
 signal name::
 
-    ctrl{i}.p, .v, .halted      <- R.p, R.v, R.halted
-    ctrl{i}.tp, .tv, .ta        <- target{i}.p, .v, .a
-    ctrl{i}.obs{k}_p, _v, _a    <- (k-th other robot).p, .v, its controller's .a
-    R.a, R.halt_at              <- ctrl{i}.a, ctrl{i}.halt_at
+    R_ctrl.p, .v, .halted       <- R.p, R.v, R.halted
+    R_ctrl.tp, .tv, .ta         <- R_target.p, .v, .a
+    R_ctrl.obs{k}_p, _v, _a     <- (k-th other robot).p, .v, its controller's .a
+    R.a, R.halt_at              <- R_ctrl.a, R_ctrl.halt_at
 
-A robot with a Kalman filter gets a sensor ``measurement{i}`` and a filter
-``estimator{i}`` between its target and its controller::
+A robot with a Kalman filter gets a sensor ``R_measurement`` and a filter
+``R_estimator`` between its target and its controller::
 
-    measurement{i}.tp  <- target{i}.p            (true position)
-    measurement{i}.p   <- R.p                    (observer, line of sight only)
-    estimator{i}.z, .valid <- measurement{i}.z, .valid
-    ctrl{i}.tp, .tv, .ta   <- estimator{i}.p, .v, .a
+    R_measurement.tp   <- R_target.p             (true position)
+    R_measurement.p    <- R.p                    (observer, line of sight only)
+    R_estimator.z, .valid  <- R_measurement.z, .valid
+    R_ctrl.tp, .tv, .ta    <- R_estimator.p, .v, .a
 
 Mobile obstacles (the other robots) stay known exactly. The outputs are the
 signal table's (:mod:`tsm_analysis.core.signals`), robot by robot.
@@ -63,20 +63,22 @@ def block_names(plan: Plan, index: int) -> dict[str, str]:
     plan : Plan
         The scene's plan.
     index : int
-        Robot index (0-based; blocks are numbered ``index + 1``).
+        Robot index (0-based).
 
     Returns
     -------
     dict
-        ``plant``, ``target``, ``controller``, ``sensor``, ``estimator`` -> block name.
+        ``plant``, ``target``, ``controller``, ``sensor``, ``estimator`` ->
+        block name: the robot's name ``R`` for its plant, ``R_target``,
+        ``R_ctrl``, ``R_measurement``, ``R_estimator`` for the others.
     """
-    k = index + 1
+    name = plan.robots[index].name
     return {
-        "plant": plan.robots[index].name,
-        "target": f"target{k}",
-        "controller": f"ctrl{k}",
-        "sensor": f"measurement{k}",
-        "estimator": f"estimator{k}",
+        "plant": name,
+        "target": f"{name}_target",
+        "controller": f"{name}_ctrl",
+        "sensor": f"{name}_measurement",
+        "estimator": f"{name}_estimator",
     }
 
 
