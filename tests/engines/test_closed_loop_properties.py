@@ -8,6 +8,7 @@ Simulations use the batch engine at h = 1e-3.
 import warnings
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -80,14 +81,37 @@ def test_S_decreases_at_least_at_rate_K_sqrt_2S_while_reaching(r0, beta_r, K, tv
     moving=st.booleans(),
 )
 def test_convergence_time_formula_against_simulation(r0, beta_r, mn, moving):
-    """t_f within 1 % of n/(n-m) (r0^((n-m)/n) - eps^((n-m)/n)) / beta_r at h = 1e-3, eps = 1e-3."""
+    """t_f within 1 % of n/(n-m) (r0^((n-m)/n) - eps^((n-m)/n)) / beta_r at h = 1e-3, eps = 1e-3.
+
+    Where the sampled law resolves the last stretch: its sliding band 2 K h at most a quarter of the
+    sliding speed at the capture radius, beta_r eps^(m/n). Beyond that (m/n near 1) the error is
+    still O(h), with a larger constant: the next test.
+    """
     m, n = mn
+    assume(2 * 1.0 * H <= 0.25 * beta_r * 1e-3 ** (m / n))
     target = LineTarget((0.0, 0.0), (0.3, -0.4)) if moving else StationaryTarget((0.0, 0.0))
     sc = sliding_scenario(r0, beta_r, m, n, h=H, capture_radius=1e-3, target=target)
     measured = run_scenarios([sc], "batch")[0].metrics["robot1"]["convergence_time"]
     expected = theory.convergence_time(r0, beta_r, m, n, 1e-3)
     assert measured is not None
     assert abs(measured - expected) <= 1e-2 * expected
+
+
+def test_where_the_band_is_coarse_the_sampled_error_is_still_first_order_and_the_ideal_engine_exact():
+    # Found by random exploration: m/n = 6/7, r0 = 2, beta_r = 1.25 is 1.1 % early at h = 1e-3, where
+    # 2 K h = 2e-3 is 60 % of beta_r eps^(m/n) = 3.35e-3.
+    from tsm_analysis.scenario.edit import with_settings
+
+    expected = theory.convergence_time(2.0, 1.25, 6, 7, 1e-3)
+    errors = []
+    for h in (1e-3, 5e-4, 2.5e-4):
+        sc = sliding_scenario(2.0, 1.25, 6, 7, h=h, capture_radius=1e-3, target=StationaryTarget((0.0, 0.0)))
+        errors.append(abs(run_scenarios([sc], "batch")[0].metrics["robot1"]["convergence_time"] - expected))
+    assert errors[0] > 1e-2 * expected  # the case the 1 % test leaves out
+    assert errors[0] / errors[1] == pytest.approx(2.0, rel=0.2) and errors[1] / errors[2] == pytest.approx(2.0, rel=0.2)
+    sc = sliding_scenario(2.0, 1.25, 6, 7, h=1e-3, capture_radius=1e-3, target=StationaryTarget((0.0, 0.0)))
+    ideal = run_scenarios([with_settings(sc, mode="ideal")], "batch")[0].metrics["robot1"]["convergence_time"]
+    assert ideal == pytest.approx(expected, rel=1e-9)
 
 
 @given(mn=st.sampled_from(singularity.EXPONENTS))
