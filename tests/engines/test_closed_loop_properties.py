@@ -9,7 +9,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from tsm_analysis import theory
@@ -134,6 +134,7 @@ def test_singularity_verdict_agrees_with_numerical_blow_up(mn):
     goal=st.tuples(st.floats(2.0, 4.0), st.floats(-1.5, 1.5)),
     potential=st.sampled_from(["paper", "corrected"]),
 )
+@example(start=(-3.0, 0.0), goal=(2.0, 0.0), potential="paper")
 def test_L_decreases_along_simulated_tracking_mode(start, goal, potential):
     """Started on the surface round a disc: every in-band sample away from the target has g . w <= |g| band (1+r)."""
     target = StationaryTarget(goal)
@@ -163,7 +164,11 @@ def test_L_decreases_along_simulated_tracking_mode(start, goal, potential):
         np.zeros((tr.time.size, 0, 2)),
         np.zeros((tr.time.size, 0, 2)),
     )
-    tracking = (np.maximum(np.abs(tr.S1), np.abs(tr.S2)) <= band) & (tr.r > 0.1) & (tr.beta_r > 0)
+    # Away from critical points of L (|grad L| ~ r in open space): at a saddle (a start on the disc's
+    # axis, found by random exploration) the step's second-order term outgrows the first-order bound.
+    tracking = (
+        (np.maximum(np.abs(tr.S1), np.abs(tr.S2)) <= band) & (tr.r > 0.1) & (tr.beta_r > 0) & (tr.grad_L > 0.1 * tr.r)
+    )
     assert tracking.sum() > 100
     tol = terms["grad_L"] * band * (1 + tr.r)
     assert np.all(terms["relative"][tracking] <= tol[tracking])
