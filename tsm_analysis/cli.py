@@ -116,8 +116,13 @@ def check_arguments(args: argparse.Namespace) -> None:
         if value is not None and value < 1:
             raise ValueError(f"{flag}: expected an integer >= 1, got {value}")
     samples = getattr(args, "samples", None)
-    if samples is not None and (samples < 2 or samples & (samples - 1)):
-        raise ValueError(f"--samples: expected a power of two >= 2 (Sobol' points), got {samples}")
+    if samples is not None:
+        from tsm_analysis.paper.search_cases import check_samples
+
+        try:
+            check_samples(samples)
+        except ValueError as exc:
+            raise ValueError("--samples: " + str(exc).removeprefix("samples: ")) from None
 
 
 def _print_frame(frame: pd.DataFrame) -> None:

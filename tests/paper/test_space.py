@@ -110,7 +110,8 @@ def test_every_drawn_scene_satisfies_the_papers_words(example, u):
         r1, r2 = scene.robots
         assert np.linalg.norm(np.subtract(r1.position, r1.target(0.0).position)) <= 1.0 + 1e-9
         assert _distance_to_segment(r1.position, r2.position, r2.target(0.0).position) <= 1.6 + 1e-9
-        assert _distance_to_segment((0, 0), r2.position, r2.target(0.0).position) < rho + r2.radius
+        # lateral = 0 or 1 makes the line tangent to the grown disc: equal to rounding, as the <= above.
+        assert _distance_to_segment((0, 0), r2.position, r2.target(0.0).position) < rho + r2.radius + 1e-9
 
 
 def test_most_of_the_space_has_a_scene():

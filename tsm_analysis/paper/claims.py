@@ -583,7 +583,19 @@ def rows_frame(rows: Sequence[ClaimRow]) -> pd.DataFrame:
     return pd.DataFrame([asdict(r) for r in rows], columns=columns)
 
 
-def _cell(text: str) -> str:
+def table_cell(text: object) -> str:
+    """A Markdown table cell: the text with its bars escaped (``|a|`` stays one cell).
+
+    Parameters
+    ----------
+    text : object
+        The cell's content.
+
+    Returns
+    -------
+    str
+        ``str(text)`` with each bar preceded by a backslash.
+    """
     return str(text).replace("|", "\\|")
 
 
@@ -614,7 +626,7 @@ def claims_markdown(rows: Sequence[ClaimRow]) -> str:
         fields += ["best_measured", "best_holds", "share"]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for r in rows:
-        lines.append("| " + " | ".join(_cell(getattr(r, c) or "-") for c in fields) + " |")
+        lines.append("| " + " | ".join(table_cell(getattr(r, c) or "-") for c in fields) + " |")
     return "\n".join(lines) + "\n"
 
 

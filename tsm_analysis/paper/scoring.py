@@ -52,6 +52,22 @@ def claim_key(row: ClaimRow) -> str:
     return f"{row.claim} [{row.signal}]"
 
 
+def claim_name(key: str) -> str:
+    """The claim of a :func:`claim_key`, without its signal.
+
+    Parameters
+    ----------
+    key : str
+        ``claim [signal]``.
+
+    Returns
+    -------
+    str
+        ``claim``.
+    """
+    return key.rsplit(" [", 1)[0]
+
+
 def _number(text: str) -> float:
     return float("".join(ch for ch in text if ch.isdigit() or ch == "."))
 
@@ -152,6 +168,7 @@ __all__ = [
     "MARGIN_WEIGHT",
     "VERDICT_POINTS",
     "claim_key",
+    "claim_name",
     "claim_margin",
     "claims_held",
     "score",

@@ -41,7 +41,15 @@ from pathlib import Path
 
 import pandas as pd
 
-from tsm_analysis.paper.search_analysis import SEARCH_SEED, STAGES, best_rows, share_table, sobol_table, summary_frame
+from tsm_analysis.paper.search_analysis import (
+    SEARCH_SEED,
+    STAGES,
+    best_rows,
+    share_table,
+    sobol_table,
+    stage_order,
+    summary_frame,
+)
 from tsm_analysis.paper.search_cases import (
     FULL,
     MIN_DESIGN,
@@ -158,7 +166,7 @@ def run_search(
     sobol = sobol_table(first, config.bootstrap, config.seed)
     third = stage("maps", evaluate, chunked(map_cases(best_rows(both), sobol, config), chunk_size))
     table = pd.concat([both, third], ignore_index=True)
-    table["_order"] = table["stage"].map({s: i for i, s in enumerate(STAGES)})
+    table["_order"] = stage_order(table["stage"])
     table = table.sort_values(["example", "potential", "_order", "index"]).drop(columns="_order").reset_index(drop=True)
     searched = table[table["stage"] != "map"]
     return SearchOutcome(

@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from tsm_analysis.paper.scoring import claim_name
 from tsm_analysis.paper.space import load_space
 from tsm_analysis.studies.stats import wilson_interval
 
@@ -37,6 +38,22 @@ def unit_points(table: pd.DataFrame) -> np.ndarray:
     return np.array([[float(x) for x in u.split()] for u in table["unit"]])
 
 
+def stage_order(stages: pd.Series) -> pd.Series:
+    """Each row's stage as its position in :data:`STAGES` (the order ties are broken in).
+
+    Parameters
+    ----------
+    stages : pandas.Series
+        The ``stage`` column.
+
+    Returns
+    -------
+    pandas.Series
+        Integers.
+    """
+    return stages.map({s: i for i, s in enumerate(STAGES)})
+
+
 def best_rows(table: pd.DataFrame) -> pd.DataFrame:
     """The best feasible row of each example and potential (highest score; earliest on a tie).
 
@@ -51,7 +68,7 @@ def best_rows(table: pd.DataFrame) -> pd.DataFrame:
         One row per (example, potential).
     """
     ok = table[table["feasible"]].copy()
-    ok["_order"] = ok["stage"].map({s: i for i, s in enumerate(STAGES)})
+    ok["_order"] = stage_order(ok["stage"])
     ok = ok.sort_values(["example", "potential", "score", "_order", "index"], ascending=[True, True, False, True, True])
     return ok.groupby(["example", "potential"], sort=True).head(1).drop(columns="_order").reset_index(drop=True)
 
@@ -146,7 +163,7 @@ def sensitivity_output(key: str, x: np.ndarray) -> np.ndarray:
         ``log10(x)`` for a peak (:data:`LOG_CLAIMS`), `x` otherwise (times,
         censored at the horizon; ratios; deviations).
     """
-    if key.rsplit(" [", 1)[0] in LOG_CLAIMS:
+    if claim_name(key) in LOG_CLAIMS:
         return np.log10(np.maximum(x, 1e-12))
     return x
 
@@ -297,7 +314,7 @@ def evidence_table(table: pd.DataFrame) -> pd.DataFrame:
                     "example": ex,
                     "potential": pot,
                     "claim": key,
-                    "paper": PAPER_VALUES[str(ex)][key.rsplit(" [", 1)[0]],
+                    "paper": PAPER_VALUES[str(ex)][claim_name(key)],
                     "tried": len(part),
                     "yes": int((part[f"{key}: holds"] == "yes").sum()),
                     "partly": int((part[f"{key}: holds"] == "partly").sum()),
@@ -370,6 +387,7 @@ __all__ = [
     "COMMITTED",
     "LOG_CLAIMS",
     "sensitivity_output",
+    "stage_order",
     "evidence_table",
     "committed_table",
     "share_text",

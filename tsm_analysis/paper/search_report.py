@@ -15,6 +15,7 @@ from typing import Any
 
 import pandas as pd
 
+from tsm_analysis.paper.claims import table_cell
 from tsm_analysis.paper.search_analysis import claim_keys, evidence_table
 from tsm_analysis.paper.search_maps import map_axes
 from tsm_analysis.paper.space import load_space, setting_scenario
@@ -92,10 +93,6 @@ def _fmt(v: Any) -> str:
     return f"{v:.4g}"
 
 
-def _cell(text: str) -> str:
-    return str(text).replace("|", "\\|")
-
-
 def search_markdown(best: pd.DataFrame, evidence: pd.DataFrame, sobol: pd.DataFrame, top: int = 3) -> str:
     """The report's summary of a search: B against A, the evidence per claim, what drives each claim, B's values.
 
@@ -131,7 +128,7 @@ def search_markdown(best: pd.DataFrame, evidence: pd.DataFrame, sobol: pd.DataFr
     ]
     for _, r in evidence.iterrows():
         out.append(
-            f"| {r['example']} | {_cell(r['claim'])} | {r['paper']} | {r['potential']} | {int(r['tried']):,} "
+            f"| {r['example']} | {table_cell(r['claim'])} | {r['paper']} | {r['potential']} | {int(r['tried']):,} "
             f"| {int(r['yes']):,} | {int(r['partly']):,} | {_fmt(float(r['best_value']))} |"
         )
     out += ["", "| example | claim | potential | largest total Sobol' indices (95 % interval) |", "|---|---|---|---|"]
@@ -140,7 +137,7 @@ def search_markdown(best: pd.DataFrame, evidence: pd.DataFrame, sobol: pd.DataFr
         cells = ", ".join(
             f"{r['parameter']} {r['ST']:.2f} ({r['ST_low']:.2f}-{r['ST_high']:.2f})" for _, r in ranked.iterrows()
         )
-        out.append(f"| {ex} | {_cell(claim)} | {pot} | {cells if ranked['ST'].notna().any() else 'no variance'} |")
+        out.append(f"| {ex} | {table_cell(claim)} | {pot} | {cells if ranked['ST'].notna().any() else 'no variance'} |")
     space = load_space()
     for ex in sorted(set(best["example"].astype(str))):
         part = best[best["example"].astype(str) == ex]

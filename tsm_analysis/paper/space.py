@@ -17,6 +17,7 @@ built-in ``paper-7.x`` scenario (whose stated values stay); and
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import tomllib
 from collections.abc import Mapping, Sequence
@@ -346,16 +347,25 @@ def load_space(path: str | Path | None = None) -> PlausibleSpace:
     Returns
     -------
     PlausibleSpace
-        The validated space.
+        The validated space (the built-in one is read once per process; it is immutable).
     """
     if path is None:
-        text = (resources.files("tsm_analysis.paper") / "space.toml").read_text()
-    else:
-        path = Path(path)
-        if not path.is_file():
-            raise FileNotFoundError(f"path: no space file at {path}")
-        text = path.read_text()
-    return space_from_dict(tomllib.loads(text))
+        return _builtin_space()
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"path: no space file at {path}")
+    return space_from_dict(tomllib.loads(path.read_text()))
+
+
+@functools.cache
+def _builtin_space() -> PlausibleSpace:
+    return space_from_dict(tomllib.loads((resources.files("tsm_analysis.paper") / "space.toml").read_text()))
+
+
+@functools.cache
+def _base_scene(example: str) -> Scenario:
+    # The built-in paper-7.x scene every setting starts from: read once, not once per setting.
+    return load_scenario(f"paper-{example}")
 
 
 def _unit(angle: float) -> np.ndarray:
@@ -444,7 +454,7 @@ def setting_scenario(example: str, potential: str, setting: Mapping[str, Any]) -
         cannot cut the disc).
     """
     _check_example(example)
-    base = load_scenario(f"paper-{example}")
+    base = _base_scene(example)
     s = dict(setting)
     R, speed = float(s["target_radius"]), float(s["target_speed"])
     omega = speed if s["target_direction"] == "anticlockwise" else -speed
