@@ -17,8 +17,9 @@ from numpy.typing import ArrayLike, NDArray
 from tsm_analysis.core.contact import NO_CONTACT, closest_approach, step_contact
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import CLEARANCE_FAR, Obstacles, nearest_clearance
-from tsm_analysis.core.polar import cartesian_acceleration, norm2, polar_state, vec2
-from tsm_analysis.core.sliding import sliding_surface, switching_function, tsm_control
+from tsm_analysis.core.polar import cartesian_acceleration, norm2, polar_acceleration, polar_state, vec2
+from tsm_analysis.core.sliding import switching_function
+from tsm_analysis.core.surfaces import cartesian_surface_control, polar_surface_control, surface_exponent
 
 
 @dataclass(frozen=True)
@@ -56,6 +57,10 @@ class TSMGains:
         captured its target and does not go on tracking it; it stays an
         obstacle to the others): ``halt_at`` is :data:`CAPTURED`. 0, the
         default, never stops: a captured robot keeps tracking.
+    surface : {'tsm', 'ntsm', 'fast-tsm', 'linear', 'cartesian-tsm'}
+        The sliding surface (:mod:`tsm_analysis.core.surfaces`); ``tsm`` is the paper's.
+    alpha : float
+        Linear gain of ``fast-tsm``, ``S1 = r' + alpha r + beta_r r^(m/n)``.
     """
 
     K: float = 1.0
@@ -68,6 +73,13 @@ class TSMGains:
     sample_time: float = 0.0
     divergence_limit: float = 1e6
     stop_radius: float = 0.0
+    surface: str = "tsm"
+    alpha: float = 1.0
+
+    @property
+    def exponent(self) -> float:
+        """The exponent ``q`` of the surface's curve ``r' = -beta_r r^q`` (1 for ``linear``)."""
+        return surface_exponent(self.surface, self.m, self.n)
 
 
 #: ``halt_at`` of a robot that diverged: it stops where it is.
@@ -151,7 +163,7 @@ def hold_acceleration(
     # differ in the last bit, and the batch engine passes hold_radius as one.
     hold = np.asarray(gains.hold_radius, dtype=float)
     r = np.maximum(norm2(dx, dy), hold)
-    c = np.maximum(np.abs(np.asarray(beta_r, dtype=float)), 1e-3) * r ** (gains.m / gains.n - 1.0)
+    c = np.maximum(np.abs(np.asarray(beta_r, dtype=float)), 1e-3) * r ** (gains.exponent - 1.0)
     # K and phi may be arrays over the leading axes (the batch engine's (N, R)
     # arrays): per component they broadcast like c.
     K = np.asarray(gains.K, dtype=float)
@@ -258,37 +270,48 @@ def _tsm_controller(
     cvel = np.asarray(mobile_velocities, dtype=float)
     polar = polar_state(p, v, tp, tv)
     direction = field(polar, p, v, tp, tv, centres, cvel)
-    r_power = polar.r ** (gains.m / gains.n)
-    s1, s2 = sliding_surface(
-        polar.r,
-        polar.r_dot,
-        polar.theta_dot,
-        direction.beta_r,
-        direction.beta_theta,
-        gains.m,
-        gains.n,
-        r_power=r_power,
-    )
-    u_r, u_theta = tsm_control(
-        polar.r,
-        polar.r_dot,
-        s1,
-        s2,
-        direction.beta_r,
-        direction.beta_r_dot,
-        direction.beta_theta_dot,
-        gains.K,
-        gains.m,
-        gains.n,
-        gains.switching,
-        gains.phi,
-        r_power=r_power,
-        switch=switch,
-    )
     h = gains.sample_time
     ff = np.asarray(target_acceleration, dtype=float) if gains.feedforward else 0.0
-    polar_accel = cartesian_acceleration(u_r, u_theta, polar, ff, h)
     d, w = p - tp, v - tv
+    if gains.surface == "cartesian-tsm":
+        s1, s2, rel = cartesian_surface_control(
+            d,
+            w,
+            direction.beta_r,
+            direction.beta_theta,
+            direction.beta_r_dot,
+            direction.beta_theta_dot,
+            gains.K,
+            gains.m,
+            gains.n,
+            gains.switching,
+            gains.phi,
+            switch=switch,
+        )
+        # A Cartesian command is held as it is; u_r, u_theta report the (r'', theta'') it asks for.
+        polar_accel = rel + ff
+        u_r, u_theta = polar_acceleration(rel, polar)
+    else:
+        r_power = polar.r ** (gains.m / gains.n) if gains.surface in ("tsm", "fast-tsm") else None
+        s1, s2, u_r, u_theta = polar_surface_control(
+            gains.surface,
+            polar.r,
+            polar.r_dot,
+            polar.theta_dot,
+            direction.beta_r,
+            direction.beta_theta,
+            direction.beta_r_dot,
+            direction.beta_theta_dot,
+            gains.K,
+            gains.m,
+            gains.n,
+            gains.switching,
+            gains.phi,
+            gains.alpha,
+            r_power=r_power,
+            switch=switch,
+        )
+        polar_accel = cartesian_acceleration(u_r, u_theta, polar, ff, h)
     held = polar.r < gains.hold_radius
     if h:
         # The polar frame is singular at the target: hold where this step passes through it.

@@ -21,7 +21,7 @@ from tsm_analysis.scenario.plan import Plan
 
 #: TSMGains fields that may differ inside a batch (passed as (N, R) arrays);
 #: all other fields of the plan's gains are part of :func:`shape_key`.
-COLUMN_GAINS = ("K", "phi", "hold_radius", "stop_radius")
+COLUMN_GAINS = ("K", "phi", "hold_radius", "stop_radius", "alpha")
 
 #: Field parameters that may differ inside a batch, stacked as (N, R) arrays.
 COLUMN_FIELD = ("beta_r", "grad_tolerance", "scaling_distance")

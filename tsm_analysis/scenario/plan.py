@@ -115,14 +115,26 @@ def controller_gains(scenario: Scenario) -> TSMGains:
     -------
     TSMGains
         K, m, n, switching, phi, feed-forward, the hold radius in force, the
-        sample time (0 outside sampled mode), the divergence limit and the
-        stop radius (the capture radius with ``after_capture = "stop"``, else 0).
+        sample time (0 outside sampled mode), the divergence limit, the
+        stop radius (the capture radius with ``after_capture = "stop"``, else 0),
+        the surface and ``alpha``.
     """
     c, sim = scenario.controller, scenario.simulation
     h = sim.h if sim.mode == "sampled" else 0.0
     stop = sim.capture_radius if c.after_capture == "stop" else 0.0
     return TSMGains(
-        c.K, c.m, c.n, c.switching, c.phi, c.feedforward, scenario.hold_radius, h, sim.divergence_limit, stop
+        c.K,
+        c.m,
+        c.n,
+        c.switching,
+        c.phi,
+        c.feedforward,
+        scenario.hold_radius,
+        h,
+        sim.divergence_limit,
+        stop,
+        c.surface,
+        c.alpha,
     )
 
 

@@ -213,6 +213,12 @@ class ControllerSpec:
         ``simulation.capture_radius``: keep tracking its target (the hold
         law), or stop where it is for good (it stays an obstacle to the
         others; its status is ``converged`` from that moment).
+    surface : {'tsm', 'ntsm', 'fast-tsm', 'linear', 'cartesian-tsm'}
+        The sliding surface (``core.surfaces``): the paper's ``tsm``
+        (default), the non-singular TSM, the fast TSM, linear (asymptotic)
+        sliding, or a reconstruction of the authors' earlier Cartesian method.
+    alpha : float
+        Linear gain of ``fast-tsm`` (``S1 = r' + alpha r + beta_r r^(m/n)``), > 0.
     """
 
     # The core law's own defaults, so a scene and TSMGains() agree.
@@ -225,6 +231,8 @@ class ControllerSpec:
     allow_singular: bool = False
     hold_radius: float | None = None
     after_capture: str = "track"
+    surface: str = TSMGains.surface
+    alpha: float = TSMGains.alpha
 
 
 @dataclass(frozen=True)

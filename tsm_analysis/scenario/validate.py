@@ -20,6 +20,7 @@ from tsm_analysis.core.kalman import state_dim
 from tsm_analysis.core.scaling import SCALING_RULES
 from tsm_analysis.core.sensor import line_of_sight_blocked
 from tsm_analysis.core.sliding import SWITCHING_LAWS
+from tsm_analysis.core.surfaces import NEEDS_2M_GT_N, SURFACES
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
 from tsm_analysis.scenario.plan import initial_clearance
 from tsm_analysis.scenario.spec import (
@@ -239,6 +240,8 @@ FIELD_TYPES: dict[type, dict[str, Any]] = {
         "allow_singular": "bool",
         "hold_radius": "number?",
         "after_capture": "str",
+        "surface": "str",
+        "alpha": "number",
     },
     FieldSpec: {
         "kind": "str",
@@ -421,10 +424,13 @@ def validate_scenario(sc: Scenario) -> None:
         raise ValueError(f"controller.m: expected an integer >= 1, got {c.m}")
     if c.n <= c.m:
         raise ValueError(f"controller.n: expected an integer greater than m={c.m}, got {c.n}")
-    if 2 * c.m <= c.n:
+    if c.surface not in SURFACES:
+        raise ValueError(f"controller.surface: expected one of {SURFACES}, got {c.surface!r}")
+    if 2 * c.m <= c.n and c.surface in NEEDS_2M_GT_N:
         if not c.allow_singular:
+            why = "a finite law at r' = 0 (n/m < 2)" if c.surface == "ntsm" else "a non-singular u_r"
             raise ValueError(
-                f"controller.m: 2m > n is needed for a non-singular u_r (got m={c.m}, n={c.n}); "
+                f"controller.m: 2m > n is needed for {why} with surface {c.surface!r} (got m={c.m}, n={c.n}); "
                 "set controller.allow_singular = true to study the singular case"
             )
         warnings.warn(
@@ -436,6 +442,12 @@ def validate_scenario(sc: Scenario) -> None:
     if c.switching not in SWITCHING_LAWS:
         raise ValueError(f"controller.switching: expected one of {tuple(SWITCHING_LAWS)}, got {c.switching!r}")
     positive("controller.phi", c.phi)
+    positive("controller.alpha", c.alpha)
+    if c.surface == "cartesian-tsm" and sc.simulation.mode == "ideal":
+        raise ValueError(
+            "simulation.mode: the ideal engine slides on polar components; surface 'cartesian-tsm' "
+            "runs in 'sampled' or 'continuous' mode"
+        )
     if c.after_capture not in AFTER_CAPTURE:
         raise ValueError(f"controller.after_capture: expected one of {AFTER_CAPTURE}, got {c.after_capture!r}")
     if f.kind not in FIELD_KINDS:

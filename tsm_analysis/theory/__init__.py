@@ -1,0 +1,43 @@
+"""Closed-form results, with argument validation: the paper's TSM and the surface family.
+
+* :mod:`~tsm_analysis.theory.terminal`: the paper's terminal sliding mode
+  (convergence and reaching times, the ``2m > n`` condition, the disturbance
+  bound).
+* :mod:`~tsm_analysis.theory.surfaces`: the same results for the surfaces of
+  ``core.surfaces`` (NTSM, fast TSM, linear sliding, the Cartesian
+  reconstruction).
+"""
+
+from tsm_analysis.theory.surfaces import (
+    cartesian_convergence_time,
+    ntsm_reaching_time_bound,
+    surface_convergence_time,
+    surface_reaching_time,
+    surface_singularity_exponent,
+)
+from tsm_analysis.theory.terminal import (
+    convergence_time,
+    disturbed_reaching_time_bound,
+    ideal_sliding_range,
+    is_nonsingular,
+    reaching_time,
+    reaching_time_bound,
+    rejects_disturbance,
+    singularity_exponent,
+)
+
+__all__ = [
+    "cartesian_convergence_time",
+    "convergence_time",
+    "disturbed_reaching_time_bound",
+    "ideal_sliding_range",
+    "is_nonsingular",
+    "ntsm_reaching_time_bound",
+    "reaching_time",
+    "reaching_time_bound",
+    "rejects_disturbance",
+    "singularity_exponent",
+    "surface_convergence_time",
+    "surface_reaching_time",
+    "surface_singularity_exponent",
+]

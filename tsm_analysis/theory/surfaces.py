@@ -1,0 +1,260 @@
+"""Closed forms of the sliding-surface family (``tsm_analysis.core.surfaces``).
+
+* :func:`surface_convergence_time`: time to slide from ``r0`` to a capture
+  radius on each polar surface's curve, with ``beta_r`` constant.
+* :func:`cartesian_convergence_time`: the same for the Cartesian
+  reconstruction, whose axes converge one by one.
+* :func:`surface_reaching_time`: the exact reaching time where the law gives
+  ``S_j' = -K sgn(S_j)``; :func:`ntsm_reaching_time_bound` for the NTSM,
+  whose reaching speed depends on ``r'``.
+* :func:`surface_singularity_exponent`: how ``sup |u_r|`` scales with ``r``
+  as ``r -> 0``, on the surface and off it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.optimize import brentq
+
+from tsm_analysis.core.surfaces import SURFACES
+from tsm_analysis.theory.terminal import (
+    _check_exponents,
+    _check_positive,
+    _scalar_or_array,
+    convergence_time,
+    reaching_time,
+)
+
+
+def _check_surface(surface: object) -> str:
+    if surface not in SURFACES:
+        raise ValueError(f"surface: expected one of {SURFACES}, got {surface!r}")
+    return str(surface)
+
+
+def surface_convergence_time(
+    surface: str,
+    r0: ArrayLike,
+    beta_r: ArrayLike = 1.0,
+    m: int = 3,
+    n: int = 5,
+    eps: ArrayLike = 0.0,
+    alpha: ArrayLike = 1.0,
+) -> float | np.ndarray:
+    """Time to slide from range `r0` to `eps` on a polar surface's curve.
+
+    With ``k = (n - m) / n``:
+
+    * ``tsm``, ``ntsm`` (one curve, ``r' = -beta_r r^(m/n)``):
+      ``n / (n - m) (r0^k - eps^k) / beta_r`` (paper eqs. 8-9);
+    * ``fast-tsm`` (``r' = -alpha r - beta_r r^(m/n)``; ``y = r^k`` obeys
+      ``y' = -k (alpha y + beta_r)``):
+      ``n / (alpha (n - m)) ln((alpha r0^k + beta_r) / (alpha eps^k + beta_r))``,
+      which tends to the TSM's time as ``alpha -> 0`` and grows only like
+      ``ln r0`` far from the target;
+    * ``linear`` (``r' = -beta_r r``): ``ln(r0 / eps) / beta_r``, infinite
+      for ``eps = 0``: the convergence is only asymptotic.
+
+    Parameters
+    ----------
+    surface : {'tsm', 'ntsm', 'fast-tsm', 'linear'}
+        The surface (``cartesian-tsm``: :func:`cartesian_convergence_time`).
+    r0 : array_like
+        Range at the start of sliding, > 0.
+    beta_r : array_like
+        Constant terminal sliding parameter, > 0.
+    m, n : int
+        Terminal exponent, ``n > m >= 1`` (unused by ``linear``).
+    eps : array_like
+        Capture radius, ``0 <= eps < r0`` (> 0 for ``linear``).
+    alpha : array_like
+        Linear gain of ``fast-tsm``, > 0.
+
+    Returns
+    -------
+    float or ndarray
+        Time (s).
+
+    Examples
+    --------
+    >>> round(surface_convergence_time("linear", 5.0, eps=0.05), 3)
+    4.605
+    """
+    surface = _check_surface(surface)
+    if surface == "cartesian-tsm":
+        raise ValueError("surface: the Cartesian reconstruction's time needs both offsets: cartesian_convergence_time")
+    if surface in ("tsm", "ntsm"):
+        return convergence_time(r0, beta_r, m, n, eps)
+    r0_ = _check_positive("r0", r0)
+    beta = _check_positive("beta_r", beta_r)
+    eps_ = _check_positive("eps", eps, allow_zero=surface != "linear")
+    if np.any(eps_ >= r0_):
+        raise ValueError(f"eps: expected a capture radius below r0={r0!r}, got {eps!r}")
+    if surface == "linear":
+        return _scalar_or_array(np.log(r0_ / eps_) / beta)
+    m, n = _check_exponents(m, n)
+    a = _check_positive("alpha", alpha)
+    k = (n - m) / n
+    return _scalar_or_array(np.log((a * r0_**k + beta) / (a * eps_**k + beta)) / (a * k))
+
+
+def cartesian_convergence_time(
+    offset: ArrayLike, beta_r: float = 1.0, m: int = 3, n: int = 5, eps: float = 0.0
+) -> float:
+    """Time to slide to range `eps` on the Cartesian reconstruction's surfaces.
+
+    With ``beta_theta = 0`` and ``beta_r`` constant each axis slides on
+    ``d_j' = -beta_r sig(d_j)^(m/n)`` on its own, so
+    ``|d_j(t)|^k = |d_j(0)|^k - k beta_r t`` (``k = (n-m)/n``) and the axes
+    reach 0 one after the other; the range ``sqrt(d_x^2 + d_y^2)`` reaches
+    `eps` at the root this function finds (``brentq``), and 0 at
+    ``n / (n - m) max_j |d_j(0)|^k / beta_r``.
+
+    Parameters
+    ----------
+    offset : array_like
+        ``d(0) = p(0) - t(0)``, shape ``(2,)``, not 0.
+    beta_r : float
+        Terminal sliding parameter, > 0.
+    m, n : int
+        Terminal exponent.
+    eps : float
+        Capture radius, ``0 <= eps < |d(0)|``.
+
+    Returns
+    -------
+    float
+        Time (s).
+    """
+    m, n = _check_exponents(m, n)
+    d0 = np.abs(np.asarray(offset, dtype=float))
+    if d0.shape != (2,) or not np.all(np.isfinite(d0)):
+        raise ValueError(f"offset: expected a finite (2,) vector, got {offset!r}")
+    r0 = float(np.hypot(*d0))
+    beta = float(_check_positive("beta_r", beta_r))
+    e = float(_check_positive("eps", eps, allow_zero=True))
+    if not e < r0:
+        raise ValueError(f"eps: expected a capture radius below |offset|={r0!r}, got {eps!r}")
+    k = (n - m) / n
+    t_end = float(np.max(d0) ** k / (k * beta))
+    if e == 0.0:
+        return t_end
+
+    def gap(t: float) -> float:
+        axes = np.maximum(d0**k - k * beta * t, 0.0) ** (1.0 / k)
+        return float(np.hypot(*axes)) - e
+
+    return float(brentq(gap, 0.0, t_end, xtol=1e-13, rtol=1e-13))
+
+
+def surface_reaching_time(surface: str, s1_0: ArrayLike, s2_0: ArrayLike, K: ArrayLike) -> float | np.ndarray:
+    """Exact reaching time ``max(|S1(0)|, |S2(0)|) / K`` of the surfaces whose law gives ``S_j' = -K sgn(S_j)``.
+
+    That is every surface but ``ntsm`` (``tsm``, ``fast-tsm`` and ``linear`` in
+    the polar components, ``cartesian-tsm`` in the Cartesian ones), with
+    ``beta`` constant and the target's acceleration fed forward.
+
+    Parameters
+    ----------
+    surface : str
+        A name of ``core.surfaces.SURFACES`` other than ``ntsm``.
+    s1_0, s2_0 : array_like
+        The surface's components at ``t = 0``.
+    K : array_like
+        Reaching gain, > 0.
+
+    Returns
+    -------
+    float or ndarray
+        Reaching time (s).
+    """
+    if _check_surface(surface) == "ntsm":
+        raise ValueError("surface: the NTSM's reaching speed depends on r'; use ntsm_reaching_time_bound")
+    return reaching_time(s1_0, s2_0, K)
+
+
+def ntsm_reaching_time_bound(
+    s0: ArrayLike, K: ArrayLike, beta_r: ArrayLike, m: int = 3, n: int = 5, speed_floor: ArrayLike = 1.0
+) -> float | np.ndarray:
+    """Bound on the NTSM's radial reaching time while ``|r'| >= speed_floor``.
+
+    Feng's variable ``s = r + sig(r')^g / b`` (``g = n/m``,
+    ``b = beta_r^g``) obeys ``|s'| = (g K / b) |r'|^(g-1)``, so while
+    ``|r'| >= v`` it falls at least at ``(g K / b) v^(g-1)`` and reaches 0
+    within ``b |s(0)| / (g K v^(g-1))``. No bound holds uniformly: at
+    ``r' = 0`` the speed is 0 (but ``r'' = -K sw`` moves the robot off it).
+
+    Parameters
+    ----------
+    s0 : array_like
+        Feng's ``s`` at ``t = 0``.
+    K, beta_r : array_like
+        Reaching gain and (constant) terminal sliding parameter, > 0.
+    m, n : int
+        Terminal exponent with ``1 < n/m < 2``.
+    speed_floor : array_like
+        A lower bound ``v`` on ``|r'|`` over the reaching phase, > 0.
+
+    Returns
+    -------
+    float or ndarray
+        Upper bound on the reaching time (s).
+    """
+    m, n = _check_exponents(m, n)
+    if not 2 * m > n:
+        raise ValueError(f"n: expected 1 < n/m < 2 for the NTSM, got m={m}, n={n}")
+    k = _check_positive("K", K)
+    beta = _check_positive("beta_r", beta_r)
+    v = _check_positive("speed_floor", speed_floor)
+    g = n / m
+    s = np.abs(np.asarray(s0, dtype=float))
+    return _scalar_or_array(beta**g * s / (g * k * v ** (g - 1.0)))
+
+
+def surface_singularity_exponent(surface: str, m: int = 3, n: int = 5, on_surface: bool = True) -> float:
+    """Exponent ``e`` of ``sup |u_r| ~ r^e`` as ``r -> 0``.
+
+    ``e < 0``: the control grows without bound; ``e = 0``: bounded;
+    ``e > 0``: it vanishes.
+
+    * ``tsm``, ``fast-tsm``: off the surface the term
+      ``beta_r (m/n) r^((m-n)/n) r'`` gives ``(m - n) / n`` whatever ``m, n``;
+      on it ``r' = -beta_r r^(m/n)`` gives ``(2m - n) / n`` (paper eq. 7).
+    * ``ntsm``: no negative power of ``r``: 0 off the surface (the ``-K sw``
+      term), ``(2m - n) / n`` on it (``sig(r')^(2 - n/m)`` along the same curve).
+    * ``linear``: 0 off the surface, 1 on it (``u_r = beta_r^2 r``).
+    * ``cartesian-tsm``: as ``tsm``, in each axis offset ``|d_j|`` rather
+      than in ``r``: off the surface the law is singular on the target's axes
+      at any range.
+
+    Parameters
+    ----------
+    surface : str
+        A name of ``core.surfaces.SURFACES``.
+    m, n : int
+        Terminal exponent.
+    on_surface : bool
+        On the sliding surface (True) or off it with ``r' != 0``.
+
+    Returns
+    -------
+    float
+        The exponent.
+    """
+    surface = _check_surface(surface)
+    m, n = _check_exponents(m, n)
+    if surface == "linear":
+        return 1.0 if on_surface else 0.0
+    if on_surface:
+        return (2 * m - n) / n
+    return 0.0 if surface == "ntsm" else (m - n) / n
+
+
+__all__ = [
+    "cartesian_convergence_time",
+    "ntsm_reaching_time_bound",
+    "surface_convergence_time",
+    "surface_reaching_time",
+    "surface_singularity_exponent",
+]
