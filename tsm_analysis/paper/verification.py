@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -17,37 +16,10 @@ from tsm_analysis import theory
 from tsm_analysis.core.sliding import sliding_state
 from tsm_analysis.core.targets import LineTarget
 from tsm_analysis.engines.control import simulate
+from tsm_analysis.paper.checks import TOLERANCES, Check
+from tsm_analysis.paper.surface_checks import surface_checks
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.library import sliding_scenario
-
-
-@dataclass(frozen=True)
-class Check:
-    """One theory check.
-
-    Parameters
-    ----------
-    case : str
-        What is checked.
-    theory : float
-        The closed-form value.
-    measure : callable
-        Runs the simulation and returns the measured value.
-    tolerance : float
-        Largest relative error that passes.
-    bound : bool
-        If True the check passes when measured <= theory (an upper bound).
-    absolute : bool
-        If True `tolerance` bounds the absolute error ``|measured - theory|``
-        (for a theory value of 0, e.g. an exponent or a count).
-    """
-
-    case: str
-    theory: float
-    measure: Callable[[], float]
-    tolerance: float
-    bound: bool = False
-    absolute: bool = False
 
 
 def _conv_time(sc: Scenario) -> float:
@@ -58,11 +30,6 @@ def _conv_time(sc: Scenario) -> float:
 def _reach_time(sc: Scenario) -> float:
     t = simulate(sc).metrics["robot1"]["reaching_time"]
     return float("inf") if t is None else t
-
-
-#: Relative tolerance of the theory checks in each mode: a sampled sgn law is
-#: accurate to O(h); the ideal engine to its integrator's tolerance.
-TOLERANCES = {"sampled": 1e-2, "ideal": 1e-6}
 
 
 def _in_mode(sc: Scenario, mode: str) -> Scenario:
@@ -341,8 +308,9 @@ def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
     Parameters
     ----------
     checks : list of Check, optional
-        Default :func:`theory_checks` in both modes, :func:`disturbance_checks`
-        and :func:`study_checks`.
+        Default :func:`theory_checks` in both modes, the surface family's
+        :func:`~tsm_analysis.paper.surface_checks.surface_checks` in both
+        modes, :func:`disturbance_checks` and :func:`study_checks`.
 
     Returns
     -------
@@ -354,7 +322,8 @@ def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
     """
     rows = []
     if checks is None:  # the studies run when their checks are built: only when asked for
-        checks = theory_checks() + theory_checks(mode="ideal") + disturbance_checks() + study_checks()
+        checks = theory_checks() + theory_checks(mode="ideal") + surface_checks() + surface_checks(mode="ideal")
+        checks += disturbance_checks() + study_checks()
     for chk in checks:
         measured = chk.measure()
         err = abs(measured - chk.theory)
@@ -382,3 +351,6 @@ def _rule(chk: Check) -> str:
     if chk.absolute:
         return f"|measured - theory| <= {chk.tolerance:g}"
     return f"|measured - theory| / theory <= {chk.tolerance:g}"
+
+
+__all__ = ["TOLERANCES", "Check", "disturbance_checks", "run_checks", "study_checks", "theory_checks"]

@@ -21,7 +21,7 @@ def with_settings(scenario: Scenario, **changes: float | str | bool) -> Scenario
     **changes
         ``kind``, ``lam``, ``wall_distance`` (field); ``mode``, ``h``,
         ``horizon``, ``capture_radius``, ``rtol``, ``atol`` (simulation); ``K``, ``feedforward``,
-        ``hold_radius`` (controller).
+        ``hold_radius``, ``surface``, ``alpha``, ``switching``, ``phi`` (controller).
 
     Returns
     -------
@@ -42,6 +42,10 @@ def with_settings(scenario: Scenario, **changes: float | str | bool) -> Scenario
         "K": "controller",
         "feedforward": "controller",
         "hold_radius": "controller",
+        "surface": "controller",
+        "alpha": "controller",
+        "switching": "controller",
+        "phi": "controller",
     }
     for key, value in changes.items():
         if key not in owner:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from tsm_analysis import theory
-from tsm_analysis.core.sliding import sliding_state
+from tsm_analysis.core.polar import polar_state
+from tsm_analysis.core.surfaces import cartesian_surface_control, polar_surface_control, signed_power
 from tsm_analysis.core.targets import StationaryTarget, Target
 from tsm_analysis.scenario.spec import ControllerSpec, FieldSpec, RobotSpec, Scenario, SimulationSpec
 
@@ -22,6 +23,8 @@ def sliding_scenario(
     on_surface: bool = True,
     bearing: float = 0.6,
     horizon: float | None = None,
+    surface: str = "tsm",
+    alpha: float = 1.0,
 ) -> Scenario:
     """A directionless scene that starts on (or at rest off) the sliding surface.
 
@@ -42,12 +45,17 @@ def sliding_scenario(
     target : Target, optional
         Target motion (default: stationary at the origin).
     on_surface : bool
-        Start with ``r' = -beta_r r0^(m/n)`` relative to the target (``S = 0``)
+        Start on the surface's curve relative to the target (``S = 0``:
+        ``r' = -beta_r r0^(m/n)`` for ``tsm``, per axis for ``cartesian-tsm``)
         or at rest relative to the ground.
     bearing : float
         Angle of the robot seen from the target at ``t = 0`` (rad).
     horizon : float, optional
         Simulated time; default the theory's reaching plus sliding time, plus 10 %.
+    surface : str
+        The controller's sliding surface (``core.surfaces.SURFACES``).
+    alpha : float
+        Linear gain of ``fast-tsm``.
 
     Returns
     -------
@@ -58,19 +66,38 @@ def sliding_scenario(
     state = target(0.0)
     e_r = np.array([np.cos(bearing), np.sin(bearing)])
     position = state.position + r0 * e_r
+    q = 1.0 if surface == "linear" else m / n
+    d = position - state.position
     if on_surface:
-        velocity = state.velocity - beta_r * r0 ** (m / n) * e_r
+        if surface == "cartesian-tsm":
+            velocity = state.velocity - beta_r * signed_power(d, q)
+        else:
+            speed = beta_r * r0**q + (alpha * r0 if surface == "fast-tsm" else 0.0)
+            velocity = state.velocity - speed * e_r
         reach = 0.0
     else:
         velocity = np.zeros(2)
-        s1, s2 = sliding_state(position, velocity, state.position, state.velocity, beta_r, 0.0, m, n)
-        reach = theory.reaching_time(s1, s2, K)
+        w = velocity - state.velocity
+        if surface == "cartesian-tsm":
+            s1, s2, _ = cartesian_surface_control(d, w, beta_r, 0.0, 0.0, 0.0, K, m, n)
+        else:
+            polar = polar_state(position, velocity, state.position, state.velocity)
+            s1, s2, _, _ = polar_surface_control(
+                surface, polar.r, polar.r_dot, polar.theta_dot, beta_r, 0.0, 0.0, 0.0, K, m, n, alpha=alpha
+            )
+        # The NTSM reaches no faster than the TSM's own S1(0) / K.
+        reach = (1.0 if surface != "ntsm" else 2.0) * theory.reaching_time(s1, s2, K)
     if horizon is None:
-        horizon = 1.1 * (reach + theory.convergence_time(r0, beta_r, m, n)) + 0.2
+        if surface == "cartesian-tsm":
+            slide = theory.cartesian_convergence_time(d, beta_r, m, n)
+        else:
+            eps = capture_radius if surface == "linear" else 0.0
+            slide = theory.surface_convergence_time(surface, r0, beta_r, m, n, eps=eps, alpha=alpha)
+        horizon = 1.1 * (reach + slide) + 0.2
     return Scenario(
         name="sliding",
         robots=(RobotSpec("robot1", tuple(position), tuple(velocity), target),),
-        controller=ControllerSpec(K=K, m=m, n=n, allow_singular=2 * m <= n),
+        controller=ControllerSpec(K=K, m=m, n=n, allow_singular=2 * m <= n, surface=surface, alpha=alpha),
         field=FieldSpec(kind="directionless", beta_r=beta_r),
         simulation=SimulationSpec(h=h, horizon=horizon, capture_radius=capture_radius),
     )

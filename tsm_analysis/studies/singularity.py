@@ -26,6 +26,14 @@ Four kinds of case per ``(m, n)``, each fitted on log-log for the exponent of
 ``simulated_off_surface``
     A simulation that starts closing faster than the surface allows
     (``S1(0) = -S_OFF``) with a small ``K``, so it arrives in the reaching phase.
+
+Every surface of ``core.surfaces`` has the pure-law kinds too, with ``q``
+its law minus the switching term (``u_r + K sw(S1)``; for
+``cartesian-tsm`` the x-axis command on the diagonal approach, where
+``|d_x| = r / sqrt 2``), and the NTSM and linear surfaces a simulated
+off-surface case: the NTSM's exponent off the surface is 0 where the TSM's
+is ``(m - n)/n``, which is what removing the negative powers of ``r`` buys
+(``theory.surface_singularity_exponent``).
 """
 
 from __future__ import annotations
@@ -37,7 +45,8 @@ import numpy as np
 import pandas as pd
 
 from tsm_analysis import theory
-from tsm_analysis.core.sliding import switching_function, tsm_control
+from tsm_analysis.core.sliding import switching_function
+from tsm_analysis.core.surfaces import SURFACES, cartesian_surface_control, polar_surface_control
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.scenario import RobotSpec, Scenario, SingularExponentWarning
 from tsm_analysis.scenario.library import sliding_scenario
@@ -58,6 +67,9 @@ H_OFF = 2.5e-4
 VERDICT_TOLERANCE = 0.05
 BETA_R = 1.0
 R0 = 1.0
+#: The fast TSM's linear gain here: small, so that its bounded ``alpha r'``
+#: term does not mask the power of ``r`` within the fit windows.
+FAST_ALPHA = 0.05
 
 
 @dataclass(frozen=True)
@@ -72,12 +84,15 @@ class SingularityCase:
         Terminal exponent.
     h : float
         Sample time of the simulated kinds.
+    surface : str
+        The sliding surface (``core.surfaces.SURFACES``).
     """
 
     kind: str
     m: int
     n: int
     h: float = 1e-3
+    surface: str = "tsm"
 
 
 def exponent_class(exponent: float, tolerance: float = VERDICT_TOLERANCE) -> str:
@@ -104,7 +119,7 @@ def exponent_class(exponent: float, tolerance: float = VERDICT_TOLERANCE) -> str
     return "bounded"
 
 
-def theory_exponent(kind: str, m: int, n: int) -> float:
+def theory_exponent(kind: str, m: int, n: int, surface: str = "tsm") -> float:
     """The exponent theory predicts for ``|q|`` in a case kind.
 
     Parameters
@@ -113,19 +128,23 @@ def theory_exponent(kind: str, m: int, n: int) -> float:
         One of :data:`KINDS`.
     m, n : int
         Terminal exponent.
+    surface : str
+        The sliding surface.
 
     Returns
     -------
     float
-        ``(2m - n)/n`` on the sliding surface, ``(m - n)/n`` off it.
+        For ``tsm``: ``(2m - n)/n`` on the sliding surface, ``(m - n)/n`` off
+        it; for the others :func:`~tsm_analysis.theory.surface_singularity_exponent`.
     """
     if kind not in KINDS:
         raise ValueError(f"kind: expected one of {KINDS}, got {kind!r}")
-    base = theory.singularity_exponent(m, n)
-    return base if kind.endswith("sliding") else base - m / n
+    return theory.surface_singularity_exponent(surface, m, n, on_surface=kind.endswith("sliding"))
 
 
-def range_term_ideal(r: np.ndarray, m: int, n: int, on_surface: bool, K: float = 1.0) -> np.ndarray:
+def range_term_ideal(
+    r: np.ndarray, m: int, n: int, on_surface: bool, K: float = 1.0, surface: str = "tsm", alpha: float = 1.0
+) -> np.ndarray:
     """``|q|`` of the pure law at ranges `r`, on or off the surface.
 
     Parameters
@@ -135,26 +154,46 @@ def range_term_ideal(r: np.ndarray, m: int, n: int, on_surface: bool, K: float =
     m, n : int
         Terminal exponent.
     on_surface : bool
-        ``r' = -beta_r r^(m/n)`` (``S1 = 0``) or ``r' = -S_OFF - beta_r r^(m/n)``.
+        On the surface's curve ``r' = r'_s(r)`` (``S1 = 0``) or closing
+        faster by ``S_OFF``.
     K : float
         Reaching gain (removed again: only ``q`` is returned).
+    surface : str
+        The sliding surface (``core.surfaces.SURFACES``).
+    alpha : float
+        Linear gain of ``fast-tsm``.
 
     Returns
     -------
     ndarray
-        ``|u_r + K sgn(S1)|`` from :func:`~tsm_analysis.core.sliding.tsm_control`.
+        ``|u_r + K sgn(S1)|`` from the surface's law
+        (:func:`~tsm_analysis.core.surfaces.polar_surface_control`); for
+        ``cartesian-tsm``, the x-axis command plus its switching term on the
+        diagonal approach.
     """
+    if surface not in SURFACES:
+        raise ValueError(f"surface: expected one of {SURFACES}, got {surface!r}")
     r = np.asarray(r, dtype=float)
     s1 = np.zeros_like(r) if on_surface else np.full_like(r, -S_OFF)
-    r_dot = s1 - BETA_R * r ** (m / n)
     zero = np.zeros_like(r)
-    u_r, _ = tsm_control(r, r_dot, s1, zero, BETA_R + zero, zero, zero, K, m, n, "sign")
-    return np.abs(u_r + K * np.sign(s1))
+    if surface == "cartesian-tsm":
+        # Both axes at |d_j| = r / sqrt 2, each on (or S_OFF off) its own surface.
+        dj = r / np.sqrt(2.0)
+        wj = s1 - BETA_R * dj ** (m / n)
+        d, w = np.stack([dj, dj], axis=-1), np.stack([wj, wj], axis=-1)
+        _, _, a = cartesian_surface_control(d, w, BETA_R + zero, zero, zero, zero, K, m, n, "sign", switch=(zero, zero))
+        return np.abs(a[..., 0])
+    q = 1.0 if surface == "linear" else m / n
+    r_dot = s1 - BETA_R * r**q - (alpha * r if surface == "fast-tsm" else 0.0)
+    _, _, u_r, _ = polar_surface_control(
+        surface, r, r_dot, zero, BETA_R + zero, zero, zero, zero, K, m, n, "sign", alpha=alpha, switch=(zero, zero)
+    )
+    return np.abs(u_r)
 
 
-def _ideal_law(r: np.ndarray, m: int, n: int, on_surface: bool) -> tuple[np.ndarray, np.ndarray]:
+def _ideal_law(r: np.ndarray, m: int, n: int, on_surface: bool, surface: str) -> tuple[np.ndarray, np.ndarray]:
     """``|q|`` and ``|u_r|`` of the pure law (``K = 1``)."""
-    q = range_term_ideal(r, m, n, on_surface)
+    q = range_term_ideal(r, m, n, on_surface, surface=surface, alpha=FAST_ALPHA)
     u = q if on_surface else np.abs(1.0 + q)  # S1 < 0: -K sgn(S1) = +K and q > 0
     return q, u
 
@@ -163,11 +202,14 @@ def _scenario(case: SingularityCase) -> Scenario:
     on_surface = case.kind == "simulated_sliding"
     K = 1.0 if on_surface else 0.2
     horizon = None if on_surface else 1.5 * R0 / S_OFF
-    sc = sliding_scenario(R0, BETA_R, case.m, case.n, K=K, h=case.h, capture_radius=1e-4, horizon=horizon)
+    sc = sliding_scenario(
+        R0, BETA_R, case.m, case.n, K=K, h=case.h, capture_radius=1e-4, horizon=horizon, surface=case.surface
+    )
     if not on_surface:
         rob = sc.robots[0]
         e_r = np.asarray(rob.position) / R0
-        v = -(BETA_R * R0 ** (case.m / case.n) + S_OFF) * e_r
+        q = 1.0 if case.surface == "linear" else case.m / case.n
+        v = -(BETA_R * R0**q + S_OFF) * e_r
         sc = sc.replace(robots=(RobotSpec(rob.name, rob.position, tuple(v), rob.target),))
     return sc
 
@@ -197,9 +239,10 @@ def _row(case: SingularityCase, r: np.ndarray, q: np.ndarray, u: np.ndarray) -> 
     lo, hi = _fit_window(case)
     sel = (r >= lo) & (r <= hi) & (q > 0)
     slope, _ = loglog_fit(r[sel], q[sel]) if np.unique(r[sel]).size >= 2 else (np.nan, np.nan)
-    expected = theory_exponent(case.kind, case.m, case.n)
+    expected = theory_exponent(case.kind, case.m, case.n, case.surface)
     near = (r >= 1e-3) & (r <= 1e-2)
     row = {
+        "surface": case.surface,
         "kind": case.kind,
         "m": case.m,
         "n": case.n,
@@ -249,12 +292,13 @@ def evaluate(chunk: list[SingularityCase], engine: str = "batch") -> list[dict]:
             rows.append(_row(case, *_trace(case, results[case])))
             continue
         r = np.geomspace(1.0, 1e-9, 500)
-        if case.kind == "ideal_sliding":
+        if case.kind == "ideal_sliding" and case.surface in ("tsm", "ntsm"):
             # Sample the ideal trajectory in time: r(t) from theory.
             t = np.linspace(0.0, theory.convergence_time(R0, BETA_R, case.m, case.n), 4001)[:-1]
             r = theory.ideal_sliding_range(t, R0, BETA_R, case.m, case.n)
             r = r[r > 0]
-        rows.append(_row(case, r, *_ideal_law(r, case.m, case.n, on_surface=case.kind == "ideal_sliding")))
+        on = case.kind == "ideal_sliding"
+        rows.append(_row(case, r, *_ideal_law(r, case.m, case.n, on_surface=on, surface=case.surface)))
     return rows
 
 
@@ -272,15 +316,24 @@ def cases(quick: bool) -> list[SingularityCase]:
     list of SingularityCase
         Cases for every ``1 <= m < n <= 9``.
     """
-    out = [SingularityCase(k, m, n) for m, n in EXPONENTS for k in ("ideal_sliding", "ideal_off_surface")]
+    pure = ("ideal_sliding", "ideal_off_surface")
+    # The NTSM's own law needs n/m < 2 (finite at r' = 0): only those exponents.
+    out = [
+        SingularityCase(k, m, n, surface=s)
+        for s in SURFACES
+        for m, n in EXPONENTS
+        for k in pure
+        if s != "ntsm" or 2 * m > n
+    ]
+    others = [SingularityCase("simulated_off_surface", 3, 5, H_OFF, s) for s in ("ntsm", "linear")]
     if quick:
         out += [SingularityCase("simulated_sliding", m, n) for m, n in ((3, 5), (2, 4), (1, 3))]
         out += [SingularityCase("simulated_off_surface", m, n, H_OFF) for m, n in ((3, 5), (1, 3))]
-        return out
+        return out + others
     h = 2.5e-4
     out += [SingularityCase("simulated_sliding", m, n, h) for m, n in EXPONENTS]
     out += [SingularityCase("simulated_off_surface", m, n, min(h, H_OFF)) for m, n in EXPONENTS]
-    return out
+    return out + others
 
 
 def tabulate(rows: list[dict]) -> pd.DataFrame:
@@ -298,7 +351,9 @@ def tabulate(rows: list[dict]) -> pd.DataFrame:
     """
     table = pd.DataFrame(rows)
     table["kind"] = pd.Categorical(table["kind"], KINDS, ordered=True)
-    return table.sort_values(["kind", "n", "m"]).reset_index(drop=True).astype({"kind": str})
+    table["surface"] = pd.Categorical(table["surface"], SURFACES, ordered=True)
+    order = ["surface", "kind", "n", "m"]
+    return table.sort_values(order).reset_index(drop=True).astype({"kind": str, "surface": str})
 
 
 def figure(table: pd.DataFrame):
@@ -322,7 +377,7 @@ def figure(table: pd.DataFrame):
     titles = {"vanishing": "2m > n: bounded, vanishing", "bounded": "2m = n: bounded", "unbounded": "2m < n: unbounded"}
     cols = [f"q_max_r{rho:g}" for rho in RADII]
     for ax, (cls, title) in zip(axes[:3], titles.items(), strict=True):
-        sub = table[(table["class"] == cls) & table["kind"].str.endswith("sliding")]
+        sub = table[(table["class"] == cls) & table["kind"].str.endswith("sliding") & (table["surface"] == "tsm")]
         for _, row in sub.iterrows():
             style = "-" if row["kind"].startswith("ideal") else "o--"
             plot = ax.semilogx if cls == "bounded" else ax.loglog  # a narrow range reads better on a linear axis
@@ -333,11 +388,14 @@ def figure(table: pd.DataFrame):
         if len(sub) <= 12:
             ax.legend(fontsize=6)
     ax = axes[3]
-    sub = table[table["kind"].str.endswith("off_surface")]
-    for _, row in sub.iterrows():
-        style = "-" if row["kind"].startswith("ideal") else "o--"
-        ax.loglog(RADII, row[cols].to_numpy(float), style, ms=3, lw=1)
-    ax.set_title(f"off the surface (S1 = -{S_OFF:g}): unbounded for all m/n")
+    sub = table[table["kind"].str.endswith("off_surface") & (table["m"] == 3) & (table["n"] == 5)]
+    for i, (surface, grp) in enumerate(sub.groupby("surface", sort=False)):
+        for j, (_, row) in enumerate(grp.iterrows()):
+            style = "-" if row["kind"].startswith("ideal") else "o--"
+            label = surface if j == 0 else None
+            ax.loglog(RADII, row[cols].to_numpy(float), style, ms=3, lw=1, color=f"C{i}", label=label)
+    ax.legend(fontsize=7)
+    ax.set_title(f"off the surface (S1 = -{S_OFF:g}), m/n = 3/5: the NTSM and linear stay bounded")
     ax.set_xlabel("range r")
     ax.set_ylabel("max |range term of $u_r$| near r")
     ax = axes[4]
@@ -347,7 +405,7 @@ def figure(table: pd.DataFrame):
     ax.axhline(0.0, color="grey", lw=0.5)
     ax.set_xlabel("theoretical exponent")
     ax.set_ylabel("fitted exponent")
-    ax.set_title("exponent of |range term| in r")
+    ax.set_title("exponent of |range term| in r, every surface")
     ax.legend(fontsize=7)
     fig.tight_layout()
     return fig

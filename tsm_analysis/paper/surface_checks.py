@@ -1,0 +1,135 @@
+"""The sliding-surface family's theory against simulation: the surfaces' rows of ``tsm-analysis verify``.
+
+For every surface of ``core.surfaces``: the time to slide from ``r0`` to
+the capture radius on the surface against its closed form
+(``theory.surface_convergence_time``, ``theory.cartesian_convergence_time``),
+and the reaching time from rest against its exact value ``|S(0)| / K``
+(for the NTSM, which has no uniform value, against Feng's bound at the
+slowest ``|r'|`` of the phase). Every case runs through the python-control
+closed loop (sampled) or the ideal engine.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from tsm_analysis import theory
+from tsm_analysis.core.polar import polar_state
+from tsm_analysis.core.surfaces import SURFACES, cartesian_surface_control, polar_surface_control
+from tsm_analysis.engines.control import simulate
+from tsm_analysis.paper.checks import TOLERANCES, Check
+from tsm_analysis.scenario import Scenario
+from tsm_analysis.scenario.library import sliding_scenario
+
+#: The fast TSM's linear gain in the checks.
+ALPHA = 0.5
+R0, BEARING, EPS = 5.0, 0.6, 1e-3
+
+
+def _metric(sc: Scenario, name: str) -> float:
+    t = simulate(sc).metrics["robot1"][name]
+    return float("inf") if t is None else t
+
+
+def _ntsm_reaching_excess(sc: Scenario) -> float:
+    # Measured reaching time over Feng's bound at the slowest |r'| of the reaching phase.
+    res = simulate(sc)
+    tr = res.robot("robot1")
+    t_reach = res.metrics["robot1"]["reaching_time"]
+    if t_reach is None:
+        return float("inf")
+    d, w = tr.position - tr.target_position, tr.velocity - tr.target_velocity
+    r_dot = np.sum(d * w, axis=1) / np.linalg.norm(d, axis=1)
+    floor = float(np.min(np.abs(r_dot[tr.time <= t_reach])))
+    s0 = R0 + np.sign(r_dot[0]) * abs(r_dot[0]) ** (sc.controller.n / sc.controller.m)
+    return t_reach / theory.ntsm_reaching_time_bound(s0, 1.0, 1.0, sc.controller.m, sc.controller.n, floor)
+
+
+def _slide_theory(surface: str) -> float:
+    if surface == "cartesian-tsm":
+        offset = R0 * np.array([np.cos(BEARING), np.sin(BEARING)])
+        return theory.cartesian_convergence_time(offset, 1.0, 3, 5, EPS)
+    return theory.surface_convergence_time(surface, R0, 1.0, 3, 5, eps=EPS, alpha=ALPHA)
+
+
+def _initial_s(sc: Scenario) -> tuple[float, float]:
+    rob, c = sc.robots[0], sc.controller
+    tp = np.zeros(2)
+    p, v = np.asarray(rob.position), np.asarray(rob.velocity)
+    if c.surface == "cartesian-tsm":
+        sx, sy, _ = cartesian_surface_control(p - tp, v, 1.0, 0.0, 0.0, 0.0, c.K, c.m, c.n)
+        return float(sx), float(sy)
+    polar = polar_state(p, v, tp, np.zeros(2))
+    s1, s2, _, _ = polar_surface_control(
+        c.surface, polar.r, polar.r_dot, polar.theta_dot, 1.0, 0.0, 0.0, 0.0, c.K, c.m, c.n, alpha=c.alpha
+    )
+    return float(s1), float(s2)
+
+
+def surface_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
+    """Each surface's convergence and reaching rows, in one simulation mode.
+
+    Parameters
+    ----------
+    h : float
+        Sample time (sampled) or output spacing (ideal).
+    mode : {'sampled', 'ideal'}
+        Held to ``verification.TOLERANCES[mode]``; the ideal engine has no
+        ``cartesian-tsm`` (it slides on polar components).
+
+    Returns
+    -------
+    list of Check
+        Two per surface.
+    """
+    tol = TOLERANCES[mode]
+    checks = []
+    for surface in SURFACES:
+        if mode == "ideal" and surface == "cartesian-tsm":
+            continue
+
+        def scene(on_surface: bool, surface: str = surface) -> Scenario:
+            sc = sliding_scenario(
+                R0, 1.0, h=h, capture_radius=EPS, on_surface=on_surface, bearing=BEARING, surface=surface, alpha=ALPHA
+            )
+            return sc.replace(simulation=dataclasses.replace(sc.simulation, mode=mode))
+
+        on = scene(True)
+        checks.append(
+            Check(
+                f"{mode}: {surface} t_f on its surface r0={R0:g}",
+                _slide_theory(surface),
+                lambda sc=on: _metric(sc, "convergence_time"),
+                tol,
+            )
+        )
+        off = scene(False)
+        if surface == "ntsm":
+            # From r' = -0.5: a phase with |r'| > 0 throughout, so Feng's bound is finite.
+            e_r = np.array([np.cos(BEARING), np.sin(BEARING)])
+            off = off.replace(robots=(dataclasses.replace(off.robots[0], velocity=tuple(-0.5 * e_r)),))
+            checks.append(
+                Check(
+                    f"{mode}: ntsm reaching time / Feng's bound at min |r'|",
+                    1.0,
+                    lambda sc=off: _ntsm_reaching_excess(sc),
+                    0.0,
+                    bound=True,
+                )
+            )
+            continue
+        s1, s2 = _initial_s(off)
+        checks.append(
+            Check(
+                f"{mode}: {surface} reaching time from rest (exact)",
+                theory.surface_reaching_time(surface, s1, s2, off.controller.K),
+                lambda sc=off: _metric(sc, "reaching_time"),
+                tol,
+            )
+        )
+    return checks
+
+
+__all__ = ["ALPHA", "surface_checks"]
