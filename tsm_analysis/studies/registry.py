@@ -22,6 +22,7 @@ BUILTIN: dict[str, str] = {
     "kf-feedforward": "tsm_analysis.studies.kalman.feedforward",
     "kf-occlusion": "tsm_analysis.studies.kalman.occlusion",
     "fuzz": "tsm_analysis.studies.fuzz",
+    "surfaces": "tsm_analysis.studies.surfaces",
     "paper-sensitivity": "tsm_analysis.paper.sensitivity",
     "paper-search": "tsm_analysis.paper.search",
 }
