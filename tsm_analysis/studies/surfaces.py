@@ -461,7 +461,7 @@ def figure(table: pd.DataFrame):
     ax.set_xscale("log")
     ax.set_xlabel("range r0 on the surface")
     ax.set_ylabel("time to the capture radius (s)")
-    ax.set_title(f"on the surface (beta_r = 1, alpha = {ALPHA:g}): theory and measured")
+    ax.set_title(f"on the surface: theory (lines), measured (o); alpha = {ALPHA:g}", fontsize=9)
     ax.legend(fontsize=7)
     summ = summary(table)
     x = np.arange(len(SURFACES))
@@ -472,17 +472,17 @@ def figure(table: pd.DataFrame):
         ax.bar(x + (j - 2) * 0.16, rows["value"], 0.16, yerr=err, capsize=2, label=status)
     ax.set_xticks(x, SURFACES, rotation=20)
     ax.set_ylabel("share of robots")
-    ax.set_title("random scenes: outcome rates (95 % Wilson)")
+    ax.set_title("random scenes: outcomes (95 % Wilson)", fontsize=9)
     ax.legend(fontsize=7)
     for ax, metric, label in (
-        (axes[2], "convergence_time", "convergence time (s), converged robots"),
+        (axes[2], "convergence_time", "convergence time (s), converged"),
         (axes[3], "peak_accel", "peak |a|, all robots"),
     ):
         rows = summ[summ["item"] == f"mean {metric}"].set_index("surface").reindex(SURFACES)
         err = np.vstack([rows["value"] - rows["low"], rows["high"] - rows["value"]])
         ax.bar(x, rows["value"], 0.6, yerr=np.nan_to_num(err), capsize=3, color=[f"C{i}" for i in x])
         ax.set_xticks(x, SURFACES, rotation=20)
-        ax.set_title(f"random scenes: mean {label} (95 % t)")
+        ax.set_title(f"random scenes: mean {label} (95 % t)", fontsize=9)
         if metric == "peak_accel":
             ax.set_yscale("log")
     fig.tight_layout()
