@@ -168,4 +168,16 @@ def test_report_claims_table_is_current():
     rows = compute_claims(FULL, "batch")
     assert _readme_table() == claims_markdown(rows)
     committed = json.loads((Path(__file__).resolve().parents[2] / "paper" / "figures" / "claims.json").read_text())
-    assert committed["rows"] == json.loads(json.dumps(claims_records(rows)))
+    fresh = json.loads(json.dumps(claims_records(rows)))
+    # Texts and verdicts exactly; the values to 1e-9: a numpy or scipy release moves the last bits.
+    assert [_texts(r) for r in committed["rows"]] == [_texts(r) for r in fresh]
+    for old, new in zip(committed["rows"], fresh, strict=True):
+        assert _values(old) == pytest.approx(_values(new), rel=1e-9, abs=1e-12, nan_ok=True)
+
+
+def _texts(row: dict) -> dict:
+    return {k: v for k, v in row.items() if not isinstance(v, float)}
+
+
+def _values(row: dict) -> dict:
+    return {k: v for k, v in row.items() if isinstance(v, float)}

@@ -31,19 +31,24 @@ def test_every_pair_and_kind_present(table):
 def test_fitted_exponents_match_theory(table, kind, tol):
     sub = table[table["kind"] == kind]
     err = (sub["fitted_exponent"] - sub["theory_exponent"]).abs()
-    labels = sub["m"].astype(str) + "/" + sub["n"].astype(str)
+    labels = sub["surface"] + " " + sub["m"].astype(str) + "/" + sub["n"].astype(str)
     print(kind, dict(zip(labels, sub["fitted_exponent"].round(4), strict=True)))
-    assert err.max() <= tol
+    # On its surface the fast TSM's term is a sum of two powers of r, the others one.
+    two_powers = (sub["surface"] == "fast-tsm") & (kind == "ideal_sliding")
+    assert err[~two_powers].max() <= tol
+    assert not two_powers.any() or err[two_powers].max() <= 0.01
 
 
-def test_verdicts_agree_and_off_surface_is_always_unbounded(table):
+def test_verdicts_agree_and_off_surface_is_unbounded_but_for_ntsm_and_linear(table):
     assert table["agrees"].all()
     off = table[table["kind"].str.endswith("off_surface")]
-    assert (off["numeric_verdict"] == "unbounded").all()
+    bounded = off["surface"].isin(["ntsm", "linear"])
+    assert (off.loc[~bounded, "numeric_verdict"] == "unbounded").all()
+    assert (off.loc[bounded, "numeric_verdict"] == "bounded").all() and bounded.sum() >= 2 * 21
     on = table[table["kind"] == "ideal_sliding"]
     expected = [
-        "vanishing" if theory.is_nonsingular(m, n) else "bounded" if 2 * m == n else "unbounded"
-        for m, n in zip(on["m"], on["n"], strict=True)
+        "vanishing" if s == "linear" or theory.is_nonsingular(m, n) else "bounded" if 2 * m == n else "unbounded"
+        for s, m, n in zip(on["surface"], on["m"], on["n"], strict=True)
     ]
     assert list(on["numeric_verdict"]) == expected
 
