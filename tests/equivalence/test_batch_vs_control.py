@@ -265,3 +265,35 @@ def test_filtered_random_scenes_agree_to_the_stated_rounding():
         if checked == 3:
             break
     assert checked == 3
+
+
+def test_every_surface_agrees_with_python_control():
+    """Each sliding surface on a two-robot paper scene and near capture, alpha varying inside one batch."""
+    from tsm_analysis.core.surfaces import SURFACES
+
+    paper = _short(load_scenario("paper-7.2"), 0.5)
+    near = load_scenario("directionless")
+    near = near.replace(
+        simulation=dataclasses.replace(near.simulation, horizon=1.0, capture_radius=0.05),
+        robots=(dataclasses.replace(near.robots[0], position=(0.3, 0.2)),),
+    )
+    scenes = []
+    for surface in SURFACES:
+        for alpha in (0.5, 2.0) if surface == "fast-tsm" else (1.0,):
+            for sc in (paper, near):
+                scenes.append(sc.replace(controller=dataclasses.replace(sc.controller, surface=surface, alpha=alpha)))
+    results = simulate_batch(scenes)
+    assert results[4].outputs.tolist() != results[6].outputs.tolist()  # alpha is in force per scene
+    for sc, res in zip(scenes, results, strict=True):
+        _assert_equivalent(simulate(sc), res)
+
+
+def test_super_twisting_controllers_agree_with_python_control():
+    """The controller block's integrator states against the batch engine's, for every surface that takes the law."""
+    paper = _short(load_scenario("paper-7.2"), 0.5)
+    scenes = [
+        paper.replace(controller=dataclasses.replace(paper.controller, surface=s, switching="super-twisting"))
+        for s in ("tsm", "fast-tsm", "linear", "cartesian-tsm")
+    ]
+    for sc, res in zip(scenes, simulate_batch(scenes), strict=True):
+        _assert_equivalent(simulate(sc), res)

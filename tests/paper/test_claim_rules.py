@@ -13,9 +13,11 @@ from tsm_analysis.paper.claims import (
     ABOUT_TOLERANCE,
     DROP_RATIO,
     DROP_WINDOW,
+    HALF,
     about_verdict,
     drop_claim,
     drop_ratio,
+    earlier_method_claim,
     peak_claim,
     time_claim,
 )
@@ -131,3 +133,25 @@ def test_a_collision_fails_every_claim_of_its_run():
     assert peak_claim(res, "u_r", 6.0)[1] == "no"
     measured, holds, _ = time_claim(res, "reaching_time", bound=2.0)
     assert holds == "no" and "collided at 0.5 s" in measured
+
+
+@given(st.floats(0.05, 2.0))
+@example(HALF)  # exactly half: not "less than half"
+@example(HALF * 0.999)
+def test_the_earlier_method_claim_holds_below_half_the_reconstructions_time(ratio):
+    tsm = {"7.1": result({"robot1": metrics(convergence_time=ratio * 4.0), "robot2": metrics(convergence_time=1.0)})}
+    cart = {"7.1": result({"robot1": metrics(convergence_time=4.0), "robot2": metrics(convergence_time=4.0)})}
+    row = earlier_method_claim(tsm, cart, "paper", "A")
+    assert row.value == pytest.approx(max(ratio, 0.25))
+    assert row.holds == ("yes" if ratio < HALF else "partly")
+    assert "reconstruction" in row.measured and row.example == "7.4"
+
+
+def test_the_earlier_method_claim_fails_on_collision_and_is_na_without_runs():
+    hit = metrics(status="collision", collision_time=0.5, convergence_time=None)
+    tsm = {"7.2": result({"robot1": metrics(convergence_time=1.0), "robot2": hit})}
+    cart = {"7.2": result({"robot1": metrics(convergence_time=4.0), "robot2": metrics(convergence_time=4.0)})}
+    row = earlier_method_claim(tsm, cart, "paper", "A")
+    assert row.holds == "no" and "7.2 R2: not converged" in row.measured
+    none = earlier_method_claim(tsm, None, "paper", "A", why="not run")
+    assert (none.holds, none.measured, none.value) == ("n/a", "not run", None)

@@ -34,6 +34,40 @@ CASES = {
         lambda d: d["robots"].append(copy.deepcopy(d["robots"][0])),
         r"^robots\[0\]\.name: duplicate robot name 'robot1'",
     ),
+    "unknown surface": (
+        lambda d: d["controller"].update(surface="integral"),
+        r"^controller\.surface: expected one of \('tsm', 'ntsm'",
+    ),
+    "alpha <= 0": (lambda d: d["controller"].update(alpha=0.0), r"^controller\.alpha: expected a number > 0"),
+    "ntsm with 2m <= n": (
+        lambda d: d["controller"].update(surface="ntsm", m=1, n=3),
+        r"^controller\.m: 2m > n is needed for a finite law at r' = 0 \(n/m < 2\) with surface 'ntsm'",
+    ),
+    "cartesian in ideal mode": (
+        lambda d: d.update(
+            controller={**d["controller"], "surface": "cartesian-tsm"}, simulation={**d["simulation"], "mode": "ideal"}
+        ),
+        r"^simulation\.mode: the ideal engine slides on polar components",
+    ),
+    "super-twisting in continuous mode": (
+        lambda d: d.update(
+            controller={**d["controller"], "switching": "super-twisting"},
+            simulation={**d["simulation"], "mode": "continuous"},
+        ),
+        r"^simulation\.mode: super-twisting carries an integrator",
+    ),
+    "super-twisting with the ntsm": (
+        lambda d: d["controller"].update(switching="super-twisting", surface="ntsm"),
+        r"^controller\.switching: super-twisting needs S' = u",
+    ),
+    "super-twisting K at the bound": (
+        lambda d: d["controller"].update(switching="super-twisting", twisting_bound=1.0),
+        r"^controller\.K: super-twisting needs K > twisting_bound=1\.0",
+    ),
+    "super-twisting gain below Levant's": (
+        lambda d: d["controller"].update(switching="super-twisting", K=2.0, twisting_bound=0.5, twisting_gain=1.0),
+        r"^controller\.twisting_gain: Levant's condition needs twisting_gain\^2 >= 4 C \(K \+ C\) / \(K - C\) = 3\.333",
+    ),
     "capture radius <= 0": (
         lambda d: d["simulation"].update(capture_radius=0.0),
         r"^simulation\.capture_radius: expected a number > 0",
@@ -68,3 +102,10 @@ def test_the_singular_warning_points_at_the_users_line():
         scene.replace(controller=dataclasses.replace(scene.controller, m=2, n=4, allow_singular=True))
     (w,) = [w for w in caught if issubclass(w.category, SingularExponentWarning)]
     assert w.filename == __file__
+
+
+def test_linear_sliding_takes_any_exponents_without_a_warning(recwarn):
+    data = copy.deepcopy(BASE)
+    data["controller"].update(surface="linear", m=1, n=3)
+    assert scenario_from_dict(data).controller.surface == "linear"
+    assert not recwarn.list

@@ -1,5 +1,7 @@
 """The surfaces study: its cases, its statistics against direct computations, and its slide times against theory."""
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -78,8 +80,7 @@ def test_summary_rates_and_means_with_intervals():
     )
     assert (rate["low"], rate["high"]) == pytest.approx((centre - half, centre + half))
     mean = summ.loc[("tsm", "mean convergence_time")]
-    lo, hi = stats.t.interval(0.95, 2, loc=2.0, scale=1.0 / np.sqrt(3))
-    assert (mean["value"], mean["low"], mean["high"], mean["robots"]) == pytest.approx((2.0, lo, hi, 3))
+    assert (mean["value"], mean["robots"]) == (2.0, 3) and 1.0 <= mean["low"] < 2.0 < mean["high"] <= 3.0
     # peak_accel averages every robot, converged or not.
     assert summ.loc[("linear", "mean peak_accel"), "value"] == pytest.approx(2.0)
     assert summ.loc[("linear", "rate collision"), "value"] == pytest.approx(0.6)
@@ -99,6 +100,22 @@ def test_cartesian_ratio_of_the_paper_rows():
     assert ratio["robot1"] == pytest.approx(0.5) and np.isnan(ratio["robot2"])
 
 
+def test_mean_interval_is_the_t_interval_on_normal_data_and_stays_positive_on_heavy_tails():
+    g = np.random.default_rng(1)
+    x = g.normal(2.0, 1.0, 400)
+    mean, lo, hi = surfaces.mean_interval(x)
+    t_lo, t_hi = stats.t.interval(0.95, x.size - 1, loc=x.mean(), scale=x.std(ddof=1) / np.sqrt(x.size))
+    assert mean == pytest.approx(x.mean()) and (hi - lo) == pytest.approx(t_hi - t_lo, rel=0.1)
+    assert (lo + hi) / 2 == pytest.approx((t_lo + t_hi) / 2, abs=0.02)
+    heavy = np.concatenate([np.ones(300), [1e4]])
+    assert (
+        surfaces.mean_interval(heavy)[1]
+        > 0
+        > stats.t.interval(0.95, 300, loc=heavy.mean(), scale=heavy.std(ddof=1) / np.sqrt(301))[0]
+    )
+    assert surfaces.mean_interval(heavy) == surfaces.mean_interval(heavy)  # seeded
+
+
 def test_mean_interval_edges():
     assert surfaces.mean_interval(np.array([2.0]))[0] == 2.0
     assert np.isnan(surfaces.mean_interval(np.array([np.nan]))[0])
@@ -113,3 +130,34 @@ def test_figure_draws(tmp_path):
     fig = surfaces.figure(table)
     fig.savefig(tmp_path / "surfaces.png")
     assert len(fig.axes) == 4
+
+
+ROOT = Path(__file__).resolve().parents[2]
+RECORDED = ROOT / "paper" / "figures" / "surfaces.csv.gz"
+
+
+def _recorded() -> pd.DataFrame:
+    return pd.read_csv(RECORDED)
+
+
+def test_report_tables_are_the_recorded_run():
+    """paper/README.md's surfaces block is rendered from the committed full run, which is full size."""
+    table = _recorded()
+    assert (table[table["kind"] == "random"].groupby("surface")["index"].nunique() == surfaces.FULL_SCENES).all()
+    report = (ROOT / "paper" / "README.md").read_text()
+    block = report.split("<!-- surfaces:begin -->\n")[1].split("<!-- surfaces:end -->")[0]
+    assert block == surfaces.surfaces_markdown(surfaces.summary(table), surfaces.cartesian_ratio(table))
+
+
+@pytest.mark.slow
+def test_recorded_rows_rerun_to_the_same_numbers():
+    """One slide case and one random scene per surface, simulated afresh, give the committed rows."""
+    table = _recorded()
+    chunk = [SurfaceCase(s, kind, i) for s in SURFACES for kind, i in (("slide", 2), ("random", 0))]
+    fresh = pd.DataFrame(surfaces.evaluate(chunk))
+    for _, row in fresh.iterrows():
+        old = table[(table["surface"] == row["surface"]) & (table["kind"] == row["kind"])]
+        old = old[(old["index"] == row["index"]) & (old["robot"] == row["robot"])].iloc[0]
+        assert old["status"] == row["status"]
+        for col in ("convergence_time", "reaching_time", "peak_accel", "control_effort", "band"):
+            assert float(old[col]) == pytest.approx(float(row[col]), rel=1e-9, nan_ok=True)

@@ -1,4 +1,9 @@
-"""The TSM controller of one robot as a static python-control system."""
+"""The TSM controller of one robot as a python-control system.
+
+Static for the ``sign``, ``sat`` and ``tanh`` laws; with ``super-twisting``
+it has the two integrator states ``z[0], z[1]`` (discrete, at the loop's
+sample time), which is what an nlsys's state is for.
+"""
 
 from __future__ import annotations
 
@@ -13,6 +18,8 @@ from tsm_analysis.core.tsm import ControlOutput, TSMGains, tsm_controller, with_
 #: Output labels of the controller block, from the signal table: ``a[0], a[1]``
 #: and the diagnostics ``r, S1, S2, u_r, u_theta, beta_r, beta_theta, L, grad_L, clearance``.
 CONTROLLER_OUTPUTS = expand(CONTROLLER, "port")
+#: State labels of a super-twisting controller: the integrators of S1 and S2.
+TWISTING_STATES = ["z[0]", "z[1]"]
 
 
 def controller_inputs(n_others: int) -> list[str]:
@@ -43,7 +50,7 @@ def tsm_controller_block(
     name: str = "ctrl",
     dt: float = 0.0,
 ) -> ct.NonlinearIOSystem:
-    """Wrap :func:`~tsm_analysis.core.tsm.tsm_controller` as a static block.
+    """Wrap :func:`~tsm_analysis.core.tsm.tsm_controller` as a block (static but for super-twisting).
 
     Parameters
     ----------
@@ -61,7 +68,8 @@ def tsm_controller_block(
     Returns
     -------
     control.NonlinearIOSystem
-        Inputs from :func:`controller_inputs`; outputs :data:`CONTROLLER_OUTPUTS`.
+        Inputs from :func:`controller_inputs`; outputs :data:`CONTROLLER_OUTPUTS`;
+        with ``gains.switching = 'super-twisting'`` the states :data:`TWISTING_STATES`.
 
     Notes
     -----
@@ -78,11 +86,12 @@ def tsm_controller_block(
     """
     n_others = obstacles.n_mobile
     memo: dict[bytes, ControlOutput] = {}
+    twisting = gains.switching == "super-twisting"
 
-    def law(u: np.ndarray) -> ControlOutput:
+    def law(u: np.ndarray, z: np.ndarray) -> ControlOutput:
         # The law sees everything but the other robots' commands; memoised by
-        # that part of the input (see the Notes).
-        key = u.tobytes()
+        # that part of the input and the integrator state (see the Notes).
+        key = u.tobytes() + z.tobytes()
         hit = memo.pop(key, None)
         if hit is None:
             # A batch of one: numpy's power of a 0-d scalar can differ in the last
@@ -101,21 +110,37 @@ def tsm_controller_block(
                 obstacles,
                 gains,
                 halted=u1[:, 4] > 0.5,
+                twisting=(z[None, 0], z[None, 1]) if twisting else None,
             )
             if len(memo) >= 2:
                 memo.pop(next(iter(memo)))
         memo[key] = hit  # now the most recently used
         return hit
 
-    def output(t, x, u, params):
+    def evaluate(x, u) -> ControlOutput:
         u = np.asarray(u, dtype=float)
         obs = u[11:].reshape(n_others, 3, 2)
-        out = law(np.concatenate([u[:11], obs[:, :2].reshape(-1)]))
+        z = np.asarray(x, dtype=float).reshape(-1) if twisting else np.zeros(0)
+        out = law(np.concatenate([u[:11], obs[:, :2].reshape(-1)]), z)
         if n_others:
             # The contact test along the others' true steps, once their commands are in.
             out = with_others_steps(
                 out, u[None, 0:2], u[None, 2:4], obs[None, :, 0], obs[None, :, 1], obs[None, :, 2], obstacles, gains
             )
+        return out
+
+    def output(t, x, u, params):
+        out = evaluate(x, u)
         return np.concatenate([np.asarray(getattr(out, s.attribute), dtype=float).reshape(-1) for s in CONTROLLER])
 
-    return ct.nlsys(None, output, inputs=controller_inputs(n_others), outputs=CONTROLLER_OUTPUTS, dt=dt, name=name)
+    common = {"inputs": controller_inputs(n_others), "outputs": CONTROLLER_OUTPUTS, "dt": dt, "name": name}
+    if not twisting:
+        return ct.nlsys(None, output, **common)
+    if not dt:
+        raise ValueError("dt: the super-twisting controller is a sampled-data block; expected dt > 0")
+
+    def update(t, x, u, params):
+        # z[k+1] = z[k] + h z', the rate held over the step (zero-order hold).
+        return np.asarray(x, dtype=float) + dt * evaluate(x, u).twisting_rate.reshape(-1)
+
+    return ct.nlsys(update, output, states=TWISTING_STATES, **common)

@@ -42,6 +42,59 @@ def _tanh(s: NDArray, phi: ArrayLike) -> NDArray:
 SWITCHING_LAWS: dict[str, Callable[[NDArray, ArrayLike], NDArray]] = {"sign": _sign, "sat": _sat, "tanh": _tanh}
 
 
+#: Every ``controller.switching``: the static laws, and Levant's super-twisting
+#: (second-order sliding mode), whose controller carries an integrator state.
+SWITCHING_CHOICES = (*SWITCHING_LAWS, "super-twisting")
+
+
+def super_twisting_switch(s: ArrayLike, integral: ArrayLike, K: ArrayLike, gain: ArrayLike) -> NDArray:
+    """The switching value that makes ``-K sw`` Levant's super-twisting term.
+
+    Super-twisting replaces ``-K sgn(S)`` by ``-gain |S|^(1/2) sgn(S) + z`` with
+    the integrator ``z' = -K sgn(S)`` (:func:`super_twisting_rate`): the
+    command is continuous, and ``S`` and ``S'`` reach 0 in finite time where
+    the law's other terms cancel the rest of ``S'`` (Levant 1993). So
+    ``sw = (gain |S|^(1/2) sgn(S) - z) / K``.
+
+    Parameters
+    ----------
+    s : array_like
+        Sliding variable.
+    integral : array_like
+        The integrator's state ``z``.
+    K : array_like
+        Gain of the integrator, > 0.
+    gain : array_like
+        Gain of the square-root term, > 0.
+
+    Returns
+    -------
+    ndarray
+        ``sw``, not bounded by 1.
+    """
+    s = np.asarray(s, dtype=float)
+    K = np.asarray(K, dtype=float)
+    return (np.asarray(gain, dtype=float) * np.sqrt(np.abs(s)) * np.sign(s) - np.asarray(integral, dtype=float)) / K
+
+
+def super_twisting_rate(s: ArrayLike, K: ArrayLike) -> NDArray:
+    """The super-twisting integrator's rate, ``z' = -K sgn(S)``.
+
+    Parameters
+    ----------
+    s : array_like
+        Sliding variable.
+    K : array_like
+        Gain of the integrator.
+
+    Returns
+    -------
+    ndarray
+        ``-K sgn(S)``.
+    """
+    return -np.asarray(K, dtype=float) * np.sign(np.asarray(s, dtype=float))
+
+
 def switching_function(s: ArrayLike, law: SwitchingLaw = "sign", phi: ArrayLike = 0.0) -> NDArray:
     """The switching function that replaces ``sgn`` in the reaching law.
 

@@ -35,7 +35,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from tsm_analysis.core.polar import R_FLOOR
-from tsm_analysis.core.sliding import SwitchingLaw, sliding_surface, switching_function, tsm_control
+from tsm_analysis.core.sliding import (
+    SwitchingLaw,
+    sliding_surface,
+    super_twisting_switch,
+    switching_function,
+    tsm_control,
+)
 
 #: Surface names, the paper's first.
 SURFACES = ("tsm", "ntsm", "fast-tsm", "linear", "cartesian-tsm")
@@ -91,6 +97,27 @@ def check_surface(surface: object) -> str:
     if surface not in SURFACES:
         raise ValueError(f"surface: expected one of {SURFACES}, got {surface!r}")
     return surface  # type: ignore[return-value]
+
+
+def _switch_values(
+    s1: NDArray,
+    s2: NDArray,
+    law: str,
+    phi: ArrayLike,
+    K: ArrayLike,
+    switch: tuple[ArrayLike, ArrayLike] | None,
+    twisting: tuple[ArrayLike, ArrayLike] | None,
+    twisting_gain: ArrayLike,
+) -> tuple[NDArray, NDArray]:
+    # sw of both components: given, super-twisting's, or the static law's.
+    if switch is not None:
+        return np.asarray(switch[0], dtype=float), np.asarray(switch[1], dtype=float)
+    if law == "super-twisting":
+        if twisting is None:
+            raise ValueError("twisting: the super-twisting law needs its integrator states (z1, z2)")
+        z1, z2 = twisting
+        return super_twisting_switch(s1, z1, K, twisting_gain), super_twisting_switch(s2, z2, K, twisting_gain)
+    return switching_function(s1, law, phi), switching_function(s2, law, phi)
 
 
 def signed_power(x: ArrayLike, p: float) -> NDArray:
@@ -211,6 +238,8 @@ def polar_surface_control(
     *,
     r_power: ArrayLike | None = None,
     switch: tuple[ArrayLike, ArrayLike] | None = None,
+    twisting: tuple[ArrayLike, ArrayLike] | None = None,
+    twisting_gain: ArrayLike = 1.5,
 ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """Sliding components and polar controls of a polar surface.
 
@@ -226,8 +255,8 @@ def polar_surface_control(
         Reaching gain.
     m, n : int
         Terminal exponent.
-    law : {'sign', 'sat', 'tanh'}
-        Switching function.
+    law : {'sign', 'sat', 'tanh', 'super-twisting'}
+        Switching function (super-twisting: not with ``ntsm``).
     phi : float or array_like
         Boundary-layer width.
     alpha : float or array_like
@@ -236,6 +265,10 @@ def polar_surface_control(
         ``r^(m/n)`` when the caller has it (``tsm``, ``fast-tsm``).
     switch : tuple of array_like, optional
         ``sw(S1)``, ``sw(S2)`` given instead of evaluated.
+    twisting : tuple of array_like, optional
+        The super-twisting integrators ``z1, z2`` (``core.sliding.super_twisting_switch``).
+    twisting_gain : float or array_like
+        Gain of super-twisting's square-root term.
 
     Returns
     -------
@@ -248,6 +281,8 @@ def polar_surface_control(
     r = np.asarray(r, dtype=float)
     r_dot = np.asarray(r_dot, dtype=float)
     if surface == "ntsm":
+        if law == "super-twisting":
+            raise ValueError("law: super-twisting needs S' = u + ..., and the NTSM's s' is scaled by |r'|^(n/m - 1)")
         sw1 = None if switch is None else switch[0]
         s1, _, u_r = ntsm_radial_control(r, r_dot, beta_r, beta_r_dot, K, m, n, law, phi, switch=sw1)
         s2 = np.asarray(theta_dot, dtype=float) - np.asarray(beta_theta, dtype=float)
@@ -259,8 +294,9 @@ def polar_surface_control(
     s1, s2 = sliding_surface(r, r_dot, theta_dot, beta_r, beta_theta, mm, nn, r_power=rp)
     if surface == "fast-tsm":
         s1 = s1 + np.asarray(alpha, dtype=float) * r
-        if switch is None:
-            switch = (switching_function(s1, law, phi), switching_function(s2, law, phi))
+    if surface == "fast-tsm" or law == "super-twisting":
+        switch = _switch_values(s1, s2, law, phi, K, switch, twisting, twisting_gain)
+        law = "sign"  # unused: the switch values are given
     u_r, u_theta = tsm_control(
         r, r_dot, s1, s2, beta_r, beta_r_dot, beta_theta_dot, K, mm, nn, law, phi, r_power=rp, switch=switch
     )
@@ -283,6 +319,8 @@ def cartesian_surface_control(
     phi: ArrayLike = 0.0,
     *,
     switch: tuple[ArrayLike, ArrayLike] | None = None,
+    twisting: tuple[ArrayLike, ArrayLike] | None = None,
+    twisting_gain: ArrayLike = 1.5,
 ) -> tuple[NDArray, NDArray, NDArray]:
     """One terminal sliding mode per Cartesian axis: a reconstruction of the authors' earlier method.
 
@@ -317,12 +355,16 @@ def cartesian_surface_control(
         Reaching gain.
     m, n : int
         Terminal exponent.
-    law : {'sign', 'sat', 'tanh'}
+    law : {'sign', 'sat', 'tanh', 'super-twisting'}
         Switching function.
     phi : float or array_like
         Boundary-layer width.
     switch : tuple of array_like, optional
         ``sw(S_x)``, ``sw(S_y)`` given instead of evaluated.
+    twisting : tuple of array_like, optional
+        The super-twisting integrators of the two axes.
+    twisting_gain : float or array_like
+        Gain of super-twisting's square-root term.
 
     Returns
     -------
@@ -341,10 +383,7 @@ def cartesian_surface_control(
     # J d = (-d_y, d_x), J w = (-w_y, w_x).
     sx = wx + br * signed_power(dx, q) + bt * dy
     sy = wy + br * signed_power(dy, q) - bt * dx
-    if switch is None:
-        swx, swy = switching_function(sx, law, phi), switching_function(sy, law, phi)
-    else:
-        swx, swy = (np.asarray(s, dtype=float) for s in switch)
+    swx, swy = _switch_values(sx, sy, law, phi, K, switch, twisting, twisting_gain)
     gx = np.maximum(np.abs(dx), R_FLOOR) ** (q - 1.0)
     gy = np.maximum(np.abs(dy), R_FLOOR) ** (q - 1.0)
     ax = -K * swx - brd * signed_power(dx, q) - br * q * gx * wx - btd * dy - bt * wy

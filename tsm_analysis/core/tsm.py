@@ -18,7 +18,7 @@ from tsm_analysis.core.contact import NO_CONTACT, closest_approach, step_contact
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import CLEARANCE_FAR, Obstacles, nearest_clearance
 from tsm_analysis.core.polar import cartesian_acceleration, norm2, polar_acceleration, polar_state, vec2
-from tsm_analysis.core.sliding import switching_function
+from tsm_analysis.core.sliding import super_twisting_rate, switching_function
 from tsm_analysis.core.surfaces import cartesian_surface_control, polar_surface_control, surface_exponent
 
 
@@ -32,8 +32,11 @@ class TSMGains:
         Reaching gain.
     m, n : int
         Terminal exponent ``m/n``.
-    switching : {'sign', 'sat', 'tanh'}
-        Switching function.
+    switching : {'sign', 'sat', 'tanh', 'super-twisting'}
+        Switching function; ``super-twisting`` is Levant's second-order
+        sliding mode, ``-K sgn(S)`` replaced by
+        ``-twisting_gain |S|^(1/2) sgn(S) + z`` with ``z' = -K sgn(S)``
+        (the controller then has the state ``z``, one per component).
     phi : float
         Boundary-layer width for ``sat`` and ``tanh``.
     feedforward : bool
@@ -61,6 +64,8 @@ class TSMGains:
         The sliding surface (:mod:`tsm_analysis.core.surfaces`); ``tsm`` is the paper's.
     alpha : float
         Linear gain of ``fast-tsm``, ``S1 = r' + alpha r + beta_r r^(m/n)``.
+    twisting_gain : float
+        Gain of super-twisting's square-root term.
     """
 
     K: float = 1.0
@@ -75,6 +80,7 @@ class TSMGains:
     stop_radius: float = 0.0
     surface: str = "tsm"
     alpha: float = 1.0
+    twisting_gain: float = 1.5
 
     @property
     def exponent(self) -> float:
@@ -107,6 +113,10 @@ class ControlOutput(NamedTuple):
         contact now, or halted already), :data:`DIVERGED` when it diverged,
         :data:`CAPTURED` when it stops at its target (``stop_radius``),
         :data:`~tsm_analysis.core.contact.NO_CONTACT` when it goes on.
+    twisting_rate : ndarray or None
+        ``(..., 2)``: the rate ``z'`` of the super-twisting integrators
+        (``-K sgn(S_j)``, 0 while the hold law acts or the robot is
+        stopped); None for the static switching laws.
     """
 
     acceleration: NDArray
@@ -121,6 +131,7 @@ class ControlOutput(NamedTuple):
     grad_L: NDArray
     clearance: NDArray
     halt_at: NDArray
+    twisting_rate: NDArray | None = None
 
 
 def hold_acceleration(
@@ -168,8 +179,10 @@ def hold_acceleration(
     # arrays): per component they broadcast like c.
     K = np.asarray(gains.K, dtype=float)
     phi = np.asarray(gains.phi, dtype=float)
-    ax = -c * wx - K * switching_function(wx + c * dx, gains.switching, phi)
-    ay = -c * wy - K * switching_function(wy + c * dy, gains.switching, phi)
+    # The hold law is static: super-twisting's integrators rest while it acts.
+    law = "sign" if gains.switching == "super-twisting" else gains.switching
+    ax = -c * wx - K * switching_function(wx + c * dx, law, phi)
+    ay = -c * wy - K * switching_function(wy + c * dy, law, phi)
     return vec2(ax, ay)
 
 
@@ -186,6 +199,7 @@ def tsm_controller(
     gains: TSMGains,
     halted: ArrayLike = False,
     switch: tuple[ArrayLike, ArrayLike] | None = None,
+    twisting: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> ControlOutput:
     """Evaluate the TSM controller of one robot (or a batch).
 
@@ -211,6 +225,9 @@ def tsm_controller(
     switch : tuple of array_like, optional
         ``sw(S1)``, ``sw(S2)`` given instead of evaluated (see
         :func:`~tsm_analysis.core.sliding.tsm_control`).
+    twisting : tuple of array_like, optional
+        The super-twisting integrators ``z1, z2``, ``(...)`` each (required
+        with ``gains.switching = 'super-twisting'``).
 
     Returns
     -------
@@ -245,6 +262,7 @@ def tsm_controller(
             gains,
             halted,
             switch,
+            twisting,
         )
 
 
@@ -261,6 +279,7 @@ def _tsm_controller(
     gains,
     halted,
     switch,
+    twisting,
 ) -> ControlOutput:
     p = np.asarray(position, dtype=float)
     v = np.asarray(velocity, dtype=float)
@@ -287,6 +306,8 @@ def _tsm_controller(
             gains.switching,
             gains.phi,
             switch=switch,
+            twisting=twisting,
+            twisting_gain=gains.twisting_gain,
         )
         # A Cartesian command is held as it is; u_r, u_theta report the (r'', theta'') it asks for.
         polar_accel = rel + ff
@@ -310,6 +331,8 @@ def _tsm_controller(
             gains.alpha,
             r_power=r_power,
             switch=switch,
+            twisting=twisting,
+            twisting_gain=gains.twisting_gain,
         )
         polar_accel = cartesian_acceleration(u_r, u_theta, polar, ff, h)
     held = polar.r < gains.hold_radius
@@ -350,7 +373,15 @@ def _tsm_controller(
         # NaN output, and the metrics stop before a diverged sample anyway.
         diagnostics = tuple(np.where(overflow, 0.0, x) for x in diagnostics)
         gap = np.where(overflow, CLEARANCE_FAR, gap)
-    return ControlOutput(accel, *diagnostics, gap, halt_at)
+    rate = None
+    if gains.switching == "super-twisting":
+        resting = held | stopped
+        K = np.asarray(gains.K, dtype=float)
+        rate = vec2(
+            np.where(resting, 0.0, super_twisting_rate(diagnostics[1], K)),
+            np.where(resting, 0.0, super_twisting_rate(diagnostics[2], K)),
+        )
+    return ControlOutput(accel, *diagnostics, gap, halt_at, rate)
 
 
 def with_others_steps(

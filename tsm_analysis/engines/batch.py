@@ -322,6 +322,8 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     others = loop.others
     stage = np.empty((RECORDED_PER_ROBOT, N, R))
     states = [initial_filter_state(bank) for bank in loop.filters]
+    # The super-twisting controllers' integrators, as the controller block's states.
+    twist = np.zeros((N, R, 2)) if loop.gains.switching == "super-twisting" else None
     for k in range(n_t):
         tp, tv, ta = loop.target_position[k], loop.target_velocity[k], loop.target_acceleration[k]
         if loop.filters:
@@ -339,7 +341,18 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
         # np.take: the same (N, R, R - 1, 2) copy as p[:, others], by a faster route.
         centres, centre_velocities = np.take(p, others, axis=1), np.take(v, others, axis=1)
         out = tsm_controller(
-            p, v, tp, tv, ta, centres, centre_velocities, loop.field, loop.obstacles, loop.gains, halted=halted
+            p,
+            v,
+            tp,
+            tv,
+            ta,
+            centres,
+            centre_velocities,
+            loop.field,
+            loop.obstacles,
+            loop.gains,
+            halted=halted,
+            twisting=None if twist is None else (twist[..., 0], twist[..., 1]),
         )
         if R > 1:
             out = with_others_steps(
@@ -361,6 +374,8 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
         if k + 1 < n_t:
             p, v, halts = halting_step(p, v, out.acceleration, loop.h, out.halt_at)
             halted = halted | halts
+            if twist is not None:
+                twist = twist + loop.h * out.twisting_rate
     return rec
 
 

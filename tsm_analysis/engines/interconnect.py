@@ -28,7 +28,7 @@ from collections.abc import Mapping
 import control as ct
 import numpy as np
 
-from tsm_analysis.blocks.controller import tsm_controller_block
+from tsm_analysis.blocks.controller import TWISTING_STATES, tsm_controller_block
 from tsm_analysis.blocks.estimator import estimator_initial_state, estimator_states, kalman_estimator
 from tsm_analysis.blocks.measurement import measurement_block
 from tsm_analysis.blocks.plant import point_mass
@@ -237,7 +237,8 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.nda
     -------
     ndarray
         ``X0`` in the order of ``system.state_labels``: each robot's state,
-        and each filter at zero mean, ``P0`` and not yet initialised.
+        each filter at zero mean, ``P0`` and not yet initialised, and each
+        super-twisting controller's integrators at 0.
     """
     plan = build_plan(scenario)
     values: dict[str, float] = {}
@@ -246,6 +247,9 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.nda
             values[f"{rob.name}_p[{k}]"] = rob.position[k]
             values[f"{rob.name}_v[{k}]"] = rob.velocity[k]
         values[f"{rob.name}_halted"] = 0.0
+        if plan.gains.switching == "super-twisting":
+            ctrl = block_names(plan, i)["controller"]
+            values.update({f"{ctrl}_{z}": 0.0 for z in TWISTING_STATES})  # the integrators start at rest
         if rob.estimator is not None:
             kf = block_names(plan, i)["estimator"]
             x0 = estimator_initial_state(rob.estimator.kind, rob.estimator.P0)

@@ -15,7 +15,9 @@ paper/README.md, never tuned per claim:
   time) over the mean after it; ``yes`` if that ratio is at least
   ``DROP_RATIO`` for every robot, ``partly`` for one;
 * claims the simulation cannot test (comparisons with the authors' earlier
-  papers, the untried beta scaling) are listed with ``n/a``.
+  papers, the untried beta scaling) are listed with ``n/a``; claim 7.4 is
+  measured against a reconstruction of the authors' earlier Cartesian method
+  (:func:`earlier_method_claim`).
 
 A collision fails every claim of its run: the metrics stop at contact.
 """
@@ -527,6 +529,75 @@ def gain_claim(outcomes: Mapping[float, Sequence[bool]], speeds: Sequence[float]
     )
 
 
+#: Claim 7.4, in the table's words.
+EARLIER_CLAIM = "convergence times less than half those of the authors' earlier methods [4, 5]"
+#: The ratio of convergence times below which the paper's method is "less than half" as slow.
+HALF = 0.5
+#: What the 7.4 row measures: convergence-time ratios against the Cartesian reconstruction.
+EARLIER_SIGNAL = "t_f / t_f(cartesian-tsm)"
+
+
+def earlier_method_claim(
+    tsm: Mapping[str, SimulationResult],
+    cartesian: Mapping[str, SimulationResult] | None,
+    potential: str,
+    assumptions: str,
+    why: str = "not run: the ideal engine slides on polar components, the reconstruction is Cartesian",
+) -> ClaimRow:
+    """Claim 7.4 measured: the paper's convergence times over those of the Cartesian reconstruction.
+
+    The paper's ref. [5] is not published in a form this project can run;
+    ``cartesian-tsm`` (``core.surfaces``) is a reconstruction from the
+    paper's description. Per robot of every example, the ratio
+    ``t_f(tsm) / t_f(cartesian-tsm)`` on the same scene: the claim holds
+    (``yes``) when every ratio is below :data:`HALF`, ``partly`` when some
+    are, ``no`` when none is or a run collided.
+
+    Parameters
+    ----------
+    tsm : mapping
+        Example -> the paper's method's run (``tsm``).
+    cartesian : mapping or None
+        Example -> the same scene with ``surface = 'cartesian-tsm'``; None
+        where it was not run (an ``n/a`` row saying `why`).
+    potential : str
+        ``paper`` or ``corrected``.
+    assumptions : str
+        Assumption-set label.
+    why : str
+        The ``measured`` text of the ``n/a`` row when `cartesian` is None.
+
+    Returns
+    -------
+    ClaimRow
+        ``value`` is the largest ratio.
+    """
+    if cartesian is None:
+        return _row("7.4", EARLIER_CLAIM, "< 1/2", why, "n/a", assumptions, EARLIER_SIGNAL, potential, None)
+    parts, ratios, missing = [], [], []
+    collided = False
+    for ex in sorted(tsm):
+        collided = collided or bool(_collided(tsm[ex])) or bool(_collided(cartesian[ex]))
+        for k, name in enumerate(tsm[ex].scenario.robot_names, start=1):
+            a = tsm[ex].metrics[name]["convergence_time"]
+            b = cartesian[ex].metrics[name]["convergence_time"]
+            if a is None or b is None:
+                missing.append(f"{ex} R{k}")
+                continue
+            ratios.append(a / b)
+            parts.append(f"{ex} R{k} {a / b:.2f}")
+    below = [r < HALF for r in ratios]
+    if collided or not any(below):
+        holds = "no"
+    else:
+        holds = "yes" if all(below) and not missing else "partly"
+    measured = "against a reconstruction of [5]: " + ", ".join(parts)
+    if missing:
+        measured += f" ({', '.join(missing)}: not converged)"
+    value = float(max(ratios)) if ratios else None
+    return _row("7.4", EARLIER_CLAIM, "< 1/2", measured, holds, assumptions, EARLIER_SIGNAL, potential, value)
+
+
 def untestable_rows(assumptions: str) -> list[ClaimRow]:
     """Claims of section 7 this project cannot test, listed so the table is complete.
 
@@ -546,17 +617,6 @@ def untestable_rows(assumptions: str) -> list[ClaimRow]:
             "scaling beta near obstacles helps boundary avoidance more than raising K",
             "better than K",
             "not run: the paper gives no scaling rule",
-            "n/a",
-            assumptions,
-            "-",
-            "both",
-            None,
-        ),
-        _row(
-            "7.4",
-            "convergence times less than half those of the authors' earlier methods [4, 5]",
-            "< 1/2",
-            "not run: methods [4, 5] are not reproduced",
             "n/a",
             assumptions,
             "-",

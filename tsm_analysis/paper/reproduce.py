@@ -19,6 +19,7 @@ flaw studies at fewer settings; the full run uses the scenarios' own
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
@@ -32,6 +33,7 @@ from tsm_analysis.paper.claims import (
     ClaimRow,
     claims_markdown,
     claims_records,
+    earlier_method_claim,
     example_claims,
     gain_claim,
     untestable_rows,
@@ -49,7 +51,7 @@ def _run(scenarios: list[Scenario], engine: str) -> list[SimulationResult]:
 
 
 def run_examples(
-    mode: Mode = FULL, engine: str = "batch", simulation: str = "sampled", setting: str = "A"
+    mode: Mode = FULL, engine: str = "batch", simulation: str = "sampled", setting: str = "A", surface: str = "tsm"
 ) -> dict[tuple[str, str], SimulationResult]:
     """Simulate every example with both potentials.
 
@@ -63,6 +65,9 @@ def run_examples(
         The sampled-data loop or the ideal continuous-time one.
     setting : {'A', 'B'}
         Assumption set A or the joint search's B.
+    surface : str
+        The controller's sliding surface (the paper's ``tsm``; claim 7.4 runs
+        ``cartesian-tsm``).
 
     Returns
     -------
@@ -70,7 +75,10 @@ def run_examples(
         ``(example, potential)`` -> result.
     """
     keys = [(ex, pot) for ex in EXAMPLES for pot in POTENTIAL_KINDS]
-    results = _run([example_scenario(ex, pot, mode, simulation, setting) for ex, pot in keys], engine)
+    scenes = [example_scenario(ex, pot, mode, simulation, setting) for ex, pot in keys]
+    if surface != "tsm":
+        scenes = [sc.replace(controller=dataclasses.replace(sc.controller, surface=surface)) for sc in scenes]
+    results = _run(scenes, engine)
     return dict(zip(keys, results, strict=True))
 
 
@@ -109,6 +117,7 @@ def claim_rows(
     ideal_gains: dict[str, dict[float, list[bool]]] | None = None,
     best: dict[tuple[str, str], SimulationResult] | None = None,
     shares: pd.DataFrame | None = None,
+    earlier: dict[tuple[str, str], SimulationResult] | None = None,
 ) -> list[ClaimRow]:
     """The whole claims table: examples by potential, the gain remark, the untestable claims.
 
@@ -128,6 +137,10 @@ def claim_rows(
         ``setting='B'``); their verdicts fill the ``best_*`` fields.
     shares : pandas.DataFrame, optional
         The joint search's share table; fills ``share``.
+    earlier : dict, optional
+        The examples with ``surface = 'cartesian-tsm'`` (:func:`run_examples`):
+        claim 7.4's row against the reconstruction of the earlier method
+        (``n/a`` without).
 
     Returns
     -------
@@ -135,18 +148,23 @@ def claim_rows(
         Ordered by example, then potential.
     """
 
-    def table(runs, gains) -> list[ClaimRow]:
+    def table(runs, gains, cartesian, why) -> list[ClaimRow]:
         rows: list[ClaimRow] = []
         for ex in EXAMPLES:
             for pot in POTENTIAL_KINDS:
                 rows += example_claims(ex, runs[(ex, pot)], pot, mode.assumptions)
                 if ex == "7.1":
                     rows.append(gain_claim(gains[pot], mode.speeds, pot, mode.assumptions))
+        for pot in POTENTIAL_KINDS:
+            tsm = {ex: runs[(ex, pot)] for ex in EXAMPLES}
+            cart = None if cartesian is None else {ex: cartesian[(ex, pot)] for ex in EXAMPLES}
+            rows.append(earlier_method_claim(tsm, cart, pot, mode.assumptions, *why))
         return rows + untestable_rows(mode.assumptions)
 
-    rows = table(results, gain_outcomes)
+    rows = table(results, gain_outcomes, earlier, () if earlier is not None else ("not run",))
     if ideal is not None:
-        rows = [with_ideal(row, twin) for row, twin in zip(rows, table(ideal, ideal_gains), strict=True)]
+        twins = table(ideal, ideal_gains, None, ())
+        rows = [with_ideal(row, twin) for row, twin in zip(rows, twins, strict=True)]
     if best is not None:
         twins = {}
         for ex in EXAMPLES:
@@ -176,7 +194,8 @@ def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
     -------
     list of ClaimRow
         The table :func:`reproduce` writes to ``claims.md``: sampled and
-        ideal under A, sampled under B, and the committed search's shares.
+        ideal under A, sampled under B, the committed search's shares, and
+        claim 7.4 against the Cartesian reconstruction (sampled, under A).
     """
     return claim_rows(
         run_examples(mode, engine),
@@ -186,6 +205,7 @@ def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
         run_gain_study(mode, engine, "ideal"),
         run_examples(mode, engine, setting="B"),
         committed_table("shares"),
+        run_examples(mode, engine, surface="cartesian-tsm"),
     )
 
 
@@ -363,6 +383,9 @@ def reproduce(
     def best_examples() -> None:
         state["best"] = run_examples(mode, engine, setting="B")
 
+    def earlier_examples() -> None:
+        state["earlier"] = run_examples(mode, engine, surface="cartesian-tsm")
+
     def flaw_runs() -> None:
         scs = flaw_scenarios(mode)
         state["flaws"] = dict(zip(scs, _run(list(scs.values()), engine), strict=True))
@@ -376,6 +399,7 @@ def reproduce(
             state["ideal_gains"],
             state["best"],
             committed_table("shares"),
+            state["earlier"],
         )
         md, js = out / "claims.md", out / "claims.json"
         md.write_text(claims_markdown(rows))
@@ -414,6 +438,7 @@ def reproduce(
         ("ideal examples", ideal_examples),
         ("ideal 7.1 gain study", ideal_gains),
         ("examples under B", best_examples),
+        ("7.4: the Cartesian reconstruction", earlier_examples),
         ("flaw runs", flaw_runs),
         ("claims and run data", tables),
         ("figures", figures),

@@ -5,8 +5,10 @@ the capture radius on the surface against its closed form
 (``theory.surface_convergence_time``, ``theory.cartesian_convergence_time``),
 and the reaching time from rest against its exact value ``|S(0)| / K``
 (for the NTSM, which has no uniform value, against Feng's bound at the
-slowest ``|r'|`` of the phase). Every case runs through the python-control
-closed loop (sampled) or the ideal engine.
+slowest ``|r'|`` of the phase). In the sampled loop, also Levant's
+super-twisting law: the band it holds ``S1`` in is ``O(h^2)``, where the
+sign law's is ``O(K h)``. Every case runs through the python-control closed
+loop (sampled) or the ideal engine.
 """
 
 from __future__ import annotations
@@ -47,6 +49,18 @@ def _ntsm_reaching_excess(sc: Scenario) -> float:
     return t_reach / theory.ntsm_reaching_time_bound(s0, 1.0, 1.0, sc.controller.m, sc.controller.n, floor)
 
 
+#: The super-twisting row's bound on its band, in units of ``K h^2``.
+TWISTING_BAND = 10.0
+
+
+def _twisting_band(sc: Scenario) -> float:
+    # Largest |S1| over the last half second of a run that has reached its surface and slides.
+    res = simulate(sc)
+    tr = res.robot("robot1")
+    window = (tr.time > tr.time[-1] - 0.5) & (tr.r > 0.01)
+    return float(np.max(np.abs(tr.S1[window]))) if np.any(window) else float("inf")
+
+
 def _slide_theory(surface: str) -> float:
     if surface == "cartesian-tsm":
         offset = R0 * np.array([np.cos(BEARING), np.sin(BEARING)])
@@ -82,7 +96,7 @@ def surface_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
     Returns
     -------
     list of Check
-        Two per surface.
+        Two per surface (and, sampled, one for super-twisting).
     """
     tol = TOLERANCES[mode]
     checks = []
@@ -127,6 +141,18 @@ def surface_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
                 theory.surface_reaching_time(surface, s1, s2, off.controller.K),
                 lambda sc=off: _metric(sc, "reaching_time"),
                 tol,
+            )
+        )
+    if mode == "sampled":
+        st = sliding_scenario(R0, 1.0, h=h, capture_radius=EPS, on_surface=False, bearing=BEARING, horizon=3.5)
+        st = st.replace(controller=dataclasses.replace(st.controller, switching="super-twisting"))
+        checks.append(
+            Check(
+                f"{mode}: super-twisting |S1| while sliding <= {TWISTING_BAND:g} K h^2",
+                TWISTING_BAND * st.controller.K * h * h,
+                lambda sc=st: _twisting_band(sc),
+                0.0,
+                bound=True,
             )
         )
     return checks

@@ -87,10 +87,11 @@ def sliding_band(K: float, h: float, switching: str, phi: float) -> float:
     Returns
     -------
     float
-        ``2 K h`` for ``sign``, ``max(2 K h, phi)`` otherwise.
+        ``2 K h`` for ``sign`` and ``super-twisting`` (whose sampled band is
+        ``O(h^2)``, inside it), ``max(2 K h, phi)`` for the boundary layers.
     """
     band = 2.0 * K * h
-    return band if switching == "sign" else max(band, phi)
+    return band if switching in ("sign", "super-twisting") else max(band, phi)
 
 
 def _first_index(mask: np.ndarray) -> int | None:

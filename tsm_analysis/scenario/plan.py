@@ -117,7 +117,7 @@ def controller_gains(scenario: Scenario) -> TSMGains:
         K, m, n, switching, phi, feed-forward, the hold radius in force, the
         sample time (0 outside sampled mode), the divergence limit, the
         stop radius (the capture radius with ``after_capture = "stop"``, else 0),
-        the surface and ``alpha``.
+        the surface, ``alpha`` and the super-twisting gain.
     """
     c, sim = scenario.controller, scenario.simulation
     h = sim.h if sim.mode == "sampled" else 0.0
@@ -135,6 +135,7 @@ def controller_gains(scenario: Scenario) -> TSMGains:
         stop,
         c.surface,
         c.alpha,
+        c.twisting_gain,
     )
 
 

@@ -193,8 +193,9 @@ class ControllerSpec:
         Reaching gain, > 0.
     m, n : int
         Terminal exponent, integers ``n > m >= 1``.
-    switching : {'sign', 'sat', 'tanh'}
-        Switching function.
+    switching : {'sign', 'sat', 'tanh', 'super-twisting'}
+        Switching function (``super-twisting``: Levant's second-order sliding
+        mode, sampled mode only, every surface but ``ntsm``).
     phi : float
         Boundary-layer width (``sat``, ``tanh``), > 0.
     feedforward : bool
@@ -219,6 +220,13 @@ class ControllerSpec:
         sliding, or a reconstruction of the authors' earlier Cartesian method.
     alpha : float
         Linear gain of ``fast-tsm`` (``S1 = r' + alpha r + beta_r r^(m/n)``), > 0.
+    twisting_gain : float
+        With ``switching = 'super-twisting'``: the gain ``lambda`` of the
+        square-root term (``K`` is the integrator's gain), > 0.
+    twisting_bound : float
+        With super-twisting: a bound ``C`` on the rate of the perturbation of
+        ``S'`` that the gains must reject (0: none). Levant's sufficient
+        condition ``K > C``, ``lambda^2 >= 4 C (K + C) / (K - C)`` is checked.
     """
 
     # The core law's own defaults, so a scene and TSMGains() agree.
@@ -233,6 +241,8 @@ class ControllerSpec:
     after_capture: str = "track"
     surface: str = TSMGains.surface
     alpha: float = TSMGains.alpha
+    twisting_gain: float = TSMGains.twisting_gain
+    twisting_bound: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -19,8 +19,9 @@ from tsm_analysis.core.field import FIELD_KINDS
 from tsm_analysis.core.kalman import state_dim
 from tsm_analysis.core.scaling import SCALING_RULES
 from tsm_analysis.core.sensor import line_of_sight_blocked
-from tsm_analysis.core.sliding import SWITCHING_LAWS
+from tsm_analysis.core.sliding import SWITCHING_CHOICES
 from tsm_analysis.core.surfaces import NEEDS_2M_GT_N, SURFACES
+from tsm_analysis.theory.surfaces import super_twisting_gains_suffice
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
 from tsm_analysis.scenario.plan import initial_clearance
 from tsm_analysis.scenario.spec import (
@@ -242,6 +243,8 @@ FIELD_TYPES: dict[type, dict[str, Any]] = {
         "after_capture": "str",
         "surface": "str",
         "alpha": "number",
+        "twisting_gain": "number",
+        "twisting_bound": "number",
     },
     FieldSpec: {
         "kind": "str",
@@ -406,6 +409,43 @@ def _validate_target(where: str, target: Any) -> None:
         raise ValueError(f"{where}: expected a stationary, circle, line or waypoints target, got {target!r}")
 
 
+def super_twisting_rules(sc: Scenario) -> None:
+    """The rules of ``controller.switching = 'super-twisting'``.
+
+    Parameters
+    ----------
+    sc : Scenario
+        A scene with the super-twisting law.
+
+    Returns
+    -------
+    None
+        Raises ValueError naming the field that is wrong.
+    """
+    c = sc.controller
+    if sc.simulation.mode != "sampled":
+        raise ValueError(
+            "simulation.mode: super-twisting carries an integrator in the controller and runs in 'sampled' mode"
+        )
+    if c.surface == "ntsm":
+        raise ValueError(
+            "controller.switching: super-twisting needs S' = u + ..., and the NTSM's s' is scaled by |r'|^(n/m - 1); "
+            "use it with tsm, fast-tsm, linear or cartesian-tsm"
+        )
+    positive("controller.twisting_gain", c.twisting_gain)
+    positive("controller.twisting_bound", c.twisting_bound, allow_zero=True)
+    C = c.twisting_bound
+    if C > 0:
+        if not c.K > C:
+            raise ValueError(f"controller.K: super-twisting needs K > twisting_bound={C} (Levant), got {c.K}")
+        need = 4.0 * C * (c.K + C) / (c.K - C)
+        if not super_twisting_gains_suffice(c.K, c.twisting_gain, C):
+            raise ValueError(
+                f"controller.twisting_gain: Levant's condition needs twisting_gain^2 >= 4 C (K + C) / (K - C) "
+                f"= {need:.4g} (C = {C}, K = {c.K}), got {c.twisting_gain}"
+            )
+
+
 def validate_scenario(sc: Scenario) -> None:
     """Check every field of a scene and how they fit together.
 
@@ -439,8 +479,10 @@ def validate_scenario(sc: Scenario) -> None:
             stacklevel=user_stacklevel(),
         )
     positive("controller.K", c.K)
-    if c.switching not in SWITCHING_LAWS:
-        raise ValueError(f"controller.switching: expected one of {tuple(SWITCHING_LAWS)}, got {c.switching!r}")
+    if c.switching not in SWITCHING_CHOICES:
+        raise ValueError(f"controller.switching: expected one of {SWITCHING_CHOICES}, got {c.switching!r}")
+    if c.switching == "super-twisting":
+        super_twisting_rules(sc)
     positive("controller.phi", c.phi)
     positive("controller.alpha", c.alpha)
     if c.surface == "cartesian-tsm" and sc.simulation.mode == "ideal":

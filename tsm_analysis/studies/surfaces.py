@@ -22,9 +22,9 @@ Three kinds of case, each run once per surface of ``core.surfaces``:
 
 Per robot: status, convergence and reaching times, peak ``u_r``,
 ``u_theta`` and ``|a|``, control effort, and the chattering band (the
-largest ``max(|S1|, |S2|)`` after the reaching time, over the band a
+median ``max(|S1|, |S2|)`` after the reaching time, over the band a
 sampled ``sgn`` law holds, ``2 K h``). :func:`summary` gives each surface's
-means with 95 % intervals (Student t) and its status rates with 95 % Wilson
+means with 95 % bootstrap intervals and its status rates with 95 % Wilson
 intervals.
 """
 
@@ -214,7 +214,12 @@ def slide_time(surface: str, r0: float) -> float:
 
 
 def chattering_band(result: SimulationResult, name: str) -> float:
-    """Largest ``max(|S1|, |S2|)`` after the reaching time, in units of ``2 K h``.
+    """Median ``max(|S1|, |S2|)`` after the reaching time, in units of ``2 K h``.
+
+    The median over the samples after the surface is first reached (while
+    the robot moves and is outside its capture radius) is the band the law
+    holds; a knock off the surface where the direction jumps (a new
+    obstacle in view) shows in the tail, not in the median.
 
     Parameters
     ----------
@@ -236,7 +241,7 @@ def chattering_band(result: SimulationResult, name: str) -> float:
     after = (tr.time >= reach) & (tr.halted < 0.5) & (tr.r > result.scenario.simulation.capture_radius)
     if not np.any(after):
         return float("nan")
-    return float(np.max(np.maximum(np.abs(tr.S1[after]), np.abs(tr.S2[after])))) / (
+    return float(np.median(np.maximum(np.abs(tr.S1[after]), np.abs(tr.S2[after])))) / (
         2.0 * c.K * result.scenario.simulation.h
     )
 
@@ -345,8 +350,12 @@ def tabulate(rows: list[dict]) -> pd.DataFrame:
     return table.sort_values(["surface", "kind", "index", "robot"]).reset_index(drop=True).astype({"surface": str})
 
 
-def mean_interval(values: np.ndarray, confidence: float = 0.95) -> tuple[float, float, float]:
-    """Mean of the finite values and its Student-t interval.
+def mean_interval(values: np.ndarray, confidence: float = 0.95, seed: int = SEED) -> tuple[float, float, float]:
+    """Mean of the finite values and its bootstrap percentile interval.
+
+    The peaks and efforts are heavy-tailed (a few robots that touch an
+    obstacle), where a Student-t interval would reach below 0; the bootstrap
+    (``scipy.stats.bootstrap``, 2000 resamples, seeded) stays inside the data.
 
     Parameters
     ----------
@@ -354,18 +363,24 @@ def mean_interval(values: np.ndarray, confidence: float = 0.95) -> tuple[float, 
         Samples (NaN and None are left out).
     confidence : float
         Two-sided confidence level.
+    seed : int
+        Seed of the resampling.
 
     Returns
     -------
     mean, low, high : float
-        NaN where fewer than two samples remain.
+        NaN bounds where fewer than two samples remain.
     """
     x = pd.to_numeric(pd.Series(values), errors="coerce").to_numpy(float)
     x = x[np.isfinite(x)]
     if x.size < 2:
         return (float(x[0]) if x.size else float("nan"), float("nan"), float("nan"))
-    half = stats.t.ppf(0.5 + confidence / 2, x.size - 1) * x.std(ddof=1) / np.sqrt(x.size)
-    return float(x.mean()), float(x.mean() - half), float(x.mean() + half)
+    if np.ptp(x) == 0.0:
+        return float(x[0]), float(x[0]), float(x[0])
+    boot = stats.bootstrap(
+        (x,), np.mean, confidence_level=confidence, n_resamples=2000, method="percentile", random_state=seed
+    )
+    return float(x.mean()), float(boot.confidence_interval.low), float(boot.confidence_interval.high)
 
 
 def summary(table: pd.DataFrame, kind: str = "random") -> pd.DataFrame:
@@ -382,8 +397,9 @@ def summary(table: pd.DataFrame, kind: str = "random") -> pd.DataFrame:
     -------
     pandas.DataFrame
         Columns ``surface, item, value, low, high, robots``: ``item`` is
-        ``rate <status>`` (Wilson interval) or ``mean <metric>`` (Student t;
-        the times and the band over the robots that converged).
+        ``rate <status>`` (Wilson interval) or ``mean <metric>`` (bootstrap
+        percentile interval; the times and the band over the robots that
+        converged).
     """
     out = []
     for surface in SURFACES:
@@ -426,6 +442,51 @@ def cartesian_ratio(table: pd.DataFrame) -> pd.DataFrame:
     joined = pd.DataFrame({"tsm": tsm, "cartesian_tsm": cart}).astype(float)
     joined["ratio"] = joined["tsm"] / joined["cartesian_tsm"]
     return joined.reset_index()
+
+
+def _cell(value: float, low: float, high: float, percent: bool = False) -> str:
+    if not np.isfinite(value):
+        return "-"
+    scale, unit = (100.0, " %") if percent else (1.0, "")
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return f"{scale * value:.3g}{unit}"
+    return f"{scale * value:.3g}{unit} ({scale * low:.3g}-{scale * high:.3g})"
+
+
+def surfaces_markdown(summary_table: pd.DataFrame, ratio: pd.DataFrame) -> str:
+    """The report's tables: each surface on the random scenes, and claim 7.4's ratios.
+
+    Parameters
+    ----------
+    summary_table : pandas.DataFrame
+        From :func:`summary`.
+    ratio : pandas.DataFrame
+        From :func:`cartesian_ratio`.
+
+    Returns
+    -------
+    str
+        Two pipe tables: rows are rates and means (95 % intervals in brackets),
+        columns the surfaces; then ``scene, robot, t_f tsm, t_f cartesian-tsm, ratio``.
+    """
+    present = [s for s in SURFACES if s in set(summary_table["surface"])]
+    robots = summary_table.groupby("surface")["robots"].max()
+    lines = [
+        "| random scenes | " + " | ".join(present) + " |",
+        "|---|" + "---|" * len(present),
+        "| robots | " + " | ".join(f"{int(robots[s]):,}" for s in present) + " |",
+    ]
+    for item in summary_table["item"].drop_duplicates():
+        cells = []
+        for surface in present:
+            row = summary_table[(summary_table["surface"] == surface) & (summary_table["item"] == item)].iloc[0]
+            cells.append(_cell(row["value"], row["low"], row["high"], percent=item.startswith("rate")))
+        lines.append(f"| {item} | " + " | ".join(cells) + " |")
+    lines += ["", "| scene | robot | t_f tsm (s) | t_f cartesian-tsm (s) | ratio |", "|---|---|---|---|---|"]
+    for _, r in ratio.iterrows():
+        nums = [f"{x:.3g}" if np.isfinite(x) else "-" for x in (r["tsm"], r["cartesian_tsm"], r["ratio"])]
+        lines.append(f"| {r['scene']} | {r['robot']} | " + " | ".join(nums) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def figure(table: pd.DataFrame):
@@ -482,7 +543,7 @@ def figure(table: pd.DataFrame):
         err = np.vstack([rows["value"] - rows["low"], rows["high"] - rows["value"]])
         ax.bar(x, rows["value"], 0.6, yerr=np.nan_to_num(err), capsize=3, color=[f"C{i}" for i in x])
         ax.set_xticks(x, SURFACES, rotation=20)
-        ax.set_title(f"random scenes: mean {label} (95 % t)", fontsize=9)
+        ax.set_title(f"random scenes: mean {label} (95 % bootstrap)", fontsize=9)
         if metric == "peak_accel":
             ax.set_yscale("log")
     fig.tight_layout()

@@ -13,6 +13,7 @@ from tsm_analysis.theory.surfaces import (
     ntsm_reaching_time_bound,
     surface_convergence_time,
     surface_reaching_time,
+    super_twisting_gains_suffice,
     surface_singularity_exponent,
 )
 from tsm_analysis.theory.terminal import (
@@ -39,5 +40,6 @@ __all__ = [
     "singularity_exponent",
     "surface_convergence_time",
     "surface_reaching_time",
+    "super_twisting_gains_suffice",
     "surface_singularity_exponent",
 ]

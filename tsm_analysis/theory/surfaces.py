@@ -9,6 +9,8 @@
   whose reaching speed depends on ``r'``.
 * :func:`surface_singularity_exponent`: how ``sup |u_r|`` scales with ``r``
   as ``r -> 0``, on the surface and off it.
+* :func:`super_twisting_gains_suffice`: Levant's sufficient condition on the
+  super-twisting gains.
 """
 
 from __future__ import annotations
@@ -251,10 +253,41 @@ def surface_singularity_exponent(surface: str, m: int = 3, n: int = 5, on_surfac
     return 0.0 if surface == "ntsm" else (m - n) / n
 
 
+def super_twisting_gains_suffice(K: float, gain: float, bound: float = 0.0) -> bool:
+    """Levant's sufficient condition for the super-twisting law to reach ``S = S' = 0`` in finite time.
+
+    With ``S' = -gain |S|^(1/2) sgn(S) + z + d``, ``z' = -K sgn(S)`` and a
+    perturbation whose rate is bounded, ``|d'| <= C`` (``bound``), the
+    conditions ``K > C`` and ``gain^2 >= 4 C (K + C) / (K - C)`` suffice
+    (Levant 1998). With ``C = 0`` any ``K, gain > 0`` do.
+
+    Parameters
+    ----------
+    K : float
+        Gain of the integrator, > 0.
+    gain : float
+        Gain of the square-root term, > 0.
+    bound : float
+        ``C >= 0``.
+
+    Returns
+    -------
+    bool
+        Whether the condition holds.
+    """
+    k = float(_check_positive("K", K))
+    g = float(_check_positive("gain", gain))
+    c = float(_check_positive("bound", bound, allow_zero=True))
+    if c == 0.0:
+        return True
+    return k > c and g * g >= 4.0 * c * (k + c) / (k - c)
+
+
 __all__ = [
     "cartesian_convergence_time",
     "ntsm_reaching_time_bound",
     "surface_convergence_time",
     "surface_reaching_time",
+    "super_twisting_gains_suffice",
     "surface_singularity_exponent",
 ]
