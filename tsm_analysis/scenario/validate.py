@@ -21,7 +21,6 @@ from tsm_analysis.core.scaling import SCALING_RULES
 from tsm_analysis.core.sensor import line_of_sight_blocked
 from tsm_analysis.core.sliding import SWITCHING_CHOICES
 from tsm_analysis.core.surfaces import NEEDS_2M_GT_N, SURFACES
-from tsm_analysis.theory.surfaces import super_twisting_gains_suffice
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
 from tsm_analysis.scenario.plan import initial_clearance
 from tsm_analysis.scenario.spec import (
@@ -42,6 +41,7 @@ from tsm_analysis.scenario.spec import (
     SingularExponentWarning,
     WallSpec,
 )
+from tsm_analysis.theory.surfaces import super_twisting_gains_suffice
 
 
 def describe(value: Any) -> str:

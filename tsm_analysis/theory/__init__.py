@@ -11,9 +11,9 @@
 from tsm_analysis.theory.surfaces import (
     cartesian_convergence_time,
     ntsm_reaching_time_bound,
+    super_twisting_gains_suffice,
     surface_convergence_time,
     surface_reaching_time,
-    super_twisting_gains_suffice,
     surface_singularity_exponent,
 )
 from tsm_analysis.theory.terminal import (
