@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 from tsm_analysis import theory
 from tsm_analysis.engines import simulate_batch
@@ -56,16 +57,31 @@ def test_cartesian_time_against_axes_integrated_separately(dx, dy, beta):
         return
     q, eps = M / N, 0.05
 
-    def f(t, y):
-        return -beta * np.sign(y) * np.abs(y) ** q
+    def axis(y0):
+        # One axis, d' = -beta sig(d)^q, integrated until within 1e-9 |d(0)| of 0 (where it then stays:
+        # the solution touches 0 without crossing it, so no event at 0 itself would fire).
+        if abs(y0) < 1e-6:  # reaches 0 within 1e-3 s and adds nothing to r near eps
+            return lambda t: 0.0 * t
+        zero = lambda t, y: abs(y[0]) - 1e-9 * abs(y0)  # noqa: E731
+        zero.terminal = True
+        sol = solve_ivp(
+            lambda t, y: [-beta * np.sign(y[0]) * abs(y[0]) ** q],
+            (0, 100),
+            [y0],
+            events=zero,
+            dense_output=True,
+            rtol=1e-11,
+            atol=1e-12 * abs(y0),  # relative to the start: the stop at 1e-9 |d(0)| must be resolvable
+        )
+        end = sol.t[-1]
+        return lambda t: np.where(t < end, sol.sol(np.minimum(t, end))[0], 0.0)
 
-    def hit(t, y):
-        return np.hypot(*y) - eps
-
-    hit.terminal = True
-    sol = solve_ivp(f, (0, 100), [dx, dy], events=hit, rtol=1e-11, atol=1e-13, max_step=0.01)
+    x, y = axis(dx), axis(dy)
+    grid = np.linspace(0.0, 60.0, 6001)
+    k = int(np.argmax(np.hypot(x(grid), y(grid)) <= eps))
+    expected = brentq(lambda t: float(np.hypot(x(t), y(t))) - eps, grid[k - 1], grid[k], xtol=1e-12)
     got = theory.cartesian_convergence_time([dx, dy], beta, M, N, eps)
-    assert got == pytest.approx(float(sol.t_events[0][0]), rel=1e-5)
+    assert got == pytest.approx(expected, rel=1e-5)
     assert theory.cartesian_convergence_time([dx, dy], beta, M, N) == pytest.approx(
         N / (N - M) * max(abs(dx), abs(dy)) ** ((N - M) / N) / beta
     )

@@ -67,6 +67,8 @@ EVENT_WINDOW = 1e-10
 MAX_SEGMENTS = 20_000
 
 REACHING, SLIDING = 0, 1
+#: Index of ``halt_at`` in ControlOutput: the recorded diagnostics sit between the command and it.
+HALT_FIELD = ControlOutput._fields.index("halt_at")
 
 
 @dataclass
@@ -533,7 +535,7 @@ def _record(loop: IdealLoop, segments: list, time: np.ndarray) -> np.ndarray:
         for i in range(R):
             cols = [ev["p"][:, i], np.where(halted[:, i, None] > 0.5, 0.0, ev["v"][:, i]), halted[:, i, None]]
             cols += [tp[:, i], tv[:, i], ta[:, i], out.acceleration[:, i]]
-            cols += [x[:, i, None] for x in out[1:-1]]
+            cols += [x[:, i, None] for x in out[1:HALT_FIELD]]
             cols += [halt_at[:, i, None]]
             per_robot.append(np.concatenate(cols, axis=1))
         rows.append(np.concatenate(per_robot, axis=1))
