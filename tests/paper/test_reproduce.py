@@ -60,6 +60,7 @@ def test_gain_and_flaw_scenarios():
 
 
 GAIN_CLAIM = "raising K widens the range of safe initial velocities"
+EARLIER_CLAIM = "convergence times less than half those of the authors' earlier methods [4, 5]"
 
 
 @pytest.mark.slow
@@ -91,7 +92,11 @@ def test_reproduce_writes_every_output(tmp_path):
     assert [ln.split(":")[0] for ln in lines] == [
         f"{pot} ({mode})" for mode in ("sampled", "ideal") for pot in ("paper", "corrected", "both")
     ] + ["paper (B, sampled)", "corrected (B, sampled)"]
-    assert all(r["best_holds"] for r in doc["rows"] if r["potential"] != "both" and r["claim"] != GAIN_CLAIM)
+    # The search judged neither the K remark nor claim 7.4 (measured against the Cartesian reconstruction under A).
+    judged = [r for r in doc["rows"] if r["potential"] != "both" and r["claim"] not in (GAIN_CLAIM, EARLIER_CLAIM)]
+    assert all(r["best_holds"] for r in judged)
+    earlier = [r for r in doc["rows"] if r["claim"] == EARLIER_CLAIM]
+    assert len(earlier) == 2 and all("reconstruction" in r["measured"] for r in earlier)
     assert (out / "figure2-best-7.1-paper.png").exists() and (out / "runs" / "7.2-corrected-best-metrics.csv").exists()
 
 
