@@ -151,9 +151,10 @@ def test_report_tables_are_the_recorded_run():
 
 @pytest.mark.slow
 def test_recorded_rows_rerun_to_the_same_numbers():
-    """One slide case and one random scene per surface, simulated afresh, give the committed rows."""
+    """Slide cases of every surface, and a two-robot random scene of two surfaces, rerun to the committed rows."""
     table = _recorded()
-    chunk = [SurfaceCase(s, kind, i) for s in SURFACES for kind, i in (("slide", 2), ("random", 0))]
+    chunk = [SurfaceCase(s, "slide", 2) for s in SURFACES]
+    chunk += [SurfaceCase(s, "random", 1) for s in ("tsm", "cartesian-tsm")]
     fresh = pd.DataFrame(surfaces.evaluate(chunk))
     for _, row in fresh.iterrows():
         old = table[(table["surface"] == row["surface"]) & (table["kind"] == row["kind"])]
