@@ -5,22 +5,13 @@ from __future__ import annotations
 import numpy as np
 
 from tsm_analysis.core.targets import CircleTarget
-from tsm_analysis.scenario import ControllerSpec, DiscSpec, FieldSpec, RobotSpec, Scenario, SimulationSpec, WallSpec
+from tsm_analysis.scenario import ControllerSpec, DiscSpec, FieldSpec, RobotSpec, Scenario, SimulationSpec
+from tsm_analysis.scenario.library import window_walls
 
 #: Sample time of every benchmark scene.
 H = 1e-3
 #: Half-width of the square window of walls.
 HALF_WIDTH = 6.0
-
-
-def _window() -> tuple[WallSpec, ...]:
-    a = HALF_WIDTH
-    return (
-        WallSpec((a, 0.0), (-1.0, 0.0)),
-        WallSpec((-a, 0.0), (1.0, 0.0)),
-        WallSpec((0.0, a), (0.0, -1.0)),
-        WallSpec((0.0, -a), (0.0, 1.0)),
-    )
 
 
 def bench_scene(seed: int, n_discs: int = 1, steps: int = 200) -> Scenario:
@@ -62,7 +53,7 @@ def bench_scene(seed: int, n_discs: int = 1, steps: int = 200) -> Scenario:
         f"bench{seed}",
         robots,
         discs=tuple(discs),
-        walls=_window(),
+        walls=window_walls(HALF_WIDTH),
         controller=ControllerSpec(K=1.0),
         field=FieldSpec(kind="paper", lam=0.1),
         simulation=SimulationSpec(h=H, horizon=steps * H, capture_radius=0.05),

@@ -34,7 +34,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tsm_analysis.core.polar import R_FLOOR
+from tsm_analysis.core.polar import R_FLOOR, polar_state
 from tsm_analysis.core.sliding import (
     SwitchingLaw,
     sliding_surface,
@@ -97,6 +97,84 @@ def check_surface(surface: object) -> str:
     if surface not in SURFACES:
         raise ValueError(f"surface: expected one of {SURFACES}, got {surface!r}")
     return surface  # type: ignore[return-value]
+
+
+def curve_rate(
+    surface: str, r: ArrayLike, beta_r: ArrayLike, m: int, n: int, alpha: ArrayLike = 1.0
+) -> NDArray | float:
+    """The range rate ``r'_s(r)`` on a polar surface's curve (``S1 = 0``), constant ``beta_r``.
+
+    Parameters
+    ----------
+    surface : str
+        A name of :data:`POLAR_SURFACES`.
+    r : array_like
+        Range.
+    beta_r : array_like
+        Terminal sliding parameter.
+    m, n : int
+        Terminal exponent.
+    alpha : array_like
+        Linear gain of ``fast-tsm``.
+
+    Returns
+    -------
+    ndarray or float
+        ``-beta_r r^q`` (``q`` of :func:`surface_exponent`), minus ``alpha r``
+        for ``fast-tsm``.
+    """
+    # No asarray: a Python float's power can differ in the last bit from a numpy 0-d one.
+    speed = beta_r * r ** surface_exponent(surface, m, n)
+    if surface == "fast-tsm":
+        speed = speed + alpha * r
+    return -speed
+
+
+def surface_state(
+    surface: str,
+    position: ArrayLike,
+    velocity: ArrayLike,
+    target_position: ArrayLike,
+    target_velocity: ArrayLike,
+    beta_r: ArrayLike,
+    beta_theta: ArrayLike = 0.0,
+    m: int = 3,
+    n: int = 5,
+    alpha: ArrayLike = 1.0,
+) -> tuple[NDArray, NDArray]:
+    """A surface's two components at a robot's Cartesian state, e.g. at ``t = 0``.
+
+    The family's form of :func:`~tsm_analysis.core.sliding.sliding_state`:
+    ``S1, S2`` of a polar surface, or ``S_x, S_y`` of ``cartesian-tsm``.
+
+    Parameters
+    ----------
+    surface : str
+        A name of :data:`SURFACES`.
+    position, velocity, target_position, target_velocity : array_like
+        Robot and target, ``(..., 2)``.
+    beta_r, beta_theta : array_like
+        Sliding parameters at that state.
+    m, n : int
+        Terminal exponent.
+    alpha : array_like
+        Linear gain of ``fast-tsm``.
+
+    Returns
+    -------
+    S1, S2 : ndarray
+        The components.
+    """
+    if check_surface(surface) == "cartesian-tsm":
+        d = np.asarray(position, dtype=float) - np.asarray(target_position, dtype=float)
+        w = np.asarray(velocity, dtype=float) - np.asarray(target_velocity, dtype=float)
+        sx, sy, _ = cartesian_surface_control(d, w, beta_r, beta_theta, 0.0, 0.0, 1.0, m, n)
+        return sx, sy
+    polar = polar_state(position, velocity, target_position, target_velocity)
+    s1, s2, _, _ = polar_surface_control(
+        surface, polar.r, polar.r_dot, polar.theta_dot, beta_r, beta_theta, 0.0, 0.0, 1.0, m, n, alpha=alpha
+    )
+    return s1, s2
 
 
 def _switch_values(
@@ -398,8 +476,10 @@ __all__ = [
     "SURFACES",
     "cartesian_surface_control",
     "check_surface",
+    "curve_rate",
     "ntsm_radial_control",
     "polar_surface_control",
     "signed_power",
     "surface_exponent",
+    "surface_state",
 ]

@@ -535,6 +535,8 @@ EARLIER_CLAIM = "convergence times less than half those of the authors' earlier 
 HALF = 0.5
 #: What the 7.4 row measures: convergence-time ratios against the Cartesian reconstruction.
 EARLIER_SIGNAL = "t_f / t_f(cartesian-tsm)"
+#: The 7.4 row's text in the ideal engine's column, which cannot run the reconstruction.
+NOT_IN_IDEAL = "not run: the ideal engine slides on polar components, the reconstruction is Cartesian"
 
 
 def earlier_method_claim(
@@ -542,7 +544,7 @@ def earlier_method_claim(
     cartesian: Mapping[str, SimulationResult] | None,
     potential: str,
     assumptions: str,
-    why: str = "not run: the ideal engine slides on polar components, the reconstruction is Cartesian",
+    why: str = NOT_IN_IDEAL,
 ) -> ClaimRow:
     """Claim 7.4 measured: the paper's convergence times over those of the Cartesian reconstruction.
 

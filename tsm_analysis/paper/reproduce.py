@@ -29,6 +29,7 @@ import pandas as pd
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.paper.claims import (
     EXAMPLES,
+    NOT_IN_IDEAL,
     POTENTIAL_KINDS,
     ClaimRow,
     claims_markdown,
@@ -158,12 +159,12 @@ def claim_rows(
         for pot in POTENTIAL_KINDS:
             tsm = {ex: runs[(ex, pot)] for ex in EXAMPLES}
             cart = None if cartesian is None else {ex: cartesian[(ex, pot)] for ex in EXAMPLES}
-            rows.append(earlier_method_claim(tsm, cart, pot, mode.assumptions, *why))
+            rows.append(earlier_method_claim(tsm, cart, pot, mode.assumptions, why))
         return rows + untestable_rows(mode.assumptions)
 
-    rows = table(results, gain_outcomes, earlier, () if earlier is not None else ("not run",))
+    rows = table(results, gain_outcomes, earlier, "not run")
     if ideal is not None:
-        twins = table(ideal, ideal_gains, None, ())
+        twins = table(ideal, ideal_gains, None, NOT_IN_IDEAL)
         rows = [with_ideal(row, twin) for row, twin in zip(rows, twins, strict=True)]
     if best is not None:
         twins = {}

@@ -19,7 +19,7 @@ import numpy as np
 
 from tsm_analysis import theory
 from tsm_analysis.core.polar import polar_state
-from tsm_analysis.core.surfaces import SURFACES, cartesian_surface_control, polar_surface_control
+from tsm_analysis.core.surfaces import SURFACES, surface_state
 from tsm_analysis.engines.control import simulate
 from tsm_analysis.paper.checks import TOLERANCES, Check
 from tsm_analysis.scenario import Scenario
@@ -42,8 +42,7 @@ def _ntsm_reaching_excess(sc: Scenario) -> float:
     t_reach = res.metrics["robot1"]["reaching_time"]
     if t_reach is None:
         return float("inf")
-    d, w = tr.position - tr.target_position, tr.velocity - tr.target_velocity
-    r_dot = np.sum(d * w, axis=1) / np.linalg.norm(d, axis=1)
+    r_dot = polar_state(tr.position, tr.velocity, tr.target_position, tr.target_velocity).r_dot
     floor = float(np.min(np.abs(r_dot[tr.time <= t_reach])))
     s0 = R0 + np.sign(r_dot[0]) * abs(r_dot[0]) ** (sc.controller.n / sc.controller.m)
     return t_reach / theory.ntsm_reaching_time_bound(s0, 1.0, 1.0, sc.controller.m, sc.controller.n, floor)
@@ -59,27 +58,6 @@ def _twisting_band(sc: Scenario) -> float:
     tr = res.robot("robot1")
     window = (tr.time > tr.time[-1] - 0.5) & (tr.r > 0.01)
     return float(np.max(np.abs(tr.S1[window]))) if np.any(window) else float("inf")
-
-
-def _slide_theory(surface: str) -> float:
-    if surface == "cartesian-tsm":
-        offset = R0 * np.array([np.cos(BEARING), np.sin(BEARING)])
-        return theory.cartesian_convergence_time(offset, 1.0, 3, 5, EPS)
-    return theory.surface_convergence_time(surface, R0, 1.0, 3, 5, eps=EPS, alpha=ALPHA)
-
-
-def _initial_s(sc: Scenario) -> tuple[float, float]:
-    rob, c = sc.robots[0], sc.controller
-    tp = np.zeros(2)
-    p, v = np.asarray(rob.position), np.asarray(rob.velocity)
-    if c.surface == "cartesian-tsm":
-        sx, sy, _ = cartesian_surface_control(p - tp, v, 1.0, 0.0, 0.0, 0.0, c.K, c.m, c.n)
-        return float(sx), float(sy)
-    polar = polar_state(p, v, tp, np.zeros(2))
-    s1, s2, _, _ = polar_surface_control(
-        c.surface, polar.r, polar.r_dot, polar.theta_dot, 1.0, 0.0, 0.0, 0.0, c.K, c.m, c.n, alpha=c.alpha
-    )
-    return float(s1), float(s2)
 
 
 def surface_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
@@ -114,7 +92,7 @@ def surface_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
         checks.append(
             Check(
                 f"{mode}: {surface} t_f on its surface r0={R0:g}",
-                _slide_theory(surface),
+                theory.surface_slide_time(surface, R0, BEARING, 1.0, 3, 5, eps=EPS, alpha=ALPHA),
                 lambda sc=on: _metric(sc, "convergence_time"),
                 tol,
             )
@@ -134,11 +112,12 @@ def surface_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
                 )
             )
             continue
-        s1, s2 = _initial_s(off)
+        rob, c = off.robots[0], off.controller
+        s1, s2 = surface_state(surface, rob.position, rob.velocity, (0.0, 0.0), (0.0, 0.0), 1.0, 0.0, c.m, c.n, c.alpha)
         checks.append(
             Check(
                 f"{mode}: {surface} reaching time from rest (exact)",
-                theory.surface_reaching_time(surface, s1, s2, off.controller.K),
+                theory.surface_reaching_time(surface, s1, s2, c.K),
                 lambda sc=off: _metric(sc, "reaching_time"),
                 tol,
             )

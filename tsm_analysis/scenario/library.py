@@ -5,10 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from tsm_analysis import theory
-from tsm_analysis.core.polar import polar_state
-from tsm_analysis.core.surfaces import cartesian_surface_control, polar_surface_control, signed_power
+from tsm_analysis.core.surfaces import curve_rate, signed_power, surface_state
 from tsm_analysis.core.targets import StationaryTarget, Target
-from tsm_analysis.scenario.spec import ControllerSpec, FieldSpec, RobotSpec, Scenario, SimulationSpec
+from tsm_analysis.scenario.spec import ControllerSpec, FieldSpec, RobotSpec, Scenario, SimulationSpec, WallSpec
 
 
 def sliding_scenario(
@@ -66,33 +65,20 @@ def sliding_scenario(
     state = target(0.0)
     e_r = np.array([np.cos(bearing), np.sin(bearing)])
     position = state.position + r0 * e_r
-    q = 1.0 if surface == "linear" else m / n
-    d = position - state.position
     if on_surface:
         if surface == "cartesian-tsm":
-            velocity = state.velocity - beta_r * signed_power(d, q)
+            velocity = state.velocity - beta_r * signed_power(position - state.position, m / n)
         else:
-            speed = beta_r * r0**q + (alpha * r0 if surface == "fast-tsm" else 0.0)
-            velocity = state.velocity - speed * e_r
+            velocity = state.velocity + curve_rate(surface, r0, beta_r, m, n, alpha) * e_r
         reach = 0.0
     else:
         velocity = np.zeros(2)
-        w = velocity - state.velocity
-        if surface == "cartesian-tsm":
-            s1, s2, _ = cartesian_surface_control(d, w, beta_r, 0.0, 0.0, 0.0, K, m, n)
-        else:
-            polar = polar_state(position, velocity, state.position, state.velocity)
-            s1, s2, _, _ = polar_surface_control(
-                surface, polar.r, polar.r_dot, polar.theta_dot, beta_r, 0.0, 0.0, 0.0, K, m, n, alpha=alpha
-            )
+        s1, s2 = surface_state(surface, position, velocity, state.position, state.velocity, beta_r, 0.0, m, n, alpha)
         # The NTSM reaches no faster than the TSM's own S1(0) / K.
         reach = (1.0 if surface != "ntsm" else 2.0) * theory.reaching_time(s1, s2, K)
     if horizon is None:
-        if surface == "cartesian-tsm":
-            slide = theory.cartesian_convergence_time(d, beta_r, m, n)
-        else:
-            eps = capture_radius if surface == "linear" else 0.0
-            slide = theory.surface_convergence_time(surface, r0, beta_r, m, n, eps=eps, alpha=alpha)
+        eps = capture_radius if surface == "linear" else 0.0
+        slide = theory.surface_slide_time(surface, r0, bearing, beta_r, m, n, eps=eps, alpha=alpha)
         horizon = 1.1 * (reach + slide) + 0.2
     return Scenario(
         name="sliding",
@@ -103,4 +89,29 @@ def sliding_scenario(
     )
 
 
-__all__ = ["sliding_scenario"]
+def window_walls(half_width: float = 6.0, count: int = 4) -> tuple[WallSpec, ...]:
+    """The walls of the paper's square window ``|x|, |y| < half_width``, facing inwards.
+
+    Parameters
+    ----------
+    half_width : float
+        Half the window's side (the paper's examples: 6).
+    count : int
+        How many of the four walls, in the order right, left, top, bottom.
+
+    Returns
+    -------
+    tuple of WallSpec
+        The first `count` walls.
+    """
+    a = half_width
+    window = (
+        WallSpec((a, 0.0), (-1.0, 0.0)),
+        WallSpec((-a, 0.0), (1.0, 0.0)),
+        WallSpec((0.0, a), (0.0, -1.0)),
+        WallSpec((0.0, -a), (0.0, 1.0)),
+    )
+    return window[:count]
+
+
+__all__ = ["sliding_scenario", "window_walls"]

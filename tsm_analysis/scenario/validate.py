@@ -41,7 +41,7 @@ from tsm_analysis.scenario.spec import (
     SingularExponentWarning,
     WallSpec,
 )
-from tsm_analysis.theory.surfaces import super_twisting_gains_suffice
+from tsm_analysis.theory.surfaces import levant_gain_floor, super_twisting_gains_suffice
 
 
 def describe(value: Any) -> str:
@@ -438,8 +438,8 @@ def super_twisting_rules(sc: Scenario) -> None:
     if C > 0:
         if not c.K > C:
             raise ValueError(f"controller.K: super-twisting needs K > twisting_bound={C} (Levant), got {c.K}")
-        need = 4.0 * C * (c.K + C) / (c.K - C)
         if not super_twisting_gains_suffice(c.K, c.twisting_gain, C):
+            need = levant_gain_floor(c.K, C)
             raise ValueError(
                 f"controller.twisting_gain: Levant's condition needs twisting_gain^2 >= 4 C (K + C) / (K - C) "
                 f"= {need:.4g} (C = {C}, K = {c.K}), got {c.twisting_gain}"

@@ -49,10 +49,10 @@ from tsm_analysis.scenario import (
     RobotSpec,
     Scenario,
     SimulationSpec,
-    WallSpec,
 )
+from tsm_analysis.scenario.library import window_walls
 from tsm_analysis.studies.runner import quick_runner
-from tsm_analysis.studies.stats import wilson_interval
+from tsm_analysis.studies.stats import seeded_rng, wilson_interval
 from tsm_analysis.studies.study import Study
 
 #: Scenes of one shape in a row (one batch each).
@@ -107,10 +107,6 @@ class Shape:
     feedforward: bool
 
 
-def _rng(*key: int) -> np.random.Generator:
-    return np.random.default_rng([int(k) for k in key])
-
-
 def draw_shape(seed: int, family: int) -> Shape:
     """The shape of a family.
 
@@ -124,7 +120,7 @@ def draw_shape(seed: int, family: int) -> Shape:
     Shape
         Counts, field, estimators, step, horizon, exponents, law.
     """
-    g = _rng(seed, family)
+    g = seeded_rng(seed, family)
     robots = int(g.integers(1, 4))
     m, n = EXPONENTS[int(g.integers(len(EXPONENTS)))]
     return Shape(
@@ -160,17 +156,6 @@ def _target(g: np.random.Generator, horizon: float):
     return WaypointTarget(tuple(points), tuple(float(t) for t in times))
 
 
-def _walls(count: int) -> tuple[WallSpec, ...]:
-    a = HALF_WIDTH
-    window = (
-        WallSpec((a, 0.0), (-1.0, 0.0)),
-        WallSpec((-a, 0.0), (1.0, 0.0)),
-        WallSpec((0.0, a), (0.0, -1.0)),
-        WallSpec((0.0, -a), (0.0, 1.0)),
-    )
-    return window[:count]
-
-
 def draw_scene(case: FuzzCase) -> Scenario:
     """A valid scene of the case's family, drawn from its seed.
 
@@ -186,7 +171,7 @@ def draw_scene(case: FuzzCase) -> Scenario:
         robot starts inside an obstacle or another robot).
     """
     shape = draw_shape(case.seed, case.index // FAMILY_SIZE)
-    g = _rng(case.seed, case.index // FAMILY_SIZE, case.index)
+    g = seeded_rng(case.seed, case.index // FAMILY_SIZE, case.index)
     controller = ControllerSpec(
         K=float(g.uniform(0.2, 5.0)),
         m=shape.m,
@@ -239,7 +224,7 @@ def draw_scene(case: FuzzCase) -> Scenario:
                 f"fuzz-{case.seed}-{case.index}",
                 tuple(robots),
                 discs=discs,
-                walls=_walls(shape.walls),
+                walls=window_walls(HALF_WIDTH, shape.walls),
                 controller=controller,
                 field=field,
                 simulation=simulation,

@@ -46,7 +46,7 @@ import pandas as pd
 
 from tsm_analysis import theory
 from tsm_analysis.core.sliding import switching_function
-from tsm_analysis.core.surfaces import SURFACES, cartesian_surface_control, polar_surface_control
+from tsm_analysis.core.surfaces import SURFACES, cartesian_surface_control, curve_rate, polar_surface_control
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.scenario import RobotSpec, Scenario, SingularExponentWarning
 from tsm_analysis.scenario.library import sliding_scenario
@@ -183,8 +183,7 @@ def range_term_ideal(
         d, w = np.stack([dj, dj], axis=-1), np.stack([wj, wj], axis=-1)
         _, _, a = cartesian_surface_control(d, w, BETA_R + zero, zero, zero, zero, K, m, n, "sign", switch=(zero, zero))
         return np.abs(a[..., 0])
-    q = 1.0 if surface == "linear" else m / n
-    r_dot = s1 - BETA_R * r**q - (alpha * r if surface == "fast-tsm" else 0.0)
+    r_dot = s1 + curve_rate(surface, r, BETA_R, m, n, alpha)
     _, _, u_r, _ = polar_surface_control(
         surface, r, r_dot, zero, BETA_R + zero, zero, zero, zero, K, m, n, "sign", alpha=alpha, switch=(zero, zero)
     )
@@ -208,8 +207,8 @@ def _scenario(case: SingularityCase) -> Scenario:
     if not on_surface:
         rob = sc.robots[0]
         e_r = np.asarray(rob.position) / R0
-        q = 1.0 if case.surface == "linear" else case.m / case.n
-        v = -(BETA_R * R0**q + S_OFF) * e_r
+        # Closing S_OFF faster than the surface's curve: S1(0) = -S_OFF.
+        v = (curve_rate(case.surface, R0, BETA_R, case.m, case.n, sc.controller.alpha) - S_OFF) * e_r
         sc = sc.replace(robots=(RobotSpec(rob.name, rob.position, tuple(v), rob.target),))
     return sc
 

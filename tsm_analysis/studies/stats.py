@@ -37,6 +37,22 @@ def loglog_fit(x: ArrayLike, y: ArrayLike) -> tuple[float, float]:
     return float(slope), float(intercept)
 
 
+def seeded_rng(*key: int) -> np.random.Generator:
+    """A generator seeded by a tuple of integers (a study's seed and a case's indices).
+
+    Parameters
+    ----------
+    *key : int
+        The seed's entries.
+
+    Returns
+    -------
+    numpy.random.Generator
+        ``default_rng`` of the key: the same key, the same draws.
+    """
+    return np.random.default_rng([int(k) for k in key])
+
+
 def wilson_interval(successes: ArrayLike, trials: ArrayLike, confidence: float = 0.95) -> tuple[np.ndarray, np.ndarray]:
     """Wilson score interval for a binomial success probability.
 

@@ -53,10 +53,9 @@ from tsm_analysis.scenario import (
     SingularExponentWarning,
     load_scenario,
 )
-from tsm_analysis.scenario.library import sliding_scenario
-from tsm_analysis.studies.fuzz import _walls
+from tsm_analysis.scenario.library import sliding_scenario, window_walls
 from tsm_analysis.studies.runner import quick_runner
-from tsm_analysis.studies.stats import wilson_interval
+from tsm_analysis.studies.stats import seeded_rng, wilson_interval
 from tsm_analysis.studies.study import Study
 
 #: Ranges of the ``slide`` cases.
@@ -74,12 +73,10 @@ METRICS = ("convergence_time", "reaching_time", "peak_u_r", "peak_u_theta", "pea
 #: the slowest surface's speed there (linear: beta_r eps), so the measured
 #: time is the surface's and not the chattering's.
 CAPTURE = 0.02
+#: Bearing of the slide cases' robot from its target (``sliding_scenario``'s default).
+BEARING = 0.6
 #: Sample time, horizon and capture radius of the random scenes.
 H, HORIZON, RANDOM_CAPTURE = 1e-3, 12.0, 0.05
-
-
-def _rng(*key: int) -> np.random.Generator:
-    return np.random.default_rng([int(k) for k in key])
 
 
 def draw_scene(index: int, seed: int = SEED) -> Scenario:
@@ -101,7 +98,7 @@ def draw_scene(index: int, seed: int = SEED) -> Scenario:
     Scenario
         Drawn again until valid (nothing starts inside an obstacle).
     """
-    g = _rng(seed, index)
+    g = seeded_rng(seed, index)
     xy = lambda a: tuple(float(x) for x in g.uniform(-a, a, 2))  # noqa: E731
     for _attempt in range(200):
         robots = []
@@ -121,7 +118,7 @@ def draw_scene(index: int, seed: int = SEED) -> Scenario:
                 f"surfaces-{seed}-{index}",
                 tuple(robots),
                 discs=(disc,),
-                walls=_walls(4),
+                walls=window_walls(),
                 controller=ControllerSpec(),
                 field=FieldSpec(kind="paper"),
                 simulation=SimulationSpec(h=H, horizon=HORIZON, capture_radius=RANDOM_CAPTURE),
@@ -166,7 +163,7 @@ def scene(case: SurfaceCase) -> Scenario:
     """
     if case.kind == "slide":
         r0 = SLIDE_RANGES[case.index]
-        return sliding_scenario(r0, 1.0, capture_radius=CAPTURE, surface=case.surface, alpha=ALPHA)
+        return sliding_scenario(r0, 1.0, capture_radius=CAPTURE, bearing=BEARING, surface=case.surface, alpha=ALPHA)
     if case.kind == "paper":
         base = load_scenario(PAPER_EXAMPLES[case.index])
     elif case.kind == "random":
@@ -208,9 +205,7 @@ def slide_time(surface: str, r0: float) -> float:
     float
         Time (s).
     """
-    if surface == "cartesian-tsm":
-        return theory.cartesian_convergence_time(r0 * np.array([np.cos(0.6), np.sin(0.6)]), 1.0, eps=CAPTURE)
-    return theory.surface_convergence_time(surface, r0, 1.0, eps=CAPTURE, alpha=ALPHA)
+    return theory.surface_slide_time(surface, r0, BEARING, eps=CAPTURE, alpha=ALPHA)
 
 
 def chattering_band(result: SimulationResult, name: str) -> float:

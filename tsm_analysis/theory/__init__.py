@@ -10,11 +10,13 @@
 
 from tsm_analysis.theory.surfaces import (
     cartesian_convergence_time,
+    levant_gain_floor,
     ntsm_reaching_time_bound,
     super_twisting_gains_suffice,
     surface_convergence_time,
     surface_reaching_time,
     surface_singularity_exponent,
+    surface_slide_time,
 )
 from tsm_analysis.theory.terminal import (
     convergence_time,
@@ -33,6 +35,7 @@ __all__ = [
     "disturbed_reaching_time_bound",
     "ideal_sliding_range",
     "is_nonsingular",
+    "levant_gain_floor",
     "ntsm_reaching_time_bound",
     "reaching_time",
     "reaching_time_bound",
@@ -42,4 +45,5 @@ __all__ = [
     "surface_reaching_time",
     "super_twisting_gains_suffice",
     "surface_singularity_exponent",
+    "surface_slide_time",
 ]

@@ -3,7 +3,8 @@
 * :func:`surface_convergence_time`: time to slide from ``r0`` to a capture
   radius on each polar surface's curve, with ``beta_r`` constant.
 * :func:`cartesian_convergence_time`: the same for the Cartesian
-  reconstruction, whose axes converge one by one.
+  reconstruction, whose axes converge one by one;
+  :func:`surface_slide_time` either, from the robot's range and bearing.
 * :func:`surface_reaching_time`: the exact reaching time where the law gives
   ``S_j' = -K sgn(S_j)``; :func:`ntsm_reaching_time_bound` for the NTSM,
   whose reaching speed depends on ``r'``.
@@ -19,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
-from tsm_analysis.core.surfaces import SURFACES
+from tsm_analysis.core.surfaces import check_surface
 from tsm_analysis.theory.terminal import (
     _check_exponents,
     _check_positive,
@@ -27,12 +28,6 @@ from tsm_analysis.theory.terminal import (
     convergence_time,
     reaching_time,
 )
-
-
-def _check_surface(surface: object) -> str:
-    if surface not in SURFACES:
-        raise ValueError(f"surface: expected one of {SURFACES}, got {surface!r}")
-    return str(surface)
 
 
 def surface_convergence_time(
@@ -83,7 +78,7 @@ def surface_convergence_time(
     >>> round(surface_convergence_time("linear", 5.0, eps=0.05), 3)
     4.605
     """
-    surface = _check_surface(surface)
+    surface = check_surface(surface)
     if surface == "cartesian-tsm":
         raise ValueError("surface: the Cartesian reconstruction's time needs both offsets: cartesian_convergence_time")
     if surface in ("tsm", "ntsm"):
@@ -150,6 +145,51 @@ def cartesian_convergence_time(
     return float(brentq(gap, 0.0, t_end, xtol=1e-13, rtol=1e-13))
 
 
+def surface_slide_time(
+    surface: str,
+    r0: float,
+    bearing: float = 0.0,
+    beta_r: float = 1.0,
+    m: int = 3,
+    n: int = 5,
+    eps: float = 0.0,
+    alpha: float = 1.0,
+) -> float:
+    """Time to slide from range `r0` at `bearing` from the target to range `eps`, on any surface.
+
+    :func:`surface_convergence_time` for the polar surfaces (the bearing does
+    not matter), :func:`cartesian_convergence_time` from the offset
+    ``r0 (cos bearing, sin bearing)`` for ``cartesian-tsm``, whose axes
+    converge one by one.
+
+    Parameters
+    ----------
+    surface : str
+        A name of ``core.surfaces.SURFACES``.
+    r0 : float
+        Initial range, > 0.
+    bearing : float
+        Angle of the robot seen from the target (rad).
+    beta_r : float
+        Terminal sliding parameter, > 0.
+    m, n : int
+        Terminal exponent.
+    eps : float
+        Capture radius (> 0 for ``linear``).
+    alpha : float
+        Linear gain of ``fast-tsm``.
+
+    Returns
+    -------
+    float
+        Time (s).
+    """
+    if check_surface(surface) == "cartesian-tsm":
+        offset = r0 * np.array([np.cos(bearing), np.sin(bearing)])
+        return cartesian_convergence_time(offset, beta_r, m, n, eps)
+    return surface_convergence_time(surface, r0, beta_r, m, n, eps=eps, alpha=alpha)
+
+
 def surface_reaching_time(surface: str, s1_0: ArrayLike, s2_0: ArrayLike, K: ArrayLike) -> float | np.ndarray:
     """Exact reaching time ``max(|S1(0)|, |S2(0)|) / K`` of the surfaces whose law gives ``S_j' = -K sgn(S_j)``.
 
@@ -171,7 +211,7 @@ def surface_reaching_time(surface: str, s1_0: ArrayLike, s2_0: ArrayLike, K: Arr
     float or ndarray
         Reaching time (s).
     """
-    if _check_surface(surface) == "ntsm":
+    if check_surface(surface) == "ntsm":
         raise ValueError("surface: the NTSM's reaching speed depends on r'; use ntsm_reaching_time_bound")
     return reaching_time(s1_0, s2_0, K)
 
@@ -244,7 +284,7 @@ def surface_singularity_exponent(surface: str, m: int = 3, n: int = 5, on_surfac
     float
         The exponent.
     """
-    surface = _check_surface(surface)
+    surface = check_surface(surface)
     m, n = _check_exponents(m, n)
     if surface == "linear":
         return 1.0 if on_surface else 0.0
@@ -280,14 +320,38 @@ def super_twisting_gains_suffice(K: float, gain: float, bound: float = 0.0) -> b
     c = float(_check_positive("bound", bound, allow_zero=True))
     if c == 0.0:
         return True
-    return k > c and g * g >= 4.0 * c * (k + c) / (k - c)
+    return k > c and g * g >= levant_gain_floor(k, c)
+
+
+def levant_gain_floor(K: float, bound: float) -> float:
+    """The least ``gain^2`` of Levant's condition, ``4 C (K + C) / (K - C)``.
+
+    Parameters
+    ----------
+    K : float
+        Gain of the integrator, > ``bound``.
+    bound : float
+        ``C >= 0``.
+
+    Returns
+    -------
+    float
+        The floor of ``gain^2``.
+    """
+    k = float(_check_positive("K", K))
+    c = float(_check_positive("bound", bound, allow_zero=True))
+    if not k > c:
+        raise ValueError(f"K: expected a gain above bound={bound!r}, got {K!r}")
+    return 4.0 * c * (k + c) / (k - c)
 
 
 __all__ = [
     "cartesian_convergence_time",
+    "levant_gain_floor",
     "ntsm_reaching_time_bound",
     "surface_convergence_time",
     "surface_reaching_time",
+    "surface_slide_time",
     "super_twisting_gains_suffice",
     "surface_singularity_exponent",
 ]
