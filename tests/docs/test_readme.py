@@ -57,6 +57,9 @@ def test_toml_example_is_a_valid_scenario():
     (example,) = blocks("toml")
     sc = scenario_from_dict(tomllib.loads(example))
     assert sc.name == "disc"
+    # Every documented robot sub-table is read, not only accepted.
+    rob = sc.robots[0]
+    assert rob.actuator.stages == ("u_max",) and rob.disturbance.kind == "random" and rob.disturbance.seed == 7
 
 
 def test_ci_runs_the_readme_test_command():

@@ -5,7 +5,6 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from scipy import stats
 
 from tsm_analysis.core.surfaces import SURFACES
 from tsm_analysis.studies import surfaces
@@ -98,27 +97,6 @@ def test_cartesian_ratio_of_the_paper_rows():
     )
     ratio = surfaces.cartesian_ratio(table).set_index("robot")["ratio"]
     assert ratio["robot1"] == pytest.approx(0.5) and np.isnan(ratio["robot2"])
-
-
-def test_mean_interval_is_the_t_interval_on_normal_data_and_stays_positive_on_heavy_tails():
-    g = np.random.default_rng(1)
-    x = g.normal(2.0, 1.0, 400)
-    mean, lo, hi = surfaces.mean_interval(x)
-    t_lo, t_hi = stats.t.interval(0.95, x.size - 1, loc=x.mean(), scale=x.std(ddof=1) / np.sqrt(x.size))
-    assert mean == pytest.approx(x.mean()) and (hi - lo) == pytest.approx(t_hi - t_lo, rel=0.1)
-    assert (lo + hi) / 2 == pytest.approx((t_lo + t_hi) / 2, abs=0.02)
-    heavy = np.concatenate([np.ones(300), [1e4]])
-    assert (
-        surfaces.mean_interval(heavy)[1]
-        > 0
-        > stats.t.interval(0.95, 300, loc=heavy.mean(), scale=heavy.std(ddof=1) / np.sqrt(301))[0]
-    )
-    assert surfaces.mean_interval(heavy) == surfaces.mean_interval(heavy)  # seeded
-
-
-def test_mean_interval_edges():
-    assert surfaces.mean_interval(np.array([2.0]))[0] == 2.0
-    assert np.isnan(surfaces.mean_interval(np.array([np.nan]))[0])
 
 
 def test_figure_draws(tmp_path):

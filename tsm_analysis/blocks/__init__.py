@@ -5,6 +5,13 @@ signal name (``notebooks/01_block_diagram`` does it by hand,
 :func:`tsm_analysis.closed_loop` for a whole scenario).
 """
 
+from tsm_analysis.blocks.actuator import (
+    actuator_blocks,
+    delay_block,
+    lag_block,
+    rate_limit_block,
+    saturation_block,
+)
 from tsm_analysis.blocks.controller import CONTROLLER_OUTPUTS, controller_inputs, tsm_controller_block
 from tsm_analysis.blocks.estimator import kalman_estimator
 from tsm_analysis.blocks.measurement import measurement_block
@@ -13,10 +20,15 @@ from tsm_analysis.blocks.targets import target_generator
 
 __all__ = [
     "CONTROLLER_OUTPUTS",
+    "actuator_blocks",
     "controller_inputs",
+    "delay_block",
     "kalman_estimator",
+    "lag_block",
     "measurement_block",
     "point_mass",
+    "rate_limit_block",
+    "saturation_block",
     "target_generator",
     "tsm_controller_block",
 ]

@@ -44,6 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tsm_analysis.core.actuator import delay_shift, lag_factor, lag_step, rate_limit, saturate
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.plant import halting_step
@@ -94,7 +95,8 @@ def shape_key(scenario: Scenario) -> tuple:
     -------
     tuple
         ``(robots, walls, discs, field kind, b scaling, h, steps, estimator
-        kind of each robot, and every gain of
+        kind of each robot, each robot's actuator stages (with its delay and
+        saturation shape), whether any robot is disturbed, and every gain of
         :func:`~tsm_analysis.scenario.plan.controller_gains` but those in
         COLUMN_GAINS: m, n, switching, feed-forward, sample time)``.
 
@@ -116,6 +118,9 @@ def shape_key(scenario: Scenario) -> tuple:
         s.h,
         n_steps(scenario),
         tuple(rob.estimator.kind for rob in scenario.robots),
+        # Each robot's actuator stages, its delay line's length and saturation shape; whether any is disturbed.
+        tuple((rob.actuator.stages, rob.actuator.delay, rob.actuator.saturation) for rob in scenario.robots),
+        any(rob.disturbance.kind != "none" for rob in scenario.robots),
         tuple(
             (item.name, getattr(gains, item.name))
             for item in dataclasses.fields(gains)
@@ -161,6 +166,106 @@ def group_by_shape(scenarios: Sequence[Scenario]) -> dict[tuple, list[int]]:
 
 
 @dataclass(frozen=True)
+class ActuatorBank:
+    """One robot's actuator stages across the batch (``core.actuator``).
+
+    Attributes
+    ----------
+    robot : int
+        The robot's index.
+    stages : tuple of str
+        Its stages, in the order applied.
+    delay : int
+        Delay-line length in samples.
+    saturation : str
+        Saturation shape.
+    lag_factor, rate_step, u_max : ndarray
+        ``(N,)``: ``exp(-h / tau)``, ``rate_max h`` and the bound of each scene
+        (unused entries where a stage is absent).
+    """
+
+    robot: int
+    stages: tuple[str, ...]
+    delay: int
+    saturation: str
+    lag_factor: np.ndarray
+    rate_step: np.ndarray
+    u_max: np.ndarray
+
+
+def actuator_banks(plans: Sequence[Plan]) -> tuple[ActuatorBank, ...]:
+    """Stack the robots' actuator settings (the stages are a shape's: equal across `plans`).
+
+    Parameters
+    ----------
+    plans : sequence of Plan
+        The scenes of one shape.
+
+    Returns
+    -------
+    tuple of ActuatorBank
+        One per robot that has a stage.
+    """
+    banks = []
+    h = plans[0].h
+    for j, rob in enumerate(plans[0].robots):
+        if not rob.actuator.stages:
+            continue
+        acts = [pl.robots[j].actuator for pl in plans]
+        banks.append(
+            ActuatorBank(
+                robot=j,
+                stages=rob.actuator.stages,
+                delay=rob.actuator.delay,
+                saturation=rob.actuator.saturation,
+                lag_factor=np.array([lag_factor(a.lag, h) if a.lag > 0 else 0.0 for a in acts]),
+                rate_step=np.array([a.rate_max * h if a.rate_max is not None else np.inf for a in acts]),
+                u_max=np.array([a.u_max if a.u_max is not None else np.inf for a in acts]),
+            )
+        )
+    return tuple(banks)
+
+
+def _disturbance(plans: Sequence[Plan], time: np.ndarray) -> np.ndarray | None:
+    # (T, N, R, 2), zeros for an undisturbed robot; None when no robot is.
+    if all(rob.disturbance is None for pl in plans for rob in pl.robots):
+        return None
+    d = np.zeros((time.size, len(plans), len(plans[0].robots), 2))
+    for i, pl in enumerate(plans):
+        for j, rob in enumerate(pl.robots):
+            if rob.disturbance is not None:
+                d[:, i, j] = rob.disturbance
+    return d
+
+
+def _actuate(banks: Sequence[ActuatorBank], command: np.ndarray, states: list[dict]) -> np.ndarray:
+    # The applied acceleration (N, R, 2) and, in `states`, each stage's next state: the blocks' order and maths.
+    applied = command.copy() if banks else command
+    for bank, state in zip(banks, states, strict=True):
+        u = command[:, bank.robot]
+        for stage in bank.stages:
+            if stage == "delay":
+                y, state["delay"] = delay_shift(state["delay"], u)
+            elif stage == "lag":
+                y = state["lag"]
+                state["lag"] = lag_step(y, u, bank.lag_factor)
+            elif stage == "rate_max":
+                y = state["rate_max"] = rate_limit(u, state["rate_max"], bank.rate_step)
+            else:
+                y = saturate(u, bank.u_max, bank.saturation)
+            u = y
+        applied[:, bank.robot] = u
+    return applied
+
+
+def _actuator_states(banks: Sequence[ActuatorBank], n: int) -> list[dict]:
+    # Every stage starts at rest, as initial_state sets the blocks' states.
+    return [
+        {"delay": np.zeros((n, bank.delay, 2)), "lag": np.zeros((n, 2)), "rate_max": np.zeros((n, 2))} for bank in banks
+    ]
+
+
+@dataclass(frozen=True)
 class BatchLoop:
     """``N`` closed loops of one shape, stacked and ready to step.
 
@@ -188,6 +293,10 @@ class BatchLoop:
         scene's value repeated for its robots).
     filters : tuple of FilterBank
         The Kalman filters, one bank per model (empty: oracle targets).
+    actuators : tuple of ActuatorBank
+        One per robot with an actuator stage (empty: the ideal actuator).
+    disturbance : ndarray or None
+        Every robot's disturbance on the grid, ``(T, N, R, 2)`` (None: none).
     """
 
     scenarios: tuple[Scenario, ...]
@@ -203,6 +312,8 @@ class BatchLoop:
     field: DirectionField
     gains: TSMGains
     filters: tuple[FilterBank, ...] = ()
+    actuators: tuple[ActuatorBank, ...] = ()
+    disturbance: np.ndarray | None = None
 
     @property
     def n_scenarios(self) -> int:
@@ -269,6 +380,8 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
         field=stacked_field(plans, obstacles),
         gains=stacked_gains(plans),
         filters=filter_banks(plans, time),
+        actuators=actuator_banks(plans),
+        disturbance=_disturbance(plans, time),
     )
 
 
@@ -293,8 +406,10 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     At grid point ``k``: the sensors read and the filters give their estimate
     (robots with a Kalman filter), ``out = tsm_controller(x_k, target_k,
     others_k)``, record, the filters update; then
-    ``x_{k+1} = halting_step(x_k, out.acceleration, h, out.halt_at)`` (not after the last
-    point), exactly as python-control's discrete simulation does.
+    ``x_{k+1} = halting_step(x_k, a_k + d_k, h, out.halt_at)`` (not after the last
+    point), where ``a_k`` is the command through each robot's actuator
+    stages and ``d_k`` its disturbance, exactly as python-control's discrete
+    simulation does.
 
     Parameters
     ----------
@@ -324,6 +439,7 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     states = [initial_filter_state(bank) for bank in loop.filters]
     # The super-twisting controllers' integrators, as the controller block's states.
     twist = np.zeros((N, R, 2)) if loop.gains.switching == "super-twisting" else None
+    stage_states = _actuator_states(loop.actuators, N)
     for k in range(n_t):
         tp, tv, ta = loop.target_position[k], loop.target_velocity[k], loop.target_acceleration[k]
         if loop.filters:
@@ -372,7 +488,10 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
             column += 1
         rec[k, :, :, :RECORDED_PER_ROBOT] = stage.transpose(1, 2, 0)
         if k + 1 < n_t:
-            p, v, halts = halting_step(p, v, out.acceleration, loop.h, out.halt_at)
+            applied = _actuate(loop.actuators, out.acceleration, stage_states)
+            if loop.disturbance is not None:
+                applied = applied + loop.disturbance[k]
+            p, v, halts = halting_step(p, v, applied, loop.h, out.halt_at)
             halted = halted | halts
             if twist is not None:
                 twist = twist + loop.h * out.twisting_rate
@@ -489,12 +608,14 @@ def simulate_batch(scenarios: Sequence[Scenario], record_budget: int | None = No
 
 
 __all__ = [
+    "ActuatorBank",
     "COLUMN_FIELD",
     "COLUMN_GAINS",
     "MAX_BLOCK",
     "RECORDED_PER_ROBOT",
     "RECORD_BUDGET",
     "BatchLoop",
+    "actuator_banks",
     "advance",
     "batchable",
     "block_size",

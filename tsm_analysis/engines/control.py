@@ -9,7 +9,7 @@ import control as ct
 import numpy as np
 
 from tsm_analysis.core.direction import DirectionField
-from tsm_analysis.engines.interconnect import closed_loop, disturbance_inputs, initial_state
+from tsm_analysis.engines.interconnect import closed_loop, disturbance_inputs, initial_state, scenario_disturbance
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario, as_scenario
 from tsm_analysis.scenario.plan import check_memory, time_grid
@@ -75,7 +75,8 @@ def simulate(
         at each robot's plant input in the fixed frame (the loop is built
         with ``closed_loop(scenario, disturbances=True)``; see
         :func:`~tsm_analysis.engines.interconnect.disturbance_inputs`).
-        Sampled and continuous modes.
+        Sampled and continuous modes. It adds to the scene's own
+        ``[robots.disturbance]``, which is applied without it too.
 
     Returns
     -------
@@ -100,13 +101,18 @@ def simulate(
 
         return simulate_ideal(scenario)
     check_memory(scenario)
-    system = closed_loop(scenario, fields, disturbances=disturbance is not None)
+    driven = disturbance is not None or any(rob.disturbance.kind != "none" for rob in scenario.robots)
+    system = closed_loop(scenario, fields, disturbances=driven)
     T = time_grid(scenario)
     x0 = initial_state(scenario, system)
-    U = 0 if disturbance is None else disturbance_inputs(scenario, system, T, disturbance)
+    U = 0
+    if driven:
+        own = scenario_disturbance(scenario, system)
+        given = None if disturbance is None else disturbance_inputs(scenario, system, T, disturbance)
+        U = given if own is None else own if given is None else own + given
     sim = scenario.simulation
     if sim.mode == "sampled":
-        if progress and len(T) > PROGRESS_PIECES and disturbance is None:
+        if progress and len(T) > PROGRESS_PIECES and not driven:
             resp = _sampled_in_pieces(system, T, x0)
         else:
             resp = ct.input_output_response(system, T, U, X0=x0)

@@ -9,6 +9,12 @@ signal name::
     R_ctrl.obs{k}_p, _v, _a     <- (k-th other robot).p, .v, its controller's .a
     R.a, R.halt_at              <- R_ctrl.a, R_ctrl.halt_at
 
+A robot with an actuator (``[robots.actuator]``) gets its stages between
+its controller and its plant, in order, each with inputs ``u`` and outputs
+``y`` (:mod:`tsm_analysis.blocks.actuator`)::
+
+    R_delay.u <- R_ctrl.a,  ...,  R.a <- (the last stage).y
+
 A robot with a Kalman filter gets a sensor ``R_measurement`` and a filter
 ``R_estimator`` between its target and its controller::
 
@@ -28,6 +34,7 @@ from collections.abc import Mapping
 import control as ct
 import numpy as np
 
+from tsm_analysis.blocks.actuator import actuator_blocks, actuator_stage_names
 from tsm_analysis.blocks.controller import TWISTING_STATES, tsm_controller_block
 from tsm_analysis.blocks.estimator import estimator_initial_state, estimator_states, kalman_estimator
 from tsm_analysis.blocks.measurement import measurement_block
@@ -124,7 +131,9 @@ def closed_loop(
         Expose, per robot ``R``, inputs ``R_d[0]``, ``R_d[1]``: an
         acceleration disturbance added at the plant's input in the fixed
         frame (:func:`~tsm_analysis.blocks.plant.point_mass`). False (the
-        default) builds exactly the system without them.
+        default) builds exactly the system without them. A scene's own
+        ``[robots.disturbance]`` enters through these inputs
+        (:func:`scenario_disturbance`): build such a scene with ``True``.
 
     Returns
     -------
@@ -157,8 +166,14 @@ def closed_loop(
             systems += blocks
             connections += wires
             source = names["estimator"]
+        # The command runs through the actuator's stages, if any, to the plant.
+        command = f"{ctrl}.a"
+        systems += actuator_blocks(rob.name, rob.actuator, dt)
+        for _stage, block in actuator_stage_names(rob.name, rob.actuator):
+            connections.append([f"{block}.u", command])
+            command = f"{block}.y"
         connections += [
-            [f"{plant}.a", f"{ctrl}.a"],
+            [f"{plant}.a", command],
             [f"{plant}.halt_at", f"{ctrl}.halt_at"],
             [f"{ctrl}.p", f"{plant}.p"],
             [f"{ctrl}.v", f"{plant}.v"],
@@ -187,6 +202,34 @@ def closed_loop(
         dt=dt,
         name=f"closed_loop_{scenario.name}".replace("-", "_").replace(".", "_"),
     )
+
+
+def scenario_disturbance(scenario: Scenario, system: ct.InterconnectedSystem) -> np.ndarray | None:
+    """The input array ``U`` of the scene's own disturbances (``[robots.disturbance]``).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+    system : control.InterconnectedSystem
+        From ``closed_loop(scenario, disturbances=True)``.
+
+    Returns
+    -------
+    ndarray or None
+        ``(2 R, T)`` on the simulation's grid, in the order of
+        ``system.input_labels`` (0 for an undisturbed robot); None when no
+        robot of the scene is disturbed.
+    """
+    plan = build_plan(scenario)
+    if all(rob.disturbance is None for rob in plan.robots):
+        return None
+    U = np.zeros((system.ninputs, plan.time.size))
+    for rob in plan.robots:
+        if rob.disturbance is not None:
+            rows = [system.input_labels.index(f"{rob.name}_d[{k}]") for k in (0, 1)]
+            U[rows] = rob.disturbance.T
+    return U
 
 
 def disturbance_inputs(
@@ -237,8 +280,9 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.nda
     -------
     ndarray
         ``X0`` in the order of ``system.state_labels``: each robot's state,
-        each filter at zero mean, ``P0`` and not yet initialised, and each
-        super-twisting controller's integrators at 0.
+        each filter at zero mean, ``P0`` and not yet initialised, each
+        super-twisting controller's integrators and every actuator stage's
+        state at 0.
     """
     plan = build_plan(scenario)
     values: dict[str, float] = {}
@@ -250,6 +294,8 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.nda
         if plan.gains.switching == "super-twisting":
             ctrl = block_names(plan, i)["controller"]
             values.update({f"{ctrl}_{z}": 0.0 for z in TWISTING_STATES})  # the integrators start at rest
+        for _stage, block in actuator_stage_names(rob.name, rob.actuator):
+            values.update({label: 0.0 for label in system.state_labels if label.startswith(f"{block}_")})
         if rob.estimator is not None:
             kf = block_names(plan, i)["estimator"]
             x0 = estimator_initial_state(rob.estimator.kind, rob.estimator.P0)
@@ -258,4 +304,4 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.nda
     return np.array([values[label] for label in system.state_labels], dtype=float)
 
 
-__all__ = ["block_names", "closed_loop", "disturbance_inputs", "initial_state", "time_base"]
+__all__ = ["block_names", "closed_loop", "disturbance_inputs", "initial_state", "scenario_disturbance", "time_base"]

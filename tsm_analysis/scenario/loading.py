@@ -16,8 +16,10 @@ from typing import Any
 
 from tsm_analysis.core.targets import TARGET_KINDS, Target
 from tsm_analysis.scenario.spec import (
+    ActuatorSpec,
     ControllerSpec,
     DiscSpec,
+    DisturbanceSpec,
     EstimatorSpec,
     FieldSpec,
     RobotSpec,
@@ -116,7 +118,9 @@ def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:
     robots = []
     for i, rob in enumerate(_array_of_tables(data, "robots", "robot")):
         where = f"robots[{i}]"
-        _check_keys(where, rob, {"name", "position", "velocity", "radius", "target", "estimator"})
+        _check_keys(
+            where, rob, {"name", "position", "velocity", "radius", "target", "estimator", "actuator", "disturbance"}
+        )
         if "target" not in rob:
             raise ValueError(f"{where}.target: every robot needs a target table")
         if "position" not in rob:
@@ -129,6 +133,10 @@ def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:
                 target=_target_from_dict(f"{where}.target", rob["target"]),
                 radius=rob.get("radius", 0.0),
                 estimator=_section(EstimatorSpec, f"{where}.estimator", rob.get("estimator", {}), "[robots.estimator]"),
+                actuator=_section(ActuatorSpec, f"{where}.actuator", rob.get("actuator", {}), "[robots.actuator]"),
+                disturbance=_section(
+                    DisturbanceSpec, f"{where}.disturbance", rob.get("disturbance", {}), "[robots.disturbance]"
+                ),
             )
         )
     discs = [_section(DiscSpec, f"discs[{i}]", d, "") for i, d in enumerate(_array_of_tables(data, "discs", "disc"))]

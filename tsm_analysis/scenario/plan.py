@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tsm_analysis.core.direction import DirectionField
+from tsm_analysis.core.disturbance import disturbance_signal
 from tsm_analysis.core.field import direction_field
 from tsm_analysis.core.kalman import KalmanModel, motion_model
 from tsm_analysis.core.obstacles import Obstacles, clearance, obstacle_terms
@@ -22,7 +23,7 @@ from tsm_analysis.core.sensor import windows_array
 from tsm_analysis.core.signals import robot_signals, width
 from tsm_analysis.core.targets import Target
 from tsm_analysis.core.tsm import TSMGains
-from tsm_analysis.scenario.spec import WALL_DISTANCES, Scenario
+from tsm_analysis.scenario.spec import WALL_DISTANCES, ActuatorSpec, DisturbanceSpec, Scenario
 
 
 def n_steps(scenario: Scenario) -> int:
@@ -359,6 +360,10 @@ class RobotPlan:
         Its direction field.
     estimator : EstimatorPlan or None
         Its filter (None: oracle).
+    actuator : ActuatorSpec
+        Its actuator stages (``core.actuator``).
+    disturbance : ndarray or None
+        Its disturbance on the time grid, ``(T, 2)`` (None: none).
     """
 
     name: str
@@ -369,6 +374,8 @@ class RobotPlan:
     obstacles: Obstacles
     field: DirectionField
     estimator: EstimatorPlan | None
+    actuator: ActuatorSpec = ActuatorSpec()
+    disturbance: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -420,6 +427,7 @@ def build_plan(scenario: Scenario) -> Plan:
         Grid, gains and per-robot obstacles, field and filter.
     """
     params = FieldParameters.of(scenario)
+    time = time_grid(scenario)
     robots = []
     for i, rob in enumerate(scenario.robots):
         obstacles = robot_obstacles(scenario, i)
@@ -433,9 +441,31 @@ def build_plan(scenario: Scenario) -> Plan:
                 obstacles=obstacles,
                 field=params.build(obstacles),
                 estimator=estimator_plan(scenario, i),
+                actuator=rob.actuator,
+                disturbance=disturbance_plan(rob.disturbance, time),
             )
         )
-    return Plan(scenario, time_grid(scenario), controller_gains(scenario), params, tuple(robots))
+    return Plan(scenario, time, controller_gains(scenario), params, tuple(robots))
+
+
+def disturbance_plan(spec: DisturbanceSpec, time: np.ndarray) -> np.ndarray | None:
+    """A robot's disturbance on the grid (``core.disturbance.disturbance_signal``).
+
+    Parameters
+    ----------
+    spec : DisturbanceSpec
+        The scene's disturbance of the robot.
+    time : ndarray
+        The grid.
+
+    Returns
+    -------
+    ndarray or None
+        ``(T, 2)``, or None for ``kind = 'none'``.
+    """
+    if spec.kind == "none":
+        return None
+    return disturbance_signal(spec.kind, time, spec.value, spec.bound, spec.hold, spec.seed)
 
 
 __all__ = [
@@ -446,6 +476,7 @@ __all__ = [
     "RECORD_COPIES",
     "build_plan",
     "check_memory",
+    "disturbance_plan",
     "controller_gains",
     "estimator_plan",
     "initial_clearance",

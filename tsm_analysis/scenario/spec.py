@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from tsm_analysis.core.actuator import ACTUATOR_STAGES
 from tsm_analysis.core.kalman import KF_MODELS, initial_covariance
 from tsm_analysis.core.targets import Target
 from tsm_analysis.core.tsm import TSMGains
@@ -120,6 +121,87 @@ class EstimatorSpec:
 
 
 @dataclass(frozen=True)
+class ActuatorSpec:
+    """What lies between a robot's controller and its plant (``core.actuator``).
+
+    TOML: the sub-table ``[robots.actuator]``. The default is the paper's
+    ideal actuator: the command is applied as it is. The stages set are
+    applied in the order delay, lag, rate limit, saturation, each a block
+    of its own in the closed loop (``blocks.actuator``); the ideal engine
+    takes none, the continuous mode no delay and no rate limit.
+
+    Parameters
+    ----------
+    u_max : float or None
+        Saturation of the applied acceleration, > 0 (None: none).
+    saturation : {'norm', 'axis'}
+        Bound the vector's norm (keeps the direction) or each axis.
+    rate_max : float or None
+        Largest rate of change of the applied acceleration, > 0, in
+        acceleration per second (None: none); sampled mode only.
+    lag : float
+        Time constant of a first-order lag, >= 0 (0: none).
+    delay : int
+        Transport delay in samples, >= 0 (0: none); sampled mode only.
+    """
+
+    u_max: float | None = None
+    saturation: str = "norm"
+    rate_max: float | None = None
+    lag: float = 0.0
+    delay: int = 0
+
+    @property
+    def stages(self) -> tuple[str, ...]:
+        """The stages set, in the order they are applied (``core.actuator.ACTUATOR_STAGES``)."""
+        present = {
+            "delay": self.delay > 0,
+            "lag": self.lag > 0,
+            "rate_max": self.rate_max is not None,
+            "u_max": self.u_max is not None,
+        }
+        return tuple(stage for stage in ACTUATOR_STAGES if present[stage])
+
+
+@dataclass(frozen=True)
+class DisturbanceSpec:
+    """An acceleration disturbance at a robot's plant input (``core.disturbance``).
+
+    TOML: the sub-table ``[robots.disturbance]``. Added to the applied
+    acceleration in the fixed frame (``v' = a + d``), unseen by the
+    controller, held over each sample; the ideal engine takes none.
+
+    Parameters
+    ----------
+    kind : {'none', 'constant', 'random'}
+        No disturbance (default); ``value`` throughout; or piecewise
+        constant over pieces of ``hold`` seconds, each uniform in the disc
+        ``|d| <= bound``, drawn from ``seed``.
+    value : tuple of float
+        The constant disturbance.
+    bound : float
+        ``D >= 0`` of the random disturbance.
+    hold : float
+        Length of a random piece, > 0.
+    seed : int
+        Seed of the random pieces, >= 0.
+    """
+
+    kind: str = "none"
+    value: tuple[float, float] = (0.0, 0.0)
+    bound: float = 0.0
+    hold: float = 0.5
+    seed: int = 0
+
+    @property
+    def bound_norm(self) -> float:
+        """The disturbance's bound ``D``: ``|value|``, ``bound`` or 0."""
+        if self.kind == "constant":
+            return float(np.hypot(*self.value))
+        return float(self.bound) if self.kind == "random" else 0.0
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """One robot: initial state, size and target.
 
@@ -135,6 +217,11 @@ class RobotSpec:
         Physical radius; 0 is the paper's point robot.
     estimator : EstimatorSpec
         How the controller learns the target's motion (default: oracle).
+    actuator : ActuatorSpec
+        Delay, lag, rate limit and saturation of the applied acceleration
+        (default: none, the paper's ideal actuator).
+    disturbance : DisturbanceSpec
+        An acceleration disturbance at the plant's input (default: none).
     """
 
     name: str
@@ -143,6 +230,8 @@ class RobotSpec:
     target: Target
     radius: float = 0.0
     estimator: EstimatorSpec = dataclasses.field(default_factory=EstimatorSpec)
+    actuator: ActuatorSpec = dataclasses.field(default_factory=ActuatorSpec)
+    disturbance: DisturbanceSpec = dataclasses.field(default_factory=DisturbanceSpec)
 
 
 @dataclass(frozen=True)
@@ -410,6 +499,8 @@ SCENE_RULES: list[Callable[[Scenario], None]] = []
 
 __all__ = [
     "AFTER_CAPTURE",
+    "ActuatorSpec",
+    "DisturbanceSpec",
     "ESTIMATOR_KINDS",
     "HOLD_FACTOR",
     "MODES",

@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from tsm_analysis.core.actuator import SATURATION_KINDS
+from tsm_analysis.core.disturbance import DISTURBANCE_KINDS
 from tsm_analysis.core.field import FIELD_KINDS
 from tsm_analysis.core.kalman import state_dim
 from tsm_analysis.core.scaling import SCALING_RULES
@@ -31,8 +33,10 @@ from tsm_analysis.scenario.spec import (
     SCENE_RULES,
     SOLVERS,
     WALL_DISTANCES,
+    ActuatorSpec,
     ControllerSpec,
     DiscSpec,
+    DisturbanceSpec,
     EstimatorSpec,
     FieldSpec,
     RobotSpec,
@@ -216,7 +220,17 @@ FIELD_TYPES: dict[type, dict[str, Any]] = {
         "target": "target",
         "radius": "number",
         "estimator": EstimatorSpec,
+        "actuator": ActuatorSpec,
+        "disturbance": DisturbanceSpec,
     },
+    ActuatorSpec: {
+        "u_max": "number?",
+        "saturation": "str",
+        "rate_max": "number?",
+        "lag": "number",
+        "delay": "integer",
+    },
+    DisturbanceSpec: {"kind": "str", "value": "pair", "bound": "number", "hold": "number", "seed": "integer"},
     EstimatorSpec: {
         "kind": "str",
         "process_noise": "number",
@@ -548,6 +562,8 @@ def validate_scenario(sc: Scenario) -> None:
         positive(f"robots[{i}].radius", r.radius, allow_zero=True)
         _validate_target(f"robots[{i}].target", r.target)
         _validate_estimator(sc, i)
+        _validate_actuator(sc, i)
+        _validate_disturbance(sc, i)
     for i, d in enumerate(sc.discs):
         vec2(f"discs[{i}].centre", d.centre)
         positive(f"discs[{i}].radius", d.radius)
@@ -563,6 +579,41 @@ def validate_scenario(sc: Scenario) -> None:
             raise ValueError(
                 f"robots[{i}].position: {r.name} starts inside an obstacle or outside the walls (clearance {gap:.3g})"
             )
+
+
+def _validate_actuator(sc: Scenario, i: int) -> None:
+    a, where, mode = sc.robots[i].actuator, f"robots[{i}].actuator", sc.simulation.mode
+    if a.u_max is not None:
+        positive(f"{where}.u_max", a.u_max)
+    if a.saturation not in SATURATION_KINDS:
+        raise ValueError(f"{where}.saturation: expected one of {SATURATION_KINDS}, got {a.saturation!r}")
+    if a.rate_max is not None:
+        positive(f"{where}.rate_max", a.rate_max)
+    positive(f"{where}.lag", a.lag, allow_zero=True)
+    if a.delay < 0:
+        raise ValueError(f"{where}.delay: expected a number of samples >= 0, got {a.delay!r}")
+    if a.stages and mode == "ideal":
+        raise ValueError(
+            f"{where}: the ideal engine applies the law as the paper states it, with no actuator; "
+            "use simulation.mode = 'sampled' or 'continuous'"
+        )
+    if mode == "continuous" and (a.delay or a.rate_max is not None):
+        raise ValueError(f"{where}: a delay and a rate limit are sampled stages; use simulation.mode = 'sampled'")
+
+
+def _validate_disturbance(sc: Scenario, i: int) -> None:
+    d, where = sc.robots[i].disturbance, f"robots[{i}].disturbance"
+    if d.kind not in DISTURBANCE_KINDS:
+        raise ValueError(f"{where}.kind: expected one of {DISTURBANCE_KINDS}, got {d.kind!r}")
+    vec2(f"{where}.value", d.value)
+    positive(f"{where}.bound", d.bound, allow_zero=True)
+    positive(f"{where}.hold", d.hold)
+    if d.seed < 0:
+        raise ValueError(f"{where}.seed: expected an integer >= 0, got {d.seed!r}")
+    if d.kind != "none" and sc.simulation.mode == "ideal":
+        raise ValueError(
+            f"{where}.kind: the ideal engine has no disturbance input; use simulation.mode = 'sampled' or 'continuous'"
+        )
 
 
 def _validate_estimator(sc: Scenario, i: int) -> None:

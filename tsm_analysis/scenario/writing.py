@@ -49,16 +49,20 @@ def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
     for rob in scenario.robots:
         if type(rob.target) not in kinds:
             raise ValueError(f"{rob.name}.target: {type(rob.target).__name__} has no TOML kind")
-        robots.append(
-            {
-                "name": rob.name,
-                "position": _plain(rob.position),
-                "velocity": _plain(rob.velocity),
-                "radius": _plain(rob.radius),
-                "target": {"kind": kinds[type(rob.target)], **_fields(rob.target)},
-                "estimator": _fields(rob.estimator),
-            }
-        )
+        table = {
+            "name": rob.name,
+            "position": _plain(rob.position),
+            "velocity": _plain(rob.velocity),
+            "radius": _plain(rob.radius),
+            "target": {"kind": kinds[type(rob.target)], **_fields(rob.target)},
+            "estimator": _fields(rob.estimator),
+        }
+        # Written only when set, so a scene without them reads as it did before they existed.
+        for part in ("actuator", "disturbance"):
+            spec = getattr(rob, part)
+            if spec != type(spec)():
+                table[part] = _fields(spec)
+        robots.append(table)
     doc: dict[str, Any] = {
         "name": scenario.name,
         "description": scenario.description,

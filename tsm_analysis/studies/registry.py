@@ -23,6 +23,7 @@ BUILTIN: dict[str, str] = {
     "kf-occlusion": "tsm_analysis.studies.kalman.occlusion",
     "fuzz": "tsm_analysis.studies.fuzz",
     "surfaces": "tsm_analysis.studies.surfaces",
+    "disturbance": "tsm_analysis.studies.disturbance",
     "paper-sensitivity": "tsm_analysis.paper.sensitivity",
     "paper-search": "tsm_analysis.paper.search",
 }

@@ -1,8 +1,9 @@
-"""Small statistics shared by the studies: power-law fits and binomial intervals."""
+"""Small statistics shared by the studies: power-law fits, binomial intervals and bootstrap means."""
 
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 from numpy.typing import ArrayLike
 from scipy import stats
 
@@ -90,3 +91,36 @@ def wilson_interval(successes: ArrayLike, trials: ArrayLike, confidence: float =
     half = z * np.sqrt(p * (1 - p) / N + z**2 / (4 * N**2)) / denom
     # The interval contains p exactly; clip the rounding at k = 0 and k = N.
     return np.clip(np.minimum(centre - half, p), 0.0, 1.0), np.clip(np.maximum(centre + half, p), 0.0, 1.0)
+
+
+def mean_interval(values: np.ndarray, confidence: float = 0.95, seed: int = 2004) -> tuple[float, float, float]:
+    """Mean of the finite values and its bootstrap percentile interval.
+
+    The peaks and efforts are heavy-tailed (a few robots that touch an
+    obstacle), where a Student-t interval would reach below 0; the bootstrap
+    (``scipy.stats.bootstrap``, 2000 resamples, seeded) stays inside the data.
+
+    Parameters
+    ----------
+    values : ndarray
+        Samples (NaN and None are left out).
+    confidence : float
+        Two-sided confidence level.
+    seed : int
+        Seed of the resampling.
+
+    Returns
+    -------
+    mean, low, high : float
+        NaN bounds where fewer than two samples remain.
+    """
+    x = pd.to_numeric(pd.Series(values), errors="coerce").to_numpy(float)
+    x = x[np.isfinite(x)]
+    if x.size < 2:
+        return (float(x[0]) if x.size else float("nan"), float("nan"), float("nan"))
+    if np.ptp(x) == 0.0:
+        return float(x[0]), float(x[0]), float(x[0])
+    boot = stats.bootstrap(
+        (x,), np.mean, confidence_level=confidence, n_resamples=2000, method="percentile", random_state=seed
+    )
+    return float(x.mean()), float(boot.confidence_interval.low), float(boot.confidence_interval.high)

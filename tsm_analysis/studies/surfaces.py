@@ -36,7 +36,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
 from tsm_analysis import theory
 from tsm_analysis.core.surfaces import SURFACES
@@ -55,7 +54,7 @@ from tsm_analysis.scenario import (
 )
 from tsm_analysis.scenario.library import sliding_scenario, window_walls
 from tsm_analysis.studies.runner import quick_runner
-from tsm_analysis.studies.stats import seeded_rng, wilson_interval
+from tsm_analysis.studies.stats import mean_interval, seeded_rng, wilson_interval
 from tsm_analysis.studies.study import Study
 
 #: Ranges of the ``slide`` cases.
@@ -343,39 +342,6 @@ def tabulate(rows: list[dict]) -> pd.DataFrame:
     table = pd.DataFrame(rows)
     table["surface"] = pd.Categorical(table["surface"], SURFACES, ordered=True)
     return table.sort_values(["surface", "kind", "index", "robot"]).reset_index(drop=True).astype({"surface": str})
-
-
-def mean_interval(values: np.ndarray, confidence: float = 0.95, seed: int = SEED) -> tuple[float, float, float]:
-    """Mean of the finite values and its bootstrap percentile interval.
-
-    The peaks and efforts are heavy-tailed (a few robots that touch an
-    obstacle), where a Student-t interval would reach below 0; the bootstrap
-    (``scipy.stats.bootstrap``, 2000 resamples, seeded) stays inside the data.
-
-    Parameters
-    ----------
-    values : ndarray
-        Samples (NaN and None are left out).
-    confidence : float
-        Two-sided confidence level.
-    seed : int
-        Seed of the resampling.
-
-    Returns
-    -------
-    mean, low, high : float
-        NaN bounds where fewer than two samples remain.
-    """
-    x = pd.to_numeric(pd.Series(values), errors="coerce").to_numpy(float)
-    x = x[np.isfinite(x)]
-    if x.size < 2:
-        return (float(x[0]) if x.size else float("nan"), float("nan"), float("nan"))
-    if np.ptp(x) == 0.0:
-        return float(x[0]), float(x[0]), float(x[0])
-    boot = stats.bootstrap(
-        (x,), np.mean, confidence_level=confidence, n_resamples=2000, method="percentile", random_state=seed
-    )
-    return float(x.mean()), float(boot.confidence_interval.low), float(boot.confidence_interval.high)
 
 
 def summary(table: pd.DataFrame, kind: str = "random") -> pd.DataFrame:

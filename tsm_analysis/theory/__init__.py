@@ -19,6 +19,7 @@ from tsm_analysis.theory.surfaces import (
     surface_slide_time,
 )
 from tsm_analysis.theory.terminal import (
+    angular_sliding_range,
     convergence_time,
     disturbed_reaching_time_bound,
     ideal_sliding_range,
@@ -30,6 +31,7 @@ from tsm_analysis.theory.terminal import (
 )
 
 __all__ = [
+    "angular_sliding_range",
     "cartesian_convergence_time",
     "convergence_time",
     "disturbed_reaching_time_bound",

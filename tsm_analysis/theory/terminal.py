@@ -192,6 +192,33 @@ def disturbed_reaching_time_bound(s0: ArrayLike, K: ArrayLike, D: ArrayLike) -> 
     return _scalar_or_array(np.abs(np.asarray(s0, dtype=float)) / (k - d))
 
 
+def angular_sliding_range(K: ArrayLike, D: ArrayLike) -> float | np.ndarray:
+    """Range below which a fixed-frame disturbance ``|d| <= D`` can break the angular sliding mode.
+
+    ``u_theta`` is an angular acceleration (``a . e_theta = r u_theta``), so
+    a disturbance ``d`` in the fixed frame enters ``S2' `` as
+    ``d . e_theta / r``: matched with the bound ``D / r``, which exceeds
+    ``K`` (:func:`rejects_disturbance` fails for ``S2``) once ``r < D / K``.
+    ``S1``'s bound stays ``D`` at every range, so the radial mode, and with
+    it the convergence of ``r``, is kept; the bearing may chatter freely.
+
+    Parameters
+    ----------
+    K : array_like
+        Reaching gain, > 0.
+    D : array_like
+        Bound on ``|d|``, >= 0.
+
+    Returns
+    -------
+    float or ndarray
+        ``D / K``.
+    """
+    k = _check_positive("K", K)
+    d = _check_positive("D", D, allow_zero=True)
+    return _scalar_or_array(d / k)
+
+
 def singularity_exponent(m: int, n: int) -> float:
     """Exponent of ``r`` in the last term of ``u_r`` on the sliding surface.
 
@@ -259,6 +286,7 @@ def ideal_sliding_range(t: ArrayLike, r0: float, beta_r: float = 1.0, m: int = 3
 
 
 __all__ = [
+    "angular_sliding_range",
     "convergence_time",
     "disturbed_reaching_time_bound",
     "ideal_sliding_range",
