@@ -69,9 +69,10 @@ def test_report_search_block_is_the_committed_search():
 def test_best_71_through_python_control_gives_what_the_search_recorded():
     from tsm_analysis.engines.control import simulate
 
-    row = BEST[(BEST["example"].astype(str) == "7.1") & (BEST["potential"] == "paper")].iloc[0]
-    result = simulate(load_scenario("paper-7.1-best"))
-    for claim in example_claims("7.1", result, "paper", "B"):
+    # The corrected potential's B runs at h = 1e-3 (the paper potential's at 5e-4): half the steps.
+    row = BEST[(BEST["example"].astype(str) == "7.1") & (BEST["potential"] == "corrected")].iloc[0]
+    result = simulate(load_scenario("paper-7.1-best-corrected"))
+    for claim in example_claims("7.1", result, "corrected", "B"):
         key = claim_key(claim)
         assert claim.holds == row[f"{key}: holds"], key
         recorded = float(row[f"{key}: value"])

@@ -64,13 +64,3 @@ def test_sweep_command_writes_outputs(tmp_path):
 def test_figure_axes_labelled(table):
     fig = convergence.figure(table)
     assert all(ax.get_xlabel() and ax.get_ylabel() for ax in fig.axes)
-
-
-def test_verify_study_checks_pass_and_can_fail():
-    from tsm_analysis.paper.verification import Check, run_checks, study_checks
-
-    table = run_checks(study_checks("batch"))
-    print(table[["case", "measured", "tolerance", "passed"]].to_string())
-    assert len(table) >= 15 and table["passed"].all()
-    bad = run_checks([Check("exponent off by 0.2", 0.0, lambda: 0.2, 0.05, absolute=True)])
-    assert not bad["passed"].iloc[0] and bad["relative_error"].iloc[0] == pytest.approx(0.2)

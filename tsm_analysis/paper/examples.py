@@ -124,6 +124,11 @@ def example_scenario(
     return with_settings(sc, **changes)
 
 
+#: The ideal engine's tolerances for the gain remark, which asks only whether a run collides:
+#: at 1e-8 the clearances agree with 1e-10's to six digits, in a third of the time.
+GAIN_RTOL, GAIN_ATOL = 1e-8, 1e-10
+
+
 def gain_scenarios(mode: Mode, simulation: str = "sampled") -> list[tuple[str, float, float, Scenario]]:
     """7.1 at each K and each multiple of the paper's initial velocities.
 
@@ -132,7 +137,8 @@ def gain_scenarios(mode: Mode, simulation: str = "sampled") -> list[tuple[str, f
     mode : Mode
         Gains, speeds and horizon.
     simulation : {'sampled', 'ideal'}
-        As for :func:`example_scenario`.
+        As for :func:`example_scenario`; the ideal runs integrate to
+        :data:`GAIN_RTOL`, :data:`GAIN_ATOL`.
 
     Returns
     -------
@@ -148,6 +154,8 @@ def gain_scenarios(mode: Mode, simulation: str = "sampled") -> list[tuple[str, f
                     dataclasses.replace(r, velocity=(v * r.velocity[0], v * r.velocity[1])) for r in base.robots
                 )
                 sc = with_settings(base.replace(robots=robots), K=K, horizon=mode.gain_horizon)
+                if simulation == "ideal":
+                    sc = with_settings(sc, rtol=GAIN_RTOL, atol=GAIN_ATOL)
                 cases.append((pot, K, v, sc))
     return cases
 
@@ -197,6 +205,8 @@ def flaw_scenarios(mode: Mode) -> dict[str, Scenario]:
 
 __all__ = [
     "FAST_TARGET_OMEGA",
+    "GAIN_ATOL",
+    "GAIN_RTOL",
     "FULL",
     "QUICK",
     "SETTINGS",

@@ -127,7 +127,8 @@ def disturbance_checks(D: float = 0.3, seed: int = 2004) -> list[Check]:
     ``beta_r = 1``, ``K = 1``) with an acceleration disturbance at the
     plant's input: constant and outward along the radius (the bound is then
     met exactly, to 1e-2 in the sampled loop), and piecewise constant over
-    0.5 s in seeded random directions and sizes up to ``D`` (the bound holds).
+    0.5 s, uniform in ``|d| <= D`` from a seed (the bound holds); both are
+    the scene's ``[robots.disturbance]``, run together on the batch engine.
 
     Parameters
     ----------
@@ -141,34 +142,38 @@ def disturbance_checks(D: float = 0.3, seed: int = 2004) -> list[Check]:
     list of Check
         Two checks.
     """
-    from tsm_analysis.scenario import load_scenario
+    import dataclasses
+    from functools import cache
+
+    from tsm_analysis.engines.batch import simulate_batch
+    from tsm_analysis.scenario import DisturbanceSpec, load_scenario
     from tsm_analysis.scenario.edit import with_settings
 
     scene = with_settings(load_scenario("directionless"), horizon=8.0)
     bound = theory.disturbed_reaching_time_bound(5.0**0.6, 1.0, D)
-    outward = np.array([0.6, 0.8])
-    rng = np.random.default_rng(seed)
-    angles, sizes = rng.uniform(0.0, 2 * np.pi, 16), D * np.sqrt(rng.uniform(0.0, 1.0, 16))
+    specs = [
+        DisturbanceSpec(kind="constant", value=(0.6 * D, 0.8 * D)),  # outward along the radius
+        DisturbanceSpec(kind="random", bound=D, hold=0.5, seed=seed),
+    ]
 
-    def random_d(t: float, robot: str) -> np.ndarray:
-        k = min(int(t / 0.5), 15)
-        return sizes[k] * np.array([np.cos(angles[k]), np.sin(angles[k])])
-
-    def reach(disturbance) -> float:
-        t = simulate(scene, disturbance=disturbance).metrics["robot1"]["reaching_time"]
-        return float("inf") if t is None else t
+    @cache
+    def reaching() -> tuple[float, ...]:
+        # Both runs are scene data of one shape: one batch.
+        scenes = [scene.replace(robots=(dataclasses.replace(scene.robots[0], disturbance=d),)) for d in specs]
+        times = [res.metrics["robot1"]["reaching_time"] for res in simulate_batch(scenes)]
+        return tuple(float("inf") if t is None else t for t in times)
 
     return [
         Check(
             f"sampled: reaching time, constant disturbance D={D:g} against the law",
             bound,
-            lambda: reach(lambda t, robot: D * outward),
+            lambda: reaching()[0],
             1e-2,
         ),
         Check(
             f"sampled: reaching time bound, random bounded disturbance D={D:g}",
             bound,
-            lambda: reach(random_d),
+            lambda: reaching()[1],
             1e-2,
             bound=True,
         ),
