@@ -15,7 +15,6 @@ def blocks(lang: str) -> list[str]:
     return re.findall(rf"```{lang}\n(.*?)```", README.read_text(), flags=re.S)
 
 
-@pytest.mark.slow
 def test_python_blocks_run():
     code = blocks("python")
     assert code
@@ -23,7 +22,6 @@ def test_python_blocks_run():
         exec(compile(block, "README.md", "exec"), {})
 
 
-@pytest.mark.slow
 def test_console_examples_match_the_commands(capsys):
     from tsm_analysis.cli import main
 

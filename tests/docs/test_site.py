@@ -7,7 +7,6 @@ import pytest
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 
 
-@pytest.mark.slow
 def test_sphinx_builds_the_site_without_a_warning(tmp_path):
     from sphinx.cmd.build import build_main
 

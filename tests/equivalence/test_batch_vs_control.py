@@ -14,8 +14,10 @@ from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget
 from tsm_analysis.engines.batch import group_by_shape, prepare, simulate_batch
 from tsm_analysis.engines.control import simulate
 from tsm_analysis.scenario import (
+    ActuatorSpec,
     ControllerSpec,
     DiscSpec,
+    DisturbanceSpec,
     EstimatorSpec,
     FieldSpec,
     RobotSpec,
@@ -73,6 +75,30 @@ def estimators(draw):
 
 
 @st.composite
+def actuators(draw):
+    # Any subset of the four stages (mostly none, the paper's ideal actuator).
+    if draw(st.booleans()):
+        return ActuatorSpec()
+    return ActuatorSpec(
+        u_max=draw(st.sampled_from([None, 0.5, 2.0])),
+        saturation=draw(st.sampled_from(["norm", "axis"])),
+        rate_max=draw(st.sampled_from([None, 30.0])),
+        lag=draw(st.sampled_from([0.0, 0.02])),
+        delay=draw(st.integers(0, 2)),
+    )
+
+
+@st.composite
+def disturbances(draw):
+    kind = draw(st.sampled_from(["none", "none", "constant", "random"]))
+    if kind == "constant":
+        return DisturbanceSpec(kind=kind, value=(draw(speed) / 3, draw(speed) / 3))
+    if kind == "random":
+        return DisturbanceSpec(kind=kind, bound=draw(st.floats(0.0, 1.0)), hold=0.1, seed=draw(st.integers(0, 99)))
+    return DisturbanceSpec()
+
+
+@st.composite
 def scenes(draw, horizon: float = 0.8):
     """A random scene: walls on a square window, 0-2 discs, two robots, moving targets."""
     half = draw(st.floats(4.0, 6.0))
@@ -93,6 +119,8 @@ def scenes(draw, horizon: float = 0.8):
                 draw(targets()),
                 radius=draw(st.sampled_from([0.0, 0.2])),
                 estimator=draw(estimators()),
+                actuator=draw(actuators()),
+                disturbance=draw(disturbances()),
             )
         )
     switching = draw(st.sampled_from(["sign", "sat", "tanh"]))
@@ -156,7 +184,8 @@ def _assert_equivalent(ref, got) -> None:
 @given(st.lists(scenes(), min_size=2, max_size=3))
 def test_batch_equals_python_control_on_random_scenes(batch):
     """Random scenes (walls, discs, two robots, moving targets, Kalman filters with seeded
-    noise, drop-outs, line of sight) advanced together match python-control one by one."""
+    noise, drop-outs, line of sight, actuator stages, disturbances) advanced together match
+    python-control one by one."""
     results = simulate_batch(batch)
     assert [r.scenario for r in results] == batch
     for sc, got in zip(batch, results, strict=True):

@@ -23,7 +23,7 @@ from tsm_analysis.paper.claims import (
     with_ideal,
 )
 from tsm_analysis.paper.examples import FULL, Mode, example_scenario
-from tsm_analysis.paper.reproduce import compute_claims
+from tsm_analysis.paper.reproduce import claim_rows, compute_claims
 from tsm_analysis.results import RobotTrace, control_signal
 
 README = Path(__file__).resolve().parents[2] / "paper" / "README.md"
@@ -181,3 +181,30 @@ def _texts(row: dict) -> dict:
 
 def _values(row: dict) -> dict:
     return {k: v for k, v in row.items() if isinstance(v, float)}
+
+
+def test_the_sampled_rows_under_a_are_the_committed_ones():
+    """CI's guard on the claims table: the sampled runs under A, recomputed, give claims.json's rows.
+
+    The whole table (ideal engine, assumption set B, the search's shares, claim 7.4's
+    reconstruction) is recomputed by the slow test above; this one runs what most code changes
+    reach, in a fifth of the time.
+    """
+    from tsm_analysis.paper.reproduce import run_examples, run_gain_study
+
+    fresh = claims_records(claim_rows(run_examples(FULL, "batch"), run_gain_study(FULL, "batch"), FULL))
+    committed = json.loads((Path(__file__).resolve().parents[2] / "paper" / "figures" / "claims.json").read_text())
+    key = ("example", "claim", "potential", "signal")
+    old = {tuple(r[k] for k in key): r for r in committed["rows"]}
+    compared = 0
+    for row in fresh:
+        if row["example"] == "7.4" or tuple(row[k] for k in key) not in old:
+            continue
+        ref = old[tuple(row[k] for k in key)]
+        assert (row["measured"], row["holds"]) == (ref["measured"], ref["holds"]), row["claim"]
+        if ref["value"] is None:
+            assert row["value"] is None, row["claim"]
+        else:
+            assert row["value"] == pytest.approx(ref["value"], rel=1e-9, abs=1e-12, nan_ok=True), row["claim"]
+        compared += 1
+    assert compared >= 40
