@@ -4,8 +4,6 @@ import re
 import tomllib
 from pathlib import Path
 
-import pytest
-
 from tsm_analysis.scenario import scenario_from_dict
 
 README = Path(__file__).resolve().parents[2] / "README.md"
