@@ -85,3 +85,11 @@ def test_readme_usage_lines_name_every_flag_and_argument_of_the_parser():
         positionals = {a.metavar or a.dest.upper() for a in parser._actions if not a.option_strings}
         assert set(re.findall(r"--[a-z][a-z-]*", usage)) == flags, name
         assert {w for w in usage.split()[2:] if w.isupper()} >= positionals, name
+
+
+def test_getting_started_gives_the_readmes_test_command():
+    # The site's first page repeats the README's commands; they must not drift apart.
+    text = README.read_text()
+    command = text.split("<!-- test-command -->\n```bash\n")[1].split("\n```")[0]
+    assert command in (README.parent / "docs" / "getting-started.md").read_text()
+    assert '-m "not slow"' in command and "-m slow" in text
