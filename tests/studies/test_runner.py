@@ -35,7 +35,7 @@ def test_registered_and_in_order_on_a_process_pool(reference):
     assert get_study("runner-demo") is STUDY
     assert len(reference) == 24 and list(reference["case"]) == list(range(24))
     with ProcessPoolExecutor(max_workers=2) as pool:
-        table = run_study_chunked(STUDY, quick=True, chunk_size=5, executor=pool, progress=False)
+        table = run_study(STUDY, quick=True, chunk_size=5, executor=pool, progress=False)
     pd.testing.assert_frame_equal(table, reference)
 
 
@@ -46,7 +46,7 @@ def test_dask_local_cluster_gives_the_single_process_table(reference):
     with make_executor(dask="local") as executor:
         assert isinstance(executor, distributed.cfexecutor.ClientExecutor)
         assert len(executor._client.scheduler_info()["workers"]) == 2
-        table = run_study_chunked(STUDY, quick=True, chunk_size=4, executor=executor, progress=False)
+        table = run_study(STUDY, quick=True, chunk_size=4, executor=executor, progress=False)
     pd.testing.assert_frame_equal(table, reference)
 
 
@@ -281,3 +281,10 @@ def test_without_prctl_a_worker_polls_its_parent_and_ends_with_it():
     for pid in left:
         os.kill(pid, signal.SIGKILL)
     assert left == []
+
+
+def test_the_old_name_warns_and_gives_the_same_table(reference):
+    with pytest.warns(DeprecationWarning, match="run_study"):
+        table = run_study_chunked(STUDY, quick=True, chunk_size=5, progress=False)
+    pd.testing.assert_frame_equal(table, reference)
+
