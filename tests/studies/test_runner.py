@@ -287,4 +287,3 @@ def test_the_old_name_warns_and_gives_the_same_table(reference):
     with pytest.warns(DeprecationWarning, match="run_study"):
         table = run_study_chunked(STUDY, quick=True, chunk_size=5, progress=False)
     pd.testing.assert_frame_equal(table, reference)
-
