@@ -107,9 +107,9 @@ def simulate(
     x0 = initial_state(scenario, system)
     U = 0
     if driven:
-        own = scenario_disturbance(scenario, system)
-        given = None if disturbance is None else disturbance_inputs(scenario, system, T, disturbance)
-        U = given if own is None else own if given is None else own + given
+        U = scenario_disturbance(scenario, system)
+        if disturbance is not None:
+            U = U + disturbance_inputs(scenario, system, T, disturbance)
     sim = scenario.simulation
     if sim.mode == "sampled":
         if progress and len(T) > PROGRESS_PIECES and not driven:

@@ -204,7 +204,12 @@ def closed_loop(
     )
 
 
-def scenario_disturbance(scenario: Scenario, system: ct.InterconnectedSystem) -> np.ndarray | None:
+def _disturbance_rows(system: ct.InterconnectedSystem, robot: str) -> list[int]:
+    # Where robot `robot`'s two disturbance inputs sit in ``U``.
+    return [system.input_labels.index(f"{robot}_d[{k}]") for k in (0, 1)]
+
+
+def scenario_disturbance(scenario: Scenario, system: ct.InterconnectedSystem) -> np.ndarray:
     """The input array ``U`` of the scene's own disturbances (``[robots.disturbance]``).
 
     Parameters
@@ -216,19 +221,15 @@ def scenario_disturbance(scenario: Scenario, system: ct.InterconnectedSystem) ->
 
     Returns
     -------
-    ndarray or None
+    ndarray
         ``(2 R, T)`` on the simulation's grid, in the order of
-        ``system.input_labels`` (0 for an undisturbed robot); None when no
-        robot of the scene is disturbed.
+        ``system.input_labels`` (0 for an undisturbed robot).
     """
     plan = build_plan(scenario)
-    if all(rob.disturbance is None for rob in plan.robots):
-        return None
     U = np.zeros((system.ninputs, plan.time.size))
     for rob in plan.robots:
         if rob.disturbance is not None:
-            rows = [system.input_labels.index(f"{rob.name}_d[{k}]") for k in (0, 1)]
-            U[rows] = rob.disturbance.T
+            U[_disturbance_rows(system, rob.name)] = rob.disturbance.T
     return U
 
 
@@ -258,7 +259,7 @@ def disturbance_inputs(
     time = np.asarray(time, dtype=float)
     U = np.zeros((system.ninputs, time.size))
     for name in scenario.robot_names:
-        rows = [system.input_labels.index(f"{name}_d[{k}]") for k in (0, 1)]
+        rows = _disturbance_rows(system, name)
         values = np.array([np.asarray(disturbance(float(t), name), dtype=float) for t in time])
         if values.shape != (time.size, 2) or not np.all(np.isfinite(values)):
             raise ValueError(f"disturbance: expected a finite (2,) value for {name} at every time")

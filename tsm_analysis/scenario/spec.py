@@ -193,13 +193,6 @@ class DisturbanceSpec:
     hold: float = 0.5
     seed: int = 0
 
-    @property
-    def bound_norm(self) -> float:
-        """The disturbance's bound ``D``: ``|value|``, ``bound`` or 0."""
-        if self.kind == "constant":
-            return float(np.hypot(*self.value))
-        return float(self.bound) if self.kind == "random" else 0.0
-
 
 @dataclass(frozen=True)
 class RobotSpec:

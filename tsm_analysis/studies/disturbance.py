@@ -40,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from tsm_analysis import theory
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.scenario import ActuatorSpec, DisturbanceSpec, Scenario, load_scenario
 from tsm_analysis.scenario.edit import with_settings
@@ -170,8 +171,6 @@ def reaching_bound(S1: float, S2: float, K: float, D: float) -> float:
     float
         The bound.
     """
-    from tsm_analysis import theory
-
     if D >= K:
         return float("nan")
     return float(theory.disturbed_reaching_time_bound(max(abs(S1), abs(S2)), K, D))
