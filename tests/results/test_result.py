@@ -32,6 +32,27 @@ def test_outputs_are_finite_and_the_result_converts_to_pandas(disc_runs):
     assert list(metrics.index) == ["robot1"] and metrics.loc["robot1", "status"] == "trapped"
 
 
+def test_plot_draws_the_default_panels_from_the_robot_signals(disc_runs):
+    """result.plot(): position, range (log), S and controls per robot, drawn from the signals themselves."""
+    import matplotlib.pyplot as plt
+
+    result = disc_runs["paper"]
+    fig, axes = result.plot()
+    assert axes.shape == (4, 1) and axes[0, 0].get_title() == "robot1"
+    assert axes[1, 0].get_yscale() == "log"
+    x, y = (line.get_ydata() for line in axes[0, 0].lines)
+    assert np.array_equal(x, result.signal("robot1_p[0]")) and np.array_equal(y, result.signal("robot1_p[1]"))
+    assert np.array_equal(axes[2, 0].lines[0].get_ydata(), result.signal("robot1_S1"))
+    assert [line.get_label() for line in axes[3, 0].lines] == ["u_r", "u_theta"]
+    plt.close(fig)
+    fig, axes = result.plot(signals=["r"], robots=["robot1"])
+    assert axes.shape == (1, 1)
+    assert np.allclose(axes[0, 0].lines[0].get_ydata(), np.maximum(result.signal("robot1_r"), 1e-12))
+    plt.close(fig)
+    with pytest.raises(ValueError, match="signals"):
+        result.plot(signals=["speed"])
+
+
 def test_a_vector_signal_is_addressable_by_its_base_name(disc_runs):
     result = disc_runs["paper"]
     p = result.signal("robot1_p")

@@ -14,6 +14,7 @@ from matplotlib.figure import Figure
 
 from tsm_analysis.plotting.style import paper_style
 from tsm_analysis.results import SimulationResult
+from tsm_analysis.results.result import DEFAULT_PLOT_SIGNALS
 
 #: Panel -> (label, the robot-trace arrays drawn in it, log scale).
 PANELS: dict[str, tuple[str, tuple[str, ...], bool]] = {
@@ -24,7 +25,7 @@ PANELS: dict[str, tuple[str, tuple[str, ...], bool]] = {
     "acceleration": ("a (command)", ("acceleration",), False),
     "clearance": ("clearance", ("clearance",), False),
 }
-DEFAULT_PANELS = ("position", "r", "S", "controls")
+DEFAULT_PANELS = DEFAULT_PLOT_SIGNALS
 
 
 def time_response_plot(

@@ -8,7 +8,9 @@ those of the signal table (:mod:`tsm_analysis.core.signals`).
 
 from __future__ import annotations
 
+import importlib
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -20,6 +22,14 @@ from tsm_analysis.scenario import Scenario
 
 if TYPE_CHECKING:
     import pandas as pd
+    from matplotlib.figure import Figure
+
+#: The module whose ``time_response_plot`` draws :meth:`SimulationResult.plot`. It is resolved by
+#: name when a plot is asked for, as pandas resolves its plotting backend, because the plotting
+#: layer is built on the results layer and importing it here would make a cycle.
+PLOTTING_BACKEND = "tsm_analysis.plotting"
+#: The panels :meth:`SimulationResult.plot` draws by default, one row each.
+DEFAULT_PLOT_SIGNALS = ("position", "r", "S", "controls")
 
 
 @dataclass(frozen=True)
@@ -252,6 +262,43 @@ class SimulationResult:
             return frame
         frame.insert(0, "time", self.time)
         return frame
+
+    def plot(
+        self, signals: Sequence[str] = DEFAULT_PLOT_SIGNALS, robots: Sequence[str] | None = None
+    ) -> tuple[Figure, np.ndarray]:
+        """The run against time: a row per quantity, a column per robot.
+
+        Like python-control's ``TimeResponseData.plot()``, but with a selection
+        that reads (``ct.time_response_plot(result.response)`` draws every one
+        of the diagram's signals).
+
+        Parameters
+        ----------
+        signals : sequence of str
+            Panels: ``position``, ``r`` (log scale), ``S`` (``S1`` and ``S2``),
+            ``controls`` (``u_r`` and ``u_theta``), ``acceleration``,
+            ``clearance``. Default: position, range, S and controls.
+        robots : sequence of str, optional
+            Robots to draw, by name (default every robot).
+
+        Returns
+        -------
+        fig : matplotlib.figure.Figure
+            The figure.
+        axes : ndarray of matplotlib.axes.Axes
+            ``(len(signals), len(robots))``.
+
+        Raises
+        ------
+        ValueError
+            If a panel or a robot is not one of those listed.
+
+        See Also
+        --------
+        tsm_analysis.plotting.time_response_plot : The function this calls.
+        """
+        backend = importlib.import_module(PLOTTING_BACKEND)
+        return backend.time_response_plot(self, signals=signals, robots=robots)
 
     def metrics_frame(self) -> pd.DataFrame:
         """Per-robot metrics as a DataFrame.
