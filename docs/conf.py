@@ -7,10 +7,14 @@ extensions = [
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
     "numpydoc",
-    "myst_parser",
+    "myst_nb",
 ]
-source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
-exclude_patterns = ["_build", "mutation.md"]
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
+exclude_patterns = ["_build", "jupyter_execute"]
+# The notebooks' pages render the executed copies under docs/notebooks (docs/execute_notebooks.py
+# writes them), so a build needs no kernel and takes seconds.
+nb_execution_mode = "off"
+nb_execution_raise_on_error = True
 html_theme = "pydata_sphinx_theme"
 html_title = "tsm-analysis"
 myst_enable_extensions = ["dollarmath", "amsmath"]
