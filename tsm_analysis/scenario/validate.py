@@ -175,7 +175,7 @@ TARGET_CLASSES = (StationaryTarget, CircleTarget, LineTarget, WaypointTarget)
 #: ``target`` (one of :data:`TARGET_CLASSES`); a trailing ``?`` also
 #: accepts None; a class is a nested dataclass, a 1-tuple ``(cls,)`` a
 #: sequence of them.
-def user_stacklevel() -> int:
+def user_stacklevel() -> int:  # pragma: no mutate block (it counts stack frames, which mutmut's trampolines add)
     """The ``stacklevel`` that points a warning at the first caller outside this package.
 
     Returns
