@@ -408,15 +408,12 @@ def add_bench(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    import time
-
     from tsm_analysis.paper.examples import FULL, QUICK
-    from tsm_analysis.paper.reproduce import reproduce, summary
+    from tsm_analysis.paper.reproduce import reproduce, run_record, summary
 
-    start = time.perf_counter()
     reproduce(Path(args.out), QUICK if args.quick else FULL, animate=args.animate, engine=args.engine)
     print(summary(Path(args.out)))
-    print(f"claims table: {Path(args.out) / 'claims.md'}; took {time.perf_counter() - start:.1f} s")
+    print(f"claims table: {Path(args.out) / 'claims.md'}; took {run_record(Path(args.out))['seconds']:.1f} s")
     return 0
 
 

@@ -20,6 +20,14 @@ def test_python_blocks_run():
         exec(compile(block, "README.md", "exec"), {})
 
 
+def test_getting_started_python_runs():
+    text = (README.parent / "docs" / "getting-started.md").read_text()
+    code = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    assert code
+    for block in code:
+        exec(compile(block, "getting-started.md", "exec"), {})
+
+
 def test_console_examples_match_the_commands(capsys):
     from tsm_analysis.cli import main
 
@@ -47,6 +55,16 @@ def test_reproduce_example_counts_the_committed_claims():
     assert lines[-1].startswith("claims table: paper/figures/claims.md; took ")
     counted = summary(README.parent / "paper" / "figures").split("\n")
     assert lines[-1 - len(counted) : -1] == counted
+
+
+def test_reproduce_example_quotes_the_committed_run_record():
+    """The files written and the time taken, as paper/figures/reproduce.json recorded them."""
+    from tsm_analysis.paper.reproduce import run_record
+
+    record = run_record(README.parent / "paper" / "figures")
+    (block,) = [b for b in blocks("console") if b.startswith("$ tsm-analysis reproduce")]
+    assert record["mode"] == "full" and f"wrote {record['files']} files to paper/figures\n" in block
+    assert block.rstrip("\n").endswith(f"took {record['seconds']:.1f} s")
 
 
 def test_toml_example_is_a_valid_scenario():
@@ -93,3 +111,9 @@ def test_getting_started_gives_the_readmes_test_command():
     command = text.split("<!-- test-command -->\n```bash\n")[1].split("\n```")[0]
     assert command in (README.parent / "docs" / "getting-started.md").read_text()
     assert '-m "not slow"' in command and "-m slow" in text
+
+
+def test_readme_names_every_notebook():
+    text = " ".join(README.read_text().split())
+    stems = [p.stem for p in sorted((README.parent / "notebooks").glob("*.ipynb"))]
+    assert stems and [s for s in stems if f"`{s}`" not in text] == []

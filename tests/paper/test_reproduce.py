@@ -4,7 +4,7 @@ import pytest
 
 from tsm_analysis.cli import build_parser, main
 from tsm_analysis.paper.examples import FULL, QUICK, Mode, example_scenario, flaw_scenarios, gain_scenarios
-from tsm_analysis.paper.reproduce import reproduce, summary
+from tsm_analysis.paper.reproduce import reproduce, run_record, summary
 from tsm_analysis.scenario import load_scenario
 from tsm_analysis.scenario.edit import with_settings
 
@@ -98,6 +98,11 @@ def test_reproduce_writes_every_output(tmp_path):
     earlier = [r for r in doc["rows"] if r["claim"] == EARLIER_CLAIM]
     assert len(earlier) == 2 and all("reconstruction" in r["measured"] for r in earlier)
     assert (out / "figure2-best-7.1-paper.png").exists() and (out / "runs" / "7.2-corrected-best-metrics.csv").exists()
+    # The run's own record: what it wrote, every file of it, and how long each stage took.
+    record = run_record(out)
+    assert record["files"] == len(paths) == len(set(paths)) and all(p.is_file() for p in paths)
+    assert (record["mode"], record["engine"], record["animate"]) == ("tiny", "batch", False)
+    assert record["seconds"] >= sum(record["stages"].values()) - 0.5 and "figures" in record["stages"]
 
 
 def test_cli_has_reproduce_with_an_example():

@@ -10,7 +10,8 @@ behind the 7.1 gain remark and the flaw figures, and writes to DIR:
   per example and potential; ``flaw-*``: one figure per flaw the paper does not name;
 * ``claims.md``, ``claims.json``: the claims table (:mod:`tsm_analysis.paper.claims`);
 * ``runs/<example>-<potential>-metrics.csv`` and ``-timeseries.csv.gz``;
-* ``animation-paper-7.3.gif`` with ``--animate``.
+* ``animation-paper-7.3.gif`` with ``--animate``;
+* ``reproduce.json``: the run's own record (mode, engine, files written, seconds in all and per stage).
 
 Quick mode (:data:`~tsm_analysis.paper.examples.QUICK`) steps at ``h = 2e-3`` over an 8 s horizon and runs the
 flaw studies at fewer settings; the full run uses the scenarios' own
@@ -21,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 
@@ -329,6 +331,10 @@ def flaw_figures(
     }
 
 
+#: The file in which :func:`reproduce` records its own run.
+RUN_RECORD = "reproduce.json"
+
+
 def reproduce(
     out: Path = Path("out"),
     mode: Mode = FULL,
@@ -363,6 +369,7 @@ def reproduce(
 
     from tsm_analysis.plotting import save_figure
 
+    start = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     stages: list[tuple[str, Callable[[], Iterable[Path] | None]]] = []
@@ -448,13 +455,45 @@ def reproduce(
     if animate:
         stages.append(("animation", animation))
     bar = tqdm(stages, desc=f"reproduce ({mode.name})", disable=not progress, unit="stage")
+    took: dict[str, float] = {}
     for label, stage in bar:
         bar.set_postfix_str(label)
+        begun = time.perf_counter()
         written = stage()
+        took[label] = round(time.perf_counter() - begun, 1)
         if written:
             paths += list(written)
+    record = out / RUN_RECORD
+    paths.append(record)
+    run = {
+        "mode": mode.name,
+        "engine": engine,
+        "animate": animate,
+        "files": len(paths),
+        "seconds": round(time.perf_counter() - start, 1),
+        "stages": took,
+    }
+    record.write_text(json.dumps(run, indent=2) + "\n")
     log(f"wrote {len(paths)} files to {out}")
     return paths
+
+
+def run_record(out: Path) -> dict:
+    """What a reproduction recorded of its own run: mode, engine, files written, wall time.
+
+    Parameters
+    ----------
+    out : Path
+        The output folder of :func:`reproduce`.
+
+    Returns
+    -------
+    dict
+        ``mode``, ``engine``, ``animate``, ``files`` (how many were written,
+        the record included), ``seconds`` (wall time of :func:`reproduce`) and
+        ``stages`` (seconds per stage).
+    """
+    return json.loads((Path(out) / RUN_RECORD).read_text())
 
 
 def summary(out: Path) -> str:
@@ -483,12 +522,14 @@ def summary(out: Path) -> str:
 
 
 __all__ = [
+    "RUN_RECORD",
     "claim_rows",
     "compute_claims",
     "example_figures",
     "flaw_figures",
     "reproduce",
     "run_examples",
+    "run_record",
     "run_gain_study",
     "summary",
     "write_run_data",
