@@ -1,10 +1,11 @@
 import json
+from pathlib import Path
 
 import pytest
 
 from tsm_analysis.cli import build_parser, main
 from tsm_analysis.paper.examples import FULL, QUICK, Mode, example_scenario, flaw_scenarios, gain_scenarios
-from tsm_analysis.paper.reproduce import reproduce, run_record, summary
+from tsm_analysis.paper.reproduce import reproduce, run_record, run_record_markdown, summary
 from tsm_analysis.scenario import load_scenario
 from tsm_analysis.scenario.edit import with_settings
 
@@ -114,3 +115,29 @@ def test_cli_has_reproduce_with_an_example():
     assert args.quick and args.animate and args.out == "x" and args.engine == "batch"
     with pytest.raises(SystemExit):
         main(["reproduce", "--engine", "nope"])
+
+
+def test_report_timings_are_the_committed_run_records():
+    """paper/README.md section 10 is rendered from reproduce.json and the search's own record."""
+    from importlib import resources
+
+    from tsm_analysis.paper.search_report import cost_text
+
+    root = Path(__file__).resolve().parents[2]
+    info = json.loads((resources.files("tsm_analysis.paper") / "searched" / "paper-search.json").read_text())
+    record = run_record(root / "paper" / "figures")
+    report = (root / "paper" / "README.md").read_text()
+    block = report.split("<!-- timings:begin -->\n")[1].split("<!-- timings:end -->")[0]
+    assert block == run_record_markdown(record) + "\n" + cost_text(info)
+    assert f"**{record['seconds']:.1f}**" in block and len(record["stages"]) == block.count("\n| ") - 1
+
+
+def test_run_record_markdown_lists_each_stage_and_the_whole():
+    record = {"mode": "full", "engine": "batch", "files": 3, "seconds": 12.34, "stages": {"a": 1.0, "b": 10.26}}
+    assert run_record_markdown(record).splitlines() == [
+        "| stage | wall time (s) |",
+        "|---|---|",
+        "| a | 1.0 |",
+        "| b | 10.3 |",
+        "| **all** (full mode, batch engine, 3 files) | **12.3** |",
+    ]

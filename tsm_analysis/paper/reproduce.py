@@ -496,6 +496,28 @@ def run_record(out: Path) -> dict:
     return json.loads((Path(out) / RUN_RECORD).read_text())
 
 
+def run_record_markdown(record: dict) -> str:
+    """A reproduction's record as a Markdown table: seconds per stage, then the whole run.
+
+    Parameters
+    ----------
+    record : dict
+        From :func:`run_record`.
+
+    Returns
+    -------
+    str
+        The table, ending in a newline.
+    """
+    lines = ["| stage | wall time (s) |", "|---|---|"]
+    lines += [f"| {label} | {seconds:.1f} |" for label, seconds in record["stages"].items()]
+    lines.append(
+        f"| **all** ({record['mode']} mode, {record['engine']} engine, {record['files']} files) | "
+        f"**{record['seconds']:.1f}** |"
+    )
+    return "\n".join(lines) + "\n"
+
+
 def summary(out: Path) -> str:
     """A short text summary of a reproduction's claims (for the command line).
 
@@ -530,6 +552,7 @@ __all__ = [
     "reproduce",
     "run_examples",
     "run_record",
+    "run_record_markdown",
     "run_gain_study",
     "summary",
     "write_run_data",
