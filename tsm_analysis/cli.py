@@ -264,7 +264,7 @@ def _runner_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, default=1, metavar="N", help="local worker processes (default 1: this one)")
     p.add_argument(
         "--dask",
-        metavar="ADDRESS",
+        metavar="ADDRESS|local",
         help="run chunks on a dask.distributed scheduler at ADDRESS, or 'local' to start a 2-worker LocalCluster",
     )
     p.add_argument("--resume", action="store_true", help="skip the chunks already written under DIR/chunks")

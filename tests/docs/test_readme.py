@@ -88,21 +88,37 @@ def test_chunk_size_default_is_the_codes():
     assert stated is not None and int(stated.group(1)) == DEFAULT_CHUNK_SIZE
 
 
-def test_readme_usage_lines_name_every_flag_and_argument_of_the_parser():
+def usage_from_parser(name: str, parser) -> str:
+    """A command's usage line written from its parser: positionals, then ``[--flag METAVAR]`` in order."""
+    words = [f"tsm-analysis {name}"]
+    for action in parser._actions:
+        if not action.option_strings:
+            words.insert(1, action.metavar or action.dest.upper())
+            continue
+        flag = next(s for s in action.option_strings if s.startswith("--"))
+        if flag == "--help":
+            continue
+        if action.nargs == 0:
+            words.append(f"[{flag}]")
+        else:
+            shown = action.metavar or ("|".join(map(str, action.choices)) if action.choices else action.dest.upper())
+            words.append(f"[{flag} {shown}]")
+    return " ".join(words)
+
+
+def test_readme_usage_lines_equal_the_parsers_usage():
     import argparse
 
     from tsm_analysis.cli import build_parser
 
     text = README.read_text()
-    usages = {m.split()[1]: m for m in re.findall(r"\*\*`(tsm-analysis [^`]+)`\*\*", text, flags=re.S)}
+    usages = {
+        m.split()[1]: " ".join(m.split()) for m in re.findall(r"\*\*`(tsm-analysis [^`]+)`\*\*", text, flags=re.S)
+    }
     sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
     assert set(usages) == set(sub.choices), "every command has its usage line in the README"
     for name, parser in sub.choices.items():
-        usage = " ".join(usages[name].split())
-        flags = {s for a in parser._actions for s in a.option_strings if s.startswith("--") and s != "--help"}
-        positionals = {a.metavar or a.dest.upper() for a in parser._actions if not a.option_strings}
-        assert set(re.findall(r"--[a-z][a-z-]*", usage)) == flags, name
-        assert {w for w in usage.split()[2:] if w.isupper()} >= positionals, name
+        assert usages[name] == usage_from_parser(name, parser), name
 
 
 def test_getting_started_gives_the_readmes_test_command():
