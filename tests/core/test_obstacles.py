@@ -78,11 +78,11 @@ def test_nearest_clearance_without_obstacles_and_on_a_stack():
 
 def test_a_family_whose_arrays_do_not_broadcast_is_named():
     """Mismatched per-term arrays raise a ValueError naming the array and its family's reference."""
-    with pytest.raises(ValueError, match="disc_radii: shape \\(3,\\) does not broadcast with disc_centres"):
+    with pytest.raises(ValueError, match="^disc_radii: shape \\(3,\\) does not broadcast with disc_centres"):
         Obstacles(disc_centres=[[0.0, 0.0], [1.0, 1.0]], disc_radii=[1.0, 1.0, 1.0])
-    with pytest.raises(ValueError, match="mobile_lambda"):
+    with pytest.raises(ValueError, match="^mobile_lambda: shape"):
         Obstacles(mobile_radii=[1.0, 1.0], mobile_lambda=[1.0, 1.0, 1.0])
-    with pytest.raises(ValueError, match="wall_normals"):
+    with pytest.raises(ValueError, match="^wall_normals: shape"):
         Obstacles(wall_points=[[0.0, 0.0], [1.0, 0.0]], wall_normals=[[0.0, 1.0], [1.0, 0.0], [1.0, 0.0]])
 
 

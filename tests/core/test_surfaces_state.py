@@ -51,7 +51,7 @@ def test_surface_state_stacks_and_rejects_an_unknown_surface():
     """A stack of states gives one component per state; an unknown surface raises naming the argument."""
     s1, _ = surface_state("linear", np.array([P, P]), np.array([V, TV]), TP, TV, 1.0)
     np.testing.assert_allclose(s1, [-2.0 + 5.0, 0.0 + 5.0])
-    with pytest.raises(ValueError, match="surface"):
+    with pytest.raises(ValueError, match="^surface: expected one of"):
         surface_state("integral", P, V, TP, TV, 1.0)
 
 
@@ -83,5 +83,5 @@ def test_curve_rate_defaults_and_arrays():
     """fast-tsm's alpha defaults to 1; arrays of ranges give arrays; an unknown surface raises naming it."""
     assert curve_rate("fast-tsm", 1.0, 1.0, 3, 5) == pytest.approx(-2.0)
     np.testing.assert_allclose(curve_rate("tsm", np.array([1.0, 32.0]), 1.0, 1, 5), [-1.0, -2.0])
-    with pytest.raises(ValueError, match="surface"):
+    with pytest.raises(ValueError, match="^surface: expected one of"):
         curve_rate("nope", 1.0, 1.0, 3, 5)

@@ -222,7 +222,7 @@ def test_super_twisting_rates_and_switch():
     np.testing.assert_array_equal(stopped.twisting_rate, [0.0, 0.0])
     held = control(v=E_TH, gains=TSMGains(K=2.0, switching="super-twisting", hold_radius=6.0), twisting=(0.0, 0.0))
     np.testing.assert_array_equal(held.twisting_rate, [0.0, 0.0])
-    with pytest.raises(ValueError, match="twisting"):
+    with pytest.raises(ValueError, match="^twisting: the super-twisting law needs"):
         control(gains=gains)
 
 

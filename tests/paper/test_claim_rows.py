@@ -168,7 +168,7 @@ def test_with_best_adds_the_twins_verdict_and_the_share():
         ClaimRow("7.1", "convergence", "< 6", "R1 2", "yes", "B", "u_r", "paper", 2.0),
         ClaimRow("7.1", "peak control", "< 6", "R1 2", "yes", "B", "u_r", "corrected", 2.0),
     ):
-        with pytest.raises(ValueError, match="twin: 'peak control|twin: 'convergence'"):
+        with pytest.raises(ValueError, match="^twin: '(peak control|convergence)'"):
             with_best(row, other)
 
 
@@ -281,5 +281,14 @@ def test_example_7_3_rows_judge_robot2s_spike():
 
 def test_an_unknown_example_is_named():
     """An example outside 7.1-7.3 raises naming the argument."""
-    with pytest.raises(ValueError, match="example: expected one of"):
+    with pytest.raises(ValueError, match="^example: expected one of"):
         example_claims("7.4", _example_result(), "paper", "A")
+
+
+def test_gain_claim_value_spans_first_to_last_gain_and_needs_one_flag_per_speed():
+    """With three gains the value is last minus first safe multiple; a flag list of the wrong length raises."""
+    row = gain_claim({1.0: [True, False, False], 2.0: [True, True, True], 4.0: [True, True, False]}, (1.0, 2.0, 3.0),
+                     "paper", "A")  # fmt: skip
+    assert row.holds == "no" and row.value == pytest.approx(1.0)  # 1 -> 3 -> 2: shrinks at the end
+    with pytest.raises(ValueError):
+        gain_claim({1.0: [True, False]}, (1.0, 2.0, 3.0), "paper", "A")

@@ -7,7 +7,7 @@ import math
 import pytest
 
 from tsm_analysis.paper.claims import ClaimRow
-from tsm_analysis.paper.scoring import claim_key, claim_margin, claims_held, score, sensitivity_value
+from tsm_analysis.paper.scoring import claim_key, claim_margin, claim_name, claims_held, score, sensitivity_value
 
 
 def row(paper: str, value, holds: str = "yes", signal: str = "u_r", claim: str = "c") -> ClaimRow:
@@ -65,3 +65,23 @@ def test_sensitivity_value_censors_missing_times_at_the_horizon():
     assert sensitivity_value(row("sharp drop", None), 10.0) == 0.0
     assert sensitivity_value(row("< 6", 2.5), 10.0) == 2.5
     assert claim_key(row("< 6", 1.0, claim="peak control")) == "peak control [u_r]"
+
+
+def test_a_bound_with_a_decimal_point_is_read_whole():
+    """'< 2.5' is a bound of 2.5 (not 25): a value of 2 is 0.2 inside it."""
+    assert claim_margin(row("< 2.5", 2.0)) == pytest.approx(0.2)
+    assert claim_margin(row("about 1.5 s", 1.5)) == pytest.approx(1.0)
+
+
+def test_claim_name_strips_the_last_signal_only():
+    """claim_name undoes claim_key, keeping brackets that belong to the claim's own text."""
+    assert claim_name(claim_key(row("< 6", 1.0, signal="|a|", claim="peak control"))) == "peak control"
+    assert claim_name("times less than [4, 5] [u_r]") == "times less than [4, 5]"
+    assert claim_name("no signal") == "no signal"
+
+
+@pytest.mark.parametrize(("rows", "margins"), [([], []), ([row("< 6", 1.0)], []), ([row("< 6", 1.0)], [0.1, 0.2])])
+def test_score_needs_one_margin_per_row(rows, margins):
+    """Mismatched or empty rows and margins raise a ValueError naming margins."""
+    with pytest.raises(ValueError, match=r"^margins: expected one margin per row"):
+        score(rows, margins)

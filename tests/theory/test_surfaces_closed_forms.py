@@ -39,18 +39,18 @@ def test_cartesian_time_on_the_diagonal():
 @pytest.mark.parametrize(
     ("kwargs", "arg"),
     [
-        ({"offset": [1.0, 2.0, 3.0]}, "offset"),
-        ({"offset": [np.nan, 1.0]}, "offset"),
-        ({"offset": [np.inf, 1.0]}, "offset"),
-        ({"offset": [1.0, 0.0], "beta_r": 0.0}, "beta_r"),
-        ({"offset": [1.0, 0.0], "eps": -0.1}, "eps"),
+        ({"offset": [1.0, 2.0, 3.0]}, "offset: expected a finite"),
+        ({"offset": [np.nan, 1.0]}, "offset: expected a finite"),
+        ({"offset": [np.inf, 1.0]}, "offset: expected a finite"),
+        ({"offset": [1.0, 0.0], "beta_r": 0.0}, "beta_r: expected > 0"),
+        ({"offset": [1.0, 0.0], "eps": -0.1}, "eps: expected >= 0"),
         ({"offset": [3.0, 4.0], "eps": 5.0}, "eps: expected a capture radius below"),
         ({"offset": [3.0, 4.0], "m": 5, "n": 3}, "n: expected an integer greater than m"),
     ],
 )
 def test_cartesian_time_rejects_bad_arguments_by_name(kwargs, arg):
     """Each bad argument of cartesian_convergence_time raises a ValueError naming it."""
-    with pytest.raises(ValueError, match=arg):
+    with pytest.raises(ValueError, match="^" + arg):
         theory.cartesian_convergence_time(**kwargs)
 
 
@@ -81,11 +81,14 @@ def test_slide_time_of_the_polar_surfaces_ignores_the_bearing():
     # fast-tsm: n / (alpha (n - m)) ln((alpha r0^k + beta) / (alpha eps^k + beta)), k = 2/3.
     expected = 3.0 / (0.5 * 2.0) * np.log((0.5 * 8.0 ** (2 / 3) + 2.0) / (0.5 * 1.0 + 2.0))
     assert theory.surface_slide_time("fast-tsm", 8.0, 0.0, 2.0, 1, 3, eps=1.0, alpha=0.5) == pytest.approx(expected)
+    # alpha defaults to 1.
+    expected = 3.0 / 2.0 * np.log((8.0 ** (2 / 3) + 2.0) / (1.0 + 2.0))
+    assert theory.surface_slide_time("fast-tsm", 8.0, 0.0, 2.0, 1, 3, eps=1.0) == pytest.approx(expected)
 
 
 def test_slide_time_rejects_an_unknown_surface():
     """An unknown surface name raises naming the surface."""
-    with pytest.raises(ValueError, match="surface"):
+    with pytest.raises(ValueError, match="^surface:"):
         theory.surface_slide_time("integral", 1.0)
 
 
@@ -103,19 +106,19 @@ def test_convergence_time_closed_forms_and_defaults():
     ("surface", "kwargs", "arg"),
     [
         ("cartesian-tsm", {"r0": 1.0}, "surface: the Cartesian reconstruction"),
-        ("linear", {"r0": 1.0}, "eps"),  # eps = 0 is no capture radius for an asymptotic curve
+        ("linear", {"r0": 1.0}, "eps: expected > 0"),  # eps = 0 is no capture radius for an asymptotic curve
         ("linear", {"r0": 1.0, "eps": 1.0}, "eps: expected a capture radius below"),
         ("fast-tsm", {"r0": 1.0, "eps": 2.0}, "eps: expected a capture radius below"),
-        ("fast-tsm", {"r0": 0.0}, "r0"),
-        ("fast-tsm", {"r0": 1.0, "beta_r": -1.0}, "beta_r"),
-        ("fast-tsm", {"r0": 1.0, "alpha": 0.0}, "alpha"),
+        ("fast-tsm", {"r0": 0.0}, "r0: expected > 0"),
+        ("fast-tsm", {"r0": 1.0, "beta_r": -1.0}, "beta_r: expected > 0"),
+        ("fast-tsm", {"r0": 1.0, "alpha": 0.0}, "alpha: expected > 0"),
         ("fast-tsm", {"r0": 1.0, "m": 0}, "m: expected an integer >= 1"),
-        ("integral", {"r0": 1.0}, "surface"),
+        ("integral", {"r0": 1.0}, "surface: expected one of"),
     ],
 )
 def test_convergence_time_rejects_bad_arguments_by_name(surface, kwargs, arg):
     """Each bad argument of surface_convergence_time raises a ValueError naming it."""
-    with pytest.raises(ValueError, match=arg):
+    with pytest.raises(ValueError, match="^" + arg):
         theory.surface_convergence_time(surface, **kwargs)
 
 
@@ -128,7 +131,7 @@ def test_reaching_time_of_the_surfaces_with_a_sign_law():
     """max(|S1|, |S2|) / K for every surface but the NTSM, which raises naming the surface."""
     for surface in ("tsm", "fast-tsm", "linear", "cartesian-tsm"):
         assert theory.surface_reaching_time(surface, 3.0, -4.0, 2.0) == pytest.approx(2.0)
-    with pytest.raises(ValueError, match="surface: the NTSM"):
+    with pytest.raises(ValueError, match="^surface: the NTSM"):
         theory.surface_reaching_time("ntsm", 3.0, -4.0, 2.0)
 
 
@@ -149,17 +152,17 @@ def test_levant_condition_either_side_of_its_floor():
 @pytest.mark.parametrize(
     ("call", "arg"),
     [
-        (lambda: theory.super_twisting_gains_suffice(0.0, 1.0), "K"),
-        (lambda: theory.super_twisting_gains_suffice(1.0, 0.0), "gain"),
-        (lambda: theory.super_twisting_gains_suffice(1.0, 1.0, -0.1), "bound"),
+        (lambda: theory.super_twisting_gains_suffice(0.0, 1.0), "K:"),
+        (lambda: theory.super_twisting_gains_suffice(1.0, 0.0), "gain:"),
+        (lambda: theory.super_twisting_gains_suffice(1.0, 1.0, -0.1), "bound:"),
         (lambda: theory.levant_gain_floor(0.5, 0.5), "K: expected a gain above bound"),
-        (lambda: theory.levant_gain_floor(-1.0, 0.0), "K"),
-        (lambda: theory.levant_gain_floor(1.0, -0.5), "bound"),
+        (lambda: theory.levant_gain_floor(-1.0, 0.0), "K:"),
+        (lambda: theory.levant_gain_floor(1.0, -0.5), "bound:"),
     ],
 )
 def test_levant_functions_name_a_bad_argument(call, arg):
     """The super-twisting gain checks raise ValueErrors naming the argument."""
-    with pytest.raises(ValueError, match=arg):
+    with pytest.raises(ValueError, match="^" + arg):
         call()
 
 
@@ -184,7 +187,9 @@ def test_ntsm_bound_with_every_argument():
     assert theory.ntsm_reaching_time_bound(3.0, 1.0, 1.0) == pytest.approx(3.0 / g)
     with pytest.raises(ValueError, match="n: expected 1 < n/m < 2"):
         theory.ntsm_reaching_time_bound(1.0, 1.0, 1.0, 2, 4)
-    with pytest.raises(ValueError, match="K"):
+    with pytest.raises(ValueError, match="^K:"):
         theory.ntsm_reaching_time_bound(1.0, 0.0, 1.0)
-    with pytest.raises(ValueError, match="beta_r"):
+    with pytest.raises(ValueError, match="^speed_floor:"):
+        theory.ntsm_reaching_time_bound(1.0, 1.0, 1.0, speed_floor=-1.0)
+    with pytest.raises(ValueError, match="^beta_r:"):
         theory.ntsm_reaching_time_bound(1.0, 1.0, 0.0)
