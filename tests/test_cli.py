@@ -56,16 +56,17 @@ def test_python_dash_m(module):
 
 
 def test_sweep_chunk_size_defaults_agree():
-    # One default for the CLI and the runner: a chunk is what the batch
-    # engine advances together, so a drift would change sweep speed silently.
-    import inspect
+    # One rule for the CLI and the runner: a chunk is what the batch engine
+    # advances together, so a drift would change sweep speed silently.
+    from tsm_analysis.paper.search import SEARCH_CHUNK_SIZE
+    from tsm_analysis.paper.search import STUDY as SEARCH
+    from tsm_analysis.studies import DEFAULT_CHUNK_SIZE, get_study
+    from tsm_analysis.studies.runner import study_chunk_size
 
-    from tsm_analysis.studies import DEFAULT_CHUNK_SIZE, run_study
-
-    args = build_parser().parse_args(["sweep", "convergence"])
-    assert args.chunk_size == DEFAULT_CHUNK_SIZE
-    assert inspect.signature(run_study).parameters["chunk_size"].default == DEFAULT_CHUNK_SIZE
-    assert DEFAULT_CHUNK_SIZE >= 1
+    assert build_parser().parse_args(["sweep", "convergence"]).chunk_size is None  # the study decides
+    assert study_chunk_size(get_study("convergence")) == DEFAULT_CHUNK_SIZE >= 1
+    assert study_chunk_size(SEARCH) == SEARCH_CHUNK_SIZE != DEFAULT_CHUNK_SIZE
+    assert study_chunk_size(SEARCH, 7) == study_chunk_size(get_study("convergence"), 7) == 7
 
 
 @pytest.fixture

@@ -218,6 +218,7 @@ def add_verify(sub: argparse._SubParsersAction) -> None:
 def _cmd_sweep(args: argparse.Namespace) -> int:
     from tsm_analysis.studies import get_study, run_study, write_outputs
     from tsm_analysis.studies.executors import make_executor
+    from tsm_analysis.studies.runner import study_chunk_size
 
     try:
         study = get_study(args.study)
@@ -225,12 +226,13 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         raise ValueError("STUDY: " + str(exc).removeprefix("study: ")) from None
     if study.run is None and args.samples is not None:
         raise ValueError(f"--samples: {study.name} has no sample count (paper-search has)")
+    chunk_size = study_chunk_size(study, args.chunk_size)
     if study.run is not None:
         with make_executor(args.workers, args.dask) as executor:
             outcome = study.run(
                 quick=args.quick,
                 engine=args.engine,
-                chunk_size=args.chunk_size,
+                chunk_size=chunk_size,
                 executor=executor,
                 out=Path(args.out),
                 resume=args.resume,
@@ -246,7 +248,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             study,
             quick=args.quick,
             engine=args.engine,
-            chunk_size=args.chunk_size,
+            chunk_size=chunk_size,
             executor=executor,
             out=Path(args.out),
             resume=args.resume,
@@ -271,10 +273,10 @@ def _runner_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--chunk-size",
         type=int,
-        default=DEFAULT_CHUNK_SIZE,
+        default=None,
         metavar="K",
-        help=f"cases per chunk, the unit of --workers, --dask and --resume (default {DEFAULT_CHUNK_SIZE}; "
-        "larger chunks batch more scenes and hold more results in memory)",
+        help=f"cases per chunk, the unit of --workers, --dask and --resume (default {DEFAULT_CHUNK_SIZE}, or the "
+        "study's own: paper-search takes more; larger chunks batch more scenes and hold more results in memory)",
     )
 
 

@@ -82,10 +82,12 @@ def test_ci_runs_the_readme_test_command():
 
 
 def test_chunk_size_default_is_the_codes():
+    from tsm_analysis.paper.search import STUDY
     from tsm_analysis.studies import DEFAULT_CHUNK_SIZE
 
-    stated = re.search(r"`--chunk-size`, (\d+) cases by\s+default", README.read_text())
+    stated = re.search(r"`--chunk-size`, (\d+) cases by\s+default, (\d+) for `paper-search`", README.read_text())
     assert stated is not None and int(stated.group(1)) == DEFAULT_CHUNK_SIZE
+    assert int(stated.group(2)) == STUDY.chunk_size
 
 
 def usage_from_parser(name: str, parser) -> str:

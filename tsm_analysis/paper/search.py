@@ -54,6 +54,7 @@ from tsm_analysis.paper.search_cases import (
     FULL,
     MIN_DESIGN,
     QUICK,
+    SEARCH_CHUNK_SIZE,
     SearchCase,
     SearchConfig,
     check_samples,
@@ -88,6 +89,8 @@ class SearchOutcome:
         :func:`sobol_table`.
     seconds : float
         Wall time.
+    stage_seconds : dict
+        Wall time of each stage (``design``, ``refine``, ``maps``), s.
     """
 
     config: SearchConfig
@@ -97,6 +100,7 @@ class SearchOutcome:
     sobol: pd.DataFrame
     seconds: float = 0.0
     scenes: dict[str, Scenario] = field(default_factory=dict)
+    stage_seconds: dict[str, float] = field(default_factory=dict)
 
     def write(self, out: Path) -> list[Path]:
         """Write the tables (CSV), B's scenario files and the figures.
@@ -117,7 +121,7 @@ class SearchOutcome:
 def run_search(
     config: SearchConfig = FULL,
     engine: str = "batch",
-    chunk_size: int = 256,
+    chunk_size: int = SEARCH_CHUNK_SIZE,
     executor: Executor | None = None,
     out: Path | None = None,
     resume: bool = False,
@@ -133,7 +137,8 @@ def run_search(
     engine : {'batch', 'control'}
         Simulation engine.
     chunk_size : int
-        Cases per chunk of the design and the maps.
+        Cases per chunk of the design and the maps (default
+        :data:`SEARCH_CHUNK_SIZE`).
     executor : concurrent.futures.Executor, optional
         Where chunks run.
     out : Path, optional
@@ -155,9 +160,13 @@ def run_search(
     start = time.perf_counter()
     root = None if out is None else Path(out) / "chunks" / ("paper-search-quick" if quick else "paper-search")
 
+    took: dict[str, float] = {}
+
     def stage(name: str, fn, chunks: Sequence[list]) -> pd.DataFrame:
         folder = None if root is None else root / name
+        begun = time.perf_counter()
         got = run_chunks(fn, chunks, engine, executor, folder, resume, progress, desc=f"paper-search {name}")
+        took[name] = time.perf_counter() - begun
         return pd.DataFrame([r for rows in got for r in rows])
 
     first = stage("design", evaluate, chunked(design_cases(config), chunk_size))
@@ -176,6 +185,7 @@ def run_search(
         share_table(first),
         sobol,
         time.perf_counter() - start,
+        stage_seconds=took,
     )
 
 
@@ -198,7 +208,7 @@ def cases(quick: bool) -> list[SearchCase]:
 def run_stages(
     quick: bool = False,
     engine: str = "batch",
-    chunk_size: int = 256,
+    chunk_size: int = SEARCH_CHUNK_SIZE,
     executor: Executor | None = None,
     out: Path | None = None,
     resume: bool = False,
@@ -235,12 +245,14 @@ STUDY = Study(
     cases,
     evaluate,
     run=run_stages,
+    chunk_size=SEARCH_CHUNK_SIZE,
 )
 
 __all__ = [
     "FULL",
     "MIN_DESIGN",
     "QUICK",
+    "SEARCH_CHUNK_SIZE",
     "SEARCH_SEED",
     "STAGES",
     "STUDY",

@@ -28,9 +28,13 @@ from tsm_analysis.scenario.edit import with_settings
 
 #: Fewest settings in an example's design (full mode).
 MIN_DESIGN = 4096
+#: Cases per chunk of the search's design and maps: the batch engine advances a
+#: chunk of one step size together, and 512 cost 0.75 of 256's time per case at
+#: h = 5e-4 (peak memory 7.9 GB per worker against 4.0 GB).
+SEARCH_CHUNK_SIZE = 512
 #: Record budget of the search's batches: a whole chunk of one shape in one
-#: block (about 2.6 times cheaper per scene than blocks of 93 at h = 5e-4).
-SEARCH_RECORD_BUDGET = 2 * 2**30
+#: block, at the smallest step of the space (h = 5e-4, 20,001 samples) too.
+SEARCH_RECORD_BUDGET = 4 * 2**30
 
 
 @dataclass(frozen=True)
@@ -397,6 +401,7 @@ __all__ = [
     "FULL",
     "MIN_DESIGN",
     "QUICK",
+    "SEARCH_CHUNK_SIZE",
     "SEARCH_RECORD_BUDGET",
     "SearchCase",
     "SearchConfig",

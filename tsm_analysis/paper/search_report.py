@@ -215,6 +215,7 @@ def write_outcome(outcome: Any, out: Path) -> list[Path]:
         paths.append(out / name)
     info = {
         "seconds": round(outcome.seconds, 1),
+        "stages_s": {name: round(t, 1) for name, t in outcome.stage_seconds.items()},
         "evaluated": int(len(outcome.table)),
         "infeasible": int((~outcome.table["feasible"]).sum()),
         "config": {k: (list(v) if isinstance(v, tuple) else v) for k, v in vars(outcome.config).items()},

@@ -153,11 +153,31 @@ def chunk_folder(out: Path, study: Study, quick: bool) -> Path:
     return Path(out) / "chunks" / (f"{study.name}-quick" if quick else study.name)
 
 
+def study_chunk_size(study: Study, chunk_size: int | None = None) -> int:
+    """Cases per chunk for a study: the one asked for, else the study's own, else the default.
+
+    Parameters
+    ----------
+    study : Study
+        The study.
+    chunk_size : int, optional
+        What the caller asked for (``--chunk-size``).
+
+    Returns
+    -------
+    int
+        ``chunk_size``, or ``study.chunk_size``, or :data:`DEFAULT_CHUNK_SIZE`.
+    """
+    if chunk_size is not None:
+        return chunk_size
+    return study.chunk_size if study.chunk_size is not None else DEFAULT_CHUNK_SIZE
+
+
 def run_study(
     study: Study,
     quick: bool = False,
     engine: str = "batch",
-    chunk_size: int = DEFAULT_CHUNK_SIZE,
+    chunk_size: int | None = None,
     executor: Executor | None = None,
     out: Path | None = None,
     resume: bool = False,
@@ -173,8 +193,9 @@ def run_study(
         Use the study's quick size.
     engine : {'batch', 'control'}
         Simulation engine.
-    chunk_size : int
-        Cases per chunk, >= 1 (:data:`DEFAULT_CHUNK_SIZE`).
+    chunk_size : int, optional
+        Cases per chunk, >= 1; None: the study's own ``chunk_size``, else
+        :data:`DEFAULT_CHUNK_SIZE`.
     executor : concurrent.futures.Executor, optional
         Where chunks run; None: this process.
     out : Path, optional
@@ -189,7 +210,7 @@ def run_study(
     pandas.DataFrame
         ``study.tabulate`` of all rows in case order, whatever the executor.
     """
-    chunks = chunked(study.cases(quick), chunk_size)
+    chunks = chunked(study.cases(quick), study_chunk_size(study, chunk_size))
     folder = None if out is None else chunk_folder(out, study, quick)
     per_chunk = run_chunks(study.evaluate, chunks, engine, executor, folder, resume, progress, desc=study.name)
     return study.tabulate([row for rows in per_chunk for row in rows])
@@ -258,4 +279,5 @@ __all__ = [
     "run_chunks",
     "run_study",
     "run_study_chunked",
+    "study_chunk_size",
 ]

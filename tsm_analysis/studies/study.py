@@ -42,6 +42,9 @@ class Study:
         ``best`` DataFrame (printed) and ``write(out) -> list[Path]``. Its
         stages go through the runner's chunks like any study's cases;
         `cases` and `evaluate` are then its first stage.
+    chunk_size : int, optional
+        Its own cases per chunk, where the runner's default does not suit it
+        (``--chunk-size`` overrides it); None: the runner's default.
     """
 
     name: str
@@ -51,6 +54,7 @@ class Study:
     tabulate: Callable[[list[dict]], pd.DataFrame] = pd.DataFrame
     figure: Callable[[pd.DataFrame], Any] | None = None
     run: Callable[..., Any] | None = None
+    chunk_size: int | None = None
 
 
 __all__ = ["Study"]
