@@ -130,3 +130,89 @@ def test_closest_approach_against_a_dense_sampling(dx, dy, sx, sy):
 def test_closest_approach_on_hand_built_segments(offset, step, gap):
     """The nearest point of a segment to the origin: inside it, at its start, at its end, or the point itself."""
     assert float(closest_approach(offset, step)) == pytest.approx(gap)
+
+
+def _first_touch(clearance, n=20001):
+    # The first s on a fine grid of [0, 1] where the clearance is <= 0, NO_CONTACT if none (the brute force).
+    s = np.linspace(0.0, 1.0, n)
+    inside = clearance(s) <= 0.0
+    return float(s[np.argmax(inside)]) if inside.any() else NO_CONTACT
+
+
+coord = st.floats(-3.0, 3.0)
+
+
+@given(coord, coord, coord, coord, coord, coord, st.floats(0.05, 2.0))
+def test_disc_contact_against_a_brute_force_search(px, py, sx, sy, cx, cy, rho):
+    """Anywhere in the plane, the reported fraction is where a fine search of the segment first meets the disc."""
+    disc = Obstacles(disc_centres=[[cx, cy]], disc_radii=[rho], disc_lambda=1.0)
+    got = contact(disc, (px, py), (sx, sy))
+    want = _first_touch(lambda s: np.hypot(px + s * sx - cx, py + s * sy - cy) - rho)
+    if want == NO_CONTACT:
+        assert got == NO_CONTACT or got >= 1.0 - 1e-3  # a touch at the very end can fall between grid points
+    else:
+        assert got == pytest.approx(want, abs=1e-3)
+
+
+@given(coord, coord, coord, coord, coord, coord, st.floats(0.05, 2.0), coord, coord)
+def test_mobile_contact_against_a_brute_force_search(px, py, sx, sy, cx, cy, rho, mx, my):
+    """A moving disc is met where the relative segment first reaches its radius, off the axes too."""
+    mobile = Obstacles(mobile_radii=[rho], mobile_lambda=1.0)
+    got = contact(mobile, (px, py), (sx, sy), [[cx, cy]], [[mx, my]])
+    want = _first_touch(lambda s: np.hypot(px + s * sx - cx - s * mx, py + s * sy - cy - s * my) - rho)
+    if want == NO_CONTACT:
+        assert got == NO_CONTACT or got >= 1.0 - 1e-3
+    else:
+        assert got == pytest.approx(want, abs=1e-3)
+
+
+@given(coord, coord, coord, coord, st.floats(0.0, 2 * np.pi), coord)
+def test_wall_contact_against_the_signed_distance(px, py, sx, sy, angle, offset):
+    """A wall in any direction is met where f(p) + s (step . n) first reaches 0."""
+    n = np.array([np.cos(angle), np.sin(angle)])
+    wall = Obstacles(wall_points=[offset * n], wall_normals=[n], wall_power=1.0, wall_lambda=1.0)
+    got = contact(wall, (px, py), (sx, sy))
+    f0 = (px - offset * n[0]) * n[0] + (py - offset * n[1]) * n[1]
+    want = _first_touch(lambda s: f0 + s * (sx * n[0] + sy * n[1]))
+    if want == NO_CONTACT:
+        assert got == NO_CONTACT or got >= 1.0 - 1e-3
+    else:
+        assert got == pytest.approx(want, abs=1e-3)
+
+
+@pytest.mark.parametrize(
+    ("obstacles", "p", "step", "s"),
+    [
+        (DISC, (-1.1, 0.0), (0.2, 0.0), 0.5),  # a short step: |-1.1 + 0.2 s| = 1 at s = 1/2
+        (DISC, (0.0, -1.2), (0.0, 0.25), 0.8),  # along y
+        (DISC, (-3.0, 0.0), (1.5, 0.0), NO_CONTACT),  # the disc is 4/3 of a step away: no contact, not 4/3
+        (FLOOR, (0.0, 0.1), (0.0, -0.2), 0.5),  # a short step onto the wall
+        (FLOOR, (0.0, 1.0), (0.0, -0.25), NO_CONTACT),  # ends 0.75 above: not 4 steps
+    ],
+)
+def test_short_steps_and_near_misses(obstacles, p, step, s):
+    """Steps shorter than a unit and obstacles beyond the step's end give the exact fraction or NO_CONTACT."""
+    assert contact(obstacles, p, step) == pytest.approx(s)
+
+
+def test_a_wall_and_a_disc_take_the_nearer():
+    """With two families the smaller fraction wins, whichever family comes first in the layout."""
+    obs = Obstacles(
+        wall_points=[[0.0, -10.0]],
+        wall_normals=[[0.0, 1.0]],
+        wall_power=1.0,
+        wall_lambda=1.0,
+        disc_centres=[[0.0, 0.0]],
+        disc_radii=[1.0],
+        disc_lambda=1.0,
+    )
+    assert contact(obs, (-3.0, 0.0), (4.0, 0.0)) == pytest.approx(0.5)  # the disc (the wall is never met)
+    assert contact(obs, (5.0, 0.0), (0.0, -20.0)) == pytest.approx(0.5)  # the wall
+
+
+def test_degenerate_steps_raise_no_floating_point_warnings():
+    """A zero step beside a disc and a step along a wall are computed without a division by zero."""
+    with np.errstate(all="raise"):
+        assert contact(DISC, (2.0, 0.0), (0.0, 0.0)) == NO_CONTACT
+        assert contact(FLOOR, (0.0, 0.0), (1.0, 0.0)) == 0.0
+        assert contact(FLOOR, (0.0, -1.0), (1.0, 0.0)) == 0.0
