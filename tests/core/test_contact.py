@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from tsm_analysis.core.contact import NO_CONTACT, closest_approach, step_contact
@@ -115,7 +115,7 @@ def test_closest_approach_against_a_dense_sampling(dx, dy, sx, sy):
     sampled = np.min(np.hypot(dx + s * sx, dy + s * sy))
     got = float(closest_approach([dx, dy], [sx, sy]))
     assert got <= sampled + 1e-12
-    assert got == pytest.approx(sampled, abs=1e-4 * (1 + abs(sx) + abs(sy)))
+    assert got == pytest.approx(sampled, abs=(abs(sx) + abs(sy)) / 2000 + 1e-12)  # the grid is 1/2000 of the step
 
 
 @pytest.mark.parametrize(
@@ -147,9 +147,12 @@ def test_disc_contact_against_a_brute_force_search(px, py, sx, sy, cx, cy, rho):
     """Anywhere in the plane, the reported fraction is where a fine search of the segment first meets the disc."""
     disc = Obstacles(disc_centres=[[cx, cy]], disc_radii=[rho], disc_lambda=1.0)
     got = contact(disc, (px, py), (sx, sy))
-    want = _first_touch(lambda s: np.hypot(px + s * sx - cx, py + s * sy - cy) - rho)
+    gap = lambda s: np.hypot(px + s * sx - cx, py + s * sy - cy) - rho  # noqa: E731
+    assume(abs(float(np.min(gap(np.linspace(0.0, 1.0, 2001))))) > 1e-6)  # no grazing: either answer is right
+    want = _first_touch(gap)
     if want == NO_CONTACT:
-        assert got == NO_CONTACT or got >= 1.0 - 1e-3  # a touch at the very end can fall between grid points
+        # A touch at the very end, or a tangent touch, can fall between the grid's points.
+        assert got == NO_CONTACT or got >= 1.0 - 1e-3 or gap(got) <= 1e-9
     else:
         assert got == pytest.approx(want, abs=1e-3)
 
@@ -159,9 +162,11 @@ def test_mobile_contact_against_a_brute_force_search(px, py, sx, sy, cx, cy, rho
     """A moving disc is met where the relative segment first reaches its radius, off the axes too."""
     mobile = Obstacles(mobile_radii=[rho], mobile_lambda=1.0)
     got = contact(mobile, (px, py), (sx, sy), [[cx, cy]], [[mx, my]])
-    want = _first_touch(lambda s: np.hypot(px + s * sx - cx - s * mx, py + s * sy - cy - s * my) - rho)
+    gap = lambda s: np.hypot(px + s * sx - cx - s * mx, py + s * sy - cy - s * my) - rho  # noqa: E731
+    assume(abs(float(np.min(gap(np.linspace(0.0, 1.0, 2001))))) > 1e-6)  # no grazing: either answer is right
+    want = _first_touch(gap)
     if want == NO_CONTACT:
-        assert got == NO_CONTACT or got >= 1.0 - 1e-3
+        assert got == NO_CONTACT or got >= 1.0 - 1e-3 or gap(got) <= 1e-9
     else:
         assert got == pytest.approx(want, abs=1e-3)
 
@@ -173,6 +178,7 @@ def test_wall_contact_against_the_signed_distance(px, py, sx, sy, angle, offset)
     wall = Obstacles(wall_points=[offset * n], wall_normals=[n], wall_power=1.0, wall_lambda=1.0)
     got = contact(wall, (px, py), (sx, sy))
     f0 = (px - offset * n[0]) * n[0] + (py - offset * n[1]) * n[1]
+    assume(abs(f0) > 1e-9 and abs(f0 + sx * n[0] + sy * n[1]) > 1e-9)  # on the wall up to rounding: either answer
     want = _first_touch(lambda s: f0 + s * (sx * n[0] + sy * n[1]))
     if want == NO_CONTACT:
         assert got == NO_CONTACT or got >= 1.0 - 1e-3
