@@ -21,6 +21,7 @@ from tsm_analysis.paper.claims import (
     gain_claim,
     path_diversion,
     peak_claim,
+    rows_frame,
     time_claim,
     untestable_rows,
     with_best,
@@ -292,3 +293,56 @@ def test_gain_claim_value_spans_first_to_last_gain_and_needs_one_flag_per_speed(
     assert row.holds == "no" and row.value == pytest.approx(1.0)  # 1 -> 3 -> 2: shrinks at the end
     with pytest.raises(ValueError):
         gain_claim({1.0: [True, False]}, (1.0, 2.0, 3.0), "paper", "A")
+
+
+def test_the_chords_nearest_point_is_clipped_to_the_chord():
+    """A disc beyond either end of the chord is measured from that end; a short chord keeps its own length."""
+    for centre, end in (((6.0, 3.0), (4.0, 0.0)), ((-6.0, 3.0), (-4.0, 0.0))):
+        discs = [SimpleNamespace(centre=centre, radius=0.5)]
+        _, chord_gap, _ = path_diversion(result({"robot1": metrics()}, discs=discs, radius=0.0), "robot1")
+        assert chord_gap == pytest.approx(np.hypot(centre[0] - end[0], centre[1] - end[1]) - 0.5)
+    # A chord of length 0.5 from (0, 0) to (0.5, 0); the disc at (0.25, 1) is nearest its middle.
+    short = np.column_stack([np.linspace(0.0, 0.5, 9), np.zeros(9)])
+    discs = [SimpleNamespace(centre=(0.25, 1.0), radius=0.5)]
+    res = result({"robot1": metrics()}, {"robot1": trace(position=short)}, discs, 0.0)
+    assert path_diversion(res, "robot1")[1] == pytest.approx(0.5)
+
+
+def test_a_chord_or_path_exactly_touching_the_disc_does_not_divert():
+    """Diverting needs the chord strictly into the disc and the path strictly clear; a chord 0.5 clear is 'clear of'."""
+    # THROUGH runs along y = 0: a disc of radius 1 at (0, 1) touches it (gap 0 for chord and path).
+    touch = [SimpleNamespace(centre=(0.0, 1.0), radius=1.0)]
+    ms = {"robot1": metrics()}
+    measured, holds, _ = diversion_claim(result(ms, {"robot1": trace(position=THROUGH)}, touch, 0.0))
+    assert holds == "no" and "clear of the disc" in measured
+    clear = [SimpleNamespace(centre=(0.0, 1.5), radius=1.0)]
+    measured, _, _ = diversion_claim(result(ms, {"robot1": trace(position=THROUGH)}, clear, 0.0))
+    assert measured == "R1 0 off a chord clear of the disc"
+    # AROUND passes (0, 2) above a disc at (0, 0): radius 1.8 reaches the nearest samples (+-1, 1.5) exactly.
+    grazed = [SimpleNamespace(centre=(0.0, 0.0), radius=np.sqrt(3.25))]
+    assert diversion_claim(result(ms, {"robot1": trace()}, grazed, 0.0))[1] == "no"
+
+
+def test_rows_frame_columns():
+    """The frame has the table's columns, the value, the ideal and B columns and the share, in that order."""
+    row = ClaimRow("7.1", "peak control", "< 6", "R1 9", "no", "A", "u_r", "paper", 9.0)
+    frame = rows_frame([row])
+    assert list(frame.columns) == [
+        "example",
+        "claim",
+        "paper",
+        "measured",
+        "holds",
+        "assumptions",
+        "signal",
+        "potential",
+        "value",
+        "ideal_measured",
+        "ideal_holds",
+        "ideal_value",
+        "best_measured",
+        "best_holds",
+        "best_value",
+        "share",
+    ]
+    assert frame.loc[0, "best_holds"] == "" and frame.loc[0, "value"] == 9.0
