@@ -86,6 +86,18 @@ def test_a_family_whose_arrays_do_not_broadcast_is_named():
         Obstacles(wall_points=[[0.0, 0.0], [1.0, 0.0]], wall_normals=[[0.0, 1.0], [1.0, 0.0], [1.0, 0.0]])
 
 
+def test_a_family_given_no_values_for_its_terms_is_named():
+    """One wall or disc with an empty per-term array (the default) is refused, not broadcast to no terms."""
+    with pytest.raises(ValueError, match="^wall_power: expected one value per term of wall_points"):
+        Obstacles(wall_points=[[1.0, 0.0]], wall_normals=[[-1.0, 0.0]])
+    with pytest.raises(ValueError, match="^disc_lambda: expected one value per term of disc_centres"):
+        Obstacles(disc_centres=[[0.0, 0.0]], disc_radii=[0.5])
+    with pytest.raises(ValueError, match="^mobile_lambda: expected"):
+        Obstacles(mobile_radii=[0.5])
+    one = Obstacles(wall_points=[[1.0, 0.0]], wall_normals=[[-1.0, 0.0]], wall_power=[1.0], wall_lambda=[1.0])
+    assert one.n_terms == 1 and one.front.walls.nx.shape[-1] == 1
+
+
 def test_term_counts():
     """n_terms counts walls, discs and mobile discs; n_mobile the mobile ones."""
     assert SCENE.n_terms == 4 and SCENE.n_mobile == 1

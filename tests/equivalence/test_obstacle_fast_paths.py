@@ -443,7 +443,7 @@ def test_single_robot_exactly_on_contact_is_finite(power):
     ],
 )
 def test_family_arrays_that_do_not_broadcast_are_named(kwargs, name):
-    with pytest.raises(ValueError, match=f"^{name}: shape"):
+    with pytest.raises(ValueError, match=f"^{name}: (shape|expected one value per term)"):
         Obstacles(**kwargs)
 
 

@@ -249,6 +249,9 @@ class Obstacles:
         ):
             reference = self._term_shape(first)
             for name in others:
+                # An empty array would broadcast one term to none: the obstacle would vanish.
+                if reference[-1:] != (0,) and self._term_shape(name)[-1:] == (0,):
+                    raise ValueError(f"{name}: expected one value per term of {first}, or one for all; got none")
                 try:
                     np.broadcast_shapes(reference, self._term_shape(name))
                 except ValueError:
