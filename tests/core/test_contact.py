@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import assume, given
@@ -14,6 +16,17 @@ FLOOR = Obstacles(wall_points=[[0.0, 0.0]], wall_normals=[[0.0, 1.0]], wall_powe
 DISC = Obstacles(disc_centres=[[0.0, 0.0]], disc_radii=[1.0], disc_lambda=1.0)
 MOBILE = Obstacles(mobile_radii=[1.0], mobile_lambda=1.0)
 NONE = np.zeros((0, 2))
+# A wall 10 below the origin and a unit disc at it; the second adds a mobile disc of radius 0.5.
+WALL_AND_DISC = Obstacles(
+    wall_points=[[0.0, -10.0]],
+    wall_normals=[[0.0, 1.0]],
+    wall_power=1.0,
+    wall_lambda=1.0,
+    disc_centres=[[0.0, 0.0]],
+    disc_radii=[1.0],
+    disc_lambda=1.0,
+)
+WALL_DISC_MOBILE = dataclasses.replace(WALL_AND_DISC, mobile_radii=[0.5], mobile_lambda=1.0)
 
 
 def contact(obstacles, p, step, centres=NONE, steps=NONE):
@@ -74,17 +87,7 @@ def test_a_mobile_disc_is_met_along_the_relative_step():
 
 def test_the_first_obstacle_met_counts():
     """With a wall, a disc and a mobile disc, the smallest fraction over all of them is reported."""
-    obs = Obstacles(
-        wall_points=[[0.0, -10.0]],
-        wall_normals=[[0.0, 1.0]],
-        wall_power=1.0,
-        wall_lambda=1.0,
-        disc_centres=[[0.0, 0.0]],
-        disc_radii=[1.0],
-        disc_lambda=1.0,
-        mobile_radii=[0.5],
-        mobile_lambda=1.0,
-    )
+    obs = WALL_DISC_MOBILE
     # Towards the disc at (0, 0) (entry at s = 0.5) with the mobile disc far away.
     assert contact(obs, (-3.0, 0.0), (4.0, 0.0), [[50.0, 50.0]], [[0.0, 0.0]]) == pytest.approx(0.5)
     # The mobile disc sits in the way first: |(-3 + 4 s) + 2| = 0.5 at s = 0.125.
@@ -203,15 +206,7 @@ def test_short_steps_and_near_misses(obstacles, p, step, s):
 
 def test_a_wall_and_a_disc_take_the_nearer():
     """With two families the smaller fraction wins, whichever family comes first in the layout."""
-    obs = Obstacles(
-        wall_points=[[0.0, -10.0]],
-        wall_normals=[[0.0, 1.0]],
-        wall_power=1.0,
-        wall_lambda=1.0,
-        disc_centres=[[0.0, 0.0]],
-        disc_radii=[1.0],
-        disc_lambda=1.0,
-    )
+    obs = WALL_AND_DISC
     assert contact(obs, (-3.0, 0.0), (4.0, 0.0)) == pytest.approx(0.5)  # the disc (the wall is never met)
     assert contact(obs, (5.0, 0.0), (0.0, -20.0)) == pytest.approx(0.5)  # the wall
 
