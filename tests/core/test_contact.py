@@ -142,15 +142,8 @@ def _first_touch(clearance, n=20001):
     return float(s[np.argmax(inside)]) if inside.any() else NO_CONTACT
 
 
-coord = st.floats(-3.0, 3.0)
-
-
-@given(coord, coord, coord, coord, coord, coord, st.floats(0.05, 2.0))
-def test_disc_contact_against_a_brute_force_search(px, py, sx, sy, cx, cy, rho):
-    """Anywhere in the plane, the reported fraction is where a fine search of the segment first meets the disc."""
-    disc = Obstacles(disc_centres=[[cx, cy]], disc_radii=[rho], disc_lambda=1.0)
-    got = contact(disc, (px, py), (sx, sy))
-    gap = lambda s: np.hypot(px + s * sx - cx, py + s * sy - cy) - rho  # noqa: E731
+def _assert_first_touch(got: float, gap) -> None:
+    # The reported fraction against a fine search of the segment's gap, grazing cases left out.
     assume(abs(float(np.min(gap(np.linspace(0.0, 1.0, 2001))))) > 1e-6)  # no grazing: either answer is right
     want = _first_touch(gap)
     if want == NO_CONTACT:
@@ -160,18 +153,25 @@ def test_disc_contact_against_a_brute_force_search(px, py, sx, sy, cx, cy, rho):
         assert got == pytest.approx(want, abs=1e-3)
 
 
+coord = st.floats(-3.0, 3.0)
+
+
+@given(coord, coord, coord, coord, coord, coord, st.floats(0.05, 2.0))
+def test_disc_contact_against_a_brute_force_search(px, py, sx, sy, cx, cy, rho):
+    """Anywhere in the plane, the reported fraction is where a fine search of the segment first meets the disc."""
+    disc = Obstacles(disc_centres=[[cx, cy]], disc_radii=[rho], disc_lambda=1.0)
+    got = contact(disc, (px, py), (sx, sy))
+    gap = lambda s: np.hypot(px + s * sx - cx, py + s * sy - cy) - rho  # noqa: E731
+    _assert_first_touch(got, gap)
+
+
 @given(coord, coord, coord, coord, coord, coord, st.floats(0.05, 2.0), coord, coord)
 def test_mobile_contact_against_a_brute_force_search(px, py, sx, sy, cx, cy, rho, mx, my):
     """A moving disc is met where the relative segment first reaches its radius, off the axes too."""
     mobile = Obstacles(mobile_radii=[rho], mobile_lambda=1.0)
     got = contact(mobile, (px, py), (sx, sy), [[cx, cy]], [[mx, my]])
     gap = lambda s: np.hypot(px + s * sx - cx - s * mx, py + s * sy - cy - s * my) - rho  # noqa: E731
-    assume(abs(float(np.min(gap(np.linspace(0.0, 1.0, 2001))))) > 1e-6)  # no grazing: either answer is right
-    want = _first_touch(gap)
-    if want == NO_CONTACT:
-        assert got == NO_CONTACT or got >= 1.0 - 1e-3 or gap(got) <= 1e-9
-    else:
-        assert got == pytest.approx(want, abs=1e-3)
+    _assert_first_touch(got, gap)
 
 
 @given(coord, coord, coord, coord, st.floats(0.0, 2 * np.pi), coord)
