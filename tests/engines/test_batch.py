@@ -140,6 +140,25 @@ def test_mixed_shapes_keep_input_order():
     assert out[2].outputs.shape[0] == 2 * len(robot_signal_labels("r"))
 
 
+def test_reduce_sees_each_scene_with_its_index():
+    """reduce(i, result) is called with the input index, across shapes, and its values come back in input order."""
+    a = _short(load_scenario("disc"), 0.2)
+    b = _short(load_scenario("directionless"), 0.2)
+    scenes_in = [a, b, a.replace(name="a2"), b.replace(name="b2")]
+    full = simulate_batch(scenes_in)
+    seen = []
+
+    def reduce(i, res):
+        seen.append(i)
+        return (i, res.scenario.name, res.outputs.copy())
+
+    got = simulate_batch(scenes_in, reduce=reduce)
+    assert sorted(seen) == [0, 1, 2, 3] and seen != [0, 1, 2, 3]  # grouped by shape, so not in input order
+    for i, (j, name, outputs) in enumerate(got):
+        assert (j, name) == (i, scenes_in[i].name)
+        np.testing.assert_array_equal(outputs, full[i].outputs)
+
+
 def test_record_layout_and_validation():
     sc = _short(load_scenario("paper-7.1"), 0.01)
     loop = prepare([sc, sc])

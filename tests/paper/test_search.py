@@ -33,6 +33,33 @@ def test_full_design_has_at_least_4096_settings_per_example():
         assert n * (d + 2) >= 4096 and n & (n - 1) == 0 and (n // 2) * (d + 2) < 4096
 
 
+def test_shape_chunks_are_each_one_batch_cut_evenly():
+    """Every chunk of the quick design is one batch shape of the engine; a shape's run is cut evenly."""
+    from tsm_analysis.engines.batch import group_by_shape
+    from tsm_analysis.paper.search_cases import case_scenario, design_cases, shape_chunks
+
+    cases = design_cases(QUICK)
+    chunks = shape_chunks(cases, 3)
+    assert [c for chunk in chunks for c in chunk] == cases
+    assert max(map(len, chunks)) <= 3
+    runs = []
+    for chunk in chunks:
+        scenes = [sc for _, sc, _ in (case_scenario(c, SPACE) for c in chunk) if sc is not None]
+        assert len(group_by_shape(scenes)) <= 1
+        settings = [SPACE.from_unit(c.example, c.unit) for c in chunk]
+        run = {(c.example, c.potential, s["h"], s["feedforward"]) for c, s in zip(chunk, settings, strict=True)}
+        assert len(run) == 1
+        runs.append(run.pop())
+    # A run's chunks are consecutive, as many as a chunk size of 3 needs, their sizes within one.
+    for run in set(runs):
+        at = [i for i, r in enumerate(runs) if r == run]
+        assert at == list(range(at[0], at[-1] + 1))
+        sizes = [len(chunks[i]) for i in at]
+        assert max(sizes) - min(sizes) <= 1 and len(sizes) == -(-sum(sizes) // 3)
+    with pytest.raises(ValueError, match="^size: expected a chunk size >= 1"):
+        shape_chunks(cases, 0)
+
+
 @pytest.mark.parametrize("bad", [0, 1, 3, 12, 2.0, True])
 def test_samples_must_be_a_power_of_two(bad):
     with pytest.raises(ValueError, match="samples"):

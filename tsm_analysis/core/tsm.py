@@ -200,6 +200,7 @@ def tsm_controller(
     halted: ArrayLike = False,
     switch: tuple[ArrayLike, ArrayLike] | None = None,
     twisting: tuple[ArrayLike, ArrayLike] | None = None,
+    defer_contact: bool = False,
 ) -> ControlOutput:
     """Evaluate the TSM controller of one robot (or a batch).
 
@@ -228,6 +229,13 @@ def tsm_controller(
     twisting : tuple of array_like, optional
         The super-twisting integrators ``z1, z2``, ``(...)`` each (required
         with ``gains.switching = 'super-twisting'``).
+    defer_contact : bool, optional
+        Leave the contact test along the coming step to
+        :func:`with_others_steps`, which the caller then applies: ``halt_at``
+        is :data:`~tsm_analysis.core.contact.NO_CONTACT` wherever the robot
+        moves on. The final ``halt_at`` is the same (a step touches at
+        ``s = 0`` only where the robot is in contact now, whatever the
+        others' steps), and one contact test per step is saved.
 
     Returns
     -------
@@ -263,6 +271,7 @@ def tsm_controller(
             halted,
             switch,
             twisting,
+            defer_contact,
         )
 
 
@@ -280,6 +289,7 @@ def _tsm_controller(
     halted,
     switch,
     twisting,
+    defer_contact=False,
 ) -> ControlOutput:
     p = np.asarray(position, dtype=float)
     v = np.asarray(velocity, dtype=float)
@@ -360,7 +370,9 @@ def _tsm_controller(
     # Zero command when stopped; per component (a per-robot mask over a
     # length-2 axis is numpy's slowest broadcast).
     accel = vec2(np.where(stopped, 0.0, lx), np.where(stopped, 0.0, ly))
-    if h:
+    if h and defer_contact:
+        contact = NO_CONTACT
+    elif h:
         step = h * v + (0.5 * h * h) * accel
         # The others taken to keep their velocity; with_others_steps refines it.
         contact = step_contact(p, step, centres, h * cvel, obstacles)

@@ -39,8 +39,9 @@ the same code as for :func:`tsm_analysis.simulate`. A scene of another mode
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -327,10 +328,13 @@ class BatchLoop:
 
 
 def _target_motion(plans: Sequence[Plan], time: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    # One vectorised call per robot over the whole grid: (T, 2) each.
-    states = [[rob.target(time) for rob in pl.robots] for pl in plans]
-    stacked = [np.stack([np.stack([st[part] for st in row], axis=1) for row in states], axis=1) for part in range(3)]
-    return stacked[0], stacked[1], stacked[2]
+    # One vectorised call per robot over the whole grid, (T, 2) each, written in place.
+    motion = np.empty((3, time.size, len(plans), len(plans[0].robots), 2))
+    for i, pl in enumerate(plans):
+        for j, rob in enumerate(pl.robots):
+            for part, x in enumerate(rob.target(time)):
+                motion[part, :, i, j] = x
+    return motion[0], motion[1], motion[2]
 
 
 def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
@@ -440,6 +444,8 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     # The super-twisting controllers' integrators, as the controller block's states.
     twist = np.zeros((N, R, 2)) if loop.gains.switching == "super-twisting" else None
     stage_states = _actuator_states(loop.actuators, N)
+    # with_others_steps redoes the contact test along the others' true steps, so the first is skipped.
+    defer = R > 1 and bool(loop.obstacles.n_mobile)
     for k in range(n_t):
         tp, tv, ta = loop.target_position[k], loop.target_velocity[k], loop.target_acceleration[k]
         if loop.filters:
@@ -469,8 +475,9 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
             loop.gains,
             halted=halted,
             twisting=None if twist is None else (twist[..., 0], twist[..., 1]),
+            defer_contact=defer,
         )
-        if R > 1:
+        if defer:
             out = with_others_steps(
                 out,
                 p,
@@ -498,6 +505,52 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     return rec
 
 
+def iter_results(loop: BatchLoop, rec: np.ndarray) -> Iterator[SimulationResult]:
+    """Wrap recorded signals as :class:`SimulationResult` objects, one scenario at a time.
+
+    Each result's signals are copied out of `rec` when it is made, so a
+    caller that keeps only what it measures holds one scenario's signals at
+    a time beside the record.
+
+    Parameters
+    ----------
+    loop : BatchLoop
+        The batch that produced `rec`.
+    rec : ndarray
+        From :func:`advance`.
+
+    Yields
+    ------
+    SimulationResult
+        In batch order, with metrics.
+    """
+    n_t = rec.shape[0]
+    first = loop.scenarios[0]
+    widths = [_record_width(rob.estimator.is_filter) for rob in first.robots]
+    motion = (loop.target_position, loop.target_velocity, loop.target_acceleration)
+    plant = width(PLANT)
+    # Per robot, in the signal table's order: plant, target, controller (and filter); (rows, source) pairs.
+    layout = []
+    row = 0
+    for j, w in enumerate(widths):
+        layout.append((row, row + plant, "rec", j, 0, plant))
+        row += plant
+        for m in range(len(motion)):
+            layout.append((row, row + 2, "motion", j, m, 2))
+            row += 2
+        layout.append((row, row + w - plant, "rec", j, plant, w))
+        row += w - plant
+    for i, sc in enumerate(loop.scenarios):
+        # One transposing copy per part, straight into the result's (signals, time) array.
+        outputs = np.empty((row, n_t))
+        for lo, hi, source, j, a, b in layout:
+            outputs[lo:hi] = rec[:, i, j, a:b].T if source == "rec" else motion[a][:n_t, i, j].T
+        labels = [
+            label for rob in sc.robots for label in robot_signal_labels(rob.name, estimator=rob.estimator.is_filter)
+        ]
+        yield SimulationResult(sc, loop.time[:n_t], outputs, labels)
+
+
 def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResult]:
     """Wrap recorded signals as one :class:`SimulationResult` per scenario.
 
@@ -511,27 +564,9 @@ def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResu
     Returns
     -------
     list of SimulationResult
-        In batch order, with metrics.
+        In batch order, with metrics (:func:`iter_results`, collected).
     """
-    n_t = rec.shape[0]
-    first = loop.scenarios[0]
-    widths = [_record_width(rob.estimator.is_filter) for rob in first.robots]
-    motion = (loop.target_position[:n_t], loop.target_velocity[:n_t], loop.target_acceleration[:n_t])
-    results = []
-    plant = width(PLANT)
-    for i, sc in enumerate(loop.scenarios):
-        # Per robot, in the signal table's order: plant, target, controller (and filter).
-        parts = [
-            part
-            for j, w in enumerate(widths)
-            for part in (rec[:, i, j, :plant], *(m[:, i, j] for m in motion), rec[:, i, j, plant:w])
-        ]
-        outputs = np.concatenate(parts, axis=1).T
-        labels = [
-            label for rob in sc.robots for label in robot_signal_labels(rob.name, estimator=rob.estimator.is_filter)
-        ]
-        results.append(SimulationResult(sc, loop.time[:n_t], np.ascontiguousarray(outputs), labels))
-    return results
+    return list(iter_results(loop, rec))
 
 
 def block_size(scenario: Scenario, record_budget: int | None = None) -> int:
@@ -558,7 +593,11 @@ def block_size(scenario: Scenario, record_budget: int | None = None) -> int:
     return int(max(1, min(MAX_BLOCK, budget // per_scene)))
 
 
-def simulate_batch(scenarios: Sequence[Scenario], record_budget: int | None = None) -> list[SimulationResult]:
+def simulate_batch(
+    scenarios: Sequence[Scenario],
+    record_budget: int | None = None,
+    reduce: Callable[[int, SimulationResult], Any] | None = None,
+) -> list:
     """Simulate many scenarios, advancing those of one shape together.
 
     Parameters
@@ -573,11 +612,17 @@ def simulate_batch(scenarios: Sequence[Scenario], record_budget: int | None = No
         Bytes one block's record may take (default :data:`RECORD_BUDGET`);
         larger blocks cost less per scene (a step's numpy overhead is shared)
         and hold more memory.
+    reduce : callable, optional
+        ``reduce(i, result)`` for the ``i``-th scenario, called as soon as its
+        result is made; the list then holds what it returns and the result
+        is dropped, so a block's signals are held once (its record), not
+        twice. Default: keep the results.
 
     Returns
     -------
-    list of SimulationResult
-        One per scenario, in input order; signals and metrics equal those
+    list
+        One :class:`~tsm_analysis.results.SimulationResult` (or ``reduce``'s
+        value) per scenario, in input order; signals and metrics equal those
         of :func:`tsm_analysis.simulate`.
 
     Raises
@@ -589,22 +634,23 @@ def simulate_batch(scenarios: Sequence[Scenario], record_budget: int | None = No
     scenarios = [as_scenario(sc, f"scenarios[{i}]") for i, sc in enumerate(scenarios)]
     for sc in scenarios:
         check_memory(sc)
-    results: list[SimulationResult | None] = [None] * len(scenarios)
+    keep = reduce if reduce is not None else (lambda i, res: res)
+    results: list = [None] * len(scenarios)
     sampled = [i for i, sc in enumerate(scenarios) if batchable(sc)]
     for i, sc in enumerate(scenarios):
         if not batchable(sc):
             from tsm_analysis.engines.control import simulate  # python-control or ideal: only when needed
 
-            results[i] = simulate(sc)
+            results[i] = keep(i, simulate(sc))
     for indices in group_by_shape([scenarios[i] for i in sampled]).values():
         members = [sampled[j] for j in indices]
         size = block_size(scenarios[members[0]], record_budget)
         for start in range(0, len(members), size):
             block = members[start : start + size]
             loop = prepare([scenarios[i] for i in block])
-            for i, res in zip(block, results_from_record(loop, advance(loop)), strict=True):
-                results[i] = res
-    return results  # type: ignore[return-value]
+            for i, res in zip(block, iter_results(loop, advance(loop)), strict=True):
+                results[i] = keep(i, res)
+    return results
 
 
 __all__ = [
@@ -620,6 +666,7 @@ __all__ = [
     "batchable",
     "block_size",
     "group_by_shape",
+    "iter_results",
     "prepare",
     "results_from_record",
     "shape_key",

@@ -63,11 +63,12 @@ from tsm_analysis.paper.search_cases import (
     design_points,
     evaluate,
     map_cases,
+    shape_chunks,
 )
 from tsm_analysis.paper.search_refine import RefineCase, refine, refine_cases
 from tsm_analysis.paper.search_report import write_outcome
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.studies.runner import chunked, run_chunks
+from tsm_analysis.studies.runner import run_chunks
 from tsm_analysis.studies.study import Study
 
 
@@ -137,8 +138,9 @@ def run_search(
     engine : {'batch', 'control'}
         Simulation engine.
     chunk_size : int
-        Cases per chunk of the design and the maps (default
-        :data:`SEARCH_CHUNK_SIZE`).
+        Most cases per chunk of the design and the maps (default
+        :data:`SEARCH_CHUNK_SIZE`); chunks follow the batch shapes
+        (:func:`~tsm_analysis.paper.search_cases.shape_chunks`).
     executor : concurrent.futures.Executor, optional
         Where chunks run.
     out : Path, optional
@@ -169,11 +171,11 @@ def run_search(
         took[name] = time.perf_counter() - begun
         return pd.DataFrame([r for rows in got for r in rows])
 
-    first = stage("design", evaluate, chunked(design_cases(config), chunk_size))
+    first = stage("design", evaluate, shape_chunks(design_cases(config), chunk_size))
     second = stage("refine", refine, [[job] for job in refine_cases(first, config)])
     both = pd.concat([first, second], ignore_index=True)
     sobol = sobol_table(first, config.bootstrap, config.seed)
-    third = stage("maps", evaluate, chunked(map_cases(best_rows(both), sobol, config), chunk_size))
+    third = stage("maps", evaluate, shape_chunks(map_cases(best_rows(both), sobol, config), chunk_size))
     table = pd.concat([both, third], ignore_index=True)
     table["_order"] = stage_order(table["stage"])
     table = table.sort_values(["example", "potential", "_order", "index"]).drop(columns="_order").reset_index(drop=True)

@@ -11,6 +11,7 @@ the batch engine and measures every claim (:mod:`tsm_analysis.paper.scoring`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -28,13 +29,14 @@ from tsm_analysis.scenario.edit import with_settings
 
 #: Fewest settings in an example's design (full mode).
 MIN_DESIGN = 4096
-#: Cases per chunk of the search's design and maps: the batch engine advances a
-#: chunk of one step size together, and 512 cost 0.75 of 256's time per case at
-#: h = 5e-4 (peak memory 7.9 GB per worker against 4.0 GB).
-SEARCH_CHUNK_SIZE = 512
+#: Most cases per chunk of the search's design and maps. Chunks follow the
+#: batch shapes (:func:`shape_chunks`), so a chunk is one batch: the step's
+#: numpy overhead is shared by up to a whole shape group (897 cases in 7.1).
+SEARCH_CHUNK_SIZE = 1024
 #: Record budget of the search's batches: a whole chunk of one shape in one
-#: block, at the smallest step of the space (h = 5e-4, 20,001 samples) too.
-SEARCH_RECORD_BUDGET = 4 * 2**30
+#: block at the smallest step of the space (h = 5e-4, 20,001 samples: 5.2 GB
+#: for 897 two-robot scenes), so a worker peaks at about 6 GB.
+SEARCH_RECORD_BUDGET = 6 * 2**30
 
 
 @dataclass(frozen=True)
@@ -243,15 +245,21 @@ def evaluate(chunk: list[SearchCase], engine: str = "batch") -> list[dict]:
     built = [case_scenario(c, space) for c in chunk]
     runnable = [i for i, (_, sc, _) in enumerate(built) if sc is not None]
     scenes = [built[i][1] for i in runnable]
-    runs = simulate_batch(scenes, SEARCH_RECORD_BUDGET) if engine == "batch" else run_scenarios(scenes, engine)
-    results = dict(zip(runnable, runs, strict=True))
-    rows = []
-    for i, (case, (setting, _, broken)) in enumerate(zip(chunk, built, strict=True)):
-        if i in results:
-            rows.append(measure(case, setting, results[i]))
-        else:
-            rows.append(_base(case, setting, feasible=False, broken=" ".join(broken)))
-    return rows
+
+    def row(k: int, result) -> dict[str, Any]:
+        i = runnable[k]
+        return measure(chunk[i], built[i][0], result)
+
+    if engine == "batch":
+        # Each run measured as it is made, so a chunk holds its record and one run's signals.
+        measured = simulate_batch(scenes, SEARCH_RECORD_BUDGET, reduce=row)
+    else:
+        measured = [row(k, res) for k, res in enumerate(run_scenarios(scenes, engine))]
+    rows = dict(zip(runnable, measured, strict=True))
+    return [
+        rows[i] if i in rows else _base(case, setting, feasible=False, broken=" ".join(broken))
+        for i, (case, (setting, _, broken)) in enumerate(zip(chunk, built, strict=True))
+    ]
 
 
 def design_matrices(d: int, n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -321,6 +329,45 @@ def _shape_order(space: PlausibleSpace, case: SearchCase) -> tuple:
     # Cases of one batch shape (step, feed-forward) next to each other, so chunks batch well.
     s = space.from_unit(case.example, case.unit)
     return (case.example, case.potential, s["h"], str(s["feedforward"]), case.stage, case.index)
+
+
+def shape_chunks(cases: Sequence[SearchCase], size: int, space: PlausibleSpace | None = None) -> list[list[SearchCase]]:
+    """Chunks that never mix batch shapes: each run of one shape split evenly.
+
+    Parameters
+    ----------
+    cases : sequence of SearchCase
+        In batch-shape order (:func:`design_cases`, :func:`map_cases`).
+    size : int
+        Most cases per chunk, >= 1.
+    space : PlausibleSpace, optional
+        Default: the built-in space.
+
+    Returns
+    -------
+    list of list of SearchCase
+        In input order; a run of ``G`` cases of one shape is cut into
+        ``ceil(G / size)`` chunks whose sizes differ by at most one, so no
+        chunk carries a small remainder of a shape (a batch of few scenes
+        pays a step's whole numpy overhead for them).
+    """
+    if size < 1:
+        raise ValueError(f"size: expected a chunk size >= 1, got {size}")
+    space = space or load_space()
+    runs: list[list[SearchCase]] = []
+    last = None
+    for case in cases:
+        key = _shape_order(space, case)[:4]
+        if key != last:
+            runs.append([])
+            last = key
+        runs[-1].append(case)
+    chunks = []
+    for run in runs:
+        parts = -(-len(run) // size)
+        edges = [round(k * len(run) / parts) for k in range(parts + 1)]
+        chunks += [run[a:b] for a, b in zip(edges[:-1], edges[1:], strict=True)]
+    return chunks
 
 
 def design_cases(config: SearchConfig, space: PlausibleSpace | None = None) -> list[SearchCase]:
@@ -411,6 +458,7 @@ __all__ = [
     "design_matrices",
     "design_points",
     "evaluate",
+    "shape_chunks",
     "map_cases",
     "measure",
     "search_seed",
