@@ -276,7 +276,7 @@ def _runner_options(p: argparse.ArgumentParser) -> None:
         default=None,
         metavar="K",
         help=f"cases per chunk, the unit of --workers, --dask and --resume (default {DEFAULT_CHUNK_SIZE}, or the "
-        "study's own: paper-search takes at most 1024, cut along batch shapes; larger chunks batch more scenes "
+        "study's own: paper-search takes at most 1100, cut along batch shapes; larger chunks batch more scenes "
         "and hold more in memory)",
     )
 

@@ -47,7 +47,7 @@ def test_shape_chunks_are_each_one_batch_cut_evenly():
         scenes = [sc for _, sc, _ in (case_scenario(c, SPACE) for c in chunk) if sc is not None]
         assert len(group_by_shape(scenes)) <= 1
         settings = [SPACE.from_unit(c.example, c.unit) for c in chunk]
-        run = {(c.example, c.potential, s["h"], s["feedforward"]) for c, s in zip(chunk, settings, strict=True)}
+        run = {(c.potential, s["h"], s["feedforward"]) for c, s in zip(chunk, settings, strict=True)}
         assert len(run) == 1
         runs.append(run.pop())
     # A run's chunks are consecutive, as many as a chunk size of 3 needs, their sizes within one.

@@ -30,12 +30,14 @@ from tsm_analysis.scenario.edit import with_settings
 #: Fewest settings in an example's design (full mode).
 MIN_DESIGN = 4096
 #: Most cases per chunk of the search's design and maps. Chunks follow the
-#: batch shapes (:func:`shape_chunks`), so a chunk is one batch: the step's
-#: numpy overhead is shared by up to a whole shape group (897 cases in 7.1).
-SEARCH_CHUNK_SIZE = 1024
-#: Record budget of the search's batches: a whole chunk of one shape in one
-#: block at the smallest step of the space (h = 5e-4, 20,001 samples: 5.2 GB
-#: for 897 two-robot scenes), so a worker peaks at about 6 GB.
+#: batch shapes (:func:`shape_chunks`), so a chunk is one batch; about a
+#: thousand scenes share a step's numpy overhead best (beyond, the step's
+#: arrays outgrow the caches): the full design's runs of one shape (2,048
+#: cases, 2,051 with the three A settings) are cut in two.
+SEARCH_CHUNK_SIZE = 1100
+#: Record budget of the search's batches: a whole chunk in one block at the
+#: smallest step of the space (h = 5e-4, 20,001 samples: 5.9 GB for 1,024
+#: two-robot scenes), so a worker peaks at about 7 GB.
 SEARCH_RECORD_BUDGET = 6 * 2**30
 
 
@@ -326,13 +328,21 @@ def search_seed(config: SearchConfig, example: str, potential: str) -> int:
 
 
 def _shape_order(space: PlausibleSpace, case: SearchCase) -> tuple:
-    # Cases of one batch shape (step, feed-forward) next to each other, so chunks batch well.
+    # Cases of one batch shape next to each other, so chunks batch well: the potential (field
+    # kind), the step and feed-forward set it; the examples share the rest (two robots, the
+    # window's walls, one disc), so their cases of one shape are advanced together.
     s = space.from_unit(case.example, case.unit)
-    return (case.example, case.potential, s["h"], str(s["feedforward"]), case.stage, case.index)
+    return (case.potential, s["h"], str(s["feedforward"]), case.example, case.stage, case.index)
 
 
 def shape_chunks(cases: Sequence[SearchCase], size: int, space: PlausibleSpace | None = None) -> list[list[SearchCase]]:
     """Chunks that never mix batch shapes: each run of one shape split evenly.
+
+    A shape here is what the batch engine's
+    :func:`~tsm_analysis.engines.batch.shape_key` takes from a setting: the
+    potential (field kind), the step and the feed-forward choice. The
+    examples share everything else (two robots, the window's walls, one
+    disc), so a chunk holds cases of all three examples.
 
     Parameters
     ----------
@@ -357,7 +367,7 @@ def shape_chunks(cases: Sequence[SearchCase], size: int, space: PlausibleSpace |
     runs: list[list[SearchCase]] = []
     last = None
     for case in cases:
-        key = _shape_order(space, case)[:4]
+        key = _shape_order(space, case)[:3]
         if key != last:
             runs.append([])
             last = key
