@@ -154,3 +154,63 @@ def test_quick_search_end_to_end(tmp_path):
     again = run_stages(quick=True, out=tmp_path, resume=True, progress=False)
     pd.testing.assert_frame_equal(again.table, table)
     assert QUICK.potentials == ("paper",)
+
+
+def _refine_jobs(h: float, ff: bool, population: int = 5):
+    # One short run per example whose start has step h and feed-forward ff (held by the run).
+    from tsm_analysis.paper.search_cases import design_cases
+    from tsm_analysis.paper.search_refine import RefineCase
+
+    jobs = []
+    for ex in ("7.1", "7.2"):
+        units = [
+            c.unit
+            for c in design_cases(QUICK)
+            if c.example == ex
+            and SPACE.from_unit(ex, c.unit)["h"] == h
+            and SPACE.from_unit(ex, c.unit)["feedforward"] == ff
+        ][:population]
+        jobs.append(RefineCase(ex, "paper", units[0], tuple(units), 1, 0.4, 7))
+    return jobs
+
+
+def test_refine_in_lockstep_gives_each_run_the_rows_it_gets_alone(monkeypatch):
+    """Two runs of one batch shape share each generation's batch; their rows are those of each run alone."""
+    import tsm_analysis.paper.search_refine as search_refine
+
+    jobs = _refine_jobs(4e-3, False)
+    calls = []
+    real = search_refine.evaluate
+
+    def counting(cases, engine="batch"):
+        calls.append(len(cases))
+        return real(cases, engine)
+
+    monkeypatch.setattr(search_refine, "evaluate", counting)
+    together = pd.DataFrame(search_refine.refine(jobs))
+    assert calls == [10, 10]  # the initial populations, then one generation: both runs in each
+    alone = pd.DataFrame([row for job in jobs for row in search_refine.refine([job])])
+    assert calls[2:] == [5, 5, 5, 5]
+    pd.testing.assert_frame_equal(together, alone)
+    assert list(together["example"]) == ["7.1"] * 10 + ["7.2"] * 10 and set(together["stage"]) == {"refine"}
+
+
+def test_refine_in_lockstep_passes_an_evaluation_error_to_every_run(monkeypatch):
+    import tsm_analysis.paper.search_refine as search_refine
+
+    def failing(cases, engine="batch"):
+        raise RuntimeError("simulation failed")
+
+    monkeypatch.setattr(search_refine, "evaluate", failing)
+    with pytest.raises(RuntimeError, match="^simulation failed$"):
+        search_refine.refine(_refine_jobs(4e-3, False))
+
+
+def test_refine_chunks_put_runs_of_one_shape_together_costliest_first():
+    from tsm_analysis.paper.search_refine import refine_chunks
+
+    cheap, dear = _refine_jobs(4e-3, False), _refine_jobs(5e-4, True)
+    other = _refine_jobs(5e-4, False)[:1]
+    chunks = refine_chunks([*cheap, other[0], *dear])
+    # Steps of each chunk's generations: population / h.
+    assert chunks == [dear, other, cheap]

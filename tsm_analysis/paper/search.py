@@ -65,7 +65,7 @@ from tsm_analysis.paper.search_cases import (
     map_cases,
     shape_chunks,
 )
-from tsm_analysis.paper.search_refine import RefineCase, refine, refine_cases
+from tsm_analysis.paper.search_refine import RefineCase, refine, refine_cases, refine_chunks
 from tsm_analysis.paper.search_report import write_outcome
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.studies.runner import run_chunks
@@ -172,7 +172,7 @@ def run_search(
         return pd.DataFrame([r for rows in got for r in rows])
 
     first = stage("design", evaluate, shape_chunks(design_cases(config), chunk_size))
-    second = stage("refine", refine, [[job] for job in refine_cases(first, config)])
+    second = stage("refine", refine, refine_chunks(refine_cases(first, config)))
     both = pd.concat([first, second], ignore_index=True)
     sobol = sobol_table(first, config.bootstrap, config.seed)
     third = stage("maps", evaluate, shape_chunks(map_cases(best_rows(both), sobol, config), chunk_size))
@@ -271,6 +271,7 @@ __all__ = [
     "map_cases",
     "refine",
     "refine_cases",
+    "refine_chunks",
     "run_search",
     "run_stages",
 ]
