@@ -85,9 +85,11 @@ def test_chunk_size_default_is_the_codes():
     from tsm_analysis.paper.search import STUDY
     from tsm_analysis.studies import DEFAULT_CHUNK_SIZE
 
-    stated = re.search(r"`--chunk-size`, (\d+) cases by\s+default, (\d+) for `paper-search`", README.read_text())
+    text = README.read_text()
+    stated = re.search(r"`--chunk-size`, (\d+) cases by\s+default", text)
     assert stated is not None and int(stated.group(1)) == DEFAULT_CHUNK_SIZE
-    assert int(stated.group(2)) == STUDY.chunk_size
+    search = re.search(r"`paper-search` cuts its chunks along the batch shapes instead, at most\s+(\d+)\s+cases", text)
+    assert search is not None and int(search.group(1)) == STUDY.chunk_size
 
 
 def usage_from_parser(name: str, parser) -> str:

@@ -37,7 +37,7 @@ MIN_DESIGN = 4096
 SEARCH_CHUNK_SIZE = 1100
 #: Record budget of the search's batches: a whole chunk in one block at the
 #: smallest step of the space (h = 5e-4, 20,001 samples: 5.9 GB for 1,024
-#: two-robot scenes), so a worker peaks at about 7 GB.
+#: two-robot scenes); a worker of the full search peaked at 8.0 GB.
 SEARCH_RECORD_BUDGET = 6 * 2**30
 
 

@@ -159,7 +159,10 @@ def cost_text(info: dict) -> str:
     Parameters
     ----------
     info : dict
-        ``paper-search.json`` with its ``full_run`` and ``quick_run`` records.
+        ``paper-search.json`` with its ``full_run`` and ``quick_run`` records:
+        each a ``command``, its ``wall_s`` and the ``conditions`` it ran
+        under; the full run also its ``cpu_user_s`` and each stage's wall
+        time (``stages_wall_s``: ``design``, ``refine``, ``maps``).
 
     Returns
     -------
@@ -167,11 +170,13 @@ def cost_text(info: dict) -> str:
         One paragraph, ending in a newline.
     """
     full, quick = info["full_run"], info["quick_run"]
+    stages = full["stages_wall_s"]
     return (
         f"The full search (`{full['command']}`: {info['evaluated']:,} settings, 3 examples x 2 potentials) "
         f"took {full['wall_s'] / 60:.1f} min of wall time and {full['cpu_user_s'] / 60:.1f} CPU min on this "
-        f"2-core machine, shared with other jobs ({full['stages_wall_s']['design'] / 60:.0f} min the design, "
-        f"{full['stages_wall_s']['refine'] / 60:.1f} min the refinement); `--quick` took {quick['wall_s']:.0f} s.\n"
+        f"2-core machine, {full['conditions']} ({stages['design'] / 60:.1f} min the design, "
+        f"{stages['refine'] / 60:.1f} min the refinement, {stages['maps'] / 60:.1f} min the maps); "
+        f"`{quick['command']}` took {quick['wall_s']:.0f} s ({quick['conditions']}).\n"
     )
 
 
