@@ -60,18 +60,3 @@ def test_a_vector_signal_is_addressable_by_its_base_name(disc_runs):
     assert np.array_equal(p[0], result.signal("robot1_p[0]")) and np.array_equal(p[1], result.signal("robot1_p[1]"))
     with pytest.raises(KeyError, match="robot1_nothing"):
         result.signal("robot1_nothing")
-
-
-def test_a_robot_trace_is_built_once_and_read_only(disc_runs):
-    """robot() shares one trace among its callers: its arrays are the signal rows and cannot be written."""
-    result = disc_runs["paper"]
-    tr = result.robot("robot1")
-    assert result.robot("robot1") is tr
-    np.testing.assert_array_equal(tr.position[:, 0], result.signal("robot1_p[0]"))
-    np.testing.assert_array_equal(tr.r, result.signal("robot1_r"))
-    for x in (tr.position, tr.r, tr.acceleration):
-        with pytest.raises(ValueError, match="read-only"):
-            x[0] = 0.0
-    assert result.outputs.flags.writeable  # the signals themselves stay as given
-    with pytest.raises(KeyError, match="^\"name: no robot 'robot9'"):
-        result.robot("robot9")

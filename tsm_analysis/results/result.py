@@ -132,7 +132,6 @@ class SimulationResult:
         self.output_labels = list(output_labels)
         self.response = response
         self._index = {label: i for i, label in enumerate(self.output_labels)}
-        self._traces: dict[str, RobotTrace] = {}
         self.metrics = {name: self._metrics(name) for name in scenario.robot_names}
 
     def _label(self, label: str) -> str:
@@ -200,26 +199,15 @@ class SimulationResult:
         Returns
         -------
         RobotTrace
-            Its position, velocity, target, command and diagnostics: built
-            at the first call and shared by later ones, so its arrays are
-            read-only.
+            Its position, velocity, target, command and diagnostics.
         """
-        if name not in self._traces:
-            self._traces[name] = self._trace(name)
-        return self._traces[name]
-
-    def _trace(self, name: str) -> RobotTrace:
-        # Read-only arrays: robot() shares one trace among its callers.
         if name not in self.scenario.robot_names:
             raise KeyError(f"name: no robot {name!r}; robots are {self.scenario.robot_names}")
         values = {s.attribute: self.series(name, s) for s in PLANT + TARGET + CONTROLLER}
-        for x in values.values():
-            x.setflags(write=False)
         return RobotTrace(name=name, time=self.time, **values)
 
     def _metrics(self, name: str) -> dict[str, Any]:
-        # Not cached: a result held for its metrics alone keeps no second copy of its signals.
-        tr = self._trace(name)
+        tr = self.robot(name)
         c, sim = self.scenario.controller, self.scenario.simulation
         sampled = sim.mode == "sampled"
         metrics = robot_metrics(
