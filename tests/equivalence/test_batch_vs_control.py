@@ -154,23 +154,28 @@ def _short(sc: Scenario, horizon: float) -> Scenario:
 def _assert_equivalent(ref, got) -> None:
     assert got.output_labels == ref.output_labels
     np.testing.assert_array_equal(got.time, ref.time)
+    filtered = any(rob.estimator.is_filter for rob in ref.scenario.robots)
+    # With a Kalman filter the batch's step and filterpy's round differently (the same maths in
+    # another order), and a sensitive loop amplifies that: one drawn scene differed by 1.2e-8
+    # m/s, where a 1e-15 relative shift of a start position moves python-control's own run by
+    # 1.3e-9.
+    tol = 1e-6 if filtered else 1e-9
     for name in ref.scenario.robot_names:
         a, b = ref.robot(name), got.robot(name)
-        assert np.max(np.abs(a.position - b.position)) <= 1e-9
-        assert np.max(np.abs(a.velocity - b.velocity)) <= 1e-9
-    filtered = any(rob.estimator.is_filter for rob in ref.scenario.robots)
+        assert np.max(np.abs(a.position - b.position)) <= tol
+        assert np.max(np.abs(a.velocity - b.velocity)) <= tol
     if not filtered:
         # Oracle targets: the same arithmetic in the same order, bit for bit.
         np.testing.assert_array_equal(got.outputs, ref.outputs)
         assert got.metrics == ref.metrics
         return
     # Kalman filters: the block runs filterpy (np.dot), the batch core.kalman
-    # (einsum): equal to rounding, so float metrics agree to 1e-9.
+    # (einsum): equal to rounding, amplified as above, so float metrics agree to tol.
     for name, metrics in ref.metrics.items():
         for key, value in metrics.items():
             other = got.metrics[name][key]
             if isinstance(value, float) and isinstance(other, float):
-                assert math.isclose(other, value, rel_tol=1e-9, abs_tol=1e-12), (name, key, value, other)
+                assert math.isclose(other, value, rel_tol=tol, abs_tol=1e-12), (name, key, value, other)
             else:
                 assert other == value, (name, key)
 
