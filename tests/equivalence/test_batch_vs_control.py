@@ -151,6 +151,10 @@ def _short(sc: Scenario, horizon: float) -> Scenario:
     return sc.replace(simulation=dataclasses.replace(sc.simulation, h=H, horizon=horizon))
 
 
+#: What the README states for the random scenes with filters (see _assert_equivalent).
+FILTERED_RANDOM = 1e-6
+
+
 def _assert_equivalent(ref, got) -> None:
     assert got.output_labels == ref.output_labels
     np.testing.assert_array_equal(got.time, ref.time)
@@ -159,7 +163,7 @@ def _assert_equivalent(ref, got) -> None:
     # another order), and a sensitive loop amplifies that: one drawn scene differed by 1.2e-8
     # m/s, where a 1e-15 relative shift of a start position moves python-control's own run by
     # 1.3e-9.
-    tol = 1e-6 if filtered else 1e-9
+    tol = FILTERED_RANDOM if filtered else 1e-9
     for name in ref.scenario.robot_names:
         a, b = ref.robot(name), got.robot(name)
         assert np.max(np.abs(a.position - b.position)) <= tol
@@ -331,3 +335,15 @@ def test_super_twisting_controllers_agree_with_python_control():
     ]
     for sc, res in zip(scenes, simulate_batch(scenes), strict=True):
         _assert_equivalent(simulate(sc), res)
+
+
+def test_the_readme_states_the_tolerances_these_tests_hold():
+    from pathlib import Path
+
+    def sci(x: float) -> str:  # 1e-9, as the README writes it
+        return f"{x:.0e}".replace("e-0", "e-")
+
+    text = " ".join((Path(__file__).resolve().parents[2] / "README.md").read_text().split())
+    pos, rel = sci(FILTERED_POSITIONS), sci(FILTERED_RELATIVE)
+    assert f"positions agree within {pos} and every signal within {rel} relative" in text
+    assert f"with filters the test allows {sci(FILTERED_RANDOM)}." in text
