@@ -529,7 +529,8 @@ def iter_results(loop: BatchLoop, rec: np.ndarray) -> Iterator[SimulationResult]
     widths = [_record_width(rob.estimator.is_filter) for rob in first.robots]
     motion = (loop.target_position, loop.target_velocity, loop.target_acceleration)
     plant = width(PLANT)
-    # Per robot, in the signal table's order: plant, target, controller (and filter); (rows, source) pairs.
+    # Per robot, in the signal table's order: plant, target, controller (and filter), each as
+    # (first row, end row, source, robot, first column, end column).
     layout = []
     row = 0
     for j, w in enumerate(widths):

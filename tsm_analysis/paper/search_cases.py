@@ -327,22 +327,41 @@ def search_seed(config: SearchConfig, example: str, potential: str) -> int:
     return config.seed * 100 + EXAMPLES.index(example) * 10 + POTENTIAL_KINDS.index(potential)
 
 
+def batch_shape(space: PlausibleSpace, example: str, potential: str, unit: Sequence[float]) -> tuple[str, float, str]:
+    """What of a setting sets the batch engine's shape: potential, step, feed-forward.
+
+    The examples share the rest of :func:`~tsm_analysis.engines.batch.shape_key`
+    (two robots, the window's walls, one disc), so settings of all three
+    examples with one ``batch_shape`` are advanced together.
+
+    Parameters
+    ----------
+    space : PlausibleSpace
+        The space.
+    example, potential : str
+        Which search.
+    unit : sequence of float
+        The setting's unit point.
+
+    Returns
+    -------
+    tuple
+        ``(potential, h, str(feedforward))``.
+    """
+    s = space.from_unit(example, unit)
+    return (potential, s["h"], str(s["feedforward"]))
+
+
 def _shape_order(space: PlausibleSpace, case: SearchCase) -> tuple:
-    # Cases of one batch shape next to each other, so chunks batch well: the potential (field
-    # kind), the step and feed-forward set it; the examples share the rest (two robots, the
-    # window's walls, one disc), so their cases of one shape are advanced together.
-    s = space.from_unit(case.example, case.unit)
-    return (case.potential, s["h"], str(s["feedforward"]), case.example, case.stage, case.index)
+    # Cases of one batch shape next to each other, so chunks batch well.
+    return (*batch_shape(space, case.example, case.potential, case.unit), case.example, case.stage, case.index)
 
 
 def shape_chunks(cases: Sequence[SearchCase], size: int, space: PlausibleSpace | None = None) -> list[list[SearchCase]]:
     """Chunks that never mix batch shapes: each run of one shape split evenly.
 
-    A shape here is what the batch engine's
-    :func:`~tsm_analysis.engines.batch.shape_key` takes from a setting: the
-    potential (field kind), the step and the feed-forward choice. The
-    examples share everything else (two robots, the window's walls, one
-    disc), so a chunk holds cases of all three examples.
+    A shape here is :func:`batch_shape`, so a chunk holds cases of all three
+    examples.
 
     Parameters
     ----------
@@ -367,7 +386,7 @@ def shape_chunks(cases: Sequence[SearchCase], size: int, space: PlausibleSpace |
     runs: list[list[SearchCase]] = []
     last = None
     for case in cases:
-        key = _shape_order(space, case)[:3]
+        key = batch_shape(space, case.example, case.potential, case.unit)
         if key != last:
             runs.append([])
             last = key
@@ -462,6 +481,7 @@ __all__ = [
     "SEARCH_RECORD_BUDGET",
     "SearchCase",
     "SearchConfig",
+    "batch_shape",
     "case_scenario",
     "check_samples",
     "design_cases",

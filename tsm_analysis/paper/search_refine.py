@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 
 from tsm_analysis.paper.search_analysis import unit_points
-from tsm_analysis.paper.search_cases import SearchCase, SearchConfig, evaluate, search_seed
+from tsm_analysis.paper.search_cases import SearchCase, SearchConfig, batch_shape, evaluate, search_seed
 from tsm_analysis.paper.space import PlausibleSpace, load_space
 
 
@@ -180,15 +180,10 @@ def refine_chunks(jobs: list[RefineCase], space: PlausibleSpace | None = None) -
     space = space or load_space()
     groups: dict[tuple, list[RefineCase]] = {}
     for job in jobs:
-        s = space.from_unit(job.example, job.start)
-        groups.setdefault((job.potential, s["h"], str(s["feedforward"])), []).append(job)
-
-    def cost(group: list[RefineCase]) -> float:
-        # The generations' steps: the step size is the key's, the horizon each run's.
-        h = space.from_unit(group[0].example, group[0].start)["h"]
-        return sum(len(j.init) for j in group) / h
-
-    return sorted(groups.values(), key=cost, reverse=True)
+        groups.setdefault(batch_shape(space, job.example, job.potential, job.start), []).append(job)
+    # A generation's steps: its scenes over the key's step (the runs share the horizon).
+    ordered = sorted(groups.items(), key=lambda item: sum(len(j.init) for j in item[1]) / item[0][1], reverse=True)
+    return [group for _, group in ordered]
 
 
 def refine_cases(table: pd.DataFrame, config: SearchConfig) -> list[RefineCase]:
