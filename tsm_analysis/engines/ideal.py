@@ -16,8 +16,10 @@ sliding
     forward), so ``sigma_j = delta_j / K``; the component slides while
     ``|sigma_j| <= 1`` (a restoring ``S_j / (K tau)``, :data:`SLIDING_TIME`,
     takes back the integrator's drift). An event at ``|sigma_j| = 1`` returns it to
-    reaching, and so does an event that makes the betas jump (a robot
-    trapped, a target's corner) if it leaves ``|S_j|`` above
+    reaching with ``sw = sgn(sigma_j)``, the side the gain saturates on (a
+    component that reaches its surface where ``|sigma_j| > 1`` crosses it and
+    reaches on with that sign), and so does an event that makes the betas jump
+    (a robot trapped, a target's corner) if it leaves ``|S_j|`` above
     :data:`SLIDING_TOLERANCE`; the result records each exit.
 
 Further events end a segment at the hold radius (the robot then rides its
@@ -323,10 +325,11 @@ def _events(loop: IdealLoop, modes: Modes, sim) -> tuple[list, list]:
             continue
         for j, name in enumerate(("S1", "S2")):
             if modes.surface[i, j] == REACHING:
+                # S reaches 0 from the side of its sign: a crossing the other way is the noise of an exit.
                 add(
                     lambda t, y, i=i, name=name: getattr(loop.at(t, y, modes)["out"], name)[0, i],
                     True,
-                    0.0,
+                    -float(modes.sign[i, j]),
                     ("reach", i, j),
                 )
             else:
@@ -373,7 +376,8 @@ def _resign(loop: IdealLoop, t: float, y: np.ndarray, modes: Modes) -> list[int]
     S = np.stack([out.S1[0], out.S2[0]], axis=-1)
     off = (modes.surface == SLIDING) & (np.abs(S) > SLIDING_TOLERANCE) & ~modes.halted[:, None]
     modes.surface = np.where(off, REACHING, modes.surface)
-    modes.sign = np.where(S > 0.0, 1.0, np.where(S < 0.0, -1.0, modes.sign))
+    # Within the tolerance S has no side (an equivalent exit set the sign from sigma).
+    modes.sign = np.where(S > SLIDING_TOLERANCE, 1.0, np.where(S < -SLIDING_TOLERANCE, -1.0, modes.sign))
     loop._cache = None
     return [int(i) for i in np.flatnonzero(off.any(axis=1))]
 
@@ -487,10 +491,16 @@ def _apply(loop: IdealLoop, modes: Modes, fired: list, t: float, y: np.ndarray, 
         what, i = kind[0], kind[1]
         if what == "reach":
             modes.surface[i, kind[2]] = SLIDING
-            if log.reached[i][kind[2]] is None:
+            sigma = loop.evaluate(np.array([t]), y[None, :], modes)["sigma"][0, i, kind[2]]
+            if abs(sigma) > 1.0:
+                # The gain cannot hold the surface here: the solution crosses it (Filippov) and reaches on.
+                modes.surface[i, kind[2]], modes.sign[i, kind[2]] = REACHING, np.copysign(1.0, sigma)
+            elif log.reached[i][kind[2]] is None:
                 log.reached[i][kind[2]] = t
         elif what == "equivalent":
-            modes.surface[i, kind[2]] = REACHING
+            # It leaves on the side the gain saturates on: sw = sgn(sigma), not the sign of S's noise.
+            sigma = loop.evaluate(np.array([t]), y[None, :], modes)["sigma"][0, i, kind[2]]
+            modes.surface[i, kind[2]], modes.sign[i, kind[2]] = REACHING, np.copysign(1.0, sigma)
             log.exits[i].append(t)
             log.equivalent_exits += what == "equivalent"
         elif what == "ride":
