@@ -157,6 +157,8 @@ class IdealLoop:
         self.base_tolerance = None if self.descent is None else np.asarray(self.descent.grad_tolerance).copy()
         self._cache: tuple | None = None
         self.offset = np.zeros((self.R, 2))
+        #: The breakpoint that ends the segment being integrated: the targets are read as their left limit there.
+        self.until: float | None = None
 
     def targets(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Every target's motion at times `t`.
@@ -171,6 +173,9 @@ class IdealLoop:
         position, velocity, acceleration : ndarray
             ``(T, R, 2)`` each.
         """
+        if self.until is not None:
+            # A waypoint's velocity jumps at the breakpoint: the segment ending there sees the leg before it.
+            t = np.minimum(t, np.nextafter(self.until, -np.inf))
         states = [rob.target(t) for rob in self.plan.robots]
         return tuple(np.stack([st[k] for st in states], axis=1) for k in range(3))
 
@@ -428,7 +433,7 @@ def run_ideal(scenario: Scenario) -> tuple[list[tuple], Log, IdealLoop]:
                 raise RuntimeError(f"{scenario.name}: more than {MAX_SEGMENTS} events: the modes switch without end")
             events, kinds = _events(loop, modes, sim)
             frozen = modes.copy()
-            loop._cache = None
+            loop._cache, loop.until = None, b
             sol = solve_ivp(
                 lambda tt, yy, frozen=frozen: loop.rhs(tt, yy, frozen),
                 (t, b),
@@ -439,6 +444,7 @@ def run_ideal(scenario: Scenario) -> tuple[list[tuple], Log, IdealLoop]:
                 events=events,
                 dense_output=True,
             )
+            loop._cache, loop.until = None, None
             if sol.status == -1:
                 raise RuntimeError(f"{scenario.name}: solve_ivp failed at t = {sol.t[-1]:.6g}: {sol.message}")
             t_end = float(sol.t[-1])
