@@ -477,14 +477,16 @@ _LATCHES = ("contact", "ride", "diverge", "critical", "capture")
 
 
 def _simultaneous(loop: IdealLoop, events: list, kinds: list, fired: list, t: float, y: np.ndarray, modes: Modes):
-    # Latching events that cross within EVENT_WINDOW after t (Euler predictor).
+    # Latching events that cross within EVENT_WINDOW after t (Euler predictor), or have
+    # crossed already: where two robots touch, the other's root can land a few ulps
+    # before t, and a latch that starts a segment past its threshold never fires.
     y_next = y + EVENT_WINDOW * loop.rhs(t, y, modes)
     extra = []
     for fn, kind in zip(events, kinds, strict=True):
         if kind[0] not in _LATCHES or not fn.terminal or kind in fired:
             continue
-        now, then = fn(t, y), fn(t + EVENT_WINDOW, y_next)
-        if (now > 0.0 >= then) if fn.direction < 0 else (now < 0.0 <= then):
+        then = fn(t + EVENT_WINDOW, y_next)
+        if (then <= 0.0) if fn.direction < 0 else (then >= 0.0):
             extra.append(kind)
     loop._cache = None
     return extra
