@@ -468,27 +468,41 @@ def test_a_robot_halts_where_its_sliding_path_first_touches_a_disc_or_a_wall(obs
     assert np.all(tr.velocity[after] == 0.0)
 
 
-def test_two_robots_halt_together_where_their_sliding_paths_meet():
-    """Two robots sliding head-on along the x axis touch where ``r1(t) + r2(t) = 3 + a1 + a2``.
+@pytest.mark.parametrize(
+    "x1, t1, x2, t2, a1, a2",
+    [
+        (-4.0, 2.0, 3.0, -1.0, 0.2, 0.3),
+        (-4.64, 1.36, 3.53, -2.99, 0.16, 0.11),
+        (-2.42, 2.29, 4.01, -0.92, 0.19, 0.37),
+        (-3.74, 1.82, 2.58, -1.81, 0.08, 0.39),
+    ],
+)
+def test_two_robots_halt_together_where_their_sliding_paths_meet(x1, t1, x2, t2, a1, a2):
+    """Two robots sliding head-on along a line touch where ``r1(t) + r2(t) = t1 - t2 + a1 + a2``.
 
-    Robot 1 at ``x = -4`` slides towards its target at ``x = 2`` (``r1(0) = 6``,
-    ``x1 = 2 - r1``), robot 2 at ``x = 3`` towards its target at ``x = -1``
-    (``r2(0) = 4``, ``x2 = -1 + r2``): their gap is ``x2 - x1 - (a1 + a2) =
-    r1 + r2 - 3 - (a1 + a2)``, each ``r_j`` the sliding closed form, so the contact
-    is the root of that sum. It is one contact, so both halt at that time
-    (the second robot's event falls within ``EVENT_WINDOW`` of the first's).
+    Robot 1 at ``x1`` slides towards its target at ``t1 > x1`` (``x = t1 -
+    r1``), robot 2 at ``x2`` towards its target at ``t2 < x2`` (``x = t2 +
+    r2``), on the same line: their gap is ``r1 + r2 - (t1 - t2) - (a1 + a2)``,
+    each ``r_j`` the sliding closed form, so the contact is the root of that
+    sum. It is one contact: both halt at that time, where they touched. (The
+    second robot's event is found by ``_simultaneous``; in the second scene the
+    root located is a few ulps past the second robot's own, whose gap is then
+    already below 0.)
 
     Catches ``clearance[0, i]`` planted as ``clearance[0, i] - 1e-3`` in the
-    contact event of ``_events``.
+    contact event of ``_events``, and ``_simultaneous`` taking only latches
+    whose value is still on the near side at the event (``now > 0.0 >= then``):
+    the second robot then drives on through the first.
     """
-    beta, a1, a2 = 1.0, 0.2, 0.3
-    gap = lambda t: _slide_range(t, 6.0, beta) + _slide_range(t, 4.0, beta) - 3.0 - (a1 + a2)  # noqa: E731
-    t_c = brentq(gap, 0.0, _slide_time(4.0, 0.0, beta))
+    beta, y = 1.0, 0.3
+    r1, r2 = t1 - x1, x2 - t2
+    gap = lambda t: _slide_range(t, r1, beta) + _slide_range(t, r2, beta) - (t1 - t2) - (a1 + a2)  # noqa: E731
+    t_c = brentq(gap, 0.0, _slide_time(min(r1, r2), 0.0, beta))
     sc = Scenario(
         name="head-on",
         robots=(
-            _on_surface("robot1", (-4.0, 0.0), (2.0, 0.0), beta, radius=a1),
-            _on_surface("robot2", (3.0, 0.0), (-1.0, 0.0), beta, radius=a2),
+            _on_surface("robot1", (x1, y), (t1, y), beta, radius=a1),
+            _on_surface("robot2", (x2, y), (t2, y), beta, radius=a2),
         ),
         controller=ControllerSpec(K=1.0, m=M, n=N),
         field=FieldSpec(kind="directionless", beta_r=beta),
@@ -497,11 +511,11 @@ def test_two_robots_halt_together_where_their_sliding_paths_meet():
     res, segments, log = _run(sc)
     _lands(log.collision, [t_c, t_c])
     assert log.collision[0] == log.collision[1]
-    for name, x_c in (("robot1", 2.0 - _slide_range(t_c, 6.0, beta)), ("robot2", -1.0 + _slide_range(t_c, 4.0, beta))):
+    for name, x_c in (("robot1", t1 - _slide_range(t_c, r1, beta)), ("robot2", t2 + _slide_range(t_c, r2, beta))):
         _lands(res.events[name]["collision_time"], t_c)
         tr = res.robot(name)
         after = tr.time > t_c
-        np.testing.assert_allclose(tr.position[after, 0], x_c, atol=1e-9)
+        np.testing.assert_allclose(tr.position[after], np.broadcast_to((x_c, y), (after.sum(), 2)), atol=1e-9)
         assert np.all(tr.velocity[after] == 0.0)
 
 
