@@ -127,8 +127,10 @@ def test_each_component_reaches_its_surface_at_its_own_S0_over_K():
     while reaching, so ``S_j`` reaches 0 at ``|S_j(0)| / K``; each is logged in
     ``log.reached`` and the later one is ``reaching_time``.
 
-    Catches ``getattr(...)[0, i]`` planted as ``getattr(...)[0, i] - 1e-4`` in
-    the reach event of ``_events``.
+    Catches the reach event's direction ``-float(modes.sign[i, j])`` planted as
+    ``float(modes.sign[i, j])`` in ``_events`` (never reached), and its
+    ``getattr(...)[0, i]`` planted as ``getattr(...)[0, i] - 1e-4`` (the run
+    stops: the event repeats without progress).
     """
     K, beta, r0, bearing, vt = 1.5, 1.0, 3.0, 0.6, np.array([0.6, -0.4])
     target = LineTarget((0.0, 0.0), tuple(vt))
@@ -178,8 +180,8 @@ def test_the_radial_component_leaves_where_the_target_acceleration_passes_K_and_
     S2 slides throughout (``|sigma2| = (A/K) |cos(omega t)| / r < 1`` for
     ``r > 1.2``), so the bearing stays fixed and none of this depends on ``r``.
 
-    Catches ``abs(sigma) - 1.0`` planted as ``abs(sigma) - 1.1`` in the
-    equivalent event of ``_events``.
+    Catches ``abs(sigma) - 1.0`` planted as ``abs(sigma) - 1.001`` in the
+    equivalent event of ``_events`` (both exits 1.5e-3 s late), or as ``- 1.1``.
     """
     A, omega, K = 1.2, 1.0, 1.0
     t1 = np.arcsin(K / A) / omega
@@ -276,7 +278,11 @@ def test_the_angular_component_leaves_where_the_tangential_acceleration_over_r_p
     sign. The capture at ``r = eps`` is still the closed form of S1's slide.
 
     Catches the exit's reaching sign ``np.copysign(1.0, sigma)`` planted as
-    ``-np.copysign(1.0, sigma)`` in the equivalent branch of ``_apply``.
+    ``-np.copysign(1.0, sigma)`` in the equivalent branch of ``_apply``, and
+    ``_resign`` taking the sign of ``S`` within ``SLIDING_TOLERANCE`` of 0
+    (``S > 0.0``, the rule before this test: S's noise at an exit is on the
+    far side, the component re-reached at once and slid on with ``|sigma2|``
+    up to 5e3; now the run stops, the reach event repeating without progress).
     """
     A, omega, K, beta, r0, bearing = 0.5, 1.0, 1.0, 1.0, 2.0, 0.6
     r = lambda t: _slide_range(t, r0, beta)  # noqa: E731
@@ -311,7 +317,8 @@ def test_the_capture_and_the_riding_hold_land_on_the_sliding_closed_form():
     so ``S1 = b hold^(m/n) != 0``: the engine logs that as a surface exit.
 
     Catches ``r[0, i] - hold`` planted as ``r[0, i] - 0.9 * hold`` in the ride
-    event of ``_events``.
+    event of ``_events``, and the rider's velocity left unset (``y[...] = tv``
+    deleted from the ride branch of ``_apply``).
     """
     beta, r0, bearing, eps = 1.0, 1.5, 0.6, 1e-3
     sc = _ideal(sliding_scenario(r0, beta, M, N, target=LineTarget((0.0, 0.0), (0.3, 0.2)), bearing=bearing))
@@ -465,7 +472,8 @@ def test_a_robot_halts_where_its_sliding_path_first_touches_a_disc_or_a_wall(obs
     tr = res.robot("robot1")
     after = tr.time > log.collision[0]
     np.testing.assert_allclose(tr.position[after], np.broadcast_to(r_c * e_r, (after.sum(), 2)), atol=1e-9)
-    assert np.all(tr.velocity[after] == 0.0)
+    assert np.all(tr.velocity[after] == 0.0) and np.all(tr.halted[after] == 1.0)
+    assert all(modes.halted[0] for t0, _, _, modes in segments if t0 >= log.collision[0])
 
 
 @pytest.mark.parametrize(
@@ -535,7 +543,9 @@ def test_a_waypoint_corner_knocks_both_components_off_and_each_reaches_again_at_
     ``K``: they slide again at ``t_b + |S_j| / K``.
 
     Catches ``0.0 < t < horizon`` planted as ``0.0 < t < 0.0`` in
-    ``_breakpoints`` (no restart at the corner).
+    ``_breakpoints`` (no restart at the corner: an equivalent exit 4e-16 s
+    early). Before f637cc0 (the segment read the next leg at its own end) this
+    scene ran to ``MAX_SEGMENTS`` and raised.
     """
     K, beta, r0, bearing, t_b = 2.0, 1.0, 4.0, 2.0, 2.0
     v1, v2 = np.array([0.5, 0.0]), np.array([0.0, 1.0])
