@@ -9,6 +9,7 @@ PACKAGE = Path(__file__).resolve().parents[2] / "tsm_analysis"
 LAYERS = {
     "core": 0,
     "theory": 0,
+    "kernels": 1,  # the compiled form of core's per-step arithmetic
     "scenario": 1,
     "results": 2,
     "blocks": 3,

@@ -14,6 +14,8 @@ from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.signals import CONTROLLER, expand
 from tsm_analysis.core.tsm import ControlOutput, TSMGains, tsm_controller, with_others_steps
+from tsm_analysis.kernels import pack_law
+from tsm_analysis.kernels.compiled import MOBILE_STATE, WIDTH, block_law
 
 #: Output labels of the controller block, from the signal table: ``a[0], a[1]``
 #: and the diagnostics ``r, S1, S2, u_r, u_theta, beta_r, beta_theta, L, grad_L, clearance``.
@@ -76,17 +78,56 @@ def tsm_controller_block(
     The output function is pure and finite for all-zero inputs (python-control
     evaluates every block with zero inputs on its first pass); the gains are
     closed over rather than passed as ``params``, because parameters share one
-    flat namespace across an interconnect. The two most recently used
-    evaluations of the law are memoised by input value (the law depends on
-    neither t nor any state), so python-control's repeated settling passes,
-    the first of them with all-zero inputs, cost one evaluation per step;
-    the other robots' commands enter only the contact test of the coming
-    step (:func:`~tsm_analysis.core.tsm.with_others_steps`), which has no
-    loop back to them.
+    flat namespace across an interconnect. The law runs in the compiled
+    kernel (:func:`tsm_analysis.kernels.compiled.block_law`, the arithmetic
+    the batch engine steps), each of python-control's settling passes a
+    fresh evaluation; the other robots' commands enter only the contact test
+    of the coming step (:func:`~tsm_analysis.core.tsm.with_others_steps`),
+    which has no loop back to them. A field of your own (one the kernel
+    does not know) runs on the numpy reference,
+    :func:`~tsm_analysis.core.tsm.tsm_controller`, memoised by input value
+    over the two most recent evaluations.
     """
+    n_others = obstacles.n_mobile
+    twisting = gains.switching == "super-twisting"
+    if twisting and not dt:
+        raise ValueError("dt: the super-twisting controller is a sampled-data block; expected dt > 0")
+    common = {"inputs": controller_inputs(n_others), "outputs": CONTROLLER_OUTPUTS, "dt": dt, "name": name}
+    law = pack_law(field, obstacles, gains, defer_contact=n_others > 0)
+    if law is None:
+        return _reference_block(field, obstacles, gains, common)
+    n_out = len(CONTROLLER_OUTPUTS)
+    arrays = law.kernel_arguments
+    no_state = np.zeros(0)
+    others = np.zeros((1, n_others, len(MOBILE_STATE)))  # scratch of block_law
+
+    def compiled(x, u) -> np.ndarray:
+        row = np.empty((1, WIDTH))
+        z = np.asarray(x, dtype=float).reshape(-1) if twisting else no_state
+        block_law(np.asarray(u, dtype=float), z, others, *arrays, row)
+        return row
+
+    def output(t, x, u, params):
+        return compiled(x, u)[0, :n_out]
+
+    if not twisting:
+        return ct.nlsys(None, output, **common)
+
+    def update(t, x, u, params):
+        # z[k+1] = z[k] + h z', the rate held over the step (zero-order hold).
+        return np.asarray(x, dtype=float) + dt * compiled(x, u)[0, n_out:]
+
+    return ct.nlsys(update, output, states=TWISTING_STATES, **common)
+
+
+def _reference_block(
+    field: DirectionField, obstacles: Obstacles, gains: TSMGains, common: dict
+) -> ct.NonlinearIOSystem:
+    # The block on the numpy reference, for a field the compiled kernel does not know (one of the user's).
     n_others = obstacles.n_mobile
     memo: dict[bytes, ControlOutput] = {}
     twisting = gains.switching == "super-twisting"
+    dt = common["dt"]
 
     def law(u: np.ndarray, z: np.ndarray) -> ControlOutput:
         # The law sees everything but the other robots' commands; memoised by
@@ -133,14 +174,10 @@ def tsm_controller_block(
         out = evaluate(x, u)
         return np.concatenate([np.asarray(getattr(out, s.attribute), dtype=float).reshape(-1) for s in CONTROLLER])
 
-    common = {"inputs": controller_inputs(n_others), "outputs": CONTROLLER_OUTPUTS, "dt": dt, "name": name}
     if not twisting:
         return ct.nlsys(None, output, **common)
-    if not dt:
-        raise ValueError("dt: the super-twisting controller is a sampled-data block; expected dt > 0")
 
     def update(t, x, u, params):
-        # z[k+1] = z[k] + h z', the rate held over the step (zero-order hold).
         return np.asarray(x, dtype=float) + dt * evaluate(x, u).twisting_rate.reshape(-1)
 
     return ct.nlsys(update, output, states=TWISTING_STATES, **common)

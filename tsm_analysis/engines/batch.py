@@ -45,12 +45,11 @@ from typing import Any
 
 import numpy as np
 
-from tsm_analysis.core.actuator import delay_shift, lag_factor, lag_step, rate_limit, saturate
+from tsm_analysis.core.actuator import lag_factor
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles
-from tsm_analysis.core.plant import halting_step
 from tsm_analysis.core.signals import PLANT, RECORDED, robot_signal_labels, width
-from tsm_analysis.core.tsm import TSMGains, tsm_controller, with_others_steps
+from tsm_analysis.core.tsm import TSMGains
 from tsm_analysis.engines.batch_filters import (
     ESTIMATOR_SIGNALS,
     FilterBank,
@@ -66,6 +65,8 @@ from tsm_analysis.engines.stacking import (
     stacked_field,
     stacked_gains,
 )
+from tsm_analysis.kernels import LawArrays, pack_law
+from tsm_analysis.kernels.compiled import ACTUATOR, MOBILE_STATE, OUTPUT, SATURATION_CODES, STAGE_CODES, advance_steps
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario, as_scenario
 from tsm_analysis.scenario.plan import Plan, build_plan, check_memory, controller_gains, n_steps
@@ -239,33 +240,6 @@ def _disturbance(plans: Sequence[Plan], time: np.ndarray) -> np.ndarray | None:
     return d
 
 
-def _actuate(banks: Sequence[ActuatorBank], command: np.ndarray, states: list[dict]) -> np.ndarray:
-    # The applied acceleration (N, R, 2) and, in `states`, each stage's next state: the blocks' order and maths.
-    applied = command.copy() if banks else command
-    for bank, state in zip(banks, states, strict=True):
-        u = command[:, bank.robot]
-        for stage in bank.stages:
-            if stage == "delay":
-                y, state["delay"] = delay_shift(state["delay"], u)
-            elif stage == "lag":
-                y = state["lag"]
-                state["lag"] = lag_step(y, u, bank.lag_factor)
-            elif stage == "rate_max":
-                y = state["rate_max"] = rate_limit(u, state["rate_max"], bank.rate_step)
-            else:
-                y = saturate(u, bank.u_max, bank.saturation)
-            u = y
-        applied[:, bank.robot] = u
-    return applied
-
-
-def _actuator_states(banks: Sequence[ActuatorBank], n: int) -> list[dict]:
-    # Every stage starts at rest, as initial_state sets the blocks' states.
-    return [
-        {"delay": np.zeros((n, bank.delay, 2)), "lag": np.zeros((n, 2)), "rate_max": np.zeros((n, 2))} for bank in banks
-    ]
-
-
 @dataclass(frozen=True)
 class BatchLoop:
     """``N`` closed loops of one shape, stacked and ready to step.
@@ -298,6 +272,9 @@ class BatchLoop:
         One per robot with an actuator stage (empty: the ideal actuator).
     disturbance : ndarray or None
         Every robot's disturbance on the grid, ``(T, N, R, 2)`` (None: none).
+    law : LawArrays or None
+        The law as the compiled kernel takes it (:func:`~tsm_analysis.kernels.pack_law`
+        of `field`, `obstacles` and `gains`); :func:`prepare` packs it.
     """
 
     scenarios: tuple[Scenario, ...]
@@ -315,6 +292,7 @@ class BatchLoop:
     filters: tuple[FilterBank, ...] = ()
     actuators: tuple[ActuatorBank, ...] = ()
     disturbance: np.ndarray | None = None
+    law: LawArrays | None = None
 
     @property
     def n_scenarios(self) -> int:
@@ -369,7 +347,11 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
     time = plans[0].time
     obstacles = stack_obstacles(plans)
     tp, tv, ta = _target_motion(plans, time)
-    others = np.array([pl_rob.others for pl_rob in plans[0].robots], dtype=int).reshape(n_robots, n_robots - 1)
+    others = np.array([pl_rob.others for pl_rob in plans[0].robots], dtype=np.int64).reshape(n_robots, n_robots - 1)
+    field = stacked_field(plans, obstacles)
+    gains = stacked_gains(plans)
+    # The others' true steps are known once every command is: the first contact test is left to them.
+    law = pack_law(field, obstacles, gains, defer_contact=n_robots > 1)
     return BatchLoop(
         scenarios=scenarios,
         time=time,
@@ -381,27 +363,39 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
         target_acceleration=ta,
         others=others,
         obstacles=obstacles,
-        field=stacked_field(plans, obstacles),
-        gains=stacked_gains(plans),
+        field=field,
+        gains=gains,
         filters=filter_banks(plans, time),
         actuators=actuator_banks(plans),
         disturbance=_disturbance(plans, time),
+        law=law,
     )
 
 
-def _recorded(p: np.ndarray, v: np.ndarray, halted: np.ndarray, out) -> list[np.ndarray]:
-    # The components of the RECORDED signals, in table order.
-    values = {"position": p, "velocity": v, "halted": halted}
-    parts = []
-    for s in RECORDED:
-        x = values[s.attribute] if s.group == "plant" else getattr(out, s.attribute)
-        parts += [x] if s.width == 1 else [x[..., i] for i in range(s.width)]
-    return parts
+_NO_DISTURBANCE = np.zeros((0, 0, 0, 2))
 
 
 def _record_width(filtered: bool) -> int:
     # Recorded columns of a robot (or of every robot, with a filter in the batch).
     return RECORDED_PER_ROBOT + (ESTIMATOR_SIGNALS if filtered else 0)
+
+
+def _actuator_arrays(loop: BatchLoop) -> tuple:
+    # The stages as the kernel takes them: codes per robot (-1 pads), a row of ACTUATOR per robot, the delay lines.
+    N, R = loop.n_scenarios, loop.n_robots
+    stages = np.full((R, len(STAGE_CODES)), -1, dtype=np.int64)
+    delay_len = np.ones(R, dtype=np.int64)
+    act = np.zeros((N, R, len(ACTUATOR)))
+    for bank in loop.actuators:
+        j = bank.robot
+        stages[j, : len(bank.stages)] = [STAGE_CODES[stage] for stage in bank.stages]
+        delay_len[j] = max(bank.delay, 1)
+        act[:, j, ACTUATOR.index("lag_factor")] = bank.lag_factor
+        act[:, j, ACTUATOR.index("rate_step")] = bank.rate_step
+        act[:, j, ACTUATOR.index("u_max")] = bank.u_max
+        act[:, j, ACTUATOR.index("per_axis")] = SATURATION_CODES[bank.saturation]
+    ring = np.zeros((N, R, int(delay_len.max()), 2))
+    return stages, act, ring, np.zeros((N, R), dtype=np.int64), delay_len
 
 
 def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
@@ -413,7 +407,9 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     ``x_{k+1} = halting_step(x_k, a_k + d_k, h, out.halt_at)`` (not after the last
     point), where ``a_k`` is the command through each robot's actuator
     stages and ``d_k`` its disturbance, exactly as python-control's discrete
-    simulation does.
+    simulation does. The steps run in the compiled kernel
+    (:func:`tsm_analysis.kernels.compiled.advance_steps`): the whole grid in
+    one call, or one call per step between the filters' updates.
 
     Parameters
     ----------
@@ -436,72 +432,28 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     N, R = loop.n_scenarios, loop.n_robots
     width = _record_width(bool(loop.filters))
     rec = np.zeros((n_t, N, R, width)) if loop.filters else np.empty((n_t, N, R, width))
-    p, v = loop.position, loop.velocity
+    p, v = loop.position.copy(), loop.velocity.copy()
     halted = np.zeros((N, R), dtype=bool)
-    others = loop.others
-    stage = np.empty((RECORDED_PER_ROBOT, N, R))
-    states = [initial_filter_state(bank) for bank in loop.filters]
     # The super-twisting controllers' integrators, as the controller block's states.
-    twist = np.zeros((N, R, 2)) if loop.gains.switching == "super-twisting" else None
-    stage_states = _actuator_states(loop.actuators, N)
-    # with_others_steps redoes the contact test along the others' true steps, so the first is skipped.
-    defer = R > 1 and bool(loop.obstacles.n_mobile)
+    twist = np.zeros((N, R, 2))
+    law = loop.law
+    disturbance = _NO_DISTURBANCE if loop.disturbance is None else loop.disturbance
+    scratch = (np.zeros((R, R - 1, len(MOBILE_STATE))), np.zeros((R, len(OUTPUT))))
+    common = (loop.others, *law.kernel_arguments, disturbance, *_actuator_arrays(loop), *scratch)
+    if not loop.filters:
+        targets = (loop.target_position, loop.target_velocity, loop.target_acceleration)
+        advance_steps(0, n_t, n_t, p, v, halted, twist, *targets, 0, *common, rec)
+        return rec
+    states = [initial_filter_state(bank) for bank in loop.filters]
     for k in range(n_t):
-        tp, tv, ta = loop.target_position[k], loop.target_velocity[k], loop.target_acceleration[k]
-        if loop.filters:
-            tp, tv, ta = tp.copy(), tv.copy(), ta.copy()
-            # One pass per filter model (at most two), each over all its robots.
-            for b, bank in enumerate(loop.filters):
-                z, valid = measurement(bank, k, p, loop.target_position[k])
-                est, states[b] = filter_sample(bank, states[b], z, valid)
-                tp[:, bank.robots], tv[:, bank.robots], ta[:, bank.robots] = (
-                    est.position,
-                    est.velocity,
-                    est.acceleration,
-                )
-                rec[k][:, bank.robots, RECORDED_PER_ROBOT:] = est.signals
-        # np.take: the same (N, R, R - 1, 2) copy as p[:, others], by a faster route.
-        centres, centre_velocities = np.take(p, others, axis=1), np.take(v, others, axis=1)
-        out = tsm_controller(
-            p,
-            v,
-            tp,
-            tv,
-            ta,
-            centres,
-            centre_velocities,
-            loop.field,
-            loop.obstacles,
-            loop.gains,
-            halted=halted,
-            twisting=None if twist is None else (twist[..., 0], twist[..., 1]),
-            defer_contact=defer,
-        )
-        if defer:
-            out = with_others_steps(
-                out,
-                p,
-                v,
-                centres,
-                centre_velocities,
-                np.take(out.acceleration, others, axis=1),
-                loop.obstacles,
-                loop.gains,
-            )
-        # Signal-major staging, then one transposing copy: strided writes are slower.
-        column = 0
-        for signal in _recorded(p, v, halted, out):
-            stage[column] = signal
-            column += 1
-        rec[k, :, :, :RECORDED_PER_ROBOT] = stage.transpose(1, 2, 0)
-        if k + 1 < n_t:
-            applied = _actuate(loop.actuators, out.acceleration, stage_states)
-            if loop.disturbance is not None:
-                applied = applied + loop.disturbance[k]
-            p, v, halts = halting_step(p, v, applied, loop.h, out.halt_at)
-            halted = halted | halts
-            if twist is not None:
-                twist = twist + loop.h * out.twisting_rate
+        tp, tv, ta = loop.target_position[k].copy(), loop.target_velocity[k].copy(), loop.target_acceleration[k].copy()
+        # One pass per filter model (at most two), each over all its robots.
+        for b, bank in enumerate(loop.filters):
+            z, valid = measurement(bank, k, p, loop.target_position[k])
+            est, states[b] = filter_sample(bank, states[b], z, valid)
+            tp[:, bank.robots], tv[:, bank.robots], ta[:, bank.robots] = est.position, est.velocity, est.acceleration
+            rec[k][:, bank.robots, RECORDED_PER_ROBOT:] = est.signals
+        advance_steps(k, k + 1, n_t, p, v, halted, twist, tp[None], tv[None], ta[None], k, *common, rec)
     return rec
 
 
