@@ -57,10 +57,11 @@ def _window(half: float) -> tuple[WallSpec, ...]:
 def controllers(draw):
     surface = draw(st.sampled_from(SURFACES))
     laws = ["sign", "sat", "tanh"] + ([] if surface == "ntsm" else ["super-twisting"])
+    m, n = (3, 5) if surface == "ntsm" else draw(st.sampled_from([(3, 5), (2, 3), (5, 7)]))
     return ControllerSpec(
         K=draw(st.floats(0.5, 3.0)),
-        m=3 if surface == "ntsm" else draw(st.sampled_from([3, 2, 5])),
-        n=5 if surface == "ntsm" else draw(st.sampled_from([5, 3, 7])),
+        m=m,
+        n=n,
         switching=draw(st.sampled_from(laws)),
         phi=draw(st.floats(0.02, 0.2)),
         feedforward=draw(st.booleans()),
@@ -236,3 +237,42 @@ def test_a_planted_change_in_the_kernel_is_seen(monkeypatch):
     except AssertionError:
         return
     raise AssertionError("a 1e-11 relative change passed the comparison")
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(data=st.data())
+def test_the_ideal_right_hand_side_equals_its_numpy_reference(data):
+    """IdealLoop.evaluate (compiled) against reference_evaluate on random states, times and modes."""
+    from tsm_analysis.engines.ideal import IdealLoop, Modes
+
+    sc = data.draw(scenes())
+    # The ideal engine slides on polar components, with a static law.
+    assume(sc.controller.switching != "super-twisting" and sc.controller.surface != "cartesian-tsm")
+    sc = sc.replace(simulation=dataclasses.replace(sc.simulation, mode="ideal"))
+    loop = IdealLoop(sc)
+    R = loop.R
+    flags = st.lists(st.booleans(), min_size=R, max_size=R).map(np.array)
+    modes = Modes(
+        np.array(data.draw(st.lists(st.lists(st.integers(0, 1), min_size=2, max_size=2), min_size=R, max_size=R))),
+        np.array(
+            data.draw(st.lists(st.lists(st.sampled_from([-1.0, 1.0]), min_size=2, max_size=2), min_size=R, max_size=R))
+        ),  # fmt: skip
+        data.draw(flags),
+        data.draw(flags),
+        np.zeros(R, bool),
+        data.draw(flags),
+        np.zeros(R, bool),
+    )
+    T = data.draw(st.integers(1, 3))
+    p, v, _, _, _ = data.draw(states(R))
+    y = np.tile(np.concatenate([p[0].reshape(-1), v[0].reshape(-1)]), (T, 1))
+    y[1:] += data.draw(st.floats(-0.5, 0.5))
+    t = np.linspace(0.0, data.draw(st.floats(0.0, 5.0)), T)
+    got = loop.evaluate(t, y, modes)
+    ref = loop.reference_evaluate(t, y, modes)
+    if sc.controller.switching == "sign":
+        # The sign of a reaching component is given; a sliding one's equivalent value is continuous.
+        assume(np.all(np.abs(ref["out"].S1) > 1e-9) and np.all(np.abs(ref["out"].S2) > 1e-9))
+    _assert_close(ref["out"], got["out"], EVALUATION)
+    for key in ("accel", "sigma"):
+        np.testing.assert_allclose(got[key], ref[key], rtol=EVALUATION, atol=EVALUATION, err_msg=key)

@@ -7,6 +7,7 @@ time array: ``t`` of shape ``(...)`` gives arrays of shape ``(..., 2)``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -55,6 +56,21 @@ class StationaryTarget:
         zero = _const(t, (0.0, 0.0))
         return TargetState(_const(t, self.position), zero, zero.copy())
 
+    def at(self, t: float) -> tuple[float, ...]:
+        """The motion at one time, as Python floats (the same values as ``self(t)``).
+
+        Parameters
+        ----------
+        t : float
+            Time.
+
+        Returns
+        -------
+        tuple of float
+            ``p_x, p_y, v_x, v_y, a_x, a_y``.
+        """
+        return (float(self.position[0]), float(self.position[1]), 0.0, 0.0, 0.0, 0.0)
+
 
 @dataclass(frozen=True)
 class CircleTarget:
@@ -100,6 +116,31 @@ class CircleTarget:
         pos = np.asarray(self.centre, dtype=float) + self.radius * radial
         return TargetState(pos, self.radius * self.omega * tangent, -self.radius * self.omega**2 * radial)
 
+    def at(self, t: float) -> tuple[float, ...]:
+        """The motion at one time, as Python floats (the same arithmetic as ``self(t)``).
+
+        Parameters
+        ----------
+        t : float
+            Time.
+
+        Returns
+        -------
+        tuple of float
+            ``p_x, p_y, v_x, v_y, a_x, a_y``.
+        """
+        ang = self.omega * t + self.phase
+        c, s = math.cos(ang), math.sin(ang)
+        speed, pull = self.radius * self.omega, -self.radius * self.omega**2
+        return (
+            self.centre[0] + self.radius * c,
+            self.centre[1] + self.radius * s,
+            speed * -s,
+            speed * c,
+            pull * c,
+            pull * s,
+        )
+
 
 @dataclass(frozen=True)
 class LineTarget:
@@ -132,6 +173,22 @@ class LineTarget:
         t = np.asarray(t, dtype=float)
         vel = _const(t, self.velocity)
         return TargetState(np.asarray(self.start, dtype=float) + t[..., None] * vel, vel, np.zeros_like(vel))
+
+    def at(self, t: float) -> tuple[float, ...]:
+        """The motion at one time, as Python floats (the same arithmetic as ``self(t)``).
+
+        Parameters
+        ----------
+        t : float
+            Time.
+
+        Returns
+        -------
+        tuple of float
+            ``p_x, p_y, v_x, v_y, a_x, a_y``.
+        """
+        vx, vy = float(self.velocity[0]), float(self.velocity[1])
+        return (self.start[0] + t * vx, self.start[1] + t * vy, vx, vy, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -178,6 +235,22 @@ class WaypointTarget:
         inside = (idx >= 0) & (idx < len(times) - 1)
         vel = np.where(inside[..., None], seg_vel[np.clip(idx, 0, len(seg_vel) - 1)], 0.0)
         return TargetState(pos, vel, np.zeros_like(vel))
+
+    def at(self, t: float) -> tuple[float, ...]:
+        """The motion at one time, as Python floats (the values of ``self(t)``).
+
+        Parameters
+        ----------
+        t : float
+            Time.
+
+        Returns
+        -------
+        tuple of float
+            ``p_x, p_y, v_x, v_y, a_x, a_y``.
+        """
+        state = self(t)
+        return (*(float(x) for x in state.position), *(float(x) for x in state.velocity), 0.0, 0.0)
 
 
 Target = StationaryTarget | CircleTarget | LineTarget | WaypointTarget

@@ -39,6 +39,7 @@ convergence and collision times are the located event times themselves.
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -50,6 +51,8 @@ from tsm_analysis.core.signals import robot_signal_labels
 from tsm_analysis.core.targets import WaypointTarget
 from tsm_analysis.core.tsm import CAPTURED, ControlOutput, tsm_controller
 from tsm_analysis.engines.stacking import stack_obstacles, stacked_field, stacked_gains
+from tsm_analysis.kernels import output_of, pack_law
+from tsm_analysis.kernels.compiled import MOBILE_STATE, PARAMETERS, WIDTH, ideal_rows
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.plan import build_plan, check_memory, time_grid
@@ -155,10 +158,17 @@ class IdealLoop:
         inner = getattr(self.field, "field", self.field)
         self.descent = inner if hasattr(inner, "grad_tolerance") else None
         self.base_tolerance = None if self.descent is None else np.asarray(self.descent.grad_tolerance).copy()
+        self.law = pack_law(self.field, self.obstacles, self.gains, switch_given=self.sign_law)
+        self._modes_key: bytes | None = None
+        self._modes_value: tuple = ()
         self._cache: tuple | None = None
         self.offset = np.zeros((self.R, 2))
         #: The breakpoint that ends the segment being integrated: the targets are read as their left limit there.
         self.until: float | None = None
+
+    def _target_time(self, t: float) -> float:
+        # As targets(): the segment ending at a breakpoint sees the leg before it.
+        return t if self.until is None else min(t, math.nextafter(self.until, -math.inf))
 
     def targets(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Every target's motion at times `t`.
@@ -179,8 +189,81 @@ class IdealLoop:
         states = [rob.target(t) for rob in self.plan.robots]
         return tuple(np.stack([st[k] for st in states], axis=1) for k in range(3))
 
+    def _mode_arrays(self, modes: Modes) -> tuple:
+        # What the kernel takes of the discrete state, per robot; one entry cached by value.
+        key = b"".join(a.tobytes() for a in (modes.surface, modes.sign, modes.riding, modes.halted, modes.trapped))
+        if self._modes_key != key:
+            prm = self.law.parameters
+            if self.descent is not None and modes.trapped.any():
+                # A trapped robot's critical-point test always holds: beta = 0, held still.
+                prm = prm.copy()
+                prm[modes.trapped, PARAMETERS.index("grad_tolerance")] = np.inf
+            sliding = modes.surface == SLIDING
+            sw = np.where(sliding, 0.0, modes.sign) if self.sign_law else np.zeros((self.R, 2))
+            any_sliding = bool(self.sign_law and sliding.any())
+            self._modes_key = key
+            self._modes_value = (prm, modes.halted.copy(), sw, sliding, modes.riding.copy(), any_sliding)
+        return self._modes_value
+
+    def _kernel(self, P, V, TP, TV, TA, modes: Modes) -> tuple[np.ndarray, np.ndarray]:
+        # ideal_rows on M = T R rows (robot-major within each time), the modes repeated over T.
+        M, R = P.shape[0], self.R
+        T = M // R
+        prm, halted, sw, sliding, riding, any_sliding = self._mode_arrays(modes)
+        mobile = np.zeros((T, R, R - 1, len(MOBILE_STATE)))
+        mobile[..., 0:2] = np.take(P.reshape(T, R, 2), self.others, axis=1)
+        mobile[..., 2:4] = np.take(V.reshape(T, R, 2), self.others, axis=1)
+        if T > 1:
+            halted, riding = np.tile(halted, T), np.tile(riding, T)
+            sw, sliding = np.tile(sw, (T, 1)), np.tile(sliding, (T, 1))
+        out, sigma = np.empty((M, WIDTH)), np.empty((M, 2))
+        law = self.law
+        ideal_rows(P, V, TP, TV, TA, mobile.reshape(M, R - 1, len(MOBILE_STATE)), law.obstacles, prm, law.options,
+                   law.h, law.divergence_limit, halted, sw, sliding, riding, any_sliding, SLIDING_TIME, out,
+                   sigma)  # fmt: skip
+        return out, sigma
+
     def evaluate(self, t: np.ndarray, y: np.ndarray, modes: Modes) -> dict:
         """The controller and the applied acceleration at states `y` (``(T, 4R)``) and times `t`.
+
+        The compiled kernel :func:`~tsm_analysis.kernels.compiled.ideal_rows`
+        (the arithmetic of :meth:`reference_evaluate`).
+
+        Parameters
+        ----------
+        t : ndarray
+            ``(T,)``.
+        y : ndarray
+            ``(T, 4R)``: every robot's position, then every robot's velocity.
+        modes : Modes
+            The discrete state.
+
+        Returns
+        -------
+        dict
+            ``out`` (ControlOutput with the applied command and controls),
+            ``accel`` ``(T, R, 2)``, ``sigma`` ``(T, R, 2)`` (equivalent
+            switching values), ``targets``, ``p`` and ``v``.
+        """
+        R = self.R
+        p = y[:, : 2 * R].reshape(-1, R, 2)
+        v = y[:, 2 * R :].reshape(-1, R, 2)
+        T = p.shape[0]
+        if T == 1:
+            # One time (the right-hand side, the events): the targets in floats, no broadcasting.
+            motion = np.array([rob.target.at(self._target_time(float(t[0]))) for rob in self.plan.robots])
+            tp, tv, ta = (np.ascontiguousarray(motion[None, :, k : k + 2]) for k in (0, 2, 4))
+        else:
+            tp, tv, ta = self.targets(t)
+        flat = [np.ascontiguousarray(x.reshape(T * R, 2)) for x in (p, v, tp, tv, ta)]
+        out, sigma = self._kernel(*flat, modes)
+        control = output_of(out, (T, R), False)
+        targets = (tp, tv, ta)
+        return {"out": control, "accel": control.acceleration, "sigma": sigma.reshape(T, R, 2), "targets": targets,
+                "p": p, "v": v}  # fmt: skip
+
+    def reference_evaluate(self, t: np.ndarray, y: np.ndarray, modes: Modes) -> dict:
+        """:meth:`evaluate` in numpy (:func:`~tsm_analysis.core.tsm.tsm_controller`): the reference it is held to.
 
         Parameters
         ----------
@@ -274,8 +357,10 @@ class IdealLoop:
             ``(4R,)``.
         """
         ev = self.at(t, y, modes)
-        v = np.where(modes.halted[:, None], 0.0, ev["v"][0])
-        a = np.where(modes.halted[:, None], 0.0, ev["accel"][0])
+        v, a = ev["v"][0], ev["accel"][0]
+        if modes.halted.any():
+            v = np.where(modes.halted[:, None], 0.0, v)
+            a = np.where(modes.halted[:, None], 0.0, a)
         return np.concatenate([v.reshape(-1), a.reshape(-1)])
 
 

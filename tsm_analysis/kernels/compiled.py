@@ -747,3 +747,58 @@ def advance_steps(k0, k1, n_t, p, v, halted, twist, TP, TV, TA, t0, others, obs,
                 if super_twisting:
                     twist[i, j, 0] = twist[i, j, 0] + h * rows[j, 13]
                     twist[i, j, 1] = twist[i, j, 1] + h * rows[j, 14]
+
+
+# --- the ideal engine's right-hand side (engines.ideal.IdealLoop.evaluate) ---
+
+
+@_jit
+def ideal_rows(P, V, TP, TV, TA, MOB, obs, prm, opt, h, lim, halted, SW, sliding, riding, any_sliding, tau, out,
+               sigma):  # fmt: skip
+    """The ideal engine's controller on ``M`` rows: the law with the given switching values, then Filippov's.
+
+    :func:`robot_law` with ``sw`` from `SW` (a reaching component's sign, 0
+    for a sliding one); where `any_sliding` (some component of the scene
+    slides), each sliding component's equivalent value ``sigma_j`` (written
+    to `sigma`, ``(M, 2)``) keeps ``S_j' = -S_j / tau``: the realised
+    ``(r'', theta'')`` minus the commanded ``(u_r, u_theta)``, over ``K``, plus
+    the restoring ``S_j / (K tau)``; the command then carries ``-K sigma``
+    (``-K sigma_1 e_r - K sigma_2 r e_theta``). A riding robot (`riding`)
+    moves with its target. `sliding` is ``(M, 2)``, `riding` ``(M,)``.
+    """
+    M, Mo = P.shape[0], obs.shape[0]
+    for i in range(M):
+        o = i % Mo
+        px, py, vx, vy = P[i, 0], P[i, 1], V[i, 0], V[i, 1]
+        tpx, tpy, tvx, tvy, tax, tay = TP[i, 0], TP[i, 1], TV[i, 0], TV[i, 1], TA[i, 0], TA[i, 1]
+        robot_law(px, py, vx, vy, tpx, tpy, tvx, tvy, tax, tay, MOB, i, obs, prm, o, opt, h, lim, halted[i], SW[i, 0],
+                  SW[i, 1], 0.0, 0.0, out, i)  # fmt: skip
+        sigma[i, 0], sigma[i, 1] = 0.0, 0.0
+        if any_sliding:
+            K = prm[o, _K]
+            # core.polar.polar_state and polar_acceleration of the command.
+            dx, dy = px - tpx, py - tpy
+            wx, wy = vx - tvx, vy - tvy
+            r = math.sqrt(dx * dx + dy * dy)
+            inv = 1.0 / (r if r > 0.0 else 1.0)
+            ex = dx * inv if r > 0.0 else 1.0
+            ey = dy * inv
+            etx, ety = -ey, ex
+            r_dot = wx * ex + wy * ey
+            theta_dot = (wy * ex - wx * ey) / _maximum(r, R_FLOOR)
+            relx, rely = out[i, 0] - tax, out[i, 1] - tay
+            rdd = relx * ex + rely * ey + r * (theta_dot * theta_dot)
+            tdd = (relx * etx + rely * ety - 2.0 * r_dot * theta_dot) / _maximum(r, R_FLOOR)
+            on = not halted[i]
+            s1 = (rdd - out[i, 5]) / K + out[i, 3] / (K * tau) if on and sliding[i, 0] else 0.0
+            s2 = (tdd - out[i, 6]) / K + out[i, 4] / (K * tau) if on and sliding[i, 1] else 0.0
+            dur, dut = -K * s1, -K * s2
+            if halted[i]:
+                out[i, 0], out[i, 1] = 0.0, 0.0
+            else:
+                out[i, 0] = out[i, 0] + (dur * ex + r * dut * etx)
+                out[i, 1] = out[i, 1] + (dur * ey + r * dut * ety)
+            out[i, 5], out[i, 6] = out[i, 5] + dur, out[i, 6] + dut
+            sigma[i, 0], sigma[i, 1] = s1, s2
+        if riding[i]:
+            out[i, 0], out[i, 1] = tax, tay

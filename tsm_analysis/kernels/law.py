@@ -318,11 +318,12 @@ def output_of(out: np.ndarray, lead: tuple[int, ...], twisting: bool) -> Control
     ControlOutput
         Fields shaped ``lead`` (``lead + (2,)`` for the command and rates).
     """
-    cols = {name: out[:, i].reshape(lead) for i, name in enumerate(OUTPUT)}
+    # One transposing copy, then every signal is a view of its row.
+    cols = np.ascontiguousarray(out.T).reshape((len(OUTPUT),) + tuple(lead))
     return ControlOutput(
-        out[:, 0:2].reshape(lead + (2,)),
-        *(cols[name] for name in ControlOutput._fields[1:-1]),
-        out[:, 13:15].reshape(lead + (2,)) if twisting else None,
+        out[:, 0:2].reshape(tuple(lead) + (2,)),
+        *cols[2 : len(ControlOutput._fields)],
+        np.moveaxis(cols[13:15], 0, -1) if twisting else None,
     )
 
 
