@@ -71,3 +71,23 @@ def test_circle_velocity_and_acceleration_are_the_derivatives(t, radius, omega, 
     ahead, behind = target(t + dt), target(t - dt)
     np.testing.assert_allclose(target(t).velocity, (ahead.position - behind.position) / (2 * dt), atol=1e-6)
     np.testing.assert_allclose(target(t).acceleration, (ahead.velocity - behind.velocity) / (2 * dt), atol=1e-6)
+
+
+@given(
+    t=st.floats(-5.0, 50.0),
+    kind=st.sampled_from(["stationary", "circle", "line", "waypoints"]),
+    a=st.floats(-3.0, 3.0),
+    b=st.floats(0.1, 3.0),
+)
+def test_the_motion_at_one_time_equals_the_vectorised_motion_bit_for_bit(t, kind, a, b):
+    """Target.at, the ideal engine's one-time form, gives the values of target(t) exactly."""
+    target = {
+        "stationary": StationaryTarget((a, b)),
+        "circle": CircleTarget((a, -b), b, a / 3, b),
+        "line": LineTarget((a, b), (b, -a)),
+        "waypoints": WaypointTarget(((0.0, 0.0), (a, b), (b, a)), (0.0, b, 2 * b)),
+    }[kind]
+    state = target(t)
+    expected = np.concatenate([state.position, state.velocity, state.acceleration])
+    got = np.array(target.at(t))
+    np.testing.assert_array_equal(got, expected)
