@@ -109,6 +109,8 @@ def check_arguments(args: argparse.Namespace) -> None:
     """
     if getattr(args, "json", None) is not None:
         check_output_file("--json", args.json)
+    if getattr(args, "record", False):
+        check_output_file("--history", args.history)
     if getattr(args, "out", None) is not None:
         check_output_folder("--out", args.out)
     for flag, dest in (("--workers", "workers"), ("--chunk-size", "chunk_size")):
@@ -373,19 +375,36 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_cmd_sweep)
 
 
+#: Where `bench` finds the recorded history by default (relative to the working directory: a clone's root).
+BENCH_HISTORY = "benchmarks/history.csv"
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from tsm_analysis.bench import print_report, run_bench, write_json
+    from tsm_analysis.bench.history import append_history, compare, current_commit, history_row, read_history
 
+    history_path = Path(args.history)
+    history = read_history(history_path)
     report = run_bench(quick=args.quick)
     print_report(report)
+    row = history_row(report, current_commit())
+    if args.quick:
+        print("quick sizes: not compared with the recorded history (its rates are of the full sizes)")
+        drops = []
+    else:
+        lines, drops = compare(row, history)
+        print("\n".join(lines + drops))
     if args.json:
         write_json(report, Path(args.json))
         print(f"wrote {args.json}")
-    return 0
+    if args.record:
+        append_history(history_path, row)
+        print(f"recorded in {history_path}")
+    return 1 if drops else 0
 
 
 def add_bench(sub: argparse._SubParsersAction) -> None:
-    """Register ``bench [--quick] [--json FILE]``.
+    """Register ``bench [--quick] [--json FILE] [--history FILE] [--record]``.
 
     Parameters
     ----------
@@ -399,14 +418,23 @@ def add_bench(sub: argparse._SubParsersAction) -> None:
     """
     p = sub.add_parser(
         "bench",
-        help="time the python-control loop, the batch engine and a numpy loop on the same scenes",
+        help="time every engine on the same scenes, against the recorded history",
         description="Time, in this process and on the same scenes, the python-control interconnect, the batch "
-        "engine at N = 1, 100, 1000, 10000, a per-scenario numpy loop and (if numba is installed) a compiled "
-        "floor; print scenario-steps per second, ratios to python-control, cost against N and obstacles, memory.",
-        epilog="example: tsm-analysis bench --quick --json bench.json",
+        "engine (compiled) at N = 1, 100, 1000, 10000, its numpy reference, a per-scenario numpy loop and the "
+        "compiled floor; print scenario-steps per second, ratios to python-control, cost against N and "
+        "obstacles, memory, whole-scene runs, and each rate and ratio beside the last recorded bench. Exits 1 "
+        "if a ratio of engines timed side by side fell by more than 15 %%.",
+        epilog="example: tsm-analysis bench --json benchmarks/bench.json --record",
     )
     p.add_argument("--quick", action="store_true", help="small N and few steps (seconds, for tests)")
     p.add_argument("--json", metavar="FILE", help="also write the rows as JSON to FILE")
+    p.add_argument(
+        "--history",
+        metavar="FILE",
+        default=BENCH_HISTORY,
+        help=f"the recorded benches to compare with (default {BENCH_HISTORY})",
+    )
+    p.add_argument("--record", action="store_true", help="append this run to the history")
     p.set_defaults(func=_cmd_bench)
 
 

@@ -1,17 +1,14 @@
-"""The compiled floor of the benchmark: the law as one numba loop (``bench`` extra).
+"""The compiled floor of the benchmark: the bench scene's law as one hand-fused numba loop.
 
-Not part of the toolkit: this is a benchmark *reference*, a hand-fused copy of
-the law for the benchmark's scenes (paper potential on walls, discs and the
+Not the toolkit's step (that is :mod:`tsm_analysis.kernels`): this is a
+benchmark *reference*, a hand-fused copy of the law for the benchmark's scenes (paper potential on walls, discs and the
 other robots as mobile discs; ``sign``, ``sat`` or ``tanh``; feed-forward;
 the hold law; contact along the step, halting and divergence), compiled per
 step, scenario and robot, recording the same signals per robot, in the same
 columns, as the batch engine. It shows how far the vectorised numpy engine
-is from compiled code; the simulations of the project never use it.
-``tests/equivalence/test_compiled_vs_batch.py`` checks it against the batch
-engine (to rounding) when numba is installed.
-
-Importing this module raises ImportError without numba; ``tsm_analysis.bench``
-then skips the row.
+is from compiled code written for one scene; the simulations of the project
+never use it. ``tests/equivalence/test_compiled_vs_batch.py`` checks it
+against the batch engine (to rounding).
 """
 
 from __future__ import annotations
@@ -261,6 +258,24 @@ def compiled_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     ndarray
         ``(T, N, R, S)``, laid out as :func:`tsm_analysis.engines.batch.advance`.
     """
+    return _kernel(*floor_arguments(loop, steps))
+
+
+def floor_arguments(loop: BatchLoop, steps: int | None = None) -> tuple:
+    """The floor kernel's arguments for a prepared batch (what :func:`compiled_advance` passes it).
+
+    Parameters
+    ----------
+    loop : BatchLoop
+        As for :func:`compiled_advance`.
+    steps : int, optional
+        Grid points (default all).
+
+    Returns
+    -------
+    tuple
+        The arrays and scalars of the kernel, in order.
+    """
     sc = loop.scenarios[0]
     if sc.field.kind != "paper" or sc.field.b_scaling != "none" or loop.filters:
         raise ValueError("loop: the compiled floor covers the paper potential, no b scaling, oracle targets")
@@ -270,13 +285,14 @@ def compiled_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
 
     def col(a: object) -> np.ndarray:
         # One value per scene (the batch's gains repeat it for each robot).
-        return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), (N, R))[:, 0])
+        # Always a writable copy: numba compiles read-only arrays (a broadcast view) separately.
+        return np.array(np.broadcast_to(np.asarray(a, dtype=float), (N, R))[:, 0], dtype=float)
 
     def arr(a: np.ndarray, tail: tuple[int, ...]) -> np.ndarray:
-        return np.ascontiguousarray(np.broadcast_to(a, (N, R) + tail), dtype=float)
+        return np.array(np.broadcast_to(a, (N, R) + tail), dtype=float)
 
     nw, nd, nm = ob.wall_points.shape[-2], ob.disc_centres.shape[-2], ob.n_mobile
-    return _kernel(
+    return (
         loop.position,
         loop.velocity,
         loop.target_position,
@@ -306,7 +322,7 @@ def compiled_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
 
 
 def compiled_rate(scenes: list[Scenario], steps: int, repeat: int = 1) -> float:
-    """Scenario-steps per CPU second of the compiled loop (compilation excluded).
+    """Scenario-steps per CPU second of the compiled loop (compilation and packing excluded).
 
     Parameters
     ----------
@@ -322,9 +338,9 @@ def compiled_rate(scenes: list[Scenario], steps: int, repeat: int = 1) -> float:
     float
         ``len(scenes) * steps / seconds``.
     """
-    loop = prepare(scenes)
+    arguments = floor_arguments(prepare(scenes), steps)
     compiled_advance(prepare(scenes[:1]), 2)  # compile
-    return len(scenes) * steps / best_cpu_seconds(lambda: compiled_advance(loop, steps), repeat)
+    return len(scenes) * steps / best_cpu_seconds(lambda: _kernel(*arguments), repeat)
 
 
-__all__ = ["compiled_advance", "compiled_rate"]
+__all__ = ["compiled_advance", "compiled_rate", "floor_arguments"]

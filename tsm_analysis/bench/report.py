@@ -72,8 +72,9 @@ def format_report(report: dict[str, Any]) -> str:
 _ENGINE_NAMES = {
     "control": "control (python-control)",
     "numpy-loop": "numpy loop (one scene at a time)",
-    "batch": "batch",
-    "compiled": "compiled floor (numba, bench extra)",
+    "batch": "batch (compiled step)",
+    "batch-numpy": "batch, numpy reference step",
+    "compiled": "compiled floor (hand-fused, bench scene only)",
 }
 
 
@@ -116,19 +117,25 @@ def format_markdown(doc: dict[str, Any]) -> str:
     obstacles = control["obstacles"] if control else None
     at_1000 = _find_row(rows, "batch", 1000, obstacles)
     largest = max((r for r in rows if r["engine"] == "batch" and r["obstacles"] == obstacles), key=lambda r: r["N"])
-    compiled = _find_row(rows, "compiled", largest["N"], obstacles)
     lines.append("")
     if at_1000 is not None:
         lines.append(
             f"At N = 1,000 the batch engine ran {at_1000['ratio_to_control']:.0f} times the interconnect path "
             f"and at N = {largest['N']:,} {largest['ratio_to_control']:.0f} times."
         )
-    if compiled is not None:
-        slower = compiled["scenario_steps_per_s"] / largest["scenario_steps_per_s"]
-        lines.append(
-            f"At N = {largest['N']:,} the compiled floor was {slower:.2f} times faster than the batch engine "
-            "(target: within 3 times)."
-        )
+    for floor in (r for r in rows if r["engine"] == "compiled" and r["obstacles"] == obstacles):
+        batch = _find_row(rows, "batch", floor["N"], obstacles)
+        if batch is not None:
+            share = batch["scenario_steps_per_s"] / floor["scenario_steps_per_s"]
+            lines.append(
+                f"At N = {floor['N']:,} the batch engine ran at {share:.2f} of the compiled floor's rate "
+                "(target: at least 0.80, within 1.25 times)."
+            )
+    for reference in (r for r in rows if r["engine"] == "batch-numpy" and r["obstacles"] == obstacles):
+        batch = _find_row(rows, "batch", reference["N"], obstacles)
+        if batch is not None:
+            faster = batch["scenario_steps_per_s"] / reference["scenario_steps_per_s"]
+            lines.append(f"At N = {reference['N']:,} the compiled step ran {faster:.1f} times its numpy reference.")
     if control is not None:
         growth = [
             f"{row['peak_rss_mb'] - control['peak_rss_mb']:.0f} MB at N = {row['N']:,}"

@@ -10,16 +10,23 @@ of the initial states.
     ``ct.input_output_response`` on the interconnect of
     :func:`tsm_analysis.closed_loop` (N = 1, building excluded).
 ``batch``
-    :func:`tsm_analysis.engines.batch.advance` on N stacked scenes, in blocks of
-    :func:`~tsm_analysis.engines.batch.block_size` as :func:`~tsm_analysis.simulate_batch` runs them
-    (stacking and result objects excluded), at several N and obstacle counts.
+    :func:`tsm_analysis.engines.batch.advance` (the compiled step) on N
+    stacked scenes, in blocks of :func:`~tsm_analysis.engines.batch.block_size`
+    as :func:`~tsm_analysis.simulate_batch` runs them (stacking and result
+    objects excluded), at several N and obstacle counts.
+``batch-numpy``
+    The same batches stepped by the numpy reference,
+    :func:`tsm_analysis.engines.reference.reference_advance`.
 ``numpy-loop``
     The same math without python-control or batching: one
     :func:`~tsm_analysis.core.tsm.tsm_controller` call per robot per step,
     scenes one after another.
 ``compiled``
-    A numba per-step loop (:mod:`tsm_analysis.bench.compiled`) as the
-    floor, only when numba is installed (the ``bench`` extra).
+    The floor: a hand-fused numba loop of the bench scene's law alone
+    (:mod:`tsm_analysis.bench.compiled`), kernel time only.
+
+Every engine runs once untimed before its row (numba loads or compiles its
+kernels then).
 
 Beside the rows, ``runs`` times whole simulations of the built-in
 ``paper-7.1`` scene (two robots, walls, the origin disc, 10 s): the ideal
@@ -55,7 +62,7 @@ from tsm_analysis.bench.scenes import bench_scene
 from tsm_analysis.bench.timing import best_cpu_seconds, numpy_loop, peak_rss_mb, time_control, traced_peak_mb
 
 #: The rows a run may have, by engine.
-ROW_ENGINES = ("control", "batch", "numpy-loop", "compiled")
+ROW_ENGINES = ("control", "batch", "batch-numpy", "numpy-loop", "compiled")
 
 
 @dataclass(frozen=True)
@@ -78,6 +85,10 @@ class BenchConfig:
         Disc counts for the cost against obstacles.
     obstacle_n : int
         Batch size of the obstacle rows.
+    reference_n : tuple of int
+        Batch sizes of the numpy reference's rows.
+    floor_n : tuple of int
+        Batch sizes of the compiled floor's rows.
     repeat : int
         Timed runs per row; the fastest counts.
     run_horizon : float
@@ -92,6 +103,8 @@ class BenchConfig:
     discs: int = 1
     obstacle_discs: tuple[int, ...] = (0, 4, 8, 16)
     obstacle_n: int = 1000
+    reference_n: tuple[int, ...] = (1000,)
+    floor_n: tuple[int, ...] = (1000, 10000)
     repeat: int = 3
     run_horizon: float = 10.0
 
@@ -105,6 +118,8 @@ QUICK = BenchConfig(
     batch_steps=20,
     obstacle_discs=(0, 4),
     obstacle_n=10,
+    reference_n=(100,),
+    floor_n=(100,),
     repeat=1,
     run_horizon=0.5,
 )
@@ -202,6 +217,7 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
         traced peaks and skipped rows for :func:`print_report`.
     """
     from tsm_analysis.engines.batch import advance, block_size, prepare
+    from tsm_analysis.engines.reference import reference_advance
 
     cfg = config or (QUICK if quick else FULL)
     n_obs = 4 + cfg.discs
@@ -219,17 +235,20 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
     rows.append(_row("numpy-loop", cfg.loop_n, n_obs, cfg.loop_n * cfg.loop_steps / seconds, control_rate))
     traced.append(None)
 
-    def batch_row(n: int, discs: int) -> None:
+    advance(prepare([bench_scene(0, cfg.discs, 2)]))  # numba loads the kernels here, not in a timed row
+
+    def batch_row(n: int, discs: int, engine: str = "batch") -> None:
         # As simulate_batch runs a large group: in blocks of block_size.
         scenes = [bench_scene(s, discs, cfg.batch_steps) for s in range(n)]
         size = block_size(scenes[0])
         loops = [prepare(scenes[i : i + size]) for i in range(0, n, size)]
+        step = advance if engine == "batch" else reference_advance
 
         def run() -> list:
-            return [advance(loop) for loop in loops]
+            return [step(loop) for loop in loops]
 
         seconds = best_cpu_seconds(run, cfg.repeat)
-        rows.append(_row("batch", n, 4 + discs, n * cfg.batch_steps / seconds, control_rate))
+        rows.append(_row(engine, n, 4 + discs, n * cfg.batch_steps / seconds, control_rate))
         traced.append(traced_peak_mb(run))
 
     for n in sorted(cfg.batch_n):
@@ -237,13 +256,12 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
     for discs in cfg.obstacle_discs:
         if discs != cfg.discs:
             batch_row(cfg.obstacle_n, discs)
+    for n in cfg.reference_n:
+        batch_row(n, cfg.discs, "batch-numpy")
 
-    try:
-        from tsm_analysis.bench.compiled import compiled_rate
-    except ImportError:
-        skipped.append("compiled: numba is not installed (pip install 'tsm-analysis[bench]')")
-    else:
-        n = max(cfg.batch_n)
+    from tsm_analysis.bench.compiled import compiled_rate
+
+    for n in cfg.floor_n:
         scenes = [bench_scene(s, cfg.discs, cfg.batch_steps) for s in range(n)]
         rows.append(_row("compiled", n, n_obs, compiled_rate(scenes, cfg.batch_steps, cfg.repeat), control_rate))
         traced.append(None)

@@ -90,7 +90,8 @@ def time_control(scene: Scenario, steps: int, repeat: int = 1) -> float:
     Returns
     -------
     float
-        CPU time of ``input_output_response`` alone.
+        CPU time of ``input_output_response`` alone (after one untimed run,
+        in which numba loads the controller's kernel).
     """
     import control as ct
 
@@ -99,6 +100,7 @@ def time_control(scene: Scenario, steps: int, repeat: int = 1) -> float:
     system = closed_loop(scene)
     T = np.arange(steps) * scene.simulation.h
     x0 = initial_state(scene, system)
+    ct.input_output_response(system, T[:2], 0, X0=x0)
     return best_cpu_seconds(lambda: ct.input_output_response(system, T, 0, X0=x0), repeat)
 
 

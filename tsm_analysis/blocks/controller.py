@@ -104,7 +104,8 @@ def tsm_controller_block(
     def compiled(x, u) -> np.ndarray:
         row = np.empty((1, WIDTH))
         z = np.asarray(x, dtype=float).reshape(-1) if twisting else no_state
-        block_law(np.asarray(u, dtype=float), z, others, *arrays, row)
+        # Copies: numba compiles the kernel again for read-only arrays.
+        block_law(np.array(u, dtype=float), np.array(z), others, *arrays, row)
         return row
 
     def output(t, x, u, params):

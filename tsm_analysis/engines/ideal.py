@@ -255,7 +255,8 @@ class IdealLoop:
             tp, tv, ta = (np.ascontiguousarray(motion[None, :, k : k + 2]) for k in (0, 2, 4))
         else:
             tp, tv, ta = self.targets(t)
-        flat = [np.ascontiguousarray(x.reshape(T * R, 2)) for x in (p, v, tp, tv, ta)]
+        # Writable contiguous rows (numba compiles a kernel again for read-only arrays).
+        flat = [np.array(x.reshape(T * R, 2)) for x in (p, v, tp, tv, ta)]
         out, sigma = self._kernel(*flat, modes)
         control = output_of(out, (T, R), False)
         targets = (tp, tv, ta)

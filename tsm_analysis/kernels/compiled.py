@@ -32,8 +32,10 @@ Layouts (:mod:`tsm_analysis.kernels.pack` builds them):
 from __future__ import annotations
 
 import math
+import sys
 
 import numba
+from numba.core import event
 
 from tsm_analysis.core.contact import NO_CONTACT
 from tsm_analysis.core.obstacles import CLEARANCE_FAR, V_FLOOR
@@ -111,15 +113,39 @@ _TSM, _NTSM, _FAST, _LINEAR, _CART = 0, 1, 2, 3, 4
 _SIGN, _SAT, _TANH, _SUPER = 0, 1, 2, 3
 
 # error_model="numpy": a division by zero gives inf or NaN, as the numpy reference does, and costs no check.
-# Arrays are passed whole with a row index, never sliced, and as few as possible: each array argument of a
-# call costs a reference count up and down, which on this law is a third of its time.
-_jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+# No kernel allocates (callers pass scratch arrays), so none needs numba's reference counting (_nrt=False):
+# counting every array argument up and down cost a third of the step. Helpers are inlined into the law:
+# a call with array arguments costs more than most helpers' arithmetic. Arrays are passed whole with a
+# row index, never sliced.
+_jit = numba.njit(cache=True, nogil=True, error_model="numpy", _nrt=False)
+#: What a process prints (to stderr, once) when numba compiles these kernels instead of loading them.
+COMPILE_NOTICE = (
+    "tsm-analysis: compiling the closed-loop kernels with numba, once per installation "
+    "(a minute or two; later runs load them from numba's cache)"
+)
+
+
+class _CompileNotice(event.Listener):
+    # A compile (not a load from the cache) of a kernel of this module: say so once, it takes a while.
+    said = False
+
+    def on_start(self, ev: event.Event) -> None:
+        if not _CompileNotice.said and getattr(ev.data["dispatcher"].py_func, "__module__", "") == __name__:
+            _CompileNotice.said = True
+            print(COMPILE_NOTICE, file=sys.stderr, flush=True)
+
+    def on_end(self, ev: event.Event) -> None:
+        pass
+
+
+event.register("numba:compile", _CompileNotice())
+_inline = numba.njit(cache=True, nogil=True, error_model="numpy", _nrt=False, inline="always")
 
 
 # --- numpy's elementwise semantics (NaN propagates through maximum, minimum, sign, clip) ---
 
 
-@_jit
+@_inline
 def _sign(x):
     if x > 0.0:
         return 1.0
@@ -128,26 +154,26 @@ def _sign(x):
     return x  # 0 (with its sign) or NaN, as np.sign
 
 
-@_jit
+@_inline
 def _maximum(a, b):
     if a != a or b != b:
         return a + b
     return a if a >= b else b
 
 
-@_jit
+@_inline
 def _minimum(a, b):
     if a != a or b != b:
         return a + b
     return a if a <= b else b
 
 
-@_jit
+@_inline
 def _clip(x, lo, hi):
     return _minimum(_maximum(x, lo), hi)
 
 
-@_jit
+@_inline
 def _switch(s, law, phi):
     # core.sliding.switching_function ("sign", "sat", "tanh").
     if law == _SAT:
@@ -157,13 +183,13 @@ def _switch(s, law, phi):
     return _sign(s)
 
 
-@_jit
+@_inline
 def _twisting_switch(s, z, K, gain):
     # core.sliding.super_twisting_switch.
     return (gain * math.sqrt(abs(s)) * _sign(s) - z) / K
 
 
-@_jit
+@_inline
 def _signed_power(x, p):
     # core.surfaces.signed_power.
     return _sign(x) * abs(x) ** p
@@ -172,7 +198,7 @@ def _signed_power(x, p):
 # --- obstacles (core.obstacles, core.scaling, core.contact) ---
 
 
-@_jit
+@_inline
 def _repulsion_rate(px, py, vx, vy, mob, j, obs, o, nw, nd, nm):
     # core.obstacles.repulsion_rate: R, R', grad R, (grad R)' and the clearance; each family summed
     # over its terms in order, then the families added in turn.
@@ -254,7 +280,7 @@ def _repulsion_rate(px, py, vx, vy, mob, j, obs, o, nw, nd, nm):
     return value, -rate, -gx, -gy, rx, ry, gap
 
 
-@_jit
+@_inline
 def _disc_centre(mob, j, obs, o, nw, nd, family, q):
     # Centre and radius of stationary disc q (family 0) or mobile disc q (family 1).
     if family == 0:
@@ -263,7 +289,7 @@ def _disc_centre(mob, j, obs, o, nw, nd, family, q):
     return mob[j, q, 0], mob[j, q, 1], obs[o, 5 * nw + 4 * nd + 2 * q]
 
 
-@_jit
+@_inline
 def _nearest_clearance(px, py, mob, j, obs, o, nw, nd, nm):
     # core.obstacles.nearest_clearance (distances by sqrt, as the reference).
     gap = CLEARANCE_FAR
@@ -283,7 +309,7 @@ def _nearest_clearance(px, py, mob, j, obs, o, nw, nd, nm):
     return gap
 
 
-@_jit
+@_inline
 def _clearance_rate(px, py, vx, vy, mob, j, obs, o, nw, nd, nm):
     # core.scaling.clearance_rate: the nearest term's distance (discs by hypot, as
     # core.obstacles.obstacle_terms) and rate; the first of equal minima, a NaN first of all.
@@ -315,7 +341,7 @@ def _clearance_rate(px, py, vx, vy, mob, j, obs, o, nw, nd, nm):
     return best, best_rate
 
 
-@_jit
+@_inline
 def _disc_entry(dx, dy, sx, sy, radius):
     # core.contact._disc_entry.
     A = sx * sx + sy * sy
@@ -330,7 +356,7 @@ def _disc_entry(dx, dy, sx, sy, radius):
     return NO_CONTACT
 
 
-@_jit
+@_inline
 def _step_contact(px, py, sx, sy, mob, j, true_steps, h, obs, o, nw, nd, nm):
     # core.contact.step_contact; the others step by h c' (+ h^2 c'' / 2 with their commands).
     out = NO_CONTACT
@@ -376,7 +402,7 @@ def _step_contact(px, py, sx, sy, mob, j, true_steps, h, obs, o, nw, nd, nm):
 # --- the law (core.tsm.tsm_controller) ---
 
 
-@_jit
+@_inline
 def _direction(px, py, vx, vy, dx, dy, wx, wy, r, ex, ey, theta_dot, mob, j, obs, prm, o, opt):
     # The field's beta_r, beta_theta, their rates, L, |grad L| and the clearance (core.direction,
     # core.potential's gradient_and_rate, core.scaling.ClearanceScaling).
@@ -423,9 +449,9 @@ def _direction(px, py, vx, vy, dx, dy, wx, wy, r, ex, ey, theta_dot, mob, j, obs
     return br, bt, brd, btd, L, gL, gap
 
 
-@_jit
-def robot_law(px, py, vx, vy, tpx, tpy, tvx, tvy, tax, tay, mob, j, obs, prm, o, opt, h, lim, halted, sw1, sw2, z1,
-              z2, out, row):  # fmt: skip
+@_inline
+def _robot_law(px, py, vx, vy, tpx, tpy, tvx, tvy, tax, tay, mob, j, obs, prm, o, opt, h, lim, halted, sw1, sw2, z1,
+               z2, out, row):  # fmt: skip
     """One evaluation of a robot's controller into ``out[row]`` (a row of :data:`OUTPUT`).
 
     The arithmetic of :func:`tsm_analysis.core.tsm.tsm_controller` for one
@@ -576,8 +602,8 @@ def robot_law(px, py, vx, vy, tpx, tpy, tvx, tvy, tax, tay, mob, j, obs, prm, o,
         out[row, 13], out[row, 14] = 0.0, 0.0
 
 
-@_jit
-def contact_along_true_steps(px, py, vx, vy, mob, j, h, obs, o, opt, out, row):
+@_inline
+def _contact_along_true_steps(px, py, vx, vy, mob, j, h, obs, o, opt, out, row):
     """Redo ``out[row]``'s contact test along the others' true steps (:func:`~tsm_analysis.core.tsm.with_others_steps`).
 
     ``mob[j]`` holds the other robots with their commands; a robot already
@@ -588,6 +614,24 @@ def contact_along_true_steps(px, py, vx, vy, mob, j, h, obs, o, opt, out, row):
     stx = h * vx + (0.5 * h * h) * out[row, 0]
     sty = h * vy + (0.5 * h * h) * out[row, 1]
     out[row, _HALT] = _step_contact(px, py, stx, sty, mob, j, True, h, obs, o, opt[_NW], opt[_ND], opt[_NM])
+
+
+@_jit
+def robot_law(px, py, vx, vy, tpx, tpy, tvx, tvy, tax, tay, mob, j, obs, prm, o, opt, h, lim, halted, sw1, sw2, z1,
+              z2, out, row):  # fmt: skip
+    """:func:`_robot_law` as a call of its own, compiled once for every entry point.
+
+    Inlining it into :func:`advance_steps` too would save the call (about a
+    twentieth of a batch step) at the price of compiling the law twice.
+    """
+    _robot_law(px, py, vx, vy, tpx, tpy, tvx, tvy, tax, tay, mob, j, obs, prm, o, opt, h, lim, halted, sw1, sw2, z1,
+               z2, out, row)  # fmt: skip
+
+
+@_jit
+def contact_along_true_steps(px, py, vx, vy, mob, j, h, obs, o, opt, out, row):
+    """:func:`_contact_along_true_steps` as a call of its own."""
+    _contact_along_true_steps(px, py, vx, vy, mob, j, h, obs, o, opt, out, row)
 
 
 @_jit
@@ -635,7 +679,7 @@ def block_law(u, z, mob, obs, prm, opt, h, lim, out):
 # --- plant and actuator stages (core.plant, core.actuator) ---
 
 
-@_jit
+@_inline
 def _actuate(i, j, ux, uy, stages, act, ring, delay_at, delay_len):
     # The applied acceleration of robot j in scene i through its stages (core.actuator), updating their states.
     # act[i, j]: lag state (2), lag factor, rate-limit state (2), rate_max h, u_max, saturation (1: per axis).
@@ -717,7 +761,7 @@ def advance_steps(k0, k1, n_t, p, v, halted, twist, TP, TV, TA, t0, others, obs,
                     for q in range(nm):
                         other = others[j, q]
                         mob[j, q, 4], mob[j, q, 5] = rows[other, 0], rows[other, 1]
-                    contact_along_true_steps(p[i, j, 0], p[i, j, 1], v[i, j, 0], v[i, j, 1], mob, j, h, obs,
+                    _contact_along_true_steps(p[i, j, 0], p[i, j, 1], v[i, j, 0], v[i, j, 1], mob, j, h, obs,
                                              i * R + j, opt, rows, j)  # fmt: skip
             for j in range(R):
                 rec[k, i, j, 0], rec[k, i, j, 1] = p[i, j, 0], p[i, j, 1]

@@ -184,7 +184,7 @@ def pack_law(
     rows = int(np.prod(lead, dtype=int))
 
     def flat(a: np.ndarray, tail: tuple[int, ...]) -> np.ndarray:
-        return np.ascontiguousarray(np.broadcast_to(a, lead + tail).reshape((rows,) + tail), dtype=float)
+        return np.array(np.broadcast_to(a, lead + tail).reshape((rows,) + tail), dtype=float)
 
     points, normals, power, wall_lam, centres, radii, disc_lam, mobile_radii, mobile_lam = (
         flat(a, a.shape[a.ndim - tail :]) for a, (_, tail) in zip(arrays, _OBSTACLE_TAILS, strict=True)
@@ -225,8 +225,9 @@ def pack_law(
 
 
 def _rows(x: ArrayLike, lead: tuple[int, ...], tail: tuple[int, ...]) -> np.ndarray:
+    # A writable copy: numba compiles a kernel again for read-only arrays (broadcast views).
     a = np.asarray(x, dtype=float)
-    return np.ascontiguousarray(np.broadcast_to(a, lead + tail).reshape((int(np.prod(lead, dtype=int)),) + tail))
+    return np.array(np.broadcast_to(a, lead + tail).reshape((int(np.prod(lead, dtype=int)),) + tail), dtype=float)
 
 
 _EMPTY2 = np.zeros((0, 2))
@@ -295,7 +296,7 @@ def compiled_controller(
         MOB[..., 4:6] = _rows(mobile_accelerations, lead, (nm, 2))
     SW = _EMPTY2 if switch is None else np.stack([_rows(s, lead, ()) for s in switch], axis=-1)
     Z = _EMPTY2 if twisting is None else np.stack([_rows(z, lead, ()) for z in twisting], axis=-1)
-    H = np.ascontiguousarray(np.broadcast_to(np.asarray(halted, dtype=bool), lead).reshape(-1))
+    H = np.array(np.broadcast_to(np.asarray(halted, dtype=bool), lead).reshape(-1))
     out = np.empty((size, WIDTH))
     law_rows(P, V, TP, TV, TA, MOB, *law.kernel_arguments, H, SW, Z, mobile_accelerations is not None, out)
     return output_of(out, lead, law.twisting)
