@@ -21,11 +21,14 @@ flaw studies at fewer settings; the full run uses the scenarios' own
 from __future__ import annotations
 
 import dataclasses
+import gzip
+import io
 import json
 import time
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from tsm_analysis.engines import run_scenarios
@@ -231,7 +234,12 @@ def write_run_data(result: SimulationResult, stem: Path) -> list[Path]:
     metrics = stem.with_name(f"{stem.name}-metrics.csv")
     series = stem.with_name(f"{stem.name}-timeseries.csv.gz")
     result.metrics_frame().to_csv(metrics)
-    result.to_pandas(index="time").to_csv(series, float_format="%.9g")
+    frame = result.to_pandas(index="time")
+    # numpy's formatting and the fastest gzip level: pandas' float_format and gzip's level 9 took four
+    # times as long for a file 12 % smaller; mtime 0 keeps the bytes the same from run to run.
+    with gzip.GzipFile(series, "wb", compresslevel=1, mtime=0) as raw, io.TextIOWrapper(raw, newline="") as text:
+        text.write(",".join(["time", *frame.columns]) + "\n")
+        np.savetxt(text, np.column_stack([frame.index.to_numpy(), frame.to_numpy()]), fmt="%.9g", delimiter=",")
     return [metrics, series]
 
 
@@ -372,7 +380,6 @@ def reproduce(
     start = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    stages: list[tuple[str, Callable[[], Iterable[Path] | None]]] = []
     state: dict = {}
     paths: list[Path] = []
 
@@ -398,7 +405,7 @@ def reproduce(
         scs = flaw_scenarios(mode)
         state["flaws"] = dict(zip(scs, _run(list(scs.values()), engine), strict=True))
 
-    def tables() -> list[Path]:
+    def tables() -> Iterator[list[Path]]:
         rows = claim_rows(
             state["results"],
             state["gains"],
@@ -413,56 +420,55 @@ def reproduce(
         md.write_text(claims_markdown(rows))
         doc = {"mode": mode.name, "assumptions": mode.assumptions, "engine": engine, "rows": claims_records(rows)}
         js.write_text(json.dumps(doc, indent=2) + "\n")
-        files = [md, js]
-        for (ex, pot), res in state["results"].items():
-            files += write_run_data(res, out / "runs" / f"{ex}-{pot}")
-        for (ex, pot), res in state["ideal"].items():
-            files += write_run_data(res, out / "runs" / f"{ex}-{pot}-ideal")
-        for (ex, pot), res in state["best"].items():
-            files += write_run_data(res, out / "runs" / f"{ex}-{pot}-best")
-        return files
+        yield [md, js]
+        for runs, suffix in ((state["results"], ""), (state["ideal"], "-ideal"), (state["best"], "-best")):
+            for (ex, pot), res in runs.items():
+                yield write_run_data(res, out / "runs" / f"{ex}-{pot}{suffix}")
 
-    def figures() -> list[Path]:
-        return [
-            *example_figures(state["results"], out, state["ideal"]),
-            *example_figures(state["best"], out, setting="B"),
-        ]
+    def figures() -> Iterator[list[Path]]:
+        for key in state["results"]:
+            yield example_figures({key: state["results"][key]}, out, {key: state["ideal"][key]})
+        for key in state["best"]:
+            yield example_figures({key: state["best"][key]}, out, setting="B")
 
-    def draw_flaws() -> list[Path]:
+    def draw_flaws() -> Iterator[list[Path]]:
         r, f = state["results"], state["flaws"]
-        files: list[Path] = []
         for name, fig in flaw_figures(r, f, mode.steps).items():
-            files += save_figure(fig, out / f"flaw-{name}")
-        return files
+            yield save_figure(fig, out / f"flaw-{name}")
 
     def animation() -> list[Path]:
         from tsm_analysis.plotting.animation import animate as write_gif
 
         return [write_gif(state["results"][("7.3", "paper")], out / "animation-paper-7.3.gif")]
 
+    n_runs = len(EXAMPLES) * len(POTENTIAL_KINDS)
+    # (label, work, items): a stage yields the files of each item it finishes (None for a run).
     stages = [
-        ("examples", examples),
-        ("7.1 gain study", gains),
-        ("ideal examples", ideal_examples),
-        ("ideal 7.1 gain study", ideal_gains),
-        ("examples under B", best_examples),
-        ("7.4: the Cartesian reconstruction", earlier_examples),
-        ("flaw runs", flaw_runs),
-        ("claims and run data", tables),
-        ("figures", figures),
-        ("flaw figures", draw_flaws),
+        ("examples", examples, 1),
+        ("7.1 gain study", gains, 1),
+        ("ideal examples", ideal_examples, 1),
+        ("ideal 7.1 gain study", ideal_gains, 1),
+        ("examples under B", best_examples, 1),
+        ("7.4: the Cartesian reconstruction", earlier_examples, 1),
+        ("flaw runs", flaw_runs, 1),
+        ("claims and run data", tables, 1 + 3 * n_runs),
+        ("figures", figures, 2 * n_runs),
+        ("flaw figures", draw_flaws, None),
     ]
     if animate:
-        stages.append(("animation", animation))
+        stages.append(("animation", animation, 1))
     bar = tqdm(stages, desc=f"reproduce ({mode.name})", disable=not progress, unit="stage")
     took: dict[str, float] = {}
-    for label, stage in bar:
+    for label, stage, items in bar:
         bar.set_postfix_str(label)
         begun = time.perf_counter()
-        written = stage()
+        # Each stage's own bar under the stages' bar, over what it makes.
+        with tqdm(total=items, desc=f"  {label}", disable=not progress, leave=False, position=1) as sub:
+            done = stage()
+            for written in done if isinstance(done, Iterator) else [done]:
+                paths += list(written or [])
+                sub.update()
         took[label] = round(time.perf_counter() - begun, 1)
-        if written:
-            paths += list(written)
     record = out / RUN_RECORD
     paths.append(record)
     run = {
