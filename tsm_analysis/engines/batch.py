@@ -49,6 +49,7 @@ from tsm_analysis.core.actuator import lag_factor
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.signals import PLANT, RECORDED, robot_signal_labels, width
+from tsm_analysis.core.targets import CircleTarget, LineTarget
 from tsm_analysis.core.tsm import TSMGains
 from tsm_analysis.engines.batch_filters import (
     ESTIMATOR_SIGNALS,
@@ -66,7 +67,15 @@ from tsm_analysis.engines.stacking import (
     stacked_gains,
 )
 from tsm_analysis.kernels import LawArrays, pack_law
-from tsm_analysis.kernels.compiled import ACTUATOR, MOBILE_STATE, OUTPUT, SATURATION_CODES, STAGE_CODES, advance_steps
+from tsm_analysis.kernels.compiled import (
+    ACTUATOR,
+    MOBILE_STATE,
+    OUTPUT,
+    SATURATION_CODES,
+    STAGE_CODES,
+    advance_steps,
+    gather_scenes,
+)
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario, as_scenario
 from tsm_analysis.scenario.plan import Plan, build_plan, check_memory, controller_gains, n_steps
@@ -81,8 +90,13 @@ RECORDED_PER_ROBOT = width(RECORDED)
 MAX_BLOCK = 4096
 
 #: Bytes one block's record may take: long horizons get smaller blocks, so
-#: a group of many long scenes does not allocate its whole record at once.
-RECORD_BUDGET = 512 * 2**20
+#: a group of many long scenes does not allocate its whole record at once
+#: (the compiled step's cost per scene does not grow as blocks shrink to a
+#: few dozen scenes).
+RECORD_BUDGET = 256 * 2**20
+
+#: Bytes of the time-last copies :func:`iter_results` makes of a block of scenes at once.
+GATHER_BUDGET = 64 * 2**20
 
 
 def shape_key(scenario: Scenario) -> tuple:
@@ -305,14 +319,51 @@ class BatchLoop:
         return int(self.position.shape[1])
 
 
-def _target_motion(plans: Sequence[Plan], time: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    # One vectorised call per robot over the whole grid, (T, 2) each, written in place.
-    motion = np.empty((3, time.size, len(plans), len(plans[0].robots), 2))
-    for i, pl in enumerate(plans):
-        for j, rob in enumerate(pl.robots):
-            for part, x in enumerate(rob.target(time)):
-                motion[part, :, i, j] = x
-    return motion[0], motion[1], motion[2]
+def _target_motion(plans: Sequence[Plan], time: np.ndarray) -> np.ndarray:
+    # (3, T, N, R, 2): every target's motion on the grid, time-major as the kernel reads it. Circles and
+    # lines of all the scenes at once, in the arithmetic of their own calls (core.targets), written where
+    # the target is of that kind; any other target by its own call.
+    N, R = len(plans), len(plans[0].robots)
+    motion = np.empty((3, time.size, N, R, 2))
+    targets = [[rob.target for rob in pl.robots] for pl in plans]
+    t = time[:, None, None]
+
+    def parameters(kind: type, value) -> tuple[np.ndarray, np.ndarray]:
+        # (N, R) mask of the targets of `kind`, and value(target) of each as (N, R, k) (0 elsewhere).
+        mask = np.array([[type(tg) is kind for tg in row] for row in targets])
+        width = len(value(next(tg for row in targets for tg in row if type(tg) is kind)))
+        table = [[value(tg) if type(tg) is kind else (0.0,) * width for tg in row] for row in targets]
+        return mask, np.array(table, dtype=float)
+
+    def write(part: int, axis: int, x: np.ndarray, mask: np.ndarray) -> None:
+        np.copyto(motion[part, ..., axis], x, where=mask)
+
+    kinds = {type(tg) for row in targets for tg in row}
+    if CircleTarget in kinds:
+        # As CircleTarget: the speed R w and the pull -R w^2 per target in floats, then times cos, sin.
+        mask, p = parameters(
+            CircleTarget, lambda c: (*c.centre, c.radius, c.omega, c.phase, c.radius * c.omega, -c.radius * c.omega**2)
+        )
+        ang = p[..., 3] * t + p[..., 4]
+        c, s = np.cos(ang), np.sin(ang)
+        write(0, 0, p[..., 0] + p[..., 2] * c, mask)
+        write(0, 1, p[..., 1] + p[..., 2] * s, mask)
+        write(1, 0, p[..., 5] * -s, mask)
+        write(1, 1, p[..., 5] * c, mask)
+        write(2, 0, p[..., 6] * c, mask)
+        write(2, 1, p[..., 6] * s, mask)
+    if LineTarget in kinds:
+        mask, p = parameters(LineTarget, lambda line: (*line.start, *line.velocity))
+        for axis in (0, 1):
+            write(0, axis, p[..., axis] + t * p[..., 2 + axis], mask)
+            write(1, axis, np.broadcast_to(p[..., 2 + axis], t.shape[:1] + mask.shape), mask)
+            write(2, axis, np.zeros(()), mask)
+    for i, row in enumerate(targets):
+        for j, tg in enumerate(row):
+            if type(tg) not in (CircleTarget, LineTarget):
+                for part, x in enumerate(tg(time)):
+                    motion[part, :, i, j] = x
+    return motion
 
 
 def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
@@ -477,9 +528,9 @@ def iter_results(loop: BatchLoop, rec: np.ndarray) -> Iterator[SimulationResult]
         In batch order, with metrics.
     """
     n_t = rec.shape[0]
+    N, R = loop.n_scenarios, loop.n_robots
     first = loop.scenarios[0]
     widths = [_record_width(rob.estimator.is_filter) for rob in first.robots]
-    motion = (loop.target_position, loop.target_velocity, loop.target_acceleration)
     plant = width(PLANT)
     # Per robot, in the signal table's order: plant, target, controller (and filter), each as
     # (first row, end row, source, robot, first column, end column).
@@ -488,20 +539,29 @@ def iter_results(loop: BatchLoop, rec: np.ndarray) -> Iterator[SimulationResult]
     for j, w in enumerate(widths):
         layout.append((row, row + plant, "rec", j, 0, plant))
         row += plant
-        for m in range(len(motion)):
-            layout.append((row, row + 2, "motion", j, m, 2))
+        for m in range(3):
+            layout.append((row, row + 2, m, j, 0, 2))
             row += 2
         layout.append((row, row + w - plant, "rec", j, plant, w))
         row += w - plant
-    for i, sc in enumerate(loop.scenarios):
-        # One transposing copy per part, straight into the result's (signals, time) array.
-        outputs = np.empty((row, n_t))
-        for lo, hi, source, j, a, b in layout:
-            outputs[lo:hi] = rec[:, i, j, a:b].T if source == "rec" else motion[a][:n_t, i, j].T
-        labels = [
-            label for rob in sc.robots for label in robot_signal_labels(rob.name, estimator=rob.estimator.is_filter)
-        ]
-        yield SimulationResult(sc, loop.time[:n_t], outputs, labels)
+    # Scenes in blocks whose time-last copies take about GATHER_BUDGET bytes.
+    size = max(1, min(N, GATHER_BUDGET // max(1, n_t * R * (rec.shape[3] + 6) * 8)))
+    for start in range(0, N, size):
+        block = min(size, N - start)
+        parts = {"rec": np.empty((block, R, rec.shape[3], n_t))}
+        gather_scenes(np.ascontiguousarray(rec), start, parts["rec"])
+        for m, part in enumerate((loop.target_position, loop.target_velocity, loop.target_acceleration)):
+            parts[m] = np.empty((block, R, 2, n_t))
+            gather_scenes(part[:n_t], start, parts[m])
+        for b in range(block):
+            sc = loop.scenarios[start + b]
+            outputs = np.empty((row, n_t))
+            for lo, hi, source, j, a, c in layout:
+                outputs[lo:hi] = parts[source][b, j, a:c]
+            labels = [
+                label for rob in sc.robots for label in robot_signal_labels(rob.name, estimator=rob.estimator.is_filter)
+            ]
+            yield SimulationResult(sc, loop.time[:n_t], outputs, labels)
 
 
 def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResult]:

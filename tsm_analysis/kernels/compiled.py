@@ -846,3 +846,24 @@ def ideal_rows(P, V, TP, TV, TA, MOB, obs, prm, opt, h, lim, halted, SW, sliding
             sigma[i, 0], sigma[i, 1] = s1, s2
         if riding[i]:
             out[i, 0], out[i, 1] = tax, tay
+
+
+# --- results (engines.batch.iter_results) ---
+
+
+@_jit
+def gather_scenes(src, i0, out):
+    """``out[b, j, c, t] = src[t, i0 + b, j, c]``: a block of scenes' records, time last.
+
+    The batch records time first, ``(T, N, R, C)``; a result wants each
+    signal's samples together. Copying a block of ``B`` scenes at once,
+    time outermost, reads the record in order and keeps the ``B R C``
+    destination rows in cache (numpy's transposing copy of one scene strides
+    across the whole record instead).
+    """
+    T, B, R, C = src.shape[0], out.shape[0], out.shape[1], out.shape[2]
+    for t in range(T):
+        for b in range(B):
+            for j in range(R):
+                for c in range(C):
+                    out[b, j, c, t] = src[t, i0 + b, j, c]

@@ -30,15 +30,14 @@ from tsm_analysis.scenario.edit import with_settings
 #: Fewest settings in an example's design (full mode).
 MIN_DESIGN = 4096
 #: Most cases per chunk of the search's design and maps. Chunks follow the
-#: batch shapes (:func:`shape_chunks`), so a chunk is one batch; about a
-#: thousand scenes share a step's numpy overhead best (beyond, the step's
-#: arrays outgrow the caches): the full design's runs of one shape (2,048
-#: cases, 2,051 with the three A settings) are cut in two.
+#: batch shapes (:func:`shape_chunks`): the full design's runs of one shape
+#: (2,048 cases, 2,051 with the three A settings) are cut in two.
 SEARCH_CHUNK_SIZE = 1100
-#: Record budget of the search's batches: a whole chunk in one block at the
-#: smallest step of the space (h = 5e-4, 20,001 samples: 5.9 GB for 1,024
-#: two-robot scenes); a worker of the full search peaked at 8.0 GB.
-SEARCH_RECORD_BUDGET = 6 * 2**30
+#: Record budget of the search's batches (the batch engine's own): the
+#: compiled step costs the same per scene from a few dozen scenes a block,
+#: and a smaller block's record is gathered faster into results (at the
+#: space's smallest step, h = 5e-4, 256 MiB is a block of 44 two-robot scenes).
+SEARCH_RECORD_BUDGET = 256 * 2**20
 
 
 @dataclass(frozen=True)

@@ -186,7 +186,13 @@ class SimulationResult:
         stem = f"{robot}_{signal.name}"
         if signal.width == 1:
             return self.signal(stem)
-        return np.stack([self.signal(f"{stem}[{i}]") for i in range(signal.width)], axis=-1)
+        rows = [self._index[self._label(f"{stem}[{i}]")] for i in range(signal.width)]
+        if rows == list(range(rows[0], rows[0] + signal.width)):
+            # Consecutive rows (as every engine lays them out): a read-only view, not a copy.
+            view = self.outputs[rows[0] : rows[0] + signal.width].T
+            view.flags.writeable = False
+            return view
+        return np.stack([self.outputs[k] for k in rows], axis=-1)
 
     def robot(self, name: str) -> RobotTrace:
         """All signals of one robot.
