@@ -102,11 +102,12 @@ def test_search_cost_text_reads_every_field_of_the_record():
             "cpu_user_s": 150.0,
             "conditions": "otherwise idle",
             "stages_wall_s": {"design": 60.0, "refine": 24.0, "maps": 6.0},
+            "peak_rss_gb": 1.234,
         },
         "quick_run": {"command": "quick cmd", "wall_s": 41.4, "conditions": "one process"},
     }
     assert cost_text(info) == (
         "The full search (`full cmd`: 1,234 settings, 3 examples x 2 potentials) took 1.5 min of wall time and "
         "2.5 CPU min on this 2-core machine, otherwise idle (1.0 min the design, 0.4 min the refinement, "
-        "0.1 min the maps); `quick cmd` took 41 s (one process).\n"
+        "0.1 min the maps), a worker holding at most 1.23 GB; `quick cmd` took 41 s (one process).\n"
     )

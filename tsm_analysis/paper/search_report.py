@@ -161,8 +161,9 @@ def cost_text(info: dict) -> str:
     info : dict
         ``paper-search.json`` with its ``full_run`` and ``quick_run`` records:
         each a ``command``, its ``wall_s`` and the ``conditions`` it ran
-        under; the full run also its ``cpu_user_s`` and each stage's wall
-        time (``stages_wall_s``: ``design``, ``refine``, ``maps``).
+        under; the full run also its ``cpu_user_s``, each stage's wall
+        time (``stages_wall_s``: ``design``, ``refine``, ``maps``) and the
+        largest resident memory of a process (``peak_rss_gb``).
 
     Returns
     -------
@@ -175,7 +176,8 @@ def cost_text(info: dict) -> str:
         f"The full search (`{full['command']}`: {info['evaluated']:,} settings, 3 examples x 2 potentials) "
         f"took {full['wall_s'] / 60:.1f} min of wall time and {full['cpu_user_s'] / 60:.1f} CPU min on this "
         f"2-core machine, {full['conditions']} ({stages['design'] / 60:.1f} min the design, "
-        f"{stages['refine'] / 60:.1f} min the refinement, {stages['maps'] / 60:.1f} min the maps); "
+        f"{stages['refine'] / 60:.1f} min the refinement, {stages['maps'] / 60:.1f} min the maps), a worker "
+        f"holding at most {full['peak_rss_gb']:.2f} GB; "
         f"`{quick['command']}` took {quick['wall_s']:.0f} s ({quick['conditions']}).\n"
     )
 
