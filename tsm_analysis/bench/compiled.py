@@ -14,6 +14,7 @@ against the batch engine (to rounding).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numba
 import numpy as np
@@ -321,6 +322,26 @@ def floor_arguments(loop: BatchLoop, steps: int | None = None) -> tuple:
     )
 
 
+def floor_run(scenes: list[Scenario], steps: int | None = None) -> Callable[[], np.ndarray]:
+    """The floor kernel on prepared scenes, compiled and packed, ready to time.
+
+    Parameters
+    ----------
+    scenes : list of Scenario
+        Scenes of one shape.
+    steps : int, optional
+        Grid points to run (default all).
+
+    Returns
+    -------
+    callable
+        One run of the kernel, nothing else.
+    """
+    arguments = floor_arguments(prepare(scenes), steps)
+    compiled_advance(prepare(scenes[:1]), 2)  # compile
+    return lambda: _kernel(*arguments)
+
+
 def compiled_rate(scenes: list[Scenario], steps: int, repeat: int = 1) -> float:
     """Scenario-steps per CPU second of the compiled loop (compilation and packing excluded).
 
@@ -338,9 +359,7 @@ def compiled_rate(scenes: list[Scenario], steps: int, repeat: int = 1) -> float:
     float
         ``len(scenes) * steps / seconds``.
     """
-    arguments = floor_arguments(prepare(scenes), steps)
-    compiled_advance(prepare(scenes[:1]), 2)  # compile
-    return len(scenes) * steps / best_cpu_seconds(lambda: _kernel(*arguments), repeat)
+    return len(scenes) * steps / best_cpu_seconds(floor_run(scenes, steps), repeat)
 
 
-__all__ = ["compiled_advance", "compiled_rate", "floor_arguments"]
+__all__ = ["compiled_advance", "compiled_rate", "floor_arguments", "floor_run"]

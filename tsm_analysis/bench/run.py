@@ -51,6 +51,7 @@ from __future__ import annotations
 
 import os
 import platform
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -90,7 +91,8 @@ class BenchConfig:
     floor_n : tuple of int
         Batch sizes of the compiled floor's rows.
     repeat : int
-        Timed runs per row; the fastest counts.
+        Timed runs per row; the fastest counts (the batch engine and the
+        floor at ``floor_n`` alternate, run for run).
     run_horizon : float
         Simulated seconds of the whole-scene runs.
     """
@@ -105,7 +107,7 @@ class BenchConfig:
     obstacle_n: int = 1000
     reference_n: tuple[int, ...] = (1000,)
     floor_n: tuple[int, ...] = (1000, 10000)
-    repeat: int = 3
+    repeat: int = 5
     run_horizon: float = 10.0
 
 
@@ -237,17 +239,31 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
 
     advance(prepare([bench_scene(0, cfg.discs, 2)]))  # numba loads the kernels here, not in a timed row
 
-    def batch_row(n: int, discs: int, engine: str = "batch") -> None:
+    from tsm_analysis.bench.compiled import floor_run
+
+    def batch_run(n: int, discs: int, engine: str = "batch") -> Callable[[], list]:
         # As simulate_batch runs a large group: in blocks of block_size.
         scenes = [bench_scene(s, discs, cfg.batch_steps) for s in range(n)]
         size = block_size(scenes[0])
         loops = [prepare(scenes[i : i + size]) for i in range(0, n, size)]
         step = advance if engine == "batch" else reference_advance
+        return lambda: [step(loop) for loop in loops]
 
-        def run() -> list:
-            return [step(loop) for loop in loops]
+    # The batch engine and the floor at each floor_n timed in turn, run for run: their ratio is the
+    # target, and a machine whose speed drifts moves both alike.
+    paired: dict[int, tuple[float, float]] = {}
+    for n in cfg.floor_n:
+        batch, floor = (
+            batch_run(n, cfg.discs),
+            floor_run([bench_scene(s, cfg.discs, cfg.batch_steps) for s in range(n)]),
+        )
+        times = [(best_cpu_seconds(batch), best_cpu_seconds(floor)) for _ in range(cfg.repeat)]
+        paired[n] = (min(t[0] for t in times), min(t[1] for t in times))
 
-        seconds = best_cpu_seconds(run, cfg.repeat)
+    def batch_row(n: int, discs: int, engine: str = "batch") -> None:
+        run = batch_run(n, discs, engine)
+        seconds = paired[n][0] if engine == "batch" and discs == cfg.discs and n in paired else None
+        seconds = best_cpu_seconds(run, cfg.repeat) if seconds is None else seconds
         rows.append(_row(engine, n, 4 + discs, n * cfg.batch_steps / seconds, control_rate))
         traced.append(traced_peak_mb(run))
 
@@ -258,12 +274,8 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
             batch_row(cfg.obstacle_n, discs)
     for n in cfg.reference_n:
         batch_row(n, cfg.discs, "batch-numpy")
-
-    from tsm_analysis.bench.compiled import compiled_rate
-
     for n in cfg.floor_n:
-        scenes = [bench_scene(s, cfg.discs, cfg.batch_steps) for s in range(n)]
-        rows.append(_row("compiled", n, n_obs, compiled_rate(scenes, cfg.batch_steps, cfg.repeat), control_rate))
+        rows.append(_row("compiled", n, n_obs, n * cfg.batch_steps / paired[n][1], control_rate))
         traced.append(None)
     runs = scene_runs(cfg.run_horizon, cfg.repeat)
     machine = {**machine_info(), "repeat": cfg.repeat}
