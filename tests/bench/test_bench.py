@@ -19,6 +19,8 @@ TINY = BenchConfig(
     discs=1,
     obstacle_discs=(0, 3),
     obstacle_n=2,
+    reference_n=(2,),
+    floor_n=(3,),
     run_horizon=0.05,
 )
 
@@ -55,8 +57,16 @@ def test_bench_quick_json_structure(tmp_path, capsys):
 def test_run_bench_rows_follow_the_config():
     report = run_bench(config=TINY)
     got = [(r["engine"], r["N"], r["obstacles"]) for r in report["rows"]]
-    assert got[:5] == [("control", 1, 5), ("numpy-loop", 2, 5), ("batch", 1, 5), ("batch", 3, 5), ("batch", 2, 4)]
-    assert got[5] == ("batch", 2, 7)
+    assert got == [
+        ("control", 1, 5),
+        ("numpy-loop", 2, 5),
+        ("batch", 1, 5),
+        ("batch", 3, 5),
+        ("batch", 2, 4),
+        ("batch", 2, 7),
+        ("batch-numpy", 2, 5),
+        ("compiled", 3, 5),
+    ]
     assert len(report["notes"]["traced_peak_mb"]) == len(report["rows"])
 
 

@@ -249,25 +249,23 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
         step = advance if engine == "batch" else reference_advance
         return lambda: [step(loop) for loop in loops]
 
-    # The batch engine and the floor at each floor_n timed in turn, run for run: their ratio is the
-    # target, and a machine whose speed drifts moves both alike.
-    paired: dict[int, tuple[float, float]] = {}
-    for n in cfg.floor_n:
-        batch, floor = (
-            batch_run(n, cfg.discs),
-            floor_run([bench_scene(s, cfg.discs, cfg.batch_steps) for s in range(n)]),
-        )
-        times = [(best_cpu_seconds(batch), best_cpu_seconds(floor)) for _ in range(cfg.repeat)]
-        paired[n] = (min(t[0] for t in times), min(t[1] for t in times))
+    # The batch engine and the floor at each floor_n are timed in turn, run for run: their ratio is the
+    # target, and a machine whose speed drifts moves both alike. Rows run in increasing N, so the peak
+    # RSS column is the high-water mark of the rows so far.
+    floors: dict[int, float] = {}
 
     def batch_row(n: int, discs: int, engine: str = "batch") -> None:
         run = batch_run(n, discs, engine)
-        seconds = paired[n][0] if engine == "batch" and discs == cfg.discs and n in paired else None
-        seconds = best_cpu_seconds(run, cfg.repeat) if seconds is None else seconds
+        if engine == "batch" and discs == cfg.discs and n in cfg.floor_n:
+            floor = floor_run([bench_scene(s, cfg.discs, cfg.batch_steps) for s in range(n)])
+            times = [(best_cpu_seconds(run), best_cpu_seconds(floor)) for _ in range(cfg.repeat)]
+            seconds, floors[n] = min(t[0] for t in times), min(t[1] for t in times)
+        else:
+            seconds = best_cpu_seconds(run, cfg.repeat)
         rows.append(_row(engine, n, 4 + discs, n * cfg.batch_steps / seconds, control_rate))
         traced.append(traced_peak_mb(run))
 
-    for n in sorted(cfg.batch_n):
+    for n in sorted(set(cfg.batch_n) | set(cfg.floor_n)):
         batch_row(n, cfg.discs)
     for discs in cfg.obstacle_discs:
         if discs != cfg.discs:
@@ -275,7 +273,7 @@ def run_bench(quick: bool = False, config: BenchConfig | None = None) -> dict[st
     for n in cfg.reference_n:
         batch_row(n, cfg.discs, "batch-numpy")
     for n in cfg.floor_n:
-        rows.append(_row("compiled", n, n_obs, n * cfg.batch_steps / paired[n][1], control_rate))
+        rows.append(_row("compiled", n, n_obs, n * cfg.batch_steps / floors[n], control_rate))
         traced.append(None)
     runs = scene_runs(cfg.run_horizon, cfg.repeat)
     machine = {**machine_info(), "repeat": cfg.repeat}
