@@ -584,11 +584,14 @@ def test_a_robot_is_trapped_where_grad_L_falls_to_the_tolerance_and_stays_trappe
     reaching ``S1 = r' = 0`` at ``t* + x*^(3/5) / K``, and is held at ``x* -
     x*^(6/5) / (2K)``.
 
-    At ``t_b`` the target starts moving at ``(0, v)``. The engine has no rule for
-    leaving the critical region: the robot stays ``trapped`` (betas 0, held at
-    its offset from the target) although ``|grad L| / r`` where it is rises well
-    above the tolerance. The velocity jump knocks S2 off (``S2 = theta' = -v /
-    x_h``, ``S1 = -dv.e_r = 0`` stays), and S2 reaches again at ``t_b + v / (x_h K)``.
+    At ``t_b`` the target starts moving at ``(0, v)``. The critical region is
+    absorbing: the robot stays ``trapped`` (betas 0, held at its offset from the
+    target) although ``|grad L| / r`` where it is rises well above the tolerance
+    (it sat at sixty times the tolerance already, where braking carried it: a
+    release rule at the robot would free it at once, into the relay oscillation
+    about the critical point that the hold idealises), and its status says so.
+    The velocity jump knocks S2 off (``S2 = theta' = -v / x_h``, ``S1 = -dv.e_r =
+    0`` stays), and S2 reaches again at ``t_b + v / (x_h K)``.
 
     Catches ``tol * loop.at(...)["out"].r[0, i]`` planted as ``1.1 * tol * ...``
     in the critical event of ``_events``.
@@ -628,3 +631,30 @@ def test_a_robot_is_trapped_where_grad_L_falls_to_the_tolerance_and_stays_trappe
     assert np.all(tr.beta_r[tr.time > t_star + 1e-3] == 0.0) and np.all(tr.beta_theta[late] == 0.0)
     assert np.min(tr.grad_L[late] / tr.r[late]) > 10 * tol  # the field has moved on; the robot has not
     assert np.ptp(tr.r[late]) < 1e-7  # still at its offset from the moving target
+    _lands(res.events["robot1"]["trapped_time"], t_star)
+    assert res.metrics["robot1"]["status"] == "trapped"
+
+
+def test_a_robot_that_starts_in_the_critical_region_is_trapped_from_the_start():
+    """The trap at t = 0: a segment that starts past a threshold has no crossing, so the start decides.
+
+    The robot starts, at rest on the x axis, exactly where the paper potential's gradient vanishes
+    beside the disc (``x = lam / (x - 1.5)^2``, solved by hand): it is trapped from t = 0, its betas 0,
+    and held there. Catches the initial trap rule deleted from ``_initial_modes`` (checked by hand:
+    the robot was then never trapped, ``log.trapped == [None]``: no crossing, no event).
+    """
+    lam = 0.1
+    x_crit = brentq(lambda x: x - lam / (x - 1.5) ** 2, 1.6, 3.0)
+    sc = Scenario(
+        name="starts",
+        robots=(RobotSpec("robot1", (x_crit, 0.0), (0.0, 0.0), StationaryTarget((0.0, 0.0))),),
+        discs=(DiscSpec((1.0, 0.0), 0.5),),
+        controller=ControllerSpec(K=2.0),
+        field=FieldSpec(kind="paper", lam=lam, grad_tolerance=0.05),
+        simulation=SimulationSpec(mode="ideal", h=1e-3, horizon=1.0),
+    )
+    res, segments, log = _run(sc)
+    assert log.trapped[0] == 0.0 and all(modes.trapped[0] for _, _, _, modes in segments)
+    tr = res.robot("robot1")
+    assert np.all(tr.beta_r == 0.0) and np.max(np.abs(tr.position[:, 0] - x_crit)) < 1e-9
+    assert res.metrics["robot1"]["status"] == "trapped" and res.events["robot1"]["trapped_time"] == 0.0

@@ -27,7 +27,8 @@ target at the offset it reached, where the polar frame would be singular),
 at contact (the robot halts where it touched, an obstacle to the others), at
 divergence, and where a robot enters the critical-point region of its
 potential (the field is discontinuous at the region's edge, which a sampled
-loop chatters across: the ideal robot is held there, ``trapped``); waypoint
+loop chatters across: the ideal robot is held there, ``trapped``, for the
+rest of the run, relative to its target); waypoint
 times split the integration too. Every
 evaluation is :func:`tsm_analysis.core.tsm.tsm_controller` on the robots
 stacked as in the batch engine; the only code here is the mode logic and
@@ -128,6 +129,7 @@ class Log:
     diverged: list[float | None]
     riding: list[float | None]
     stopped: list[float | None] = field(default_factory=list)
+    trapped: list[float | None] = field(default_factory=list)
     equivalent_exits: int = 0
     segments: list = field(default_factory=list)
 
@@ -454,6 +456,11 @@ def _initial_modes(loop: IdealLoop, y0: np.ndarray) -> Modes:
     if loop.scenario.controller.after_capture == "stop":
         inside = out.r[0] < loop.scenario.simulation.capture_radius
         modes.halted, modes.captured = inside.copy(), inside.copy()
+    # A robot that starts inside the critical-point region is trapped there, as the event would have
+    # decided had it crossed (a segment that starts past a threshold has no crossing; a scene cannot
+    # start a robot in contact).
+    if loop.descent is not None:
+        modes.trapped = out.grad_L[0] <= loop.scenario.field.grad_tolerance * out.r[0]
     _resign(loop, 0.0, y0, modes)
     return modes
 
@@ -508,6 +515,7 @@ def run_ideal(scenario: Scenario) -> tuple[list[tuple], Log, IdealLoop]:
         diverged=[None] * R,
         riding=[0.0 if modes.riding[i] else None for i in range(R)],
         stopped=[0.0 if modes.captured[i] else None for i in range(R)],
+        trapped=[0.0 if modes.trapped[i] else None for i in range(R)],
     )
     segments = []
     # To the grid's last sample (round(horizon / h) steps of h).
@@ -604,6 +612,7 @@ def _apply(loop: IdealLoop, modes: Modes, fired: list, t: float, y: np.ndarray, 
             y[2 * R + 2 * i : 2 * R + 2 * i + 2] = tv  # rides with its target from here
         elif what == "critical":
             modes.trapped[i] = True
+            log.trapped[i] = t
         elif what == "contact":
             modes.halted[i] = True
             log.collision[i] = t
@@ -689,9 +698,18 @@ def simulate_ideal(scenario: Scenario) -> SimulationResult:
             "collision_time": log.collision[i],
             "diverged_time": log.diverged[i],
             "riding_time": log.riding[i],
+            "trapped_time": log.trapped[i],
             "surface_exits": len(log.exits[i]),
         }
     return SimulationResult(scenario, time, outputs, labels, events=events)
 
 
-__all__ = ["MAX_SEGMENTS", "SLIDING_TIME", "SLIDING_TOLERANCE", "IdealLoop", "Modes", "run_ideal", "simulate_ideal"]
+__all__ = [
+    "MAX_SEGMENTS",
+    "SLIDING_TIME",
+    "SLIDING_TOLERANCE",
+    "IdealLoop",
+    "Modes",
+    "run_ideal",
+    "simulate_ideal",
+]

@@ -242,6 +242,9 @@ class SimulationResult:
                 metrics["status"] = "diverged"
             elif metrics["convergence_time"] is not None:
                 metrics["status"] = "converged"
+            elif located.get("trapped_time") is not None:
+                # Held at the critical point it entered, even where the field has since moved on.
+                metrics["status"] = "trapped"
         return metrics
 
     def to_pandas(self, index: str = "column") -> pd.DataFrame:
