@@ -70,8 +70,8 @@ OPTIONS = (
     "nd",
     "nm",
 )
-#: A wall's record: ``q . n`` (so the signed distance is ``p . n - q . n``), the inward normal, 1 for ``V = s^2``
-#: (0 for ``|s|``), lambda.
+#: A wall's record: its offset ``dot(q, n)`` (the signed distance is ``dot(p, n)`` minus it), the inward
+#: normal, 1 for ``V = s^2`` (0 for ``|s|``), lambda.
 WALL = ("offset", "nx", "ny", "square", "lam")
 #: A stationary disc's record.
 DISC = ("cx", "cy", "radius", "lam")
