@@ -356,35 +356,12 @@ def _tsm_controller(
     # The built-in fields report the clearance they computed from the same
     # obstacles; only a field that does not is followed by a second pass.
     gap = direction.clearance if direction.clearance is not None else nearest_clearance(p, centres, obstacles)
-    limit = gains.divergence_limit
     lx = np.where(held, hx + (ff[..., 0] if gains.feedforward else 0.0), polar_accel[..., 0])
     ly = np.where(held, hy + (ff[..., 1] if gains.feedforward else 0.0), polar_accel[..., 1])
-    # One sum is non-finite wherever any term is: the law overflowed (absurd inputs).
-    overflow = ~np.isfinite(lx + ly + s1 + s2 + u_r + u_theta + direction.L + direction.grad_L + gap)
-    # Written so that NaN counts as diverged too.
-    diverged = ~((polar.r <= limit) & (norm2(w[..., 0], w[..., 1]) <= limit)) | overflow
-    already = np.asarray(halted, dtype=bool)
-    # Stopping at capture is the robot's own choice: contact and divergence take precedence.
-    captured = (polar.r < gains.stop_radius) & ~already & (gap > 0.0)
-    stopped = already | diverged | ~(gap > 0.0) | captured
-    # Zero command when stopped; per component (a per-robot mask over a
-    # length-2 axis is numpy's slowest broadcast).
-    accel = vec2(np.where(stopped, 0.0, lx), np.where(stopped, 0.0, ly))
-    if h and defer_contact:
-        contact = NO_CONTACT
-    elif h:
-        step = h * v + (0.5 * h * h) * accel
-        # The others taken to keep their velocity; with_others_steps refines it.
-        contact = step_contact(p, step, centres, h * cvel, obstacles)
-    else:
-        contact = np.where(gap > 0.0, NO_CONTACT, 0.0)
-    halt_at = np.where(diverged, DIVERGED, np.where(captured, CAPTURED, np.where(stopped, 0.0, contact)))
     diagnostics = (polar.r, s1, s2, u_r, u_theta, direction.beta_r, direction.beta_theta, direction.L, direction.grad_L)
-    if np.any(overflow):
-        # Finite stand-ins where the law overflowed: python-control cannot settle a
-        # NaN output, and the metrics stop before a diverged sample anyway.
-        diagnostics = tuple(np.where(overflow, 0.0, x) for x in diagnostics)
-        gap = np.where(overflow, CLEARANCE_FAR, gap)
+    accel, diagnostics, gap, halt_at, stopped = halt_outcome(
+        lx, ly, diagnostics, gap, p, v, w, centres, cvel, obstacles, halted, gains, defer_contact
+    )
     rate = None
     if gains.switching == "super-twisting":
         resting = held | stopped
@@ -394,6 +371,94 @@ def _tsm_controller(
             np.where(resting, 0.0, super_twisting_rate(diagnostics[2], K)),
         )
     return ControlOutput(accel, *diagnostics, gap, halt_at, rate)
+
+
+def halt_outcome(
+    ax: NDArray,
+    ay: NDArray,
+    diagnostics: tuple[NDArray, ...],
+    gap: NDArray,
+    position: NDArray,
+    velocity: NDArray,
+    relative_velocity: NDArray,
+    mobile_centres: NDArray,
+    mobile_velocities: NDArray,
+    obstacles: Obstacles,
+    halted: ArrayLike,
+    gains: TSMGains,
+    defer_contact: bool = False,
+) -> tuple[NDArray, tuple[NDArray, ...], NDArray, NDArray, NDArray]:
+    """What any law's command becomes at a stop, a divergence, a capture or a contact along the step.
+
+    The part of :func:`tsm_controller` after the law proper, which every
+    method of the toolkit shares (:mod:`tsm_analysis.core.baselines`).
+
+    Parameters
+    ----------
+    ax, ay : ndarray
+        The law's command, ``(...)`` each.
+    diagnostics : tuple of ndarray
+        ``r, S1, S2, u_r, u_theta, beta_r, beta_theta, L, grad_L`` (the
+        :class:`ControlOutput` fields between the command and the clearance).
+    gap : ndarray
+        The smallest clearance.
+    position, velocity, relative_velocity : ndarray
+        The robot's ``p``, ``v`` and ``w = v - t'``, ``(..., 2)``.
+    mobile_centres, mobile_velocities : ndarray
+        The other robots, ``(..., nm, 2)``.
+    obstacles : Obstacles
+        What the robot sees.
+    halted : array_like of bool
+        Stopped earlier in the run.
+    gains : TSMGains
+        ``sample_time``, ``divergence_limit``, ``stop_radius`` (the rest unused).
+    defer_contact : bool
+        As for :func:`tsm_controller`.
+
+    Returns
+    -------
+    acceleration : ndarray
+        ``(..., 2)``, zero where the robot stops.
+    diagnostics : tuple of ndarray
+        Finite stand-ins (0) where the law overflowed.
+    gap : ndarray
+        ``CLEARANCE_FAR`` where the law overflowed.
+    halt_at : ndarray
+        As :class:`ControlOutput` defines it.
+    stopped : ndarray of bool
+        Where the command is zero.
+    """
+    p, v, w = position, velocity, relative_velocity
+    r = diagnostics[0]
+    h = gains.sample_time
+    limit = gains.divergence_limit
+    d = diagnostics
+    # One sum is non-finite wherever any term is: the law overflowed (absurd inputs).
+    overflow = ~np.isfinite(ax + ay + d[1] + d[2] + d[3] + d[4] + d[7] + d[8] + gap)
+    # Written so that NaN counts as diverged too.
+    diverged = ~((r <= limit) & (norm2(w[..., 0], w[..., 1]) <= limit)) | overflow
+    already = np.asarray(halted, dtype=bool)
+    # Stopping at capture is the robot's own choice: contact and divergence take precedence.
+    captured = (r < gains.stop_radius) & ~already & (gap > 0.0)
+    stopped = already | diverged | ~(gap > 0.0) | captured
+    # Zero command when stopped; per component (a per-robot mask over a
+    # length-2 axis is numpy's slowest broadcast).
+    accel = vec2(np.where(stopped, 0.0, ax), np.where(stopped, 0.0, ay))
+    if h and defer_contact:
+        contact = NO_CONTACT
+    elif h:
+        step = h * v + (0.5 * h * h) * accel
+        # The others taken to keep their velocity; with_others_steps refines it.
+        contact = step_contact(p, step, mobile_centres, h * mobile_velocities, obstacles)
+    else:
+        contact = np.where(gap > 0.0, NO_CONTACT, 0.0)
+    halt_at = np.where(diverged, DIVERGED, np.where(captured, CAPTURED, np.where(stopped, 0.0, contact)))
+    if np.any(overflow):
+        # Finite stand-ins where the law overflowed: python-control cannot settle a
+        # NaN output, and the metrics stop before a diverged sample anyway.
+        d = tuple(np.where(overflow, 0.0, x) for x in d)
+        gap = np.where(overflow, CLEARANCE_FAR, gap)
+    return accel, d, gap, halt_at, stopped
 
 
 def with_others_steps(

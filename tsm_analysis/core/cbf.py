@@ -1,0 +1,537 @@
+"""A control-barrier-function safety filter: the command nearest the nominal one that keeps every clearance safe.
+
+The robot is a double integrator, ``p'' = u``. Each obstacle ``i`` has a
+barrier ``h_i(p)``, the robot's clearance to it in configuration space
+(:mod:`tsm_analysis.core.obstacles`: a wall's signed distance, a disc's
+``|p - c| - rho``, the other robots as discs), and ``h_i >= 0`` is safe.
+``h_i`` has relative degree two, so the filter asks of the command the
+exponential barrier condition (Nguyen and Sreenath 2016; Ames et al. 2019)::
+
+    h_i'' + k1 h_i' + k0 h_i >= 0
+
+with ``k0, k1 > 0`` such that ``s^2 + k1 s + k0`` is Hurwitz. With ``w = v - c'``
+(``c'`` the obstacle's velocity, 0 for a wall or a stationary disc) and
+``n_i = grad h_i``::
+
+    h_i'  = n_i . w
+    h_i'' = n_i . (u - c'') + w^T (hess h_i) w
+
+a wall has ``n = `` its normal and ``hess h = 0``; a disc has ``n = e = (p - c) /
+|p - c|`` and ``w^T (hess h) w = (|w|^2 - (e . w)^2) / |p - c|``. The other
+robots' accelerations ``c''`` are not known to the filter: it takes them as 0
+(each robot filters its own command, decentralised). Every condition is
+linear in ``u``, a row ``a_i . u >= b_i`` of :func:`barrier_constraints`.
+
+:func:`safe_command` solves the filter's quadratic programme::
+
+    min |u - u_nom|^2   subject to   a_i . u >= b_i (every i),  and |u| <= u_max (norm) or |u_j| <= u_max (axis)
+
+exactly, by enumeration: in two dimensions the optimum is the nominal
+command, or lies on one or two active constraints (a line, the bound's
+circle), so it is the nearest feasible point among ``u_nom``, its projections
+on each line and on the circle, the lines' pairwise intersections and each
+line's intersections with the circle. Where no command meets every
+condition (the programme is infeasible), the filter softens them instead,
+minimising ``|u - u_nom|^2 + W sum_i s_i^2`` over ``a_i . u + s_i >= b_i``,
+``s_i >= 0`` (``W`` the stated slack weight; the actuator bound is then left to
+the actuator's saturation), and says so: the outcome is recorded, never a
+silent NaN. :func:`clarabel_safe_command` solves the same programmes with the
+Clarabel interior-point solver (the python-control block's path); the two
+agree to 1e-8 (a test holds them).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from tsm_analysis.core.obstacles import V_FLOOR, Obstacles
+
+#: Saturation shapes of the actuator bound inside the programme.
+BOUND_KINDS = ("norm", "axis")
+
+
+@dataclass(frozen=True)
+class CBFGains:
+    """Gains of the safety filter.
+
+    Parameters
+    ----------
+    k0, k1 : float
+        The exponential barrier's gains, > 0: ``h'' + k1 h' + k0 h >= 0``
+        (``k1^2 >= 4 k0`` makes its characteristic roots real).
+    slack_weight : float
+        ``W``, the weight of a softened condition's slack when the programme
+        is infeasible, > 0.
+    """
+
+    k0: float = 4.0
+    k1: float = 4.0
+    slack_weight: float = 1e4
+
+
+class FilterOutcome(NamedTuple):
+    """What the filter made of a nominal command.
+
+    Attributes
+    ----------
+    command : ndarray
+        The safe command, ``(..., 2)``.
+    slack : ndarray
+        The largest slack a softened condition needed, ``(...)`` (0 when the
+        programme was feasible).
+    infeasible : ndarray of bool
+        ``(...)``: no command met every condition; `command` is the softened
+        programme's.
+    active : ndarray of int
+        ``(...)``: how many conditions are active at the command (0: the
+        nominal command was safe and is returned untouched).
+    """
+
+    command: NDArray
+    slack: NDArray
+    infeasible: NDArray
+    active: NDArray
+
+
+def barrier_constraints(
+    position: ArrayLike,
+    velocity: ArrayLike,
+    mobile_centres: ArrayLike,
+    mobile_velocities: ArrayLike,
+    obstacles: Obstacles,
+    gains: CBFGains,
+) -> tuple[NDArray, NDArray]:
+    """The barrier conditions on the command, one row ``a . u >= b`` per obstacle.
+
+    Parameters
+    ----------
+    position, velocity : array_like
+        Robot state, ``(..., 2)``.
+    mobile_centres, mobile_velocities : array_like
+        The other robots, ``(..., nm, 2)``.
+    obstacles : Obstacles
+        What the robot sees (configuration space).
+    gains : CBFGains
+        ``k0``, ``k1``.
+
+    Returns
+    -------
+    A : ndarray
+        ``(..., J, 2)``: walls, then discs, then mobile discs.
+    b : ndarray
+        ``(..., J)``.
+    """
+    p = np.asarray(position, dtype=float)
+    v = np.asarray(velocity, dtype=float)
+    lead = p.shape[:-1]
+    rows_a, rows_b = [], []
+    if obstacles.wall_points.shape[-2]:
+        n = np.broadcast_to(obstacles.wall_normals, lead + obstacles.wall_normals.shape[-2:])
+        q = np.broadcast_to(obstacles.wall_points, lead + obstacles.wall_points.shape[-2:])
+        h = np.sum((p[..., None, :] - q) * n, axis=-1)
+        h_dot = np.sum(v[..., None, :] * n, axis=-1)
+        rows_a.append(n)
+        rows_b.append(-gains.k1 * h_dot - gains.k0 * h)
+    families = (
+        (obstacles.disc_centres, None, obstacles.disc_radii),
+        (np.asarray(mobile_centres, dtype=float), np.asarray(mobile_velocities, dtype=float), obstacles.mobile_radii),
+    )
+    for centres, cvel, radii in families:
+        if centres.shape[-2] == 0:
+            continue
+        e = p[..., None, :] - centres
+        rho = np.maximum(np.hypot(e[..., 0], e[..., 1]), V_FLOOR)
+        unit = e / rho[..., None]
+        w = v[..., None, :] - (0.0 if cvel is None else cvel)
+        w = np.broadcast_to(w, unit.shape)
+        h = rho - radii
+        h_dot = np.sum(unit * w, axis=-1)
+        curvature = (np.sum(w * w, axis=-1) - h_dot**2) / rho
+        rows_a.append(unit)
+        rows_b.append(-curvature - gains.k1 * h_dot - gains.k0 * h)
+    if not rows_a:
+        return np.zeros(lead + (0, 2)), np.zeros(lead + (0,))
+    A = np.concatenate([np.broadcast_to(a, lead + a.shape[-2:]) for a in rows_a], axis=-2)
+    b = np.concatenate([np.broadcast_to(x, lead + x.shape[-1:]) for x in rows_b], axis=-1)
+    return A, b
+
+
+def _bound_rows(u_max: float | None, kind: str) -> tuple[NDArray, NDArray]:
+    # The 'axis' bound as four linear rows; the 'norm' bound is the circle, handled apart.
+    if u_max is None or kind == "norm":
+        return np.zeros((0, 2)), np.zeros(0)
+    eye = np.eye(2)
+    return np.concatenate([eye, -eye]), np.full(4, -float(u_max))
+
+
+def _tolerance(b: NDArray) -> NDArray:
+    return 1e-12 * (1.0 + np.abs(b))
+
+
+def _qp_one(u0: NDArray, A: NDArray, b: NDArray, radius: float | None) -> tuple[NDArray, int] | None:
+    # The hard programme of one robot by enumeration; None when infeasible.
+    candidates = [u0]
+    norms = np.einsum("ij,ij->i", A, A)
+    for j in range(A.shape[0]):
+        if norms[j] > 0:
+            candidates.append(u0 + (b[j] - A[j] @ u0) / norms[j] * A[j])
+    for j in range(A.shape[0]):
+        for k in range(j + 1, A.shape[0]):
+            M = np.array([A[j], A[k]])
+            det = np.linalg.det(M)
+            if abs(det) > 1e-14 * max(norms[j] * norms[k], 1e-300):
+                candidates.append(np.linalg.solve(M, [b[j], b[k]]))
+    if radius is not None:
+        size = np.hypot(*u0)
+        candidates.append(u0 * (radius / size) if size > 0 else np.array([radius, 0.0]))
+        for j in range(A.shape[0]):
+            if norms[j] == 0:
+                continue
+            # The line a . u = b meets the circle |u| = radius at the foot point +- along the line.
+            foot = b[j] / norms[j] * A[j]
+            rest = radius**2 - foot @ foot
+            if rest >= 0:
+                along = np.array([-A[j, 1], A[j, 0]]) / np.sqrt(norms[j])
+                candidates += [foot + np.sqrt(rest) * along, foot - np.sqrt(rest) * along]
+    best, best_cost = None, np.inf
+    tol = _tolerance(b)
+    for c in candidates:
+        if np.all(A @ c >= b - tol) and (radius is None or np.hypot(*c) <= radius * (1 + 1e-12)):
+            cost = float(np.sum((c - u0) ** 2))
+            if cost < best_cost:
+                best, best_cost = c, cost
+    if best is None:
+        return None
+    active = int(np.sum(np.abs(A @ best - b) <= 1e-9 * (1.0 + np.abs(b))))
+    if radius is not None and abs(np.hypot(*best) - radius) <= 1e-9 * (1.0 + radius):
+        active += 1
+    return best, active
+
+
+def _soft_one(u0: NDArray, A: NDArray, b: NDArray, weight: float) -> NDArray:
+    # min f(u) = |u - u0|^2 + W sum max(0, b - A u)^2: convex, piecewise quadratic and C^1. Newton with a
+    # backtracking line search converges from any start and settles its active set (the violated rows).
+    def cost(u: NDArray) -> float:
+        return float(np.sum((u - u0) ** 2) + weight * np.sum(np.maximum(b - A @ u, 0.0) ** 2))
+
+    u = u0.copy()
+    for _ in range(100):
+        gap = b - A @ u
+        on = gap > 0
+        grad = 2.0 * (u - u0) - 2.0 * weight * A[on].T @ gap[on]
+        hess = 2.0 * np.eye(2) + 2.0 * weight * A[on].T @ A[on]
+        step = -np.linalg.solve(hess, grad)
+        if np.abs(step).max() <= 1e-15 * (1.0 + np.abs(u).max()):
+            break
+        t, now = 1.0, cost(u)
+        while cost(u + t * step) > now + 1e-4 * t * (grad @ step) and t > 1e-12:
+            t /= 2.0
+        u = u + t * step
+    return u
+
+
+def safe_command(
+    nominal: ArrayLike,
+    A: ArrayLike,
+    b: ArrayLike,
+    gains: CBFGains,
+    u_max: float | None = None,
+    bound: str = "norm",
+) -> FilterOutcome:
+    """The filter's quadratic programme, solved exactly (see the module docstring).
+
+    Parameters
+    ----------
+    nominal : array_like
+        The nominal command ``u_nom``, ``(..., 2)``.
+    A, b : array_like
+        The conditions, ``(..., J, 2)`` and ``(..., J)`` (:func:`barrier_constraints`).
+    gains : CBFGains
+        The slack weight of an infeasible programme.
+    u_max : float, optional
+        The actuator bound (None: none).
+    bound : {'norm', 'axis'}
+        Its shape, as the actuator's saturation.
+
+    Returns
+    -------
+    FilterOutcome
+        The command, the slack, whether it was infeasible, the active count.
+        A nominal command that meets every condition is returned unchanged,
+        bit for bit.
+    """
+    if bound not in BOUND_KINDS:
+        raise ValueError(f"bound: expected one of {BOUND_KINDS}, got {bound!r}")
+    u0 = np.asarray(nominal, dtype=float)
+    A = np.asarray(A, dtype=float)
+    b = np.asarray(b, dtype=float)
+    lead = u0.shape[:-1]
+    M, J = int(np.prod(lead, dtype=int)), A.shape[-2]
+    flat_u = u0.reshape(M, 2)
+    flat_A = np.broadcast_to(A, lead + A.shape[-2:]).reshape(M, J, 2)
+    flat_b = np.broadcast_to(b, lead + b.shape[-1:]).reshape(M, J)
+    extra_A, extra_b = _bound_rows(u_max, bound)
+    radius = float(u_max) if (u_max is not None and bound == "norm") else None
+    out = np.empty_like(flat_u)
+    slack = np.zeros(flat_u.shape[0])
+    infeasible = np.zeros(flat_u.shape[0], dtype=bool)
+    active = np.zeros(flat_u.shape[0], dtype=int)
+    for m in range(flat_u.shape[0]):
+        u, Am, bm = flat_u[m], flat_A[m], flat_b[m]
+        full_A, full_b = np.concatenate([Am, extra_A]), np.concatenate([bm, extra_b])
+        inside = radius is None or np.hypot(*u) <= radius
+        if inside and np.all(full_A @ u >= full_b):
+            out[m] = u  # safe already: untouched
+            continue
+        solved = _qp_one(u, full_A, full_b, radius)
+        if solved is not None:
+            out[m], active[m] = solved
+            continue
+        out[m] = _soft_one(u, Am, bm, gains.slack_weight)
+        slack[m] = float(np.max(np.maximum(bm - Am @ out[m], 0.0), initial=0.0))
+        infeasible[m] = True
+        active[m] = int(np.sum(bm - Am @ out[m] > 0))
+    return FilterOutcome(out.reshape(u0.shape), slack.reshape(lead), infeasible.reshape(lead), active.reshape(lead))
+
+
+def _polish(u: NDArray, u0: NDArray, A: NDArray, b: NDArray, radius: float | None) -> NDArray:
+    # An interior-point answer is accurate in cost, less so in place where the cost is flat along the
+    # boundary (a circle's tangent): the exact point on the constraints it found active, if it is at
+    # least as good and feasible (as OSQP polishes its answers).
+    near = np.abs(A @ u - b) <= 1e-6 * (1.0 + np.abs(b))
+    on_circle = radius is not None and np.hypot(*u) >= radius * (1.0 - 1e-6)
+    lines = np.flatnonzero(near)
+    if on_circle and lines.size:
+        a, c = A[lines[0]], b[lines[0]]
+        norm2 = a @ a
+        foot, along = c / norm2 * a, np.array([-a[1], a[0]]) / np.sqrt(norm2)
+        rest = max(radius**2 - foot @ foot, 0.0)
+        points = [foot + np.sqrt(rest) * along, foot - np.sqrt(rest) * along]
+        exact = min(points, key=lambda x: float(np.sum((x - u) ** 2)))
+    elif on_circle:
+        size = np.hypot(*u0)
+        exact = u0 * (radius / size) if size > 0 else u
+    elif lines.size >= 2:
+        exact = np.linalg.solve(A[lines[:2]], b[lines[:2]])
+    elif lines.size == 1:
+        a = A[lines[0]]
+        exact = u0 + (b[lines[0]] - a @ u0) / (a @ a) * a
+    else:
+        return u
+    feasible = np.all(A @ exact >= b - _tolerance(b)) and (radius is None or np.hypot(*exact) <= radius * (1 + 1e-12))
+    better = np.sum((exact - u0) ** 2) <= np.sum((u - u0) ** 2) + 1e-9 * (1.0 + np.sum((u - u0) ** 2))
+    return exact if feasible and better else u
+
+
+def clarabel_safe_command(
+    nominal: ArrayLike,
+    A: ArrayLike,
+    b: ArrayLike,
+    gains: CBFGains,
+    u_max: float | None = None,
+    bound: str = "norm",
+) -> FilterOutcome:
+    """The same programmes as :func:`safe_command`, for one robot, by the Clarabel solver.
+
+    Parameters
+    ----------
+    nominal : array_like
+        ``(2,)``.
+    A, b : array_like
+        ``(J, 2)`` and ``(J,)``.
+    gains : CBFGains
+        The slack weight.
+    u_max : float, optional
+        The actuator bound.
+    bound : {'norm', 'axis'}
+        Its shape.
+
+    Returns
+    -------
+    FilterOutcome
+        As :func:`safe_command`'s, for one robot (``active`` counted the same way).
+    """
+    import clarabel
+    from scipy import sparse
+
+    u0 = np.asarray(nominal, dtype=float).reshape(2)
+    A = np.asarray(A, dtype=float).reshape(-1, 2)
+    b = np.asarray(b, dtype=float).reshape(-1)
+    extra_A, extra_b = _bound_rows(u_max, bound)
+    full_A, full_b = np.concatenate([A, extra_A]), np.concatenate([b, extra_b])
+    inside = u_max is None or bound != "norm" or np.hypot(*u0) <= u_max
+    if inside and np.all(full_A @ u0 >= full_b):
+        return FilterOutcome(u0.copy(), np.float64(0.0), np.bool_(False), np.int64(0))
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    # Tight enough for 1e-8 agreement with the enumeration; 1e-12 ends 'almost solved' on some instances.
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = 1e-10
+    solved = (clarabel.SolverStatus.Solved, clarabel.SolverStatus.AlmostSolved)
+    infeasible = (clarabel.SolverStatus.PrimalInfeasible, clarabel.SolverStatus.AlmostPrimalInfeasible)
+
+    def solve(P, q, G, h, cones):
+        solver = clarabel.DefaultSolver(sparse.csc_matrix(P), q, sparse.csc_matrix(G), h, cones, settings)
+        return solver.solve()
+
+    # Hard: min |u - u0|^2 s.t. -A u <= -b (nonnegative slack cone) and the bound.
+    G, h = -full_A, -full_b
+    cones = [clarabel.NonnegativeConeT(G.shape[0])] if G.shape[0] else []
+    if u_max is not None and bound == "norm":
+        # (t, u) in the second-order cone with t = u_max: rows [0; -I] u + s = [u_max; 0].
+        G = np.vstack([G, np.zeros((1, 2)), -np.eye(2)])
+        h = np.concatenate([h, [float(u_max)], [0.0, 0.0]])
+        cones.append(clarabel.SecondOrderConeT(3))
+    sol = solve(2.0 * np.eye(2), -2.0 * u0, G, h, cones)
+    if sol.status not in solved + infeasible:
+        raise RuntimeError(f"Clarabel: the safety filter's programme ended {sol.status}")
+    if sol.status in solved:
+        u = _polish(np.array(sol.x), u0, full_A, full_b, u_max if bound == "norm" else None)
+        active = int(np.sum(np.abs(full_A @ u - full_b) <= 1e-9 * (1.0 + np.abs(full_b))))
+        if u_max is not None and bound == "norm" and abs(np.hypot(*u) - u_max) <= 1e-9 * (1.0 + u_max):
+            active += 1
+        return FilterOutcome(u, np.float64(0.0), np.bool_(False), np.int64(active))
+    # Soft: variables (u, z) with the slack s = z / sqrt(W) (so the programme is well scaled):
+    # min |u - u0|^2 + |z|^2 s.t. A u + z / sqrt(W) >= b, z >= 0.
+    J = A.shape[0]
+    P = 2.0 * np.eye(2 + J)
+    q = np.concatenate([-2.0 * u0, np.zeros(J)])
+    root = np.sqrt(gains.slack_weight)
+    G = np.vstack([np.hstack([-A, -np.eye(J) / root]), np.hstack([np.zeros((J, 2)), -np.eye(J)])])
+    h = np.concatenate([-b, np.zeros(J)])
+    sol = solve(P, q, G, h, [clarabel.NonnegativeConeT(2 * J)])
+    if sol.status not in solved:
+        raise RuntimeError(f"Clarabel: the safety filter's softened programme ended {sol.status}")
+    x = np.array(sol.x)
+    u = x[:2]
+    return FilterOutcome(
+        u,
+        np.float64(np.max(np.maximum(b - A @ u, 0.0), initial=0.0)),
+        np.bool_(True),
+        np.int64(np.sum(b - A @ u > 0)),
+    )
+
+
+class FilteredOutput(NamedTuple):
+    """A law's output after the safety filter.
+
+    Attributes
+    ----------
+    out : ControlOutput
+        The law's output with the safe command and the ``halt_at`` of its step.
+    slack : ndarray
+        As :class:`FilterOutcome`.
+    infeasible : ndarray of bool
+        As :class:`FilterOutcome`.
+    """
+
+    out: object
+    slack: NDArray
+    infeasible: NDArray
+
+
+def filter_output(
+    out,
+    position: ArrayLike,
+    velocity: ArrayLike,
+    mobile_centres: ArrayLike,
+    mobile_velocities: ArrayLike,
+    mobile_accelerations: ArrayLike,
+    obstacles: Obstacles,
+    cbf: CBFGains,
+    sample_time: float,
+    u_max: float | None = None,
+    bound: str = "norm",
+    solver=None,
+) -> FilteredOutput:
+    """Filter a law's command, then redo the contact test of the coming step with it.
+
+    A robot the law stops (``halt_at <= 0``: halted, in contact, diverged,
+    captured) keeps its zero command and its verdict. Every other robot gets
+    the filter's command (:func:`safe_command`, or `solver` with the same
+    arguments for one robot, such as :func:`clarabel_safe_command`), and its
+    ``halt_at`` becomes the contact test along the step that command makes,
+    the other robots moving by their own steps (``h c' + h^2 c'' / 2``,
+    `mobile_accelerations` their filtered commands), as
+    :func:`~tsm_analysis.core.tsm.with_others_steps` does.
+
+    Parameters
+    ----------
+    out : ControlOutput
+        The law's output (``(...)`` leading shape).
+    position, velocity : array_like
+        Robot state, ``(..., 2)``.
+    mobile_centres, mobile_velocities, mobile_accelerations : array_like
+        The other robots, ``(..., nm, 2)``.
+    obstacles : Obstacles
+        What the robot sees.
+    cbf : CBFGains
+        The filter's gains.
+    sample_time : float
+        ``h`` (0: continuous time, no step to test).
+    u_max : float, optional
+        The actuator bound.
+    bound : {'norm', 'axis'}
+        Its shape.
+    solver : callable, optional
+        One robot's programme; default :func:`safe_command` on the whole stack.
+
+    Returns
+    -------
+    FilteredOutput
+        The output, the slack and the infeasible flags.
+    """
+    from tsm_analysis.core.contact import NO_CONTACT, step_contact
+
+    p = np.asarray(position, dtype=float)
+    v = np.asarray(velocity, dtype=float)
+    A, b = barrier_constraints(p, v, mobile_centres, mobile_velocities, obstacles, cbf)
+    moving = np.asarray(out.halt_at) > 0.0
+    if solver is None:
+        outcome = safe_command(out.acceleration, A, b, cbf, u_max, bound)
+    else:
+        lead = p.shape[:-1]
+        flat = [
+            solver(u, a, c, cbf, u_max, bound)
+            for u, a, c in zip(
+                out.acceleration.reshape(-1, 2),
+                A.reshape((-1,) + A.shape[-2:]),
+                b.reshape(-1, b.shape[-1]),
+                strict=True,
+            )
+        ]
+        outcome = FilterOutcome(
+            np.array([f.command for f in flat]).reshape(lead + (2,)),
+            np.array([f.slack for f in flat], dtype=float).reshape(lead),
+            np.array([f.infeasible for f in flat], dtype=bool).reshape(lead),
+            np.array([f.active for f in flat], dtype=int).reshape(lead),
+        )
+    command = np.where(moving[..., None], outcome.command, out.acceleration)
+    halt_at = np.asarray(out.halt_at, dtype=float)
+    if sample_time:
+        h = sample_time
+        step = h * v + (0.5 * h * h) * command
+        steps = h * np.asarray(mobile_velocities, dtype=float) + (0.5 * h * h) * np.asarray(
+            mobile_accelerations, dtype=float
+        )
+        halt_at = np.where(moving, step_contact(p, step, mobile_centres, steps, obstacles), halt_at)
+    else:
+        halt_at = np.where(moving, NO_CONTACT, halt_at)
+    slack = np.where(moving, outcome.slack, 0.0)
+    infeasible = moving & outcome.infeasible
+    return FilteredOutput(out._replace(acceleration=command, halt_at=halt_at), slack, infeasible)
+
+
+__all__ = [
+    "BOUND_KINDS",
+    "CBFGains",
+    "FilterOutcome",
+    "FilteredOutput",
+    "barrier_constraints",
+    "clarabel_safe_command",
+    "filter_output",
+    "safe_command",
+]
