@@ -30,6 +30,10 @@ _EXPORTS = {
     "load_scenario": "tsm_analysis.scenario",
     "SimulationResult": "tsm_analysis.results",
     "closed_loop": "tsm_analysis.engines.interconnect",
+    "initial_state": "tsm_analysis.engines.interconnect",
+    "scenario_inputs": "tsm_analysis.engines.interconnect",
+    "solver_options": "tsm_analysis.engines.interconnect",
+    "time_grid": "tsm_analysis.scenario.plan",
     "simulate": "tsm_analysis.engines.control",
     "simulate_batch": "tsm_analysis.engines.batch",
 }
@@ -67,7 +71,11 @@ __all__ = [
     "SimulationResult",
     "builtin_scenarios",
     "closed_loop",
+    "initial_state",
     "load_scenario",
+    "scenario_inputs",
     "simulate",
     "simulate_batch",
+    "solver_options",
+    "time_grid",
 ]

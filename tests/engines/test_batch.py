@@ -186,7 +186,7 @@ def test_continuous_scenes_fall_back_to_python_control():
         simulation=SimulationSpec(mode="continuous", h=1e-2, horizon=0.2, capture_radius=0.05),
     )
     (res,) = simulate_batch([sc])
-    assert res.response is not None
+    assert res.from_python_control
     assert res.metrics == simulate(sc).metrics
 
 
@@ -211,7 +211,7 @@ def test_the_batch_builds_its_fields_as_the_blocks_do(kind, scaling):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         (res,) = simulate_batch([sc])
-    assert res.response is None
+    assert not res.from_python_control
 
 
 def test_block_size_keeps_a_block_record_within_budget(monkeypatch):

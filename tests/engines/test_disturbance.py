@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import control as ct
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -12,9 +13,10 @@ from hypothesis import strategies as st
 from tsm_analysis import theory
 from tsm_analysis.engines.batch import simulate_batch
 from tsm_analysis.engines.control import simulate
-from tsm_analysis.engines.interconnect import closed_loop, disturbance_inputs
+from tsm_analysis.engines.interconnect import closed_loop, disturbance_inputs, initial_state
 from tsm_analysis.scenario import DisturbanceSpec, load_scenario
 from tsm_analysis.scenario.edit import with_settings
+from tsm_analysis.scenario.plan import time_grid
 
 # directionless: a robot at rest at (3, 4), a stationary target at the origin, beta_r = 1, K = 1.
 SCENE = with_settings(load_scenario("directionless"), horizon=8.0)
@@ -22,15 +24,22 @@ E_R = np.array([0.6, 0.8])  # the outward radial direction, fixed: the motion st
 S1_0 = 5.0**0.6  # beta_r r0^(m/n) at rest
 
 
-def test_the_loop_exposes_two_disturbance_inputs_per_robot_and_is_unchanged_without():
-    plain, driven = closed_loop(SCENE), closed_loop(SCENE, disturbances=True)
-    assert plain.ninputs == 0 and driven.input_labels == ["robot1_d[0]", "robot1_d[1]"]
+def test_the_loop_always_has_two_disturbance_inputs_per_robot_and_is_unchanged_at_zero():
+    driven = closed_loop(SCENE)
+    assert driven.input_labels == ["robot1_d[0]", "robot1_d[1]"]
+    with pytest.warns(DeprecationWarning, match="disturbances"):
+        assert closed_loop(SCENE, disturbances=False).input_labels == driven.input_labels
+    # At zero input the loop is the undisturbed scene, sample for sample: the batch engine's run.
+    short = with_settings(SCENE, horizon=1.0)
+    system = closed_loop(short)
+    T = time_grid(short)
+    response = ct.input_output_response(system, T, np.zeros((2, T.size)), initial_state(short, system))
+    np.testing.assert_array_equal(response.outputs, simulate_batch([short])[0].outputs)
     T = np.arange(3) * 0.1
     U = disturbance_inputs(SCENE, driven, T, lambda t, robot: (t, -t))
     assert np.array_equal(U, [T, -T])
     with pytest.raises(ValueError, match="disturbance"):
         disturbance_inputs(SCENE, driven, T, lambda t, robot: (np.nan, 0.0))
-    short = with_settings(SCENE, horizon=1.0)
     zero = simulate(short, disturbance=lambda t, robot: (0.0, 0.0))
     assert np.array_equal(zero.outputs, simulate(short).outputs)
 

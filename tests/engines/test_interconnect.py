@@ -47,7 +47,7 @@ def test_two_robot_loop_wires_each_as_the_others_obstacle():
         cl = closed_loop(sc)
     assert [s.name for s in cl.syslist] == ["r1", "r1_target", "r1_ctrl", "r2", "r2_target", "r2_ctrl"]
     x = np.array([3.0, 0.0, 0.0, 0.0, 0.0, -3.0, 0.5, 0.0, 0.0, 0.0])
-    y = cl._out(0.0, x, [])
+    y = cl._out(0.0, x, np.zeros(cl.ninputs))
     labels = cl.output_labels
     # ctrl1 sees r2 as obstacle 1: its clearance is the distance between the robots.
     assert y[labels.index("r1_clearance")] == pytest.approx(np.hypot(6.0, 0.5))

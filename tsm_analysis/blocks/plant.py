@@ -44,7 +44,8 @@ def point_mass(name: str = "robot", dt: float = 0.0, disturbance: bool = False) 
     """
 
     def drive(u: np.ndarray) -> np.ndarray:
-        return u[:2] + u[3:5] if disturbance else u[:2]
+        # At d = 0 the command itself, so the undisturbed loop is exactly the one without inputs.
+        return u[:2] + u[3:5] if disturbance and (u[3] != 0.0 or u[4] != 0.0) else u[:2]
 
     if dt:
         h = float(dt)

@@ -58,6 +58,7 @@ def disturbance_signal(
     bound: float = 0.0,
     hold: float = 0.5,
     seed: int = 0,
+    horizon: float | None = None,
 ) -> NDArray:
     """A robot's disturbance on the time grid.
 
@@ -71,6 +72,10 @@ def disturbance_signal(
         ``constant``: the disturbance, ``(2,)``.
     bound, hold, seed : float, float, int
         ``random``: the bound ``D``, the piece length and the seed.
+    horizon : float, optional
+        ``random``: the pieces are those drawn for ``[0, horizon]`` (their
+        number sets the draws, :func:`random_pieces`); default the grid's
+        last time. Give the scene's horizon to read its signal at other times.
 
     Returns
     -------
@@ -84,7 +89,8 @@ def disturbance_signal(
         return np.broadcast_to(np.asarray(value, dtype=float), (t.size, 2)).copy()
     if kind != "random":
         raise ValueError(f"kind: expected one of {DISTURBANCE_KINDS}, got {kind!r}")
-    pieces = random_pieces(bound, hold, seed, float(t[-1]) if t.size else 0.0)
+    end = float(horizon) if horizon is not None else (float(t[-1]) if t.size else 0.0)
+    pieces = random_pieces(bound, hold, seed, end)
     index = np.minimum(np.floor(t / hold).astype(int), len(pieces) - 1)
     return pieces[index]
 

@@ -19,8 +19,20 @@ from typing import Any
 
 def _batch(scenarios: list) -> list:
     from tsm_analysis.engines.batch import simulate_batch
+    from tsm_analysis.engines.progress import scenes_bar
 
-    return simulate_batch(scenarios)
+    bar = scenes_bar(len(scenarios))
+    if bar is None:
+        return simulate_batch(scenarios)
+
+    def counted(i: int, result: Any) -> Any:
+        bar.update(1)
+        return result
+
+    try:
+        return simulate_batch(scenarios, reduce=counted)
+    finally:
+        bar.close()
 
 
 def _control(scenarios: list) -> list:
@@ -36,6 +48,8 @@ ENGINES: dict[str, Callable[[list], list]] = {"batch": _batch, "control": _contr
 _EXPORTS = {
     "closed_loop": "tsm_analysis.engines.interconnect",
     "initial_state": "tsm_analysis.engines.interconnect",
+    "scenario_inputs": "tsm_analysis.engines.interconnect",
+    "solver_options": "tsm_analysis.engines.interconnect",
     "simulate": "tsm_analysis.engines.control",
     "simulate_batch": "tsm_analysis.engines.batch",
 }
@@ -83,4 +97,14 @@ def run_scenarios(scenarios: Sequence, engine: str = "batch") -> list:
     return ENGINES[check_engine(engine)](list(scenarios))
 
 
-__all__ = ["ENGINES", "check_engine", "closed_loop", "initial_state", "run_scenarios", "simulate", "simulate_batch"]
+__all__ = [
+    "ENGINES",
+    "check_engine",
+    "closed_loop",
+    "initial_state",
+    "run_scenarios",
+    "scenario_inputs",
+    "simulate",
+    "simulate_batch",
+    "solver_options",
+]

@@ -6,44 +6,19 @@ import os
 from collections.abc import Mapping
 
 import control as ct
-import numpy as np
 
 from tsm_analysis.core.direction import DirectionField
-from tsm_analysis.engines.interconnect import closed_loop, disturbance_inputs, initial_state, scenario_disturbance
+from tsm_analysis.engines.interconnect import (
+    closed_loop,
+    disturbance_inputs,
+    initial_state,
+    scenario_inputs,
+    solver_options,
+)
+from tsm_analysis.engines.progress import TimeBar, following, scenes_bar
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario, as_scenario
 from tsm_analysis.scenario.plan import check_memory, time_grid
-
-#: Pieces a sampled run with a progress bar is cut into.
-PROGRESS_PIECES = 100
-
-
-def _sampled_in_pieces(system: ct.InterconnectedSystem, T: np.ndarray, x0: np.ndarray) -> ct.TimeResponseData:
-    # A discrete loop's state is all it carries from one sample to the next, so
-    # running the grid in pieces, each from the state the last one ended in,
-    # gives the same samples as one run.
-    from tqdm.auto import tqdm
-
-    edges = np.unique(np.linspace(0, len(T) - 1, PROGRESS_PIECES + 1).round().astype(int))
-    outputs, states, x = [], [], x0
-    pieces = list(zip(edges[:-1], edges[1:], strict=True))
-    for i, (a, b) in enumerate(tqdm(pieces, desc="simulate", unit="piece", delay=1.0)):
-        piece = ct.input_output_response(system, T[a : b + 1], 0, X0=x, return_x=True)
-        # Each piece's last sample is the next one's first, but for the last piece.
-        keep = slice(None) if i == len(pieces) - 1 else slice(None, -1)
-        outputs.append(piece.outputs[:, keep])
-        states.append(piece.states[:, keep])
-        x = piece.states[:, -1]
-    return ct.TimeResponseData(
-        T,
-        np.concatenate(outputs, axis=1),
-        np.concatenate(states, axis=1),
-        np.zeros((0, len(T))),
-        issiso=False,
-        output_labels=system.output_labels,
-        state_labels=system.state_labels,
-        sysname=system.name,
-    )
 
 
 def simulate(
@@ -58,7 +33,14 @@ def simulate(
     :func:`~tsm_analysis.scenario.plan.time_grid`, the plant integrating
     exactly under the held command; continuous mode integrates with
     solve_ivp (an explicit Runge-Kutta method, ``max_step = h``) and reports
-    on the same grid.
+    on the same grid. Both are, bit for bit::
+
+        system = closed_loop(scenario)
+        T = time_grid(scenario)
+        ct.input_output_response(
+            system, T, scenario_inputs(scenario, T, system), initial_state(scenario, system),
+            **solver_options(scenario),
+        )
 
     Parameters
     ----------
@@ -68,13 +50,14 @@ def simulate(
         Your own direction fields by robot name, as for
         :func:`~tsm_analysis.engines.interconnect.closed_loop`.
     progress : bool
-        Show a progress bar (tqdm) on runs that last more than a second
-        (sampled mode: the grid is run in pieces, with the same samples).
+        Show a progress bar of the simulated time (tqdm, on stderr) on runs
+        that last more than a second, in every mode; the bar reads the time
+        the integration reached and changes nothing, so the samples are those
+        of a run without it.
     disturbance : callable, optional
         ``disturbance(t, robot) -> (2,)``: an acceleration disturbance added
-        at each robot's plant input in the fixed frame (the loop is built
-        with ``closed_loop(scenario, disturbances=True)``; see
-        :func:`~tsm_analysis.engines.interconnect.disturbance_inputs`).
+        at each robot's plant input in the fixed frame (through the loop's
+        inputs; see :func:`~tsm_analysis.engines.interconnect.disturbance_inputs`).
         Sampled and continuous modes. It adds to the scene's own
         ``[robots.disturbance]``, which is applied without it too.
 
@@ -97,29 +80,33 @@ def simulate(
     if disturbance is not None and scenario.simulation.mode == "ideal":
         raise ValueError("disturbance: the ideal engine has no disturbance input; use mode 'sampled' or 'continuous'")
     if scenario.simulation.mode == "ideal":
-        from tsm_analysis.engines.ideal import simulate_ideal
+        from tsm_analysis.engines.ideal import IdealLoop, simulate_ideal
 
-        return simulate_ideal(scenario)
+        if not progress:
+            return simulate_ideal(scenario)
+        bar = TimeBar(scenario.simulation.horizon, f"simulate {scenario.name} (ideal)")
+        with following(IdealLoop, "rhs", bar, time_argument=1):
+            try:
+                return simulate_ideal(scenario)
+            finally:
+                bar.close()
     check_memory(scenario)
-    driven = disturbance is not None or any(rob.disturbance.kind != "none" for rob in scenario.robots)
-    system = closed_loop(scenario, fields, disturbances=driven)
+    system = closed_loop(scenario, fields)
     T = time_grid(scenario)
     x0 = initial_state(scenario, system)
-    U = 0
-    if driven:
-        U = scenario_disturbance(scenario, system)
-        if disturbance is not None:
-            U = U + disturbance_inputs(scenario, system, T, disturbance)
-    sim = scenario.simulation
-    if sim.mode == "sampled":
-        if progress and len(T) > PROGRESS_PIECES and not driven:
-            resp = _sampled_in_pieces(system, T, x0)
-        else:
-            resp = ct.input_output_response(system, T, U, X0=x0)
+    U = scenario_inputs(scenario, T, system)
+    if disturbance is not None:
+        U = U + disturbance_inputs(scenario, system, T, disturbance)
+    options = solver_options(scenario)
+    if not progress:
+        resp = ct.input_output_response(system, T, U, X0=x0, **options)
     else:
-        resp = ct.input_output_response(
-            system, T, U, X0=x0, t_eval=T, solve_ivp_method=sim.solver, solve_ivp_kwargs={"max_step": sim.h}
-        )
+        bar = TimeBar(float(T[-1]), f"simulate {scenario.name} ({scenario.simulation.mode})")
+        with following(system, "_rhs", bar):
+            try:
+                resp = ct.input_output_response(system, T, U, X0=x0, **options)
+            finally:
+                bar.close()
     return SimulationResult(scenario, resp.time, resp.outputs, system.output_labels, response=resp)
 
 
@@ -129,14 +116,25 @@ def simulate_each(scenarios: list[Scenario]) -> list[SimulationResult]:
     Parameters
     ----------
     scenarios : list of Scenario
-        The scenes.
+        The scenes (a bar of them inside
+        :func:`~tsm_analysis.engines.progress.scene_progress`).
 
     Returns
     -------
     list of SimulationResult
         One per scene, in order.
     """
-    return [simulate(sc) for sc in scenarios]
+    bar = scenes_bar(len(scenarios))
+    results = []
+    try:
+        for sc in scenarios:
+            results.append(simulate(sc))
+            if bar is not None:
+                bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+    return results
 
 
-__all__ = ["PROGRESS_PIECES", "simulate", "simulate_each"]
+__all__ = ["simulate", "simulate_each"]

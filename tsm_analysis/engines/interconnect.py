@@ -29,6 +29,7 @@ signal table's (:mod:`tsm_analysis.core.signals`), robot by robot.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 
 import control as ct
@@ -43,7 +44,30 @@ from tsm_analysis.blocks.targets import target_generator
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.signals import robot_signal_labels, robot_signals
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.scenario.plan import Plan, build_plan
+from tsm_analysis.scenario.plan import Plan, build_plan, disturbance_plan, time_grid
+
+#: Why :func:`closed_loop` refuses an ideal-mode scene, and what to use.
+IDEAL_REFUSAL = (
+    "scenario: simulation.mode 'ideal' has no python-control system (its exact sliding needs located "
+    "events, which input_output_response does not have); run it with ta.simulate(scenario), or set "
+    "simulation.mode to 'sampled' or 'continuous' for its closed loop"
+)
+
+
+def disturbance_labels(robot: str) -> list[str]:
+    """The closed loop's two disturbance inputs of robot `robot`.
+
+    Parameters
+    ----------
+    robot : str
+        The robot's name.
+
+    Returns
+    -------
+    list of str
+        ``[robot_d[0], robot_d[1]]``, as in ``system.input_labels``.
+    """
+    return [f"{robot}_d[{k}]" for k in (0, 1)]
 
 
 def time_base(scenario: Scenario) -> float:
@@ -114,33 +138,71 @@ def _estimator_blocks(plan: Plan, index: int, names: dict[str, str], dt: float) 
 
 
 def closed_loop(
-    scenario: Scenario, fields: Mapping[str, DirectionField] | None = None, disturbances: bool = False
+    scenario: Scenario,
+    fields: Mapping[str, DirectionField] | None = None,
+    disturbances: bool | None = None,
 ) -> ct.InterconnectedSystem:
     """Build the closed loop of every robot, target, controller and filter.
+
+    The system carries its scene: start it from :func:`initial_state` and
+    drive it with :func:`scenario_inputs` on :func:`time_grid`, and
+    ``ct.input_output_response`` gives what :func:`tsm_analysis.simulate`
+    gives, bit for bit (in continuous mode with :func:`solver_options`)::
+
+        import control as ct
+        import tsm_analysis as ta
+
+        scenario = ta.load_scenario("disc")
+        system = ta.closed_loop(scenario)
+        T = ta.time_grid(scenario)
+        response = ct.input_output_response(
+            system, T, ta.scenario_inputs(scenario, T), ta.initial_state(scenario, system)
+        )
+        response.plot()
+
+    From ``X0 = 0`` instead, every robot would start at the origin at rest.
 
     Parameters
     ----------
     scenario : Scenario
-        The scene (see the module docstring for the blocks and wiring).
+        The scene (see the module docstring for the blocks and wiring), in
+        ``sampled`` or ``continuous`` mode.
     fields : mapping of str to DirectionField, optional
         A direction field of your own for some robots, by robot name (for
         example :class:`~tsm_analysis.core.direction.SteepestDescent` on your
         own :class:`~tsm_analysis.core.potential.Potential`); the others use
         the scenario's ``field``. The controller is unchanged.
-    disturbances : bool
-        Expose, per robot ``R``, inputs ``R_d[0]``, ``R_d[1]``: an
-        acceleration disturbance added at the plant's input in the fixed
-        frame (:func:`~tsm_analysis.blocks.plant.point_mass`). False (the
-        default) builds exactly the system without them. A scene's own
-        ``[robots.disturbance]`` enters through these inputs
-        (:func:`scenario_disturbance`): build such a scene with ``True``.
+    disturbances : bool, optional
+        Deprecated and ignored (removed in 0.3): the loop always has, per
+        robot ``R``, the inputs ``R_d[0]``, ``R_d[1]``, an acceleration
+        disturbance added at the plant's input in the fixed frame
+        (:func:`~tsm_analysis.blocks.plant.point_mass`). At zero the loop
+        is the undisturbed one, sample for sample; the scene's own
+        ``[robots.disturbance]`` is :func:`scenario_inputs`.
 
     Returns
     -------
     control.InterconnectedSystem
-        No external inputs (or the disturbances); outputs labelled as
+        Inputs the disturbances, robot by robot; outputs labelled as
         :func:`~tsm_analysis.core.signals.robot_signal_labels` gives, robot by robot.
+
+    Raises
+    ------
+    ValueError
+        For an ``ideal``-mode scene, which python-control cannot integrate
+        (its sliding needs located events): run it with
+        :func:`tsm_analysis.simulate`, or set ``simulation.mode`` to
+        ``sampled`` or ``continuous`` for its python-control system.
     """
+    if scenario.simulation.mode == "ideal":
+        raise ValueError(IDEAL_REFUSAL)
+    if disturbances is not None:
+        warnings.warn(
+            "closed_loop: disturbances is ignored (the loop always has its disturbance inputs, zero unless "
+            "driven) and will be removed in 0.3",
+            DeprecationWarning,
+            stacklevel=2,
+        )
     fields = dict(fields or {})
     unknown = set(fields) - set(scenario.robot_names)
     if unknown:
@@ -152,11 +214,10 @@ def closed_loop(
         names = block_names(plan, i)
         plant, ctrl = names["plant"], names["controller"]
         field = fields.get(rob.name) or rob.field
-        if disturbances:
-            inplist += [f"{plant}.d[{k}]" for k in (0, 1)]
-            inputs += [f"{rob.name}_d[{k}]" for k in (0, 1)]
+        inplist += [f"{plant}.d[{k}]" for k in (0, 1)]
+        inputs += disturbance_labels(rob.name)
         systems += [
-            point_mass(plant, dt, disturbance=disturbances),
+            point_mass(plant, dt, disturbance=True),
             target_generator(rob.target, names["target"], dt),
             tsm_controller_block(field, rob.obstacles, plan.gains, ctrl, dt),
         ]
@@ -196,7 +257,7 @@ def closed_loop(
         systems,
         connections=connections,
         inplist=inplist,
-        inputs=inputs or None,
+        inputs=inputs,
         outlist=outlist,
         outputs=outputs,
         dt=dt,
@@ -206,18 +267,88 @@ def closed_loop(
 
 def _disturbance_rows(system: ct.InterconnectedSystem, robot: str) -> list[int]:
     # Where robot `robot`'s two disturbance inputs sit in ``U``.
-    return [system.input_labels.index(f"{robot}_d[{k}]") for k in (0, 1)]
+    labels = disturbance_labels(robot)
+    missing = [label for label in labels if label not in system.input_labels]
+    if missing:
+        raise ValueError(f"system: no input {missing[0]!r}; build it with closed_loop(scenario)")
+    return [system.input_labels.index(label) for label in labels]
+
+
+def _input_labels(scenario: Scenario, system: ct.InterconnectedSystem | None) -> list[str]:
+    return (
+        [lab for name in scenario.robot_names for lab in disturbance_labels(name)]
+        if system is None
+        else list(system.input_labels)
+    )
+
+
+def _check_times(scenario: Scenario, time: np.ndarray | None) -> np.ndarray:
+    grid = time_grid(scenario)
+    if time is None:
+        return grid
+    T = np.asarray(time, dtype=float)
+    if T.ndim != 1 or T.size == 0 or not np.all(np.isfinite(T)):
+        raise ValueError(f"T: expected a finite 1-d array of times, got shape {T.shape}")
+    if T[0] < 0.0 or T[-1] > grid[-1] * (1 + 1e-12):
+        raise ValueError(
+            f"T: expected times in [0, {grid[-1]:g}] (the scene's grid, ta.time_grid), got [{T[0]:g}, {T[-1]:g}]"
+        )
+    return T
+
+
+def scenario_inputs(
+    scenario: Scenario, T: np.ndarray | None = None, system: ct.InterconnectedSystem | None = None
+) -> np.ndarray:
+    """The input array ``U`` that drives the closed loop as the scene does.
+
+    Each robot's ``[robots.disturbance]`` on its inputs ``R_d[0], R_d[1]``
+    (zero for a robot without one), so that
+    ``ct.input_output_response(system, T, U, X0)`` with
+    ``X0 = initial_state(scenario, system)`` is :func:`tsm_analysis.simulate`'s
+    run, bit for bit (see :func:`closed_loop`).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+    T : ndarray, optional
+        Times in ``[0, horizon]``; default the scene's grid
+        (:func:`~tsm_analysis.scenario.plan.time_grid`, ``ta.time_grid``), which a sampled loop
+        must be run on (multiples of ``h``) to equal the scene's run.
+    system : control.InterconnectedSystem, optional
+        From :func:`closed_loop` (or a loop of your own with these inputs);
+        default the order :func:`closed_loop` gives, robot by robot.
+
+    Returns
+    -------
+    ndarray
+        ``(2 R, len(T))`` in the order of ``system.input_labels``.
+    """
+    T = _check_times(scenario, T)
+    labels = _input_labels(scenario, system)
+    end = float(time_grid(scenario)[-1])
+    U = np.zeros((len(labels), T.size))
+    for rob in scenario.robots:
+        values = disturbance_plan(rob.disturbance, T, horizon=end)
+        if values is not None:
+            rows = (
+                _disturbance_rows(system, rob.name)
+                if system is not None
+                else [labels.index(lab) for lab in disturbance_labels(rob.name)]
+            )
+            U[rows] = values.T
+    return U
 
 
 def scenario_disturbance(scenario: Scenario, system: ct.InterconnectedSystem) -> np.ndarray:
-    """The input array ``U`` of the scene's own disturbances (``[robots.disturbance]``).
+    """The input array ``U`` of the scene's own disturbances on its grid (:func:`scenario_inputs`).
 
     Parameters
     ----------
     scenario : Scenario
         The scene.
     system : control.InterconnectedSystem
-        From ``closed_loop(scenario, disturbances=True)``.
+        From :func:`closed_loop`.
 
     Returns
     -------
@@ -225,25 +356,20 @@ def scenario_disturbance(scenario: Scenario, system: ct.InterconnectedSystem) ->
         ``(2 R, T)`` on the simulation's grid, in the order of
         ``system.input_labels`` (0 for an undisturbed robot).
     """
-    plan = build_plan(scenario)
-    U = np.zeros((system.ninputs, plan.time.size))
-    for rob in plan.robots:
-        if rob.disturbance is not None:
-            U[_disturbance_rows(system, rob.name)] = rob.disturbance.T
-    return U
+    return scenario_inputs(scenario, None, system)
 
 
 def disturbance_inputs(
     scenario: Scenario, system: ct.InterconnectedSystem, time: np.ndarray, disturbance
 ) -> np.ndarray:
-    """The input array ``U`` of a closed loop built with ``disturbances=True``.
+    """The input array ``U`` of a disturbance of your own, given as a function.
 
     Parameters
     ----------
     scenario : Scenario
         The scene.
     system : control.InterconnectedSystem
-        From ``closed_loop(scenario, disturbances=True)``.
+        From :func:`closed_loop`.
     time : ndarray
         The time grid, ``(T,)``.
     disturbance : callable
@@ -254,7 +380,8 @@ def disturbance_inputs(
     -------
     ndarray
         ``(2 R, T)``, in the order of ``system.input_labels``, for
-        ``ct.input_output_response(system, time, U, X0)``.
+        ``ct.input_output_response(system, time, U, X0)`` (add
+        :func:`scenario_inputs` to keep the scene's own).
     """
     time = np.asarray(time, dtype=float)
     U = np.zeros((system.ninputs, time.size))
@@ -267,15 +394,36 @@ def disturbance_inputs(
     return U
 
 
-def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.ndarray:
+def solver_options(scenario: Scenario) -> dict:
+    """The keyword arguments of ``ct.input_output_response`` a scene's mode asks for.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    dict
+        Empty for a sampled scene; for a continuous one
+        ``solve_ivp_method`` (``simulation.solver``) and ``solve_ivp_kwargs``
+        (``max_step = simulation.h``), as :func:`tsm_analysis.simulate` integrates it.
+    """
+    sim = scenario.simulation
+    if sim.mode != "continuous":
+        return {}
+    return {"solve_ivp_method": sim.solver, "solve_ivp_kwargs": {"max_step": sim.h}}
+
+
+def initial_state(scenario: Scenario, system: ct.InterconnectedSystem | None = None) -> np.ndarray:
     """The closed loop's initial state vector, placed by state name.
 
     Parameters
     ----------
     scenario : Scenario
         The scene (robot positions and velocities, filters).
-    system : control.InterconnectedSystem
-        From :func:`closed_loop`.
+    system : control.InterconnectedSystem, optional
+        From :func:`closed_loop` (default: built here, for its state labels).
 
     Returns
     -------
@@ -285,6 +433,8 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.nda
         super-twisting controller's integrators and every actuator stage's
         state at 0.
     """
+    if system is None:
+        system = closed_loop(scenario)
     plan = build_plan(scenario)
     values: dict[str, float] = {}
     for i, rob in enumerate(plan.robots):
@@ -305,4 +455,16 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem) -> np.nda
     return np.array([values[label] for label in system.state_labels], dtype=float)
 
 
-__all__ = ["block_names", "closed_loop", "disturbance_inputs", "initial_state", "scenario_disturbance", "time_base"]
+__all__ = [
+    "IDEAL_REFUSAL",
+    "block_names",
+    "closed_loop",
+    "disturbance_inputs",
+    "disturbance_labels",
+    "initial_state",
+    "scenario_disturbance",
+    "scenario_inputs",
+    "solver_options",
+    "time_base",
+    "time_grid",
+]

@@ -103,7 +103,8 @@ class SimulationResult:
     output_labels : list of str
         One label per row (see :func:`~tsm_analysis.core.signals.robot_signal_labels`).
     response : control.TimeResponseData, optional
-        python-control's own response, when it produced this result.
+        python-control's own response, when it produced this result
+        (otherwise :attr:`response` makes one from the signals).
     events : dict, optional
         Robot name -> event-located times (``reaching_time``,
         ``convergence_time``, ``collision_time``, ``diverged_time``), from an
@@ -114,6 +115,12 @@ class SimulationResult:
     ----------
     metrics : dict
         Robot name -> metric dict (keys of ``results.metrics.METRIC_KEYS``).
+    response : control.TimeResponseData
+        The run as python-control's time response, for
+        ``ct.time_response_plot(result.response)`` and the like: the one
+        ``ct.input_output_response`` returned (with states), or for a result of
+        another engine one made of the same outputs and the scene's
+        disturbance inputs (no states). :attr:`from_python_control` says which.
     """
 
     def __init__(
@@ -130,9 +137,43 @@ class SimulationResult:
         self.time = np.asarray(time, dtype=float)
         self.outputs = np.asarray(outputs, dtype=float)
         self.output_labels = list(output_labels)
-        self.response = response
+        self._response = response
+        self._native = response is not None
         self._index = {label: i for i, label in enumerate(self.output_labels)}
         self.metrics = {name: self._metrics(name) for name in scenario.robot_names}
+
+    @property
+    def from_python_control(self) -> bool:
+        """Whether ``ct.input_output_response`` produced this result (:attr:`response` is its own)."""
+        return self._native
+
+    @property
+    def response(self) -> Any:
+        """The run as a ``control.TimeResponseData`` (see the class docstring)."""
+        if self._response is None:
+            self._response = self._make_response()
+        return self._response
+
+    def _make_response(self) -> Any:
+        import control as ct
+
+        from tsm_analysis.scenario.plan import disturbance_plan
+
+        labels, rows = [], []
+        end = float(self.time[-1]) if self.time.size else 0.0
+        for rob in self.scenario.robots:
+            values = disturbance_plan(rob.disturbance, self.time, horizon=end)
+            rows += list(np.zeros((2, self.time.size)) if values is None else values.T)
+            labels += [f"{rob.name}_d[{k}]" for k in (0, 1)]
+        return ct.TimeResponseData(
+            self.time,
+            self.outputs,
+            inputs=np.array(rows),
+            output_labels=self.output_labels,
+            input_labels=labels,
+            sysname=f"closed_loop_{self.scenario.name}".replace("-", "_").replace(".", "_"),
+            issiso=False,
+        )
 
     def _label(self, label: str) -> str:
         if label in self._index:
@@ -278,8 +319,9 @@ class SimulationResult:
         """The run against time: a row per quantity, a column per robot.
 
         Like python-control's ``TimeResponseData.plot()``, but with a selection
-        that reads (``ct.time_response_plot(result.response)`` draws every one
-        of the diagram's signals).
+        that reads: ``ct.time_response_plot(result.response)`` (or
+        ``result.response.plot()``) draws every one of the diagram's signals
+        and its disturbance inputs, a row each.
 
         Parameters
         ----------

@@ -448,7 +448,7 @@ def build_plan(scenario: Scenario) -> Plan:
     return Plan(scenario, time, controller_gains(scenario), params, tuple(robots))
 
 
-def disturbance_plan(spec: DisturbanceSpec, time: np.ndarray) -> np.ndarray | None:
+def disturbance_plan(spec: DisturbanceSpec, time: np.ndarray, horizon: float | None = None) -> np.ndarray | None:
     """A robot's disturbance on the grid (``core.disturbance.disturbance_signal``).
 
     Parameters
@@ -456,7 +456,10 @@ def disturbance_plan(spec: DisturbanceSpec, time: np.ndarray) -> np.ndarray | No
     spec : DisturbanceSpec
         The scene's disturbance of the robot.
     time : ndarray
-        The grid.
+        The grid (or any times in ``[0, horizon]``).
+    horizon : float, optional
+        The end of the scene's grid, whose random pieces are read at `time`;
+        default ``time[-1]``.
 
     Returns
     -------
@@ -465,7 +468,7 @@ def disturbance_plan(spec: DisturbanceSpec, time: np.ndarray) -> np.ndarray | No
     """
     if spec.kind == "none":
         return None
-    return disturbance_signal(spec.kind, time, spec.value, spec.bound, spec.hold, spec.seed)
+    return disturbance_signal(spec.kind, time, spec.value, spec.bound, spec.hold, spec.seed, horizon=horizon)
 
 
 __all__ = [
