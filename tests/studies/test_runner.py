@@ -287,3 +287,18 @@ def test_the_old_name_warns_and_gives_the_same_table(reference):
     with pytest.warns(DeprecationWarning, match="run_study"):
         table = run_study_chunked(STUDY, quick=True, chunk_size=5, progress=False)
     pd.testing.assert_frame_equal(table, reference)
+
+
+def test_a_chunk_run_here_shows_its_own_scenes(monkeypatch, capsys):
+    # One chunk of 24 scenes on the python-control engine: the chunk bar alone would sit at 0/1.
+    from tsm_analysis.engines import progress
+
+    monkeypatch.setattr(progress, "DELAY", 0.0)
+    made, real = [], progress.scenes_bar
+    monkeypatch.setattr(progress, "scenes_bar", lambda count: made.append(real(count)) or made[-1])
+    study = get_study("runner-demo")
+    table = run_study(study, quick=True, engine="control", chunk_size=24, progress=True)
+    assert "runner-demo (scenes)" in capsys.readouterr().err
+    assert [bar.n for bar in made] == [24] and len(table) == 24
+    run_study(study, quick=True, engine="control", chunk_size=24, progress=False)
+    assert made[-1] is None and capsys.readouterr().err == ""  # no bar without progress

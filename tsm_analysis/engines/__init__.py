@@ -18,10 +18,10 @@ from typing import Any
 
 
 def _batch(scenarios: list) -> list:
+    from tsm_analysis.engines import progress
     from tsm_analysis.engines.batch import simulate_batch
-    from tsm_analysis.engines.progress import scenes_bar
 
-    bar = scenes_bar(len(scenarios))
+    bar = progress.scenes_bar(len(scenarios))
     if bar is None:
         return simulate_batch(scenarios)
 

@@ -8,6 +8,7 @@ from collections.abc import Mapping
 import control as ct
 
 from tsm_analysis.core.direction import DirectionField
+from tsm_analysis.engines import progress as bars
 from tsm_analysis.engines.interconnect import (
     closed_loop,
     disturbance_inputs,
@@ -15,7 +16,7 @@ from tsm_analysis.engines.interconnect import (
     scenario_inputs,
     solver_options,
 )
-from tsm_analysis.engines.progress import TimeBar, following, scenes_bar
+from tsm_analysis.engines.progress import TimeBar, following
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario, as_scenario
 from tsm_analysis.scenario.plan import check_memory, time_grid
@@ -124,7 +125,7 @@ def simulate_each(scenarios: list[Scenario]) -> list[SimulationResult]:
     list of SimulationResult
         One per scene, in order.
     """
-    bar = scenes_bar(len(scenarios))
+    bar = bars.scenes_bar(len(scenarios))
     results = []
     try:
         for sc in scenarios:

@@ -25,11 +25,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor, Future, as_completed
+from contextlib import nullcontext
 from pathlib import Path
 
 import pandas as pd
 
 from tsm_analysis.engines import check_engine
+from tsm_analysis.engines.progress import scene_progress
 from tsm_analysis.studies.chunks import Rows, chunk_digest, load_chunk, remove_temporaries, save_chunk
 from tsm_analysis.studies.study import Study
 
@@ -90,9 +92,12 @@ def run_chunks(
         Read back the chunks already in `folder` (same cases and engine)
         instead of evaluating them.
     progress : bool
-        Show a tqdm bar.
+        Show a tqdm bar of the chunks; in this process (no `executor`) also,
+        inside each chunk, a bar of its scenes that lasts while the chunk runs
+        (:func:`~tsm_analysis.engines.progress.scene_progress`), so a long
+        chunk is not silent.
     desc : str
-        Label of the bar.
+        Label of the bars.
 
     Returns
     -------
@@ -122,8 +127,9 @@ def run_chunks(
 
     try:
         if executor is None:
-            for i in pending:
-                finish(i, evaluate(chunks[i], engine))
+            with scene_progress(desc) if progress else nullcontext():
+                for i in pending:
+                    finish(i, evaluate(chunks[i], engine))
         else:
             futures: dict[Future, int] = {executor.submit(evaluate, chunks[i], engine): i for i in pending}
             for fut in as_completed(futures):
