@@ -194,7 +194,8 @@ def _qp_one(u0: NDArray, A: NDArray, b: NDArray, radius: float | None) -> tuple[
             # The line a . u = b meets the circle |u| = radius at the foot point +- along the line.
             foot = b[j] / norms[j] * A[j]
             rest = radius**2 - foot @ foot
-            if rest >= 0:
+            if rest >= -1e-12 * radius**2:  # a tangent line meets the circle once
+                rest = max(rest, 0.0)
                 along = np.array([-A[j, 1], A[j, 0]]) / np.sqrt(norms[j])
                 candidates += [foot + np.sqrt(rest) * along, foot - np.sqrt(rest) * along]
     best, best_cost = None, np.inf
@@ -299,32 +300,40 @@ def safe_command(
 
 
 def _polish(u: NDArray, u0: NDArray, A: NDArray, b: NDArray, radius: float | None) -> NDArray:
-    # An interior-point answer is accurate in cost, less so in place where the cost is flat along the
-    # boundary (a circle's tangent): the exact point on the constraints it found active, if it is at
-    # least as good and feasible (as OSQP polishes its answers).
-    near = np.abs(A @ u - b) <= 1e-6 * (1.0 + np.abs(b))
-    on_circle = radius is not None and np.hypot(*u) >= radius * (1.0 - 1e-6)
-    lines = np.flatnonzero(near)
-    if on_circle and lines.size:
-        a, c = A[lines[0]], b[lines[0]]
-        norm2 = a @ a
-        foot, along = c / norm2 * a, np.array([-a[1], a[0]]) / np.sqrt(norm2)
-        rest = max(radius**2 - foot @ foot, 0.0)
-        points = [foot + np.sqrt(rest) * along, foot - np.sqrt(rest) * along]
-        exact = min(points, key=lambda x: float(np.sum((x - u) ** 2)))
-    elif on_circle:
-        size = np.hypot(*u0)
-        exact = u0 * (radius / size) if size > 0 else u
-    elif lines.size >= 2:
-        exact = np.linalg.solve(A[lines[:2]], b[lines[:2]])
-    elif lines.size == 1:
-        a = A[lines[0]]
-        exact = u0 + (b[lines[0]] - a @ u0) / (a @ a) * a
-    else:
-        return u
-    feasible = np.all(A @ exact >= b - _tolerance(b)) and (radius is None or np.hypot(*exact) <= radius * (1 + 1e-12))
-    better = np.sum((exact - u0) ** 2) <= np.sum((u - u0) ** 2) + 1e-9 * (1.0 + np.sum((u - u0) ** 2))
-    return exact if feasible and better else u
+    # An interior-point answer is accurate in cost, less so in place: by the square root of its
+    # tolerance off an active constraint, more where the cost is flat along the boundary (a circle's
+    # tangent). The exact optimum on the constraints it left nearly active (those of smallest residual),
+    # where that is feasible and no worse (as OSQP polishes its answers).
+    residual = np.abs(A @ u - b) / (1.0 + np.abs(b))
+    near = [j for j in np.argsort(residual)[:3] if residual[j] <= 1e-4]
+    on_circle = radius is not None and np.hypot(*u) >= radius * (1.0 - 1e-4)
+    candidates = []
+    for j in near:
+        a = A[j]
+        candidates.append(u0 + (b[j] - a @ u0) / (a @ a) * a)
+        if on_circle:
+            foot, along = b[j] / (a @ a) * a, np.array([-a[1], a[0]]) / np.sqrt(a @ a)
+            rest = radius**2 - foot @ foot
+            if rest >= -1e-12 * radius**2:
+                rest = max(rest, 0.0)
+                candidates += [foot + np.sqrt(rest) * along, foot - np.sqrt(rest) * along]
+    for i, j in ((i, j) for i in near for j in near if i < j):
+        if abs(np.linalg.det(A[[i, j]])) > 1e-12:
+            candidates.append(np.linalg.solve(A[[i, j]], b[[i, j]]))
+    if on_circle and np.hypot(*u0) > 0:
+        candidates.append(u0 * (radius / np.hypot(*u0)))
+    # The solver's own point may be infeasible by its tolerance, and so cheaper by up to its square root.
+    cost = float(np.sum((u - u0) ** 2))
+    window = cost + 1e-6 * (1.0 + cost)
+    feasible = [
+        c
+        for c in candidates
+        if np.all(A @ c >= b - _tolerance(b)) and (radius is None or np.hypot(*c) <= radius * (1 + 1e-12))
+    ]
+    costs = [float(np.sum((c - u0) ** 2)) for c in feasible]
+    if costs and min(costs) <= window:
+        return feasible[int(np.argmin(costs))]
+    return u
 
 
 def clarabel_safe_command(
@@ -405,8 +414,14 @@ def clarabel_safe_command(
     sol = solve(P, q, G, h, [clarabel.NonnegativeConeT(2 * J)])
     if sol.status not in solved:
         raise RuntimeError(f"Clarabel: the safety filter's softened programme ended {sol.status}")
-    x = np.array(sol.x)
-    u = x[:2]
+    u = np.array(sol.x)[:2]
+    # Polish: the exact minimiser for the rows it found violated (one Newton step of the piecewise
+    # quadratic), kept where those are still the violated rows there.
+    violated = b - A @ u > 0
+    Av, bv = A[violated], b[violated]
+    exact = np.linalg.solve(np.eye(2) + gains.slack_weight * Av.T @ Av, u0 + gains.slack_weight * Av.T @ bv)
+    if np.array_equal(b - A @ exact > 0, violated):
+        u = exact
     return FilterOutcome(
         u,
         np.float64(np.max(np.maximum(b - A @ u, 0.0), initial=0.0)),

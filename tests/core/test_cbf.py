@@ -1,0 +1,122 @@
+"""The safety filter: its programme against Clarabel's, untouched safe commands, infeasible ones, invariance."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from tsm_analysis.core.baselines import PDGains, pd_controller
+from tsm_analysis.core.cbf import (
+    CBFGains,
+    barrier_constraints,
+    clarabel_safe_command,
+    filter_output,
+    safe_command,
+)
+from tsm_analysis.core.obstacles import Obstacles
+from tsm_analysis.core.plant import halting_step
+from tsm_analysis.core.tsm import TSMGains
+
+GAINS = CBFGains()
+NONE = np.zeros((0, 2))
+
+
+@st.composite
+def programmes(draw):
+    # Rows as the barrier conditions make them: unit normals (walls, discs), here scaled by up to 2.
+    J = draw(st.integers(0, 6))
+    rows = [(draw(st.floats(0.5, 2.0)), draw(st.floats(0.0, 2 * np.pi))) for _ in range(J)]
+    A = np.array([(s * np.cos(t), s * np.sin(t)) for s, t in rows], dtype=float).reshape(J, 2)
+    b = np.array([draw(st.floats(-4, 4)) for _ in range(J)])
+    u0 = np.array([draw(st.floats(-6, 6)), draw(st.floats(-6, 6))])
+    u_max = draw(st.one_of(st.none(), st.floats(0.3, 5.0)))
+    return u0, A, b, u_max, draw(st.sampled_from(["norm", "axis"]))
+
+
+@settings(max_examples=400, deadline=None)
+@given(programmes())
+def test_the_exact_programme_equals_clarabels_answer(programme):
+    """Enumeration (the batch's path) and Clarabel (the python-control block's) agree to 1e-8."""
+    u0, A, b, u_max, bound = programme
+    exact = safe_command(u0, A, b, GAINS, u_max, bound)
+    solver = clarabel_safe_command(u0, A, b, GAINS, u_max, bound)
+    assert bool(exact.infeasible) == bool(solver.infeasible)
+    scale = 1.0 + np.max(np.abs(solver.command))
+    np.testing.assert_allclose(exact.command, solver.command, rtol=0, atol=1e-8 * scale)
+    if not exact.infeasible:
+        # Feasible, and no feasible point nearer: the programme's optimum.
+        assert np.all(A @ exact.command >= b - 1e-9 * (1 + np.abs(b)))
+        if u_max is not None and bound == "norm":
+            assert np.hypot(*exact.command) <= u_max * (1 + 1e-12)
+    else:
+        # Softened: the conditions need a slack, or only the bound could not be met (it is then left to
+        # the actuator's saturation).
+        size = np.hypot(*exact.command) if bound == "norm" else np.max(np.abs(exact.command))
+        bounded = u_max is not None and size > u_max
+        assert (exact.slack > 0 or bounded) and np.all(np.isfinite(exact.command))
+
+
+def test_a_safe_command_is_returned_untouched_bit_for_bit():
+    A = np.array([[1.0, 0.0], [0.0, 1.0]])
+    b = np.array([-1.0, -2.0])
+    u0 = np.array([0.123456789012345, -1.5])
+    for solve in (safe_command, clarabel_safe_command):
+        out = solve(u0, A, b, GAINS, 3.0, "norm")
+        assert out.command.tolist() == u0.tolist() and int(out.active) == 0 and not out.infeasible
+
+
+def test_the_nearest_safe_command_on_one_condition_and_on_the_bound():
+    # One condition u_x >= 1 and the nominal (0, 0): the projection (1, 0); with |u| <= 0.5 infeasible.
+    A, b = np.array([[1.0, 0.0]]), np.array([1.0])
+    out = safe_command(np.zeros(2), A, b, GAINS)
+    np.testing.assert_allclose(out.command, [1.0, 0.0], atol=1e-15)
+    assert int(out.active) == 1
+    soft = safe_command(np.zeros(2), np.array([[1.0, 0.0], [-1.0, 0.0]]), np.array([1.0, 1.0]), GAINS)
+    # u_x >= 1 and u_x <= -1: the softened optimum is u_x = 0 (equal slacks of 1), a recorded outcome.
+    assert bool(soft.infeasible) and soft.slack == pytest.approx(1.0, rel=1e-3)
+    np.testing.assert_allclose(soft.command, [0.0, 0.0], atol=1e-9)
+
+
+def test_a_wall_condition_is_the_exponential_barrier_written_out():
+    """Wall x = 2 (normal -x): h = 2 - x, h' = -v_x, h'' = -u_x: -u_x >= -k1 (-v_x) - k0 h."""
+    ob = Obstacles(wall_points=[[2.0, 0.0]], wall_normals=[[-1.0, 0.0]], wall_power=[1.0], wall_lambda=[0.1])
+    p, v = np.array([1.5, 0.3]), np.array([0.8, -0.2])
+    A, b = barrier_constraints(p, v, NONE, NONE, ob, CBFGains(k0=3.0, k1=5.0))
+    np.testing.assert_allclose(A, [[-1.0, 0.0]])
+    np.testing.assert_allclose(b, [-5.0 * (-0.8) - 3.0 * 0.5])
+
+
+def test_a_disc_condition_has_the_curvature_of_the_relative_velocity():
+    """Disc at the origin, radius 1, robot at (2, 0) moving (0, 1): h'' = u_x + |w|^2 / 2 (w across e)."""
+    ob = Obstacles(disc_centres=[[0.0, 0.0]], disc_radii=[1.0], disc_lambda=[0.1])
+    A, b = barrier_constraints(np.array([2.0, 0.0]), np.array([0.0, 1.0]), NONE, NONE, ob, CBFGains(k0=2.0, k1=1.0))
+    np.testing.assert_allclose(A, [[1.0, 0.0]])
+    # h = 1, h' = 0, curvature (|w|^2 - (e.w)^2) / rho = 1 / 2: u_x >= -1/2 - 0 - 2.
+    np.testing.assert_allclose(b, [-0.5 - 2.0])
+
+
+def _run(cbf: CBFGains, steps: int = 6000) -> np.ndarray:
+    # PD towards a target behind a disc straight ahead, filtered: the clearance at every sample (a robot
+    # that reaches the disc halts there, at clearance 0).
+    ob = Obstacles(disc_centres=[[0.0, 0.0]], disc_radii=[0.5], disc_lambda=[0.1])
+    gains = TSMGains(sample_time=1e-3)
+    p, v = np.array([-3.0, 1e-3]), np.array([0.0, 0.0])
+    gaps = []
+    for _ in range(steps):
+        out = pd_controller(p, v, [3.0, 0.0], [0.0, 0.0], [0.0, 0.0], NONE, NONE, ob, PDGains(kp=1.0, kd=1.5), gains)
+        filt = filter_output(out, p, v, NONE, NONE, NONE, ob, cbf, 1e-3)
+        gaps.append(float(out.clearance))
+        p, v, _ = halting_step(p, v, filt.out.acceleration, 1e-3, filt.out.halt_at)
+    return np.array(gaps)
+
+
+def test_the_filter_keeps_the_clearance_positive_and_a_planted_bad_gain_does_not():
+    """Forward invariance: h > 0 at every sample while the programme stays feasible.
+
+    The exponential barrier needs ``s^2 + k1 s + k0`` to have real negative roots; planted underdamped
+    gains (``k0 = 100, k1 = 0.1``: complex roots) let ``h`` swing through 0, and the robot touches the disc.
+    """
+    assert np.min(_run(CBFGains(k0=4.0, k1=4.0))) > 0.0
+    assert np.min(_run(CBFGains(k0=100.0, k1=0.1))) == 0.0
