@@ -13,7 +13,7 @@ into the core objects the engines run.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -456,19 +456,52 @@ class Scenario:
             rule(self)
 
     def replace(self, **changes: Any) -> Scenario:
-        """Return a copy with top-level fields replaced (validated again).
+        """Return a copy with fields changed, keeping what is not named (validated again).
 
         Parameters
         ----------
         **changes
-            Field names and new values, as for :func:`dataclasses.replace`.
+            Top-level field names and new values. A section given as a
+            mapping is merged into the current one, nested: only the keys it
+            names change (``field={"kind": "corrected"}`` keeps the field's
+            ``lam`` and every other setting; ``simulation={"horizon": 5.0}``
+            keeps ``h``). ``robots`` as a mapping merges by robot name
+            (``robots={"robot1": {"disturbance": {"kind": "constant",
+            "value": [0.1, 0.0]}}}``); lists become tuples, as in a TOML file.
+            A value that is not a mapping replaces the field whole, as
+            :func:`dataclasses.replace` does: ``field=FieldSpec(kind="corrected")``
+            is that object, with its defaults for everything it does not set.
 
         Returns
         -------
         Scenario
             The new scenario.
+
+        Raises
+        ------
+        ValueError
+            Naming the key, for a setting or robot the scene does not have.
         """
-        return dataclasses.replace(self, **changes)
+        names = {f.name for f in dataclasses.fields(self)}
+        unknown = sorted(set(changes) - names)
+        if unknown:
+            raise ValueError(f"changes: unknown field {unknown[0]!r}; expected one of {sorted(names)}")
+        merged = {}
+        for key, value in changes.items():
+            if key == "robots" and isinstance(value, Mapping):
+                by_name = {rob.name: rob for rob in self.robots}
+                missing = sorted(set(value) - set(by_name))
+                if missing:
+                    raise ValueError(f"robots: no robot named {missing[0]!r}; robots are {self.robot_names}")
+                merged[key] = tuple(
+                    _merged(rob, value[rob.name], f"robots.{rob.name}") if rob.name in value else rob
+                    for rob in self.robots
+                )
+            elif isinstance(value, Mapping) and dataclasses.is_dataclass(getattr(self, key)):
+                merged[key] = _merged(getattr(self, key), value, key)
+            else:
+                merged[key] = value
+        return dataclasses.replace(self, **merged)
 
     @property
     def robot_names(self) -> list[str]:
@@ -482,6 +515,44 @@ class Scenario:
         if c.hold_radius is not None:
             return float(c.hold_radius)
         return HOLD_FACTOR * c.K * self.simulation.h**2
+
+
+def _plain_tuples(value: Any) -> Any:
+    # Lists (as a TOML file or a user writes them) to the tuples the dataclasses hold.
+    return tuple(_plain_tuples(v) for v in value) if isinstance(value, list) else value
+
+
+def _merged(obj: Any, changes: Mapping[str, Any], where: str) -> Any:
+    """`obj` (a dataclass) with the keys of `changes` changed, nested mappings merged in turn.
+
+    Parameters
+    ----------
+    obj : dataclass instance
+        The current value.
+    changes : mapping
+        Field name -> new value (a mapping to merge into a dataclass field).
+    where : str
+        The path of `obj`, for messages (``field``, ``robots.robot1.target``).
+
+    Returns
+    -------
+    dataclass instance
+        The changed copy.
+    """
+    if not isinstance(changes, Mapping):
+        raise ValueError(f"{where}: expected a mapping of settings, got {changes!r}")
+    names = [f.name for f in dataclasses.fields(obj)]
+    unknown = sorted(set(changes) - set(names))
+    if unknown:
+        raise ValueError(f"{where}: unknown setting {unknown[0]!r}; expected one of {sorted(names)}")
+    values = {}
+    for key, value in changes.items():
+        current = getattr(obj, key)
+        if isinstance(value, Mapping) and dataclasses.is_dataclass(current):
+            values[key] = _merged(current, value, f"{where}.{key}")
+        else:
+            values[key] = _plain_tuples(value)
+    return dataclasses.replace(obj, **values)
 
 
 #: Checks a :class:`Scenario` runs on construction, each ``rule(scenario)``
