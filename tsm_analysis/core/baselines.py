@@ -87,11 +87,11 @@ def _states(position, velocity, target_position, target_velocity, target_acceler
     v = np.asarray(velocity, dtype=float)
     tp = np.asarray(target_position, dtype=float)
     tv = np.asarray(target_velocity, dtype=float)
-    ff = np.asarray(target_acceleration, dtype=float) if gains.feedforward else np.zeros_like(p)
-    return p, v, tp, tv, ff
+    ta = np.broadcast_to(np.asarray(target_acceleration, dtype=float), p.shape)
+    return p, v, tp, tv, ta, ta if gains.feedforward else np.zeros_like(p)
 
 
-def _finish(
+def command_output(
     command: NDArray,
     potential: NDArray,
     gradient_size: NDArray,
@@ -100,17 +100,48 @@ def _finish(
     v: NDArray,
     tp: NDArray,
     tv: NDArray,
-    ff: NDArray,
+    ta: NDArray,
     centres: NDArray,
     cvel: NDArray,
     obstacles: Obstacles,
     gains: TSMGains,
     halted: ArrayLike,
-    defer_contact: bool,
+    defer_contact: bool = False,
 ) -> ControlOutput:
-    # The diagnostics of a law without a sliding surface, then the shared stops.
+    """The :class:`~tsm_analysis.core.tsm.ControlOutput` of a law without a sliding surface.
+
+    The polar components of the relative command, zero sliding components and
+    betas, the law's potential and gradient size, then the stops every law
+    shares (:func:`~tsm_analysis.core.tsm.halt_outcome`).
+
+    Parameters
+    ----------
+    command : ndarray
+        The law's Cartesian command, ``(..., 2)``.
+    potential, gradient_size : ndarray
+        ``L`` and ``grad_L`` to report, ``(...)``.
+    gap : ndarray
+        The smallest clearance, ``(...)``.
+    p, v, tp, tv, ta : ndarray
+        Robot and target (its acceleration as the controller sees it), ``(..., 2)``.
+    centres, cvel : ndarray
+        The other robots, ``(..., nm, 2)``.
+    obstacles : Obstacles
+        What the robot sees.
+    gains : TSMGains
+        The loop's settings.
+    halted : array_like of bool
+        Stopped earlier in the run.
+    defer_contact : bool
+        As for :func:`~tsm_analysis.core.tsm.tsm_controller`.
+
+    Returns
+    -------
+    ControlOutput
+        Without super-twisting rates.
+    """
     polar = polar_state(p, v, tp, tv)
-    u_r, u_theta = polar_acceleration(command, polar, ff)
+    u_r, u_theta = polar_acceleration(command, polar, ta)
     zero = np.zeros_like(polar.r)
     diagnostics = (polar.r, zero, zero, u_r, u_theta, zero, zero, potential, gradient_size)
     accel, diagnostics, gap, halt_at, _ = halt_outcome(
@@ -161,14 +192,14 @@ def pd_controller(
     ControlOutput
         The command and the diagnostics.
     """
-    p, v, tp, tv, ff = _states(position, velocity, target_position, target_velocity, target_acceleration, gains)
+    p, v, tp, tv, ta, ff = _states(position, velocity, target_position, target_velocity, target_acceleration, gains)
     centres, cvel = np.asarray(mobile_centres, dtype=float), np.asarray(mobile_velocities, dtype=float)
     d, w = p - tp, v - tv
     command = ff - pd.kp * d - pd.kd * w
     size2 = np.sum(d * d, axis=-1)
     gap = nearest_clearance(p, centres, obstacles)
-    return _finish(
-        command, 0.5 * pd.kp * size2, pd.kp * np.sqrt(size2), gap, p, v, tp, tv, ff, centres, cvel, obstacles,
+    return command_output(
+        command, 0.5 * pd.kp * size2, pd.kp * np.sqrt(size2), gap, p, v, tp, tv, ta, centres, cvel, obstacles,
         gains, halted, defer_contact,
     )  # fmt: skip
 
@@ -256,17 +287,17 @@ def khatib_controller(
     ControlOutput
         The command and the diagnostics (``L = U``, ``grad_L = |grad U|``).
     """
-    p, v, tp, tv, ff = _states(position, velocity, target_position, target_velocity, target_acceleration, gains)
+    p, v, tp, tv, ta, ff = _states(position, velocity, target_position, target_velocity, target_acceleration, gains)
     centres, cvel = np.asarray(mobile_centres, dtype=float), np.asarray(mobile_velocities, dtype=float)
     d, w = p - tp, v - tv
     rep, rep_grad, gap = khatib_repulsion(p, centres, obstacles, khatib)
     grad = khatib.kp * d + rep_grad
     command = ff - grad - khatib.kd * w
     potential = 0.5 * khatib.kp * np.sum(d * d, axis=-1) + rep
-    return _finish(
-        command, potential, np.hypot(grad[..., 0], grad[..., 1]), gap, p, v, tp, tv, ff, centres, cvel, obstacles,
+    return command_output(
+        command, potential, np.hypot(grad[..., 0], grad[..., 1]), gap, p, v, tp, tv, ta, centres, cvel, obstacles,
         gains, halted, defer_contact,
     )  # fmt: skip
 
 
-__all__ = ["KhatibGains", "PDGains", "khatib_controller", "khatib_repulsion", "pd_controller"]
+__all__ = ["KhatibGains", "PDGains", "command_output", "khatib_controller", "khatib_repulsion", "pd_controller"]
