@@ -172,45 +172,58 @@ def _tolerance(b: NDArray) -> NDArray:
     return 1e-12 * (1.0 + np.abs(b))
 
 
-def _qp_one(u0: NDArray, A: NDArray, b: NDArray, radius: float | None) -> tuple[NDArray, int] | None:
-    # The hard programme of one robot by enumeration; None when infeasible.
-    candidates = [u0]
-    norms = np.einsum("ij,ij->i", A, A)
-    for j in range(A.shape[0]):
-        if norms[j] > 0:
-            candidates.append(u0 + (b[j] - A[j] @ u0) / norms[j] * A[j])
-    for j in range(A.shape[0]):
-        for k in range(j + 1, A.shape[0]):
-            M = np.array([A[j], A[k]])
-            det = np.linalg.det(M)
-            if abs(det) > 1e-14 * max(norms[j] * norms[k], 1e-300):
-                candidates.append(np.linalg.solve(M, [b[j], b[k]]))
+def _candidates(u0: NDArray, A: NDArray, b: NDArray, radius: float | None) -> NDArray:
+    # Every point the hard programme's optimum can be, (M, C, 2), NaN where a candidate does not exist:
+    # u0, its projection on each line, each pair of lines' intersection, and with a norm bound u0 on the
+    # circle and each line's two intersections with it.
+    M, J = A.shape[:2]
+    norms = np.einsum("mjk,mjk->mj", A, A)
+    has = norms > 0
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        shift = np.where(has, (b - np.einsum("mjk,mk->mj", A, u0)) / np.where(has, norms, 1.0), np.nan)
+        parts = [u0[:, None, :], u0[:, None, :] + shift[..., None] * A]
+        j, k = np.triu_indices(J, 1)
+        if j.size:
+            a1, a2 = A[:, j], A[:, k]
+            det = a1[..., 0] * a2[..., 1] - a1[..., 1] * a2[..., 0]
+            ok = np.abs(det) > 1e-14 * np.maximum(norms[:, j] * norms[:, k], 1e-300)
+            det = np.where(ok, det, np.nan)
+            b1, b2 = b[:, j], b[:, k]
+            x = (b1 * a2[..., 1] - b2 * a1[..., 1]) / det
+            y = (a1[..., 0] * b2 - a2[..., 0] * b1) / det
+            parts.append(np.stack([x, y], axis=-1))
+        if radius is not None:
+            size = np.hypot(u0[:, 0], u0[:, 1])
+            radial = np.where(
+                size[:, None] > 0, u0 * (radius / np.where(size > 0, size, 1.0))[:, None], np.array([radius, 0.0])
+            )
+            parts.append(radial[:, None, :])
+            # The line a . u = b meets the circle |u| = radius at its foot point +- along the line.
+            foot = (b / np.where(has, norms, np.nan))[..., None] * A
+            rest = radius**2 - np.einsum("mjk,mjk->mj", foot, foot)
+            rest = np.where(rest >= -1e-12 * radius**2, np.maximum(rest, 0.0), np.nan)  # tangent: once
+            along = np.stack([-A[..., 1], A[..., 0]], axis=-1) / np.sqrt(np.where(has, norms, np.nan))[..., None]
+            reach = np.sqrt(rest)[..., None] * along
+            parts += [foot + reach, foot - reach]
+    return np.concatenate(parts, axis=1)
+
+
+def _hard(u0: NDArray, A: NDArray, b: NDArray, radius: float | None) -> tuple[NDArray, NDArray, NDArray]:
+    # The hard programme of every row by enumeration: (command (M, 2), solved (M,), active (M,)).
+    points = _candidates(u0, A, b, radius)
+    with np.errstate(invalid="ignore"):
+        ok = np.all(np.einsum("mjk,mck->mcj", A, points) >= (b - _tolerance(b))[:, None, :], axis=-1)
+        if radius is not None:
+            ok &= np.hypot(points[..., 0], points[..., 1]) <= radius * (1 + 1e-12)
+    ok &= np.all(np.isfinite(points), axis=-1)
+    cost = np.where(ok, np.sum((points - u0[:, None, :]) ** 2, axis=-1), np.inf)
+    best = np.argmin(cost, axis=1)  # the first of equal costs, in candidate order
+    command = points[np.arange(len(best)), best]
+    solved = ok[np.arange(len(best)), best]
+    active = np.sum(np.abs(np.einsum("mjk,mk->mj", A, command) - b) <= 1e-9 * (1.0 + np.abs(b)), axis=-1)
     if radius is not None:
-        size = np.hypot(*u0)
-        candidates.append(u0 * (radius / size) if size > 0 else np.array([radius, 0.0]))
-        for j in range(A.shape[0]):
-            if norms[j] == 0:
-                continue
-            # The line a . u = b meets the circle |u| = radius at the foot point +- along the line.
-            foot = b[j] / norms[j] * A[j]
-            rest = radius**2 - foot @ foot
-            if rest >= -1e-12 * radius**2:  # a tangent line meets the circle once
-                rest = max(rest, 0.0)
-                along = np.array([-A[j, 1], A[j, 0]]) / np.sqrt(norms[j])
-                candidates += [foot + np.sqrt(rest) * along, foot - np.sqrt(rest) * along]
-    best, best_cost = None, np.inf
-    tol = _tolerance(b)
-    for c in candidates:
-        if np.all(A @ c >= b - tol) and (radius is None or np.hypot(*c) <= radius * (1 + 1e-12)):
-            cost = float(np.sum((c - u0) ** 2))
-            if cost < best_cost:
-                best, best_cost = c, cost
-    if best is None:
-        return None
-    active = int(np.sum(np.abs(A @ best - b) <= 1e-9 * (1.0 + np.abs(b))))
-    if radius is not None and abs(np.hypot(*best) - radius) <= 1e-9 * (1.0 + radius):
-        active += 1
-    return best, active
+        active += np.abs(np.hypot(command[:, 0], command[:, 1]) - radius) <= 1e-9 * (1.0 + radius)
+    return command, solved, active
 
 
 def _soft_one(u0: NDArray, A: NDArray, b: NDArray, weight: float) -> NDArray:
@@ -245,6 +258,10 @@ def safe_command(
 ) -> FilterOutcome:
     """The filter's quadratic programme, solved exactly (see the module docstring).
 
+    Vectorised over the leading axes: every robot's candidates are formed
+    and checked at once, so a batch of ``(N, R)`` programmes is a few array
+    operations; only an infeasible programme (rare) is softened one by one.
+
     Parameters
     ----------
     nominal : array_like
@@ -277,25 +294,25 @@ def safe_command(
     flat_b = np.broadcast_to(b, lead + b.shape[-1:]).reshape(M, J)
     extra_A, extra_b = _bound_rows(u_max, bound)
     radius = float(u_max) if (u_max is not None and bound == "norm") else None
-    out = np.empty_like(flat_u)
-    slack = np.zeros(flat_u.shape[0])
-    infeasible = np.zeros(flat_u.shape[0], dtype=bool)
-    active = np.zeros(flat_u.shape[0], dtype=int)
-    for m in range(flat_u.shape[0]):
-        u, Am, bm = flat_u[m], flat_A[m], flat_b[m]
-        full_A, full_b = np.concatenate([Am, extra_A]), np.concatenate([bm, extra_b])
-        inside = radius is None or np.hypot(*u) <= radius
-        if inside and np.all(full_A @ u >= full_b):
-            out[m] = u  # safe already: untouched
-            continue
-        solved = _qp_one(u, full_A, full_b, radius)
-        if solved is not None:
-            out[m], active[m] = solved
-            continue
-        out[m] = _soft_one(u, Am, bm, gains.slack_weight)
-        slack[m] = float(np.max(np.maximum(bm - Am @ out[m], 0.0), initial=0.0))
-        infeasible[m] = True
-        active[m] = int(np.sum(bm - Am @ out[m] > 0))
+    full_A = np.concatenate([flat_A, np.broadcast_to(extra_A, (M,) + extra_A.shape)], axis=1)
+    full_b = np.concatenate([flat_b, np.broadcast_to(extra_b, (M,) + extra_b.shape)], axis=1)
+    safe = np.all(np.einsum("mjk,mk->mj", full_A, flat_u) >= full_b, axis=-1)
+    if radius is not None:
+        safe &= np.hypot(flat_u[:, 0], flat_u[:, 1]) <= radius
+    out = flat_u.copy()  # a safe command untouched
+    slack = np.zeros(M)
+    infeasible = np.zeros(M, dtype=bool)
+    active = np.zeros(M, dtype=int)
+    rows = np.flatnonzero(~safe)
+    if rows.size:
+        command, solved, count = _hard(flat_u[rows], full_A[rows], full_b[rows], radius)
+        out[rows[solved]], active[rows[solved]] = command[solved], count[solved]
+        for m in rows[~solved]:
+            Am, bm = flat_A[m], flat_b[m]
+            out[m] = _soft_one(flat_u[m], Am, bm, gains.slack_weight)
+            slack[m] = float(np.max(np.maximum(bm - Am @ out[m], 0.0), initial=0.0))
+            infeasible[m] = True
+            active[m] = int(np.sum(bm - Am @ out[m] > 0))
     return FilterOutcome(out.reshape(u0.shape), slack.reshape(lead), infeasible.reshape(lead), active.reshape(lead))
 
 
@@ -448,6 +465,79 @@ class FilteredOutput(NamedTuple):
     infeasible: NDArray
 
 
+def filter_commands(
+    out,
+    position: ArrayLike,
+    velocity: ArrayLike,
+    mobile_centres: ArrayLike,
+    mobile_velocities: ArrayLike,
+    obstacles: Obstacles,
+    cbf: CBFGains,
+    u_max: float | None = None,
+    bound: str = "norm",
+    solver=None,
+) -> FilterOutcome:
+    """The safe commands of a law's output, robot by robot.
+
+    A robot the law stops (``halt_at <= 0``: halted, in contact, diverged,
+    captured) keeps its zero command, with no slack; every other robot gets
+    the filter's command.
+
+    Parameters
+    ----------
+    out : ControlOutput
+        The law's output (``(...)`` leading shape).
+    position, velocity : array_like
+        Robot state, ``(..., 2)``.
+    mobile_centres, mobile_velocities : array_like
+        The other robots, ``(..., nm, 2)``.
+    obstacles : Obstacles
+        What the robot sees.
+    cbf : CBFGains
+        The filter's gains.
+    u_max : float, optional
+        The actuator bound.
+    bound : {'norm', 'axis'}
+        Its shape.
+    solver : callable, optional
+        One robot's programme, with :func:`safe_command`'s arguments (such as
+        :func:`clarabel_safe_command`); default :func:`safe_command` on the whole stack.
+
+    Returns
+    -------
+    FilterOutcome
+        Per robot.
+    """
+    p = np.asarray(position, dtype=float)
+    A, b = barrier_constraints(p, velocity, mobile_centres, mobile_velocities, obstacles, cbf)
+    moving = np.asarray(out.halt_at) > 0.0
+    if solver is None:
+        outcome = safe_command(out.acceleration, A, b, cbf, u_max, bound)
+    else:
+        lead = p.shape[:-1]
+        flat = [
+            solver(u, a, c, cbf, u_max, bound)
+            for u, a, c in zip(
+                out.acceleration.reshape(-1, 2),
+                A.reshape((-1,) + A.shape[-2:]),
+                b.reshape(-1, b.shape[-1]),
+                strict=True,
+            )
+        ]
+        outcome = FilterOutcome(
+            np.array([f.command for f in flat]).reshape(lead + (2,)),
+            np.array([f.slack for f in flat], dtype=float).reshape(lead),
+            np.array([f.infeasible for f in flat], dtype=bool).reshape(lead),
+            np.array([f.active for f in flat], dtype=int).reshape(lead),
+        )
+    return FilterOutcome(
+        np.where(moving[..., None], outcome.command, out.acceleration),
+        np.where(moving, outcome.slack, 0.0),
+        moving & outcome.infeasible,
+        np.where(moving, outcome.active, 0),
+    )
+
+
 def filter_output(
     out,
     position: ArrayLike,
@@ -461,16 +551,14 @@ def filter_output(
     u_max: float | None = None,
     bound: str = "norm",
     solver=None,
+    outcome: FilterOutcome | None = None,
 ) -> FilteredOutput:
     """Filter a law's command, then redo the contact test of the coming step with it.
 
-    A robot the law stops (``halt_at <= 0``: halted, in contact, diverged,
-    captured) keeps its zero command and its verdict. Every other robot gets
-    the filter's command (:func:`safe_command`, or `solver` with the same
-    arguments for one robot, such as :func:`clarabel_safe_command`), and its
-    ``halt_at`` becomes the contact test along the step that command makes,
-    the other robots moving by their own steps (``h c' + h^2 c'' / 2``,
-    `mobile_accelerations` their filtered commands), as
+    The commands are :func:`filter_commands`'; a moving robot's ``halt_at``
+    becomes the contact test along the step its safe command makes, the
+    other robots moving by their own steps (``h c' + h^2 c'' / 2``,
+    `mobile_accelerations` their safe commands), as
     :func:`~tsm_analysis.core.tsm.with_others_steps` does.
 
     Parameters
@@ -492,7 +580,10 @@ def filter_output(
     bound : {'norm', 'axis'}
         Its shape.
     solver : callable, optional
-        One robot's programme; default :func:`safe_command` on the whole stack.
+        As for :func:`filter_commands`.
+    outcome : FilterOutcome, optional
+        :func:`filter_commands`' result when already known (the batch engine
+        filters every robot first, for the others' steps).
 
     Returns
     -------
@@ -503,41 +594,24 @@ def filter_output(
 
     p = np.asarray(position, dtype=float)
     v = np.asarray(velocity, dtype=float)
-    A, b = barrier_constraints(p, v, mobile_centres, mobile_velocities, obstacles, cbf)
+    if outcome is None:
+        outcome = filter_commands(
+            out, p, v, mobile_centres, mobile_velocities, obstacles, cbf, u_max, bound, solver
+        )  # fmt: skip
     moving = np.asarray(out.halt_at) > 0.0
-    if solver is None:
-        outcome = safe_command(out.acceleration, A, b, cbf, u_max, bound)
-    else:
-        lead = p.shape[:-1]
-        flat = [
-            solver(u, a, c, cbf, u_max, bound)
-            for u, a, c in zip(
-                out.acceleration.reshape(-1, 2),
-                A.reshape((-1,) + A.shape[-2:]),
-                b.reshape(-1, b.shape[-1]),
-                strict=True,
-            )
-        ]
-        outcome = FilterOutcome(
-            np.array([f.command for f in flat]).reshape(lead + (2,)),
-            np.array([f.slack for f in flat], dtype=float).reshape(lead),
-            np.array([f.infeasible for f in flat], dtype=bool).reshape(lead),
-            np.array([f.active for f in flat], dtype=int).reshape(lead),
-        )
-    command = np.where(moving[..., None], outcome.command, out.acceleration)
     halt_at = np.asarray(out.halt_at, dtype=float)
     if sample_time:
         h = sample_time
-        step = h * v + (0.5 * h * h) * command
+        step = h * v + (0.5 * h * h) * outcome.command
         steps = h * np.asarray(mobile_velocities, dtype=float) + (0.5 * h * h) * np.asarray(
             mobile_accelerations, dtype=float
         )
         halt_at = np.where(moving, step_contact(p, step, mobile_centres, steps, obstacles), halt_at)
     else:
         halt_at = np.where(moving, NO_CONTACT, halt_at)
-    slack = np.where(moving, outcome.slack, 0.0)
-    infeasible = moving & outcome.infeasible
-    return FilteredOutput(out._replace(acceleration=command, halt_at=halt_at), slack, infeasible)
+    return FilteredOutput(
+        out._replace(acceleration=outcome.command, halt_at=halt_at), outcome.slack, outcome.infeasible
+    )
 
 
 __all__ = [
@@ -547,6 +621,7 @@ __all__ = [
     "FilteredOutput",
     "barrier_constraints",
     "clarabel_safe_command",
+    "filter_commands",
     "filter_output",
     "safe_command",
 ]
