@@ -20,10 +20,17 @@ it stands stopped (the next one, after a contact along the step).
     Captured and held: the range is within ``capture_radius`` at the last
     sample and has been since ``convergence_time``, the entry into the
     capture disc that began that stay (interpolated linearly between the two
-    samples that straddle it). A robot that passes through the disc and
-    leaves is not converged. A robot that stops at capture
+    samples that straddle it), and that stay has lasted at least the
+    *dwell* (``simulation.dwell``; default 2 % of the horizon,
+    ``scenario.spec.DWELL_FRACTION``): ``t_end - convergence_time >= dwell``.
+    A robot that passes through the disc and leaves is not converged, nor
+    one whose capture began in the run's last instants (a noisy estimate
+    that flickers in and out of the disc, a robot still coasting through
+    it): that robot is ``trapped`` or ``timeout`` by the rules below, with
+    no convergence time. A robot that stops at capture
     (``controller.after_capture = "stop"``, ``halt_at = CAPTURED``) is
-    converged from that entry: its record ends at the sample it stopped.
+    converged from that entry whatever the dwell: it stopped for good, and
+    its record ends at the sample it stopped.
 ``trapped``
     Not converged and the median of ``|grad L| / r`` over the last 10 % of
     the horizon is at most ``trap_tolerance`` (``|grad L| ~ r`` in open
@@ -114,6 +121,45 @@ def _min_clearance(clearance: np.ndarray) -> float | None:
     return None if low >= CLEARANCE_FAR else low
 
 
+def held(convergence_time: float | None, end_time: float, dwell: float) -> bool:
+    """Whether a capture that began at `convergence_time` has lasted the dwell by `end_time`.
+
+    Parameters
+    ----------
+    convergence_time : float or None
+        The entry that began the last stay inside the capture radius (None: not inside at the end).
+    end_time : float
+        The last time of the record read.
+    dwell : float
+        The dwell, >= 0.
+
+    Returns
+    -------
+    bool
+        ``end_time - convergence_time >= dwell``; False without a capture.
+    """
+    return convergence_time is not None and end_time - convergence_time >= dwell
+
+
+def is_trapped(time: np.ndarray, r: np.ndarray, grad_L: np.ndarray, trap_tolerance: float) -> bool:
+    """The ``trapped`` rule: median ``|grad L| / r`` over the last 10 % of the horizon within the tolerance.
+
+    Parameters
+    ----------
+    time, r, grad_L : ndarray
+        Sample times, range and ``|grad L|``, ``(T,)``.
+    trap_tolerance : float
+        The threshold (negative: never trapped).
+
+    Returns
+    -------
+    bool
+        Whether the robot sits at a critical point of L.
+    """
+    tail = time >= time[0] + 0.9 * (time[-1] - time[0])
+    return bool(np.median(grad_L[tail] / np.maximum(r[tail], R_FLOOR)) <= trap_tolerance)
+
+
 def robot_metrics(
     time: np.ndarray,
     r: np.ndarray,
@@ -129,6 +175,7 @@ def robot_metrics(
     trap_tolerance: float,
     sampled: bool,
     halt_at: np.ndarray | None = None,
+    dwell: float = 0.0,
 ) -> dict[str, Any]:
     """Outcome metrics of one robot's run.
 
@@ -154,6 +201,10 @@ def robot_metrics(
     halt_at : ndarray, optional
         The controller's ``halt_at``, ``(T,)``; default: halts only where the
         clearance is ``<= 0``.
+    dwell : float
+        How long the last capture must have lasted at the end for
+        ``converged`` (:func:`held`), >= 0 (the scene's
+        :attr:`~tsm_analysis.scenario.Scenario.dwell`); 0: the old rule.
 
     Returns
     -------
@@ -185,6 +236,8 @@ def robot_metrics(
     if inside[-1]:
         k_entry = end - int(np.argmax(~inside[::-1])) if not inside.all() else 0
         conv_time = _entry_time(t, rr, k_entry, capture_radius)
+        if not stopped_at_capture and not held(conv_time, float(t[-1]), dwell):
+            conv_time = None  # captured in the run's last instants: not converged
     k_reach = _first_index(np.maximum(np.abs(S1[:end]), np.abs(S2[:end])) <= band)
     acc = np.where(np.isfinite(acceleration[:end]), acceleration[:end], 0.0)
     acc2 = np.sum(acc**2, axis=-1)
@@ -198,14 +251,13 @@ def robot_metrics(
         collision_time = float(time[k_halt] + max(min(halt[k_halt], 1.0), 0.0) * step)
     elif diverged:
         diverged_time = float(time[k_halt])
-    tail = time >= time[0] + 0.9 * (time[-1] - time[0])
     if collision_time is not None:
         status = "collision"
     elif diverged:
         status = "diverged"
     elif conv_time is not None:
         status = "converged"
-    elif np.median(grad_L[tail] / np.maximum(r[tail], R_FLOOR)) <= trap_tolerance:
+    elif is_trapped(time, r, grad_L, trap_tolerance):
         status = "trapped"
     else:
         status = "timeout"

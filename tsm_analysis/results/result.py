@@ -17,7 +17,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from tsm_analysis.core.signals import CONTROLLER, OLD_NAMES, PLANT, TARGET, Signal
-from tsm_analysis.results.metrics import METRIC_KEYS, robot_metrics, sliding_band
+from tsm_analysis.core.tsm import CAPTURED
+from tsm_analysis.results.metrics import METRIC_KEYS, held, is_trapped, robot_metrics, sliding_band
 from tsm_analysis.scenario import Scenario
 
 if TYPE_CHECKING:
@@ -273,10 +274,15 @@ class SimulationResult:
             trap_tolerance=-1.0 if self.scenario.field.kind == "directionless" else sim.trap_tolerance,
             sampled=sampled,
             halt_at=tr.halt_at,
+            dwell=self.scenario.dwell,
         )
         located = self.events.get(name)
         if located:
             metrics.update({key: located[key] for key in METRIC_KEYS if key in located})
+            stopped = bool(np.any(tr.halt_at == CAPTURED))
+            entry = metrics["convergence_time"]
+            if entry is not None and not stopped and not held(entry, float(tr.time[-1]), self.scenario.dwell):
+                metrics["convergence_time"] = None  # the dwell, as for a sampled record
             if located.get("collision_time") is not None:
                 metrics["status"] = "collision"
             elif located.get("diverged_time") is not None:
@@ -286,6 +292,10 @@ class SimulationResult:
             elif located.get("trapped_time") is not None:
                 # Held at the critical point it entered, even where the field has since moved on.
                 metrics["status"] = "trapped"
+            elif metrics["status"] == "converged":
+                # Captured by the samples' account but not held the dwell by the located entry's.
+                trap = -1.0 if self.scenario.field.kind == "directionless" else sim.trap_tolerance
+                metrics["status"] = "trapped" if is_trapped(tr.time, tr.r, tr.grad_L, trap) else "timeout"
         return metrics
 
     def to_pandas(self, index: str = "column") -> pd.DataFrame:

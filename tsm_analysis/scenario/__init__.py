@@ -13,6 +13,7 @@ from tsm_analysis.scenario import validate as _validate  # noqa: F401  (register
 from tsm_analysis.scenario.loading import as_scenario, builtin_scenarios, load_scenario, scenario_from_dict
 from tsm_analysis.scenario.spec import (
     AFTER_CAPTURE,
+    DWELL_FRACTION,
     ESTIMATOR_KINDS,
     HOLD_FACTOR,
     MODES,
@@ -34,6 +35,7 @@ from tsm_analysis.scenario.writing import scenario_to_dict, scenario_to_toml, wr
 
 __all__ = [
     "AFTER_CAPTURE",
+    "DWELL_FRACTION",
     "ESTIMATOR_KINDS",
     "HOLD_FACTOR",
     "MODES",

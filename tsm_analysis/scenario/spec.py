@@ -38,6 +38,9 @@ WALL_DISTANCES = {"abs": 1.0, "square": 2.0}
 HOLD_FACTOR = 30.0
 #: What a robot does once it has captured its target: keep tracking it, or stop.
 AFTER_CAPTURE = ("track", "stop")
+#: Default dwell, as a fraction of the horizon: how long a capture must have lasted at the end of
+#: a run for the robot to count as converged (``simulation.dwell``, ``results.metrics``).
+DWELL_FRACTION = 0.02
 #: Estimator kinds: the true target signals, or a Kalman filter on noisy positions.
 ESTIMATOR_KINDS = ("oracle", *KF_MODELS)
 
@@ -381,6 +384,13 @@ class SimulationSpec:
         Simulated time, >= h.
     capture_radius : float
         Range at which a robot counts as converged, > 0.
+    dwell : float or None
+        How long, in seconds, the last stay inside the capture radius must
+        have lasted at the end of the run for the robot to count as
+        ``converged`` (``results.metrics``), >= 0 and at most the horizon:
+        a capture in the run's last instants says nothing about holding it.
+        None (default): :data:`DWELL_FRACTION` of the horizon (see
+        :attr:`Scenario.dwell`); 0: held at the last sample is enough.
     trap_tolerance : float
         A robot not converged whose median ``|grad L| / r`` over the last 10 %
         of the horizon is at most this is ``trapped`` (see ``metrics``).
@@ -408,6 +418,7 @@ class SimulationSpec:
     atol: float = 1e-12
     divergence_limit: float = TSMGains.divergence_limit
     max_memory_mb: float = 2048.0
+    dwell: float | None = None
 
 
 @dataclass(frozen=True)
@@ -509,6 +520,12 @@ class Scenario:
         return [r.name for r in self.robots]
 
     @property
+    def dwell(self) -> float:
+        """The dwell in force: ``simulation.dwell`` or :data:`DWELL_FRACTION` of the horizon, in seconds."""
+        sim = self.simulation
+        return float(sim.dwell) if sim.dwell is not None else DWELL_FRACTION * sim.horizon
+
+    @property
     def hold_radius(self) -> float:
         """The hold radius in force: ``controller.hold_radius`` or ``HOLD_FACTOR K h^2``."""
         c = self.controller
@@ -563,6 +580,7 @@ SCENE_RULES: list[Callable[[Scenario], None]] = []
 
 __all__ = [
     "AFTER_CAPTURE",
+    "DWELL_FRACTION",
     "ActuatorSpec",
     "DisturbanceSpec",
     "ESTIMATOR_KINDS",

@@ -280,6 +280,7 @@ FIELD_TYPES: dict[type, dict[str, Any]] = {
         "atol": "number",
         "divergence_limit": "number",
         "max_memory_mb": "number",
+        "dwell": "number?",
     },
     StationaryTarget: {"position": "pair"},
     CircleTarget: {"centre": "pair", "radius": "number", "omega": "number", "phase": "number"},
@@ -545,6 +546,10 @@ def validate_scenario(sc: Scenario) -> None:
             "lower simulation.h or raise the capture radius"
         )
     positive("simulation.trap_tolerance", s.trap_tolerance, allow_zero=True)
+    if s.dwell is not None:
+        positive("simulation.dwell", s.dwell, allow_zero=True)
+        if s.dwell > s.horizon:
+            raise ValueError(f"simulation.dwell: expected at most the horizon {s.horizon:g}, got {s.dwell:g}")
     positive("simulation.rtol", s.rtol)
     positive("simulation.atol", s.atol)
     positive("simulation.divergence_limit", s.divergence_limit)
