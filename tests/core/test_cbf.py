@@ -120,3 +120,20 @@ def test_the_filter_keeps_the_clearance_positive_and_a_planted_bad_gain_does_not
     """
     assert np.min(_run(CBFGains(k0=4.0, k1=4.0))) > 0.0
     assert np.min(_run(CBFGains(k0=100.0, k1=0.1))) == 0.0
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(programmes(), min_size=1, max_size=6), st.sampled_from(["norm", "axis"]))
+def test_a_stack_of_programmes_is_each_programme_alone(stack, bound):
+    """One call over a stack (bounds per programme, inf for none) equals a call per programme."""
+    J = max(p[1].shape[0] for p in stack)
+    # Pad every programme to J rows with a condition no command can miss (0 . u >= -1).
+    A = np.array([np.concatenate([p[1], np.zeros((J - p[1].shape[0], 2))]) for p in stack])
+    b = np.array([np.concatenate([p[2], -np.ones(J - p[2].shape[0])]) for p in stack])
+    u0 = np.array([p[0] for p in stack])
+    limits = np.array([np.inf if p[3] is None else p[3] for p in stack])
+    together = safe_command(u0, A, b, GAINS, limits, bound)
+    for m, (u, _, _, u_max, _) in enumerate(stack):
+        alone = safe_command(u, A[m], b[m], GAINS, u_max, bound)
+        np.testing.assert_array_equal(together.command[m], alone.command)
+        assert together.infeasible[m] == alone.infeasible and together.active[m] == alone.active

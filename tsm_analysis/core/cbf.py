@@ -172,10 +172,10 @@ def _tolerance(b: NDArray) -> NDArray:
     return 1e-12 * (1.0 + np.abs(b))
 
 
-def _candidates(u0: NDArray, A: NDArray, b: NDArray, radius: float | None) -> NDArray:
-    # Every point the hard programme's optimum can be, (M, C, 2), NaN where a candidate does not exist:
-    # u0, its projection on each line, each pair of lines' intersection, and with a norm bound u0 on the
-    # circle and each line's two intersections with it.
+def _candidates(u0: NDArray, A: NDArray, b: NDArray, radius: NDArray | None) -> NDArray:
+    # Every point the hard programme's optimum can be, (M, C, 2), NaN or inf where a candidate does not
+    # exist: u0, its projection on each line, each pair of lines' intersection, and with a norm bound
+    # (radius (M,), inf: none) u0 on the circle and each line's two intersections with it.
     M, J = A.shape[:2]
     norms = np.einsum("mjk,mjk->mj", A, A)
     has = norms > 0
@@ -194,35 +194,39 @@ def _candidates(u0: NDArray, A: NDArray, b: NDArray, radius: float | None) -> ND
             parts.append(np.stack([x, y], axis=-1))
         if radius is not None:
             size = np.hypot(u0[:, 0], u0[:, 1])
-            radial = np.where(
-                size[:, None] > 0, u0 * (radius / np.where(size > 0, size, 1.0))[:, None], np.array([radius, 0.0])
-            )
+            on_axis = np.stack([radius, np.zeros_like(radius)], axis=-1)
+            radial = np.where(size[:, None] > 0, u0 * (radius / np.where(size > 0, size, 1.0))[:, None], on_axis)
             parts.append(radial[:, None, :])
             # The line a . u = b meets the circle |u| = radius at its foot point +- along the line.
             foot = (b / np.where(has, norms, np.nan))[..., None] * A
-            rest = radius**2 - np.einsum("mjk,mjk->mj", foot, foot)
-            rest = np.where(rest >= -1e-12 * radius**2, np.maximum(rest, 0.0), np.nan)  # tangent: once
+            r2 = (radius**2)[:, None]
+            rest = r2 - np.einsum("mjk,mjk->mj", foot, foot)
+            rest = np.where(rest >= -1e-12 * r2, np.maximum(rest, 0.0), np.nan)  # tangent: once
             along = np.stack([-A[..., 1], A[..., 0]], axis=-1) / np.sqrt(np.where(has, norms, np.nan))[..., None]
             reach = np.sqrt(rest)[..., None] * along
             parts += [foot + reach, foot - reach]
     return np.concatenate(parts, axis=1)
 
 
-def _hard(u0: NDArray, A: NDArray, b: NDArray, radius: float | None) -> tuple[NDArray, NDArray, NDArray]:
+def _hard(u0: NDArray, A: NDArray, b: NDArray, radius: NDArray | None) -> tuple[NDArray, NDArray, NDArray]:
     # The hard programme of every row by enumeration: (command (M, 2), solved (M,), active (M,)).
     points = _candidates(u0, A, b, radius)
     with np.errstate(invalid="ignore"):
         ok = np.all(np.einsum("mjk,mck->mcj", A, points) >= (b - _tolerance(b))[:, None, :], axis=-1)
         if radius is not None:
-            ok &= np.hypot(points[..., 0], points[..., 1]) <= radius * (1 + 1e-12)
+            ok &= np.hypot(points[..., 0], points[..., 1]) <= (radius * (1 + 1e-12))[:, None]
     ok &= np.all(np.isfinite(points), axis=-1)
     cost = np.where(ok, np.sum((points - u0[:, None, :]) ** 2, axis=-1), np.inf)
     best = np.argmin(cost, axis=1)  # the first of equal costs, in candidate order
     command = points[np.arange(len(best)), best]
     solved = ok[np.arange(len(best)), best]
-    active = np.sum(np.abs(np.einsum("mjk,mk->mj", A, command) - b) <= 1e-9 * (1.0 + np.abs(b)), axis=-1)
-    if radius is not None:
-        active += np.abs(np.hypot(command[:, 0], command[:, 1]) - radius) <= 1e-9 * (1.0 + radius)
+    with np.errstate(invalid="ignore"):
+        # An absent bound (b = -inf, radius inf) is never active.
+        on = np.abs(np.einsum("mjk,mk->mj", A, command) - b) <= 1e-9 * (1.0 + np.abs(b))
+        active = np.sum(on & np.isfinite(b), axis=-1)
+        if radius is not None:
+            size = np.hypot(command[:, 0], command[:, 1])
+            active += (np.abs(size - radius) <= 1e-9 * (1.0 + radius)) & np.isfinite(radius)
     return command, solved, active
 
 
@@ -270,8 +274,9 @@ def safe_command(
         The conditions, ``(..., J, 2)`` and ``(..., J)`` (:func:`barrier_constraints`).
     gains : CBFGains
         The slack weight of an infeasible programme.
-    u_max : float, optional
-        The actuator bound (None: none).
+    u_max : float or array_like, optional
+        The actuator bound (None: none), or one per programme (``(...)``,
+        ``inf`` where a robot has none).
     bound : {'norm', 'axis'}
         Its shape, as the actuator's saturation.
 
@@ -292,10 +297,14 @@ def safe_command(
     flat_u = u0.reshape(M, 2)
     flat_A = np.broadcast_to(A, lead + A.shape[-2:]).reshape(M, J, 2)
     flat_b = np.broadcast_to(b, lead + b.shape[-1:]).reshape(M, J)
-    extra_A, extra_b = _bound_rows(u_max, bound)
-    radius = float(u_max) if (u_max is not None and bound == "norm") else None
-    full_A = np.concatenate([flat_A, np.broadcast_to(extra_A, (M,) + extra_A.shape)], axis=1)
-    full_b = np.concatenate([flat_b, np.broadcast_to(extra_b, (M,) + extra_b.shape)], axis=1)
+    limit = None if u_max is None else np.broadcast_to(np.asarray(u_max, dtype=float), lead).reshape(M)
+    radius = limit if bound == "norm" else None
+    full_A, full_b = flat_A, flat_b
+    if limit is not None and bound == "axis":
+        # |u_j| <= u_max as four rows (+-e_j . u >= -u_max).
+        eye = np.concatenate([np.eye(2), -np.eye(2)])
+        full_A = np.concatenate([flat_A, np.broadcast_to(eye, (M, 4, 2))], axis=1)
+        full_b = np.concatenate([flat_b, np.repeat(-limit[:, None], 4, axis=1)], axis=1)
     safe = np.all(np.einsum("mjk,mk->mj", full_A, flat_u) >= full_b, axis=-1)
     if radius is not None:
         safe &= np.hypot(flat_u[:, 0], flat_u[:, 1]) <= radius
@@ -305,7 +314,9 @@ def safe_command(
     active = np.zeros(M, dtype=int)
     rows = np.flatnonzero(~safe)
     if rows.size:
-        command, solved, count = _hard(flat_u[rows], full_A[rows], full_b[rows], radius)
+        command, solved, count = _hard(
+            flat_u[rows], full_A[rows], full_b[rows], None if radius is None else radius[rows]
+        )
         out[rows[solved]], active[rows[solved]] = command[solved], count[solved]
         for m in rows[~solved]:
             Am, bm = flat_A[m], flat_b[m]
