@@ -16,7 +16,7 @@ with ``k0, k1 > 0`` such that ``s^2 + k1 s + k0`` is Hurwitz. With ``w = v - c'`
     h_i'  = n_i . w
     h_i'' = n_i . (u - c'') + w^T (hess h_i) w
 
-a wall has ``n = `` its normal and ``hess h = 0``; a disc has ``n = e = (p - c) /
+a wall has ``n`` its normal and ``hess h = 0``; a disc has ``n = e = (p - c) /
 |p - c|`` and ``w^T (hess h) w = (|w|^2 - (e . w)^2) / |p - c|``. The other
 robots' accelerations ``c''`` are not known to the filter: it takes them as 0
 (each robot filters its own command, decentralised). Every condition is
@@ -105,7 +105,7 @@ def barrier_constraints(
     obstacles: Obstacles,
     gains: CBFGains,
 ) -> tuple[NDArray, NDArray]:
-    """The barrier conditions on the command, one row ``a . u >= b`` per obstacle.
+    """The barrier conditions on the command, one row ``a @ u >= b`` per obstacle.
 
     Parameters
     ----------
