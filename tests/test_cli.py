@@ -4,6 +4,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from tsm_analysis.cli import build_parser, main
@@ -193,3 +194,114 @@ def test_an_unreachable_dask_scheduler_is_one_line(tmp_path, no_work, monkeypatc
     argv = ["sweep", "runner-demo", "--quick", "--out", str(tmp_path), "--dask", "tcp://127.0.0.1:1"]
     assert main(argv) == 2
     assert _error_line(capsys).startswith("error: --dask: cannot reach scheduler at 'tcp://127.0.0.1:1'")
+
+
+@pytest.mark.skipif(not Path("/proc/self").exists(), reason="needs Linux's /proc")
+@pytest.mark.parametrize(
+    ("argv", "flag", "what"),
+    [
+        (["sweep", "runner-demo", "--quick", "--out", "/proc/tsm-out"], "--out", "a folder"),
+        (["reproduce", "--quick", "--out", "/proc/tsm-out/figures"], "--out", "a folder"),
+        (["fuzz", "--scenes", "2", "--out", "/proc/tsm-out"], "--out", "a folder"),
+        (["simulate", "directionless", "--json", "/proc/tsm.json"], "--json", "a file"),
+        (["bench", "--quick", "--json", "/proc/tsm.json"], "--json", "a file"),
+    ],
+)
+def test_an_output_that_cannot_be_created_is_refused_up_front_even_where_permissions_say_yes(
+    argv, flag, what, no_work, capsys
+):
+    # /proc takes no new file or folder, whatever os.access says (and it says yes to root).
+    assert main(argv) == 2
+    line = _error_line(capsys)
+    assert line.startswith(f"error: {flag}: /proc/tsm") and f"cannot create {what} in /proc" in line, line
+
+
+def test_the_output_checks_try_what_they_check(tmp_path, monkeypatch):
+    import tempfile
+
+    from tsm_analysis.cli import check_output_file, check_output_folder
+
+    def refuse(*args, **kwargs):
+        raise PermissionError(13, "Read-only file system")
+
+    monkeypatch.setattr(tempfile, "mkstemp", refuse)
+    monkeypatch.setattr(tempfile, "mkdtemp", refuse)
+    with pytest.raises(
+        ValueError, match=rf"^--json: {tmp_path}/a.json: cannot create a file in {tmp_path} \(Read-only"
+    ):
+        check_output_file("--json", str(tmp_path / "a.json"))
+    with pytest.raises(ValueError, match=rf"^--out: {tmp_path}/new: cannot create a folder in {tmp_path} \(Read-only"):
+        check_output_folder("--out", str(tmp_path / "new"))
+    with pytest.raises(ValueError, match=rf"^--out: {tmp_path}: cannot create a file in {tmp_path}"):
+        check_output_folder("--out", str(tmp_path))
+    monkeypatch.undo()
+    existing = tmp_path / "kept.json"
+    existing.write_text("kept")
+    check_output_file("--json", str(existing))
+    assert existing.read_text() == "kept" and sorted(p.name for p in tmp_path.iterdir()) == ["kept.json"]
+
+
+def test_an_os_error_after_the_checks_is_one_line(tmp_path, monkeypatch, capsys):
+    import tsm_analysis.studies
+
+    def full(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(tsm_analysis.studies, "write_outputs", full)
+    assert main(["sweep", "runner-demo", "--quick", "--out", str(tmp_path)]) == 1
+    assert capsys.readouterr().err.splitlines()[-1] == "error: [Errno 28] No space left on device"
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["fuzz", "--seed", "-1"], "error: --seed: expected an integer >= 0, got -1"),
+        (["fuzz", "--scenes", "0"], "error: --scenes: expected an integer >= 1, got 0"),
+    ],
+)
+def test_fuzz_names_its_flags(argv, message, tmp_path, no_work, capsys):
+    assert main([*argv, "--out", str(tmp_path)]) == 2
+    assert _error_line(capsys) == message
+
+
+def test_a_memory_guard_error_starts_with_the_file_like_every_scene_error(tmp_path, no_work, capsys):
+    big = tmp_path / "big.toml"
+    big.write_text(
+        "[simulation]\nh = 1e-6\nhorizon = 1000.0\n"
+        '[[robots]]\nposition = [1, 1]\n[robots.target]\nkind = "stationary"\nposition = [0, 0]\n'
+    )
+    assert main(["simulate", str(big)]) == 2
+    assert _error_line(capsys).startswith(f"error: {big}: simulation.h, simulation.horizon: 1,000,000,000 steps")
+
+
+def test_a_warning_at_the_command_line_is_one_line_without_code(tmp_path, capsys):
+    singular = tmp_path / "singular.toml"
+    singular.write_text(
+        "[controller]\nm = 2\nn = 5\nallow_singular = true\n[simulation]\nhorizon = 0.01\n"
+        '[[robots]]\nposition = [1, 1]\n[robots.target]\nkind = "stationary"\nposition = [0, 0]\n'
+    )
+    assert main(["simulate", str(singular)]) == 0
+    warned = [line for line in capsys.readouterr().err.splitlines() if "singular" in line]
+    assert warned == ["warning: singular: 2m <= n (m=2, n=5): u_r is singular as r -> 0 (SingularExponentWarning)"]
+    import warnings
+
+    assert warnings.showwarning.__name__ != "_show_warning"  # put back after the command
+
+
+@pytest.mark.parametrize("command", ["fuzz", "bench", "sweep", "verify", "reproduce", "simulate"])
+def test_help_shows_percent_signs_once(command, capsys):
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    assert "%%" not in capsys.readouterr().out
+
+
+def test_sweep_prints_a_summary_and_where_the_table_is_unless_asked(tmp_path, capsys):
+    assert main(["sweep", "runner-demo", "--quick", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("runner-demo: 24 rows x ") and out[0].endswith("; the first 5:")
+    assert f"the whole table: {tmp_path / 'runner-demo.csv'} (or sweep --table to print it)" in out
+    assert len(out) < 15 and (tmp_path / "runner-demo.csv").exists()
+    assert main(["sweep", "runner-demo", "--quick", "--out", str(tmp_path), "--table"]) == 0
+    whole = capsys.readouterr().out.splitlines()
+    table = pd.read_csv(tmp_path / "runner-demo.csv")
+    assert len(whole) == len(table) + 1 + len([p for p in tmp_path.iterdir() if p.is_file()])

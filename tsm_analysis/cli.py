@@ -11,6 +11,8 @@ import argparse
 import json
 import os
 import sys
+import tempfile
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
@@ -24,6 +26,21 @@ def _scenario_message(message: str, given: str) -> str:
     if message.startswith("name_or_path: "):
         return "SCENARIO: " + message.removeprefix("name_or_path: ")
     return f"{given}: {message}"
+
+
+def _probe(flag: str, value: str, folder: Path, make_folder: bool = False) -> None:
+    # Write (and remove) a file, or a folder, in `folder`: os.access answers for the permission bits
+    # only, so root, a read-only mount or a pseudo file system (/proc) would pass it and fail later.
+    try:
+        if make_folder:
+            os.rmdir(tempfile.mkdtemp(prefix=".tsm-analysis-probe-", dir=folder))
+        else:
+            fd, name = tempfile.mkstemp(prefix=".tsm-analysis-probe-", dir=folder)
+            os.close(fd)
+            os.unlink(name)
+    except OSError as exc:
+        what = "a folder" if make_folder else "a file"
+        raise ValueError(f"{flag}: {value}: cannot create {what} in {folder} ({exc.strerror or exc})") from None
 
 
 def check_output_file(flag: str, value: str) -> None:
@@ -41,7 +58,10 @@ def check_output_file(flag: str, value: str) -> None:
     None
         Raises ValueError (``--json: /x/y.json: no such folder /x``) if the
         path is a folder, its folder is missing or not a folder, or the file
-        or its folder is not writable.
+        or its folder is not writable: by its permissions, and by trying (a
+        file is made and removed in the folder, an existing file opened for
+        appending), which also catches what permissions do not say (a
+        read-only mount, ``/proc``, root's writes).
     """
     path = Path(value)
     parent = path.parent
@@ -55,8 +75,12 @@ def check_output_file(flag: str, value: str) -> None:
         if path.exists():
             if not os.access(path, os.W_OK):
                 raise ValueError(f"{flag}: {value}: the file is not writable")
+            with path.open("a"):  # opened for appending, so nothing in it changes
+                pass
         elif not os.access(parent, os.W_OK | os.X_OK):
             raise ValueError(f"{flag}: {value}: the folder {parent} is not writable")
+        else:
+            _probe(flag, value, parent)
     except OSError as exc:
         raise ValueError(f"{flag}: {value}: {exc.strerror or exc}") from None
 
@@ -75,7 +99,9 @@ def check_output_folder(flag: str, value: str) -> None:
     Returns
     -------
     None
-        Raises ValueError (``--out: x: is a file, not a folder``) otherwise.
+        Raises ValueError (``--out: x: is a file, not a folder``) otherwise,
+        after trying: a file is made and removed in the folder, or a folder
+        in the nearest one that exists.
     """
     path = Path(value)
     try:
@@ -88,6 +114,7 @@ def check_output_folder(flag: str, value: str) -> None:
             raise ValueError(f"{flag}: {value}: {existing} is a file, not a folder")
         if not os.access(existing, os.W_OK | os.X_OK):
             raise ValueError(f"{flag}: {value}: the folder {existing} is not writable")
+        _probe(flag, value, existing, make_folder=existing != path)
     except OSError as exc:
         raise ValueError(f"{flag}: {value}: {exc.strerror or exc}") from None
 
@@ -99,8 +126,9 @@ def check_arguments(args: argparse.Namespace) -> None:
     ----------
     args : argparse.Namespace
         The parsed arguments: ``json`` (an output file), ``out`` (an output
-        folder), ``workers`` and ``chunk_size`` (integers >= 1) where the
-        subcommand has them; ``samples`` (a power of two).
+        folder), ``workers``, ``chunk_size`` and ``scenes`` (integers >= 1),
+        ``seed`` (an integer >= 0) where the subcommand has them; ``samples``
+        (a power of two).
 
     Returns
     -------
@@ -113,10 +141,13 @@ def check_arguments(args: argparse.Namespace) -> None:
         check_output_file("--history", args.history)
     if getattr(args, "out", None) is not None:
         check_output_folder("--out", args.out)
-    for flag, dest in (("--workers", "workers"), ("--chunk-size", "chunk_size")):
+    for flag, dest in (("--workers", "workers"), ("--chunk-size", "chunk_size"), ("--scenes", "scenes")):
         value = getattr(args, dest, None)
         if value is not None and value < 1:
             raise ValueError(f"{flag}: expected an integer >= 1, got {value}")
+    seed = getattr(args, "seed", None)
+    if seed is not None and seed < 0:
+        raise ValueError(f"--seed: expected an integer >= 0, got {seed}")
     samples = getattr(args, "samples", None)
     if samples is not None:
         from tsm_analysis.paper.search_cases import check_samples
@@ -137,9 +168,11 @@ def _print_frame(frame: pd.DataFrame) -> None:
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from tsm_analysis.engines.control import simulate
     from tsm_analysis.scenario import load_scenario
+    from tsm_analysis.scenario.plan import check_memory
 
     try:
         scenario = load_scenario(args.scenario)
+        check_memory(scenario)  # before the run, named like every other error of the scene
     except (ValueError, OSError) as exc:
         raise ValueError(_scenario_message(str(exc), args.scenario)) from None
     result = simulate(scenario, progress=True)
@@ -255,10 +288,26 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             out=Path(args.out),
             resume=args.resume,
         )
-    _print_frame(table)
-    for path in write_outputs(study, table, Path(args.out)):
+    paths = write_outputs(study, table, Path(args.out))
+    if args.table:
+        _print_frame(table)
+    else:
+        _print_summary(study.name, table, paths[0])
+    for path in paths:
         print(f"wrote {path}")
     return 0
+
+
+#: Rows of a study's table ``sweep`` shows without ``--table``.
+SUMMARY_ROWS = 5
+
+
+def _print_summary(name: str, table: pd.DataFrame, csv: Path) -> None:
+    # A study's table runs to hundreds of lines: its size, its first rows, and where the rest is.
+    print(f"{name}: {len(table):,} rows x {len(table.columns)} columns; the first {min(SUMMARY_ROWS, len(table))}:")
+    with pd.option_context("display.max_columns", 8, "display.width", 120):
+        _print_frame(table.head(SUMMARY_ROWS))
+    print(f"the whole table: {csv} (or sweep --table to print it)")
 
 
 def _runner_options(p: argparse.ArgumentParser) -> None:
@@ -290,8 +339,6 @@ def _cmd_fuzz(args: argparse.Namespace) -> int:
     from tsm_analysis.studies import fuzz, run_study, write_outputs
     from tsm_analysis.studies.executors import make_executor
 
-    if args.scenes < 1:
-        raise ValueError(f"--scenes: expected a number of scenes >= 1, got {args.scenes}")
     cases = functools.partial(fuzz.cases, scenes=args.scenes, seed=args.seed)
     study = dataclasses.replace(fuzz.STUDY, cases=lambda quick: cases(quick))
     with make_executor(args.workers, args.dask) as executor:
@@ -325,7 +372,7 @@ def add_fuzz(sub: argparse._SubParsersAction) -> None:
         "fuzz",
         help="run seeded random scenes of every kind on the batch engine and check them",
         description="Draw valid random scenes of every kind (robots, discs, walls, targets, gains, exponents, laws, "
-        "fields, Kalman filters, step sizes) from a seed, run them on the batch engine and count, with 95 %% "
+        "fields, Kalman filters, step sizes) from a seed, run them on the batch engine and count, with 95 % "
         "intervals: statuses, non-finite values, peak commands above 1e3 and 1e6, tunnelling through obstacles "
         "(an independent check of the recorded paths), commands after a halt, and captures lost again.",
         epilog="example: tsm-analysis fuzz --scenes 4096 --seed 7 --workers 2 --out out/fuzz",
@@ -370,6 +417,9 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
         metavar="N",
         help="paper-search only: base Sobol' samples per example (a power of two; default: the smallest giving "
         "at least 4096 settings)",
+    )
+    p.add_argument(
+        "--table", action="store_true", help="print the whole table (default: its size, first rows and where it is)"
     )
     _runner_options(p)
     p.set_defaults(func=_cmd_sweep)
@@ -423,7 +473,7 @@ def add_bench(sub: argparse._SubParsersAction) -> None:
         "engine (compiled) at N = 1, 100, 1000, 10000, its numpy reference, a per-scenario numpy loop and the "
         "compiled floor; print scenario-steps per second, ratios to python-control, cost against N and "
         "obstacles, memory, whole-scene runs, and each rate and ratio beside the last recorded bench. Exits 1 "
-        "if a ratio of engines timed side by side fell by more than 15 %%.",
+        "if a ratio of engines timed side by side fell by more than 15 %.",
         epilog="example: tsm-analysis bench --json benchmarks/bench.json --record",
     )
     p.add_argument("--quick", action="store_true", help="small N and few steps (seconds, for tests)")
@@ -521,13 +571,24 @@ def main(argv: list[str] | None = None) -> int:
         Exit status.
     """
     args = build_parser().parse_args(argv)
-    try:
-        # Before anything runs: a typo in an output path must not cost a whole sweep.
-        check_arguments(args)
-        return int(args.func(args) or 0)
-    except ValueError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning
+        try:
+            # Before anything runs: a typo in an output path must not cost a whole sweep.
+            check_arguments(args)
+            return int(args.func(args) or 0)
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        except OSError as exc:
+            # What no check foresaw (a disk full, a folder removed meanwhile): one line, not a traceback.
+            print(f"error: {exc}", file=sys.stderr)
+            return 1
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:  # noqa: ANN001
+    # A warning is about the user's input: one line, without the line of code that raised it.
+    print(f"warning: {message} ({category.__name__})", file=sys.stderr if file is None else file)
 
 
 if __name__ == "__main__":
