@@ -99,6 +99,8 @@ def test_reproduce_writes_every_output(tmp_path):
     earlier = [r for r in doc["rows"] if r["claim"] == EARLIER_CLAIM]
     assert len(earlier) == 2 and all("reconstruction" in r["measured"] for r in earlier)
     assert (out / "figure2-best-7.1-paper.png").exists() and (out / "runs" / "7.2-corrected-best-metrics.csv").exists()
+    numbers = json.loads((out / "flaws.json").read_text())["numbers"]
+    assert {n["flaw"] for n in numbers} == {1, 2, 3, 4, 6} and all(n["what"] for n in numbers)
     # The run's own record: what it wrote, every file of it, and how long each stage took.
     record = run_record(out)
     assert record["files"] == len(paths) == len(set(paths)) and all(p.is_file() for p in paths)

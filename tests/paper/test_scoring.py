@@ -1,4 +1,4 @@
-"""Claim margins and the search's score, on hand-built claim rows."""
+"""What a setting holds, whether it is its example, and what B and the optimisers compare, on hand-built rows."""
 
 from __future__ import annotations
 
@@ -6,82 +6,86 @@ import math
 
 import pytest
 
-from tsm_analysis.paper.claims import ClaimRow
-from tsm_analysis.paper.scoring import claim_key, claim_margin, claim_name, claims_held, score, sensitivity_value
-
-
-def row(paper: str, value, holds: str = "yes", signal: str = "u_r", claim: str = "c") -> ClaimRow:
-    return ClaimRow("7.1", claim, paper, "", holds, "A", signal, "paper", value)
-
-
-@pytest.mark.parametrize(
-    ("paper", "value", "margin"),
-    [
-        ("< 6", 3.0, 0.5),
-        ("< 6", 9.0, -0.5),
-        ("within 2 s", 1.0, 0.5),
-        ("under 4 s", 5.0, -0.25),
-        ("about 5 s", 5.5, 0.5),  # 10 % off, half the 20 % of a yes
-        ("about 5 s", 4.0, 0.0),  # exactly at the 20 % edge
-        ("about 17", 34.0, -4.0),
-        ("sharp drop", 3.0, 0.5),
-        ("sharp drop", 1.0, -0.5),
-    ],
+from tsm_analysis.paper.claims import sentence, sentences
+from tsm_analysis.paper.scoring import (
+    FLOOR,
+    PENALTY,
+    b_key,
+    b_objective,
+    claim_objective,
+    held,
+    relative_margin,
+    scene_ok,
+    scene_violation,
+    smallest_held,
 )
-def test_margin_is_the_signed_relative_distance_inside_the_bound(paper, value, margin):
-    assert claim_margin(row(paper, value)) == pytest.approx(margin)
 
 
-def test_missing_values_and_collisions_are_minus_one():
-    assert claim_margin(row("< 6", None)) == -1.0
-    assert claim_margin(row("< 6", math.nan)) == -1.0
-    assert claim_margin(row("< 6", 1.0), collided=True) == -1.0
+def row72(peak=-1.0, convergence=-0.5, drop=-1.0, diversion=0.3, feasible=True) -> dict:
+    """A 7.2 search row with the given robust margins."""
+    return {
+        "feasible": feasible,
+        "peak: margin": peak,
+        "convergence: margin": convergence,
+        "drop: margin": drop,
+        "diversion: margin": diversion,
+    }
 
 
-def test_diversion_margin_follows_its_verdict():
-    assert [claim_margin(row("both", 0.3, h)) for h in ("yes", "partly", "no")] == [0.5, 0.0, -0.5]
+def test_a_claim_holds_beyond_its_resolution():
+    assert sentence("7.2", "peak").resolution == pytest.approx(0.04)
+    assert held(row72(peak=0.05), "7.2") == ["peak"]
+    assert held(row72(peak=0.04), "7.2") == []  # at the edge: not held
+    assert held(row72(peak=0.05, convergence=0.1, drop=0.5), "7.2") == ["peak", "convergence", "drop"]
 
 
-def test_unknown_claim_form_is_an_error():
-    with pytest.raises(ValueError, match="row.paper"):
-        claim_margin(row("roughly 3", 1.0))
+def test_a_setting_is_its_example_where_every_scene_holds():
+    assert scene_ok(row72(), "7.2")
+    assert not scene_ok(row72(diversion=0.005), "7.2")  # a graze within the resolution
+    assert scene_violation(row72(), "7.2") == 0.0
+    # Short of the resolution 0.01 by 0.21, over the scene's scale 1.
+    assert scene_violation(row72(diversion=-0.2), "7.2") == pytest.approx(0.21)
+    assert scene_violation(row72(diversion=-math.inf), "7.2") == pytest.approx(0.01 - FLOOR)
 
 
-def test_score_counts_claims_then_breaks_ties_by_margin():
-    rows = [row("< 6", 1.0, "yes"), row("< 6", 1.0, "partly"), row("< 6", 1.0, "no")]
-    assert claims_held(rows) == 1.5
-    margins = [0.5, 0.0, -1.0]
-    expected = 1.5 + 0.1 * (math.tanh(0.5) + math.tanh(-1.0)) / 3
-    assert score(rows, margins) == pytest.approx(expected)
-    # A whole claim outweighs any margins: 0.1 * mean(tanh) lies in (-0.1, 0.1).
-    assert score(rows[:1], [-50.0]) > score(rows[1:2], [50.0])
-    with pytest.raises(ValueError, match="margins"):
-        score(rows, margins[:2])
+def test_relative_margins_divide_by_the_scale_and_are_floored():
+    assert relative_margin(1.0, 4.0) == 0.25
+    assert relative_margin(-math.inf, 4.0) == FLOOR
+    assert relative_margin(math.nan, 4.0) == FLOOR
+    with pytest.raises(ValueError, match="^scale"):
+        relative_margin(1.0, 0.0)
 
 
-def test_sensitivity_value_censors_missing_times_at_the_horizon():
-    assert sensitivity_value(row("within 2 s", None, signal="S1, S2"), 10.0) == 10.0
-    assert sensitivity_value(row("about 5 s", None, signal="r"), 8.0) == 8.0
-    assert sensitivity_value(row("sharp drop", None), 10.0) == 0.0
-    assert sensitivity_value(row("< 6", 2.5), 10.0) == 2.5
-    assert claim_key(row("< 6", 1.0, claim="peak control")) == "peak control [u_r]"
+def test_b_prefers_the_example_then_more_claims_then_a_larger_smallest_margin():
+    one = row72(peak=2.0)  # peak alone, relative 0.5
+    two_thin = row72(peak=0.2, convergence=0.1)  # two claims, smallest relative 0.1 / 4 = 0.025
+    two_wide = row72(peak=1.0, convergence=0.4)  # two claims, smallest 0.1
+    not_scene = row72(peak=3.0, convergence=3.0, drop=3.0, diversion=-0.1)
+    assert smallest_held(two_thin, "7.2") == pytest.approx(0.025)
+    ranked = sorted([one, two_thin, two_wide, not_scene], key=lambda r: b_key(r, "7.2"), reverse=True)
+    assert ranked == [two_wide, two_thin, one, not_scene]
+    # The optimiser's objective orders them the same way (it minimises).
+    objectives = [b_objective(r, "7.2") for r in ranked]
+    assert objectives == sorted(objectives)
+    assert b_objective(not_scene, "7.2") > PENALTY
 
 
-def test_a_bound_with_a_decimal_point_is_read_whole():
-    """'< 2.5' is a bound of 2.5 (not 25): a value of 2 is 0.2 inside it."""
-    assert claim_margin(row("< 2.5", 2.0)) == pytest.approx(0.2)
-    assert claim_margin(row("about 1.5 s", 1.5)) == pytest.approx(1.0)
+def test_the_smallest_held_margin_without_a_held_claim_is_the_nearest_to_holding():
+    r = row72(peak=-2.0, convergence=-0.4, drop=-1.0)
+    assert smallest_held(r, "7.2") == pytest.approx(max(-2.0 / 4, -0.4 / 4, -1.0 / 2))
 
 
-def test_claim_name_strips_the_last_signal_only():
-    """claim_name undoes claim_key, keeping brackets that belong to the claim's own text."""
-    assert claim_name(claim_key(row("< 6", 1.0, signal="|a|", claim="peak control"))) == "peak control"
-    assert claim_name("times less than [4, 5] [u_r]") == "times less than [4, 5]"
-    assert claim_name("no signal") == "no signal"
+def test_a_claims_objective_is_its_relative_margin_in_the_scene_and_a_penalty_outside():
+    assert claim_objective(row72(convergence=0.4), "7.2", "convergence") == pytest.approx(-0.1)
+    outside = claim_objective(row72(convergence=5.0, diversion=-0.5), "7.2", "convergence")
+    assert outside == pytest.approx(PENALTY + 0.51)
+    # Every setting that is the example beats every one that is not, and one outside the space is last.
+    assert claim_objective(row72(convergence=-50.0), "7.2", "convergence") < outside
+    assert claim_objective(row72(feasible=False), "7.2", "convergence") == 2 * PENALTY
 
 
-@pytest.mark.parametrize(("rows", "margins"), [([], []), ([row("< 6", 1.0)], []), ([row("< 6", 1.0)], [0.1, 0.2])])
-def test_score_needs_one_margin_per_row(rows, margins):
-    """Mismatched or empty rows and margins raise a ValueError naming margins."""
-    with pytest.raises(ValueError, match=r"^margins: expected one margin per row"):
-        score(rows, margins)
+def test_every_example_has_claims_and_scenes_with_positive_scales():
+    for ex in ("7.1", "7.2", "7.3"):
+        assert sentences(ex, "claim") and sentences(ex, "scene")
+        for s in sentences(ex):
+            assert s.scale > 0 and s.resolution > 0

@@ -12,11 +12,11 @@ from tsm_analysis.paper.sensitivity import (
     sensitivity_cases,
     sensitivity_figure,
     sensitivity_table,
+    vary,
 )
-from tsm_analysis.scenario.edit import vary
 from tsm_analysis.studies import get_study
 
-REQUIRED = {"target_radius", "target_omega", "disc_radius", "robot_radius", "h", "capture_radius", "wall_distance"}
+REQUIRED = {"target_radius", "target_speed", "disc_radius", "robot_radius", "h", "capture_radius", "wall_distance"}
 
 
 def test_the_study_is_registered_and_covers_every_unstated_parameter():
@@ -33,7 +33,8 @@ def test_the_study_is_registered_and_covers_every_unstated_parameter():
 def test_vary_changes_only_its_parameter():
     base = example_scenario("7.2", "paper")
     assert vary(base, "target_radius", 3.0).robots[1].target.radius == 3.0
-    assert vary(base, "target_omega", 0.4).robots[0].target.omega == 0.4
+    # 0.8 units/s on A's circle of radius 2, anticlockwise: 0.4 rad/s.
+    assert vary(base, "target_speed", 0.8).robots[0].target.omega == pytest.approx(0.4)
     assert vary(base, "disc_radius", 1.0).discs[0].radius == 1.0
     assert {r.radius for r in vary(base, "robot_radius", 0.1).robots} == {0.1}
     assert vary(base, "h", 2e-3).simulation.h == 2e-3
@@ -58,7 +59,7 @@ def test_evaluate_tabulate_and_draw():
     rows = evaluate_cases(cases, "batch")
     table = sensitivity_table(rows)
     assert set(table["parameter"]) == {"capture_radius", "disc_radius"}
-    assert {"claim", "signal", "measured", "holds"} <= set(table.columns)
+    assert {"claim", "key", "signal", "measured", "margin", "holds"} <= set(table.columns)
     spread = claim_spread(table)
     assert (spread["min"] <= spread["max"]).all()
     fig = sensitivity_figure(table)

@@ -40,6 +40,10 @@ class Mode:
     ideal_tolerances : tuple of float
         ``(rtol, atol)`` of the ideal engine's runs: event times to about
         1e-9 s, a third of the cost of the scenario default.
+    robust : bool
+        Judge the sampled runs robustly: each example run at every step of
+        the plausible space (``tsm_analysis/paper/space.toml``), a claim
+        holding only if it holds at each (:func:`~tsm_analysis.paper.claims.robust_rows`).
     """
 
     name: str
@@ -50,6 +54,7 @@ class Mode:
     gain_horizon: float
     steps: tuple[float, ...]
     ideal_tolerances: tuple[float, float] = (1e-8, 1e-10)
+    robust: bool = False
 
     @property
     def assumptions(self) -> str:
@@ -57,7 +62,7 @@ class Mode:
         return "A" if self.h is None else f"A, h={self.h:g}, {self.horizon:g} s"
 
 
-FULL = Mode("full", None, None, (1.0, 2.0, 4.0), (1.0, 1.5, 2.0, 3.0), 4.0, (5e-4, 1e-3, 2e-3, 4e-3))
+FULL = Mode("full", None, None, (1.0, 2.0, 4.0), (1.0, 1.5, 2.0, 3.0), 4.0, (5e-4, 1e-3, 2e-3, 4e-3), robust=True)
 QUICK = Mode("quick", 2e-3, 8.0, (1.0, 4.0), (1.0, 2.0, 3.0), 3.0, (1e-3, 2e-3, 4e-3))
 
 
@@ -66,7 +71,11 @@ SETTINGS = ("A", "B")
 
 
 def best_name(example: str, potential: str) -> str:
-    """The built-in scenario of assumption set B for an example and potential.
+    """The scenario file of assumption set B for an example and potential.
+
+    B is the joint search's output (``tsm-analysis sweep paper-search``),
+    committed as ``tsm_analysis/paper/searched/scenarios/``; it is read from
+    there, not from the built-in scenarios, so a new search replaces it.
 
     Parameters
     ----------
@@ -78,9 +87,12 @@ def best_name(example: str, potential: str) -> str:
     Returns
     -------
     str
-        ``paper-7.x-best``, or ``paper-7.x-best-corrected``.
+        The path of ``paper-7.x-best.toml``, or ``paper-7.x-best-corrected.toml``.
     """
-    return f"paper-{example}-best" + ("" if potential == "paper" else "-corrected")
+    from importlib import resources
+
+    name = f"paper-{example}-best" + ("" if potential == "paper" else "-corrected")
+    return str(resources.files("tsm_analysis.paper") / "searched" / "scenarios" / f"{name}.toml")
 
 
 def example_scenario(
@@ -164,6 +176,8 @@ def gain_scenarios(mode: Mode, simulation: str = "sampled") -> list[tuple[str, f
 #: acceleration 2.0 * 0.6^2 = 0.72 stays below K = 1, yet a_t . e_th / r exceeds
 #: K once r < 0.72.
 FAST_TARGET_OMEGA = 0.6
+#: Hold radius of the polar-singularity flaw run: the polar law all the way down to r ~ 0.
+TINY_HOLD = 1e-6
 
 
 def flaw_scenarios(mode: Mode) -> dict[str, Scenario]:
@@ -192,7 +206,7 @@ def flaw_scenarios(mode: Mode) -> dict[str, Scenario]:
         )
     )
     out = {
-        "hold-tiny": with_settings(example_scenario("7.2", "corrected", mode), hold_radius=1e-6),
+        "hold-tiny": with_settings(example_scenario("7.2", "corrected", mode), hold_radius=TINY_HOLD),
         "feedforward-fast": fast,
         "no-feedforward-fast": with_settings(fast, feedforward=False),
     }
@@ -205,6 +219,7 @@ def flaw_scenarios(mode: Mode) -> dict[str, Scenario]:
 
 __all__ = [
     "FAST_TARGET_OMEGA",
+    "TINY_HOLD",
     "GAIN_ATOL",
     "GAIN_RTOL",
     "FULL",

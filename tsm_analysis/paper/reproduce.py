@@ -24,6 +24,7 @@ import dataclasses
 import gzip
 import io
 import json
+import math
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
@@ -36,20 +37,24 @@ from tsm_analysis.paper.claims import (
     EXAMPLES,
     NOT_IN_IDEAL,
     POTENTIAL_KINDS,
+    VERDICTS,
     ClaimRow,
     claims_markdown,
     claims_records,
     earlier_method_claim,
     example_claims,
     gain_claim,
+    robust_rows,
     untestable_rows,
     with_best,
     with_ideal,
 )
 from tsm_analysis.paper.examples import FULL, Mode, example_scenario, flaw_scenarios, gain_scenarios
-from tsm_analysis.paper.search_analysis import committed_table, share_text
+from tsm_analysis.paper.search_analysis import committed_table, found_text, share_text
+from tsm_analysis.paper.space import load_space
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
+from tsm_analysis.scenario.edit import with_settings
 
 
 def _run(scenarios: list[Scenario], engine: str) -> list[SimulationResult]:
@@ -88,6 +93,45 @@ def run_examples(
     return dict(zip(keys, results, strict=True))
 
 
+def run_at_steps(
+    mode: Mode = FULL, engine: str = "batch", setting: str = "A"
+) -> dict[tuple[str, str], list[SimulationResult]]:
+    """Every example with both potentials at every step of the plausible space (sampled loop).
+
+    Parameters
+    ----------
+    mode : Mode
+        Full or quick settings (its horizon).
+    engine : {'batch', 'control'}
+        Simulation engine.
+    setting : {'A', 'B'}
+        Assumption set A or the joint search's B.
+
+    Returns
+    -------
+    dict
+        ``(example, potential)`` -> one result per step of ``space.h_values``, in order.
+    """
+    steps = load_space().h_values
+    keys = [(ex, pot) for ex in EXAMPLES for pot in POTENTIAL_KINDS]
+    scenes = [
+        with_settings(example_scenario(ex, pot, mode, "sampled", setting), h=h) for ex, pot in keys for h in steps
+    ]
+    results = _run(scenes, engine)
+    return {key: results[i * len(steps) : (i + 1) * len(steps)] for i, key in enumerate(keys)}
+
+
+def _measured(example: str, run, potential: str, label: str) -> list[ClaimRow]:
+    # One run's rows, or a setting's runs at every step judged robustly (the space's reference step shown).
+    if isinstance(run, SimulationResult):
+        return example_claims(example, run, potential, label)
+    steps = [r.scenario.simulation.h for r in run]
+    ref = load_space().h_reference
+    return robust_rows(
+        [example_claims(example, r, potential, label) for r in run], steps.index(ref) if ref in steps else 0
+    )
+
+
 def run_gain_study(
     mode: Mode = FULL, engine: str = "batch", simulation: str = "sampled"
 ) -> dict[str, dict[float, list[bool]]]:
@@ -116,21 +160,24 @@ def run_gain_study(
 
 
 def claim_rows(
-    results: dict[tuple[str, str], SimulationResult],
+    results: dict[tuple[str, str], SimulationResult | list[SimulationResult]],
     gain_outcomes: dict[str, dict[float, list[bool]]],
     mode: Mode = FULL,
     ideal: dict[tuple[str, str], SimulationResult] | None = None,
     ideal_gains: dict[str, dict[float, list[bool]]] | None = None,
-    best: dict[tuple[str, str], SimulationResult] | None = None,
+    best: dict[tuple[str, str], SimulationResult | list[SimulationResult]] | None = None,
     shares: pd.DataFrame | None = None,
     earlier: dict[tuple[str, str], SimulationResult] | None = None,
+    claims: pd.DataFrame | None = None,
 ) -> list[ClaimRow]:
     """The whole claims table: examples by potential, the gain remark, the untestable claims.
 
     Parameters
     ----------
     results : dict
-        From :func:`run_examples`.
+        From :func:`run_examples` (one run per example and potential), or
+        :func:`run_at_steps` (its runs at every step: judged robustly, the
+        smallest margin over the steps, the reference step's values shown).
     gain_outcomes : dict
         From :func:`run_gain_study`.
     mode : Mode
@@ -139,14 +186,16 @@ def claim_rows(
         The same runs in the ideal engine; their verdicts fill each row's
         ``ideal_*`` fields.
     best : dict, optional
-        The examples under assumption set B (:func:`run_examples` with
-        ``setting='B'``); their verdicts fill the ``best_*`` fields.
+        The examples under assumption set B (as `results`); their verdicts
+        fill the ``best_*`` fields.
     shares : pandas.DataFrame, optional
         The joint search's share table; fills ``share``.
     earlier : dict, optional
         The examples with ``surface = 'cartesian-tsm'`` (:func:`run_examples`):
         claim 7.4's row against the reconstruction of the earlier method
         (``n/a`` without).
+    claims : pandas.DataFrame, optional
+        The joint search's claim table; fills ``found``.
 
     Returns
     -------
@@ -158,11 +207,11 @@ def claim_rows(
         rows: list[ClaimRow] = []
         for ex in EXAMPLES:
             for pot in POTENTIAL_KINDS:
-                rows += example_claims(ex, runs[(ex, pot)], pot, mode.assumptions)
+                rows += _measured(ex, runs[(ex, pot)], pot, mode.assumptions)
                 if ex == "7.1":
                     rows.append(gain_claim(gains[pot], mode.speeds, pot, mode.assumptions))
         for pot in POTENTIAL_KINDS:
-            tsm = {ex: runs[(ex, pot)] for ex in EXAMPLES}
+            tsm = {ex: _reference(runs[(ex, pot)]) for ex in EXAMPLES}
             cart = None if cartesian is None else {ex: cartesian[(ex, pot)] for ex in EXAMPLES}
             rows.append(earlier_method_claim(tsm, cart, pot, mode.assumptions, why))
         return rows + untestable_rows(mode.assumptions)
@@ -175,15 +224,23 @@ def claim_rows(
         twins = {}
         for ex in EXAMPLES:
             for pot in POTENTIAL_KINDS:
-                for r in example_claims(ex, best[(ex, pot)], pot, "B"):
+                for r in _measured(ex, best[(ex, pot)], pot, "B"):
                     twins[(ex, pot, r.claim, r.signal)] = r
         rows = [
-            with_best(r, twins[key], share_text(shares, r))
+            with_best(r, twins[key], share_text(shares, r), found_text(claims, r))
             if (key := (r.example, r.potential, r.claim, r.signal)) in twins
             else r
             for r in rows
         ]
     return rows
+
+
+def _reference(run) -> SimulationResult:
+    # A setting's run at the space's reference step (the run itself when there is one).
+    if isinstance(run, SimulationResult):
+        return run
+    ref = load_space().h_reference
+    return next((r for r in run if r.scenario.simulation.h == ref), run[0])
 
 
 def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
@@ -199,19 +256,24 @@ def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
     Returns
     -------
     list of ClaimRow
-        The table :func:`reproduce` writes to ``claims.md``: sampled and
-        ideal under A, sampled under B, the committed search's shares, and
-        claim 7.4 against the Cartesian reconstruction (sampled, under A).
+        The table :func:`reproduce` writes to ``claims.md``: sampled (at
+        every step of the space in full mode, judged robustly) and ideal
+        under A, sampled under B (likewise), the committed search's shares
+        and best margins, and claim 7.4 against the Cartesian reconstruction
+        (sampled, under A).
     """
+    sampled = run_at_steps(mode, engine) if mode.robust else run_examples(mode, engine)
+    best = run_at_steps(mode, engine, "B") if mode.robust else run_examples(mode, engine, setting="B")
     return claim_rows(
-        run_examples(mode, engine),
+        sampled,
         run_gain_study(mode, engine),
         mode,
         run_examples(mode, engine, "ideal"),
         run_gain_study(mode, engine, "ideal"),
-        run_examples(mode, engine, setting="B"),
+        best,
         committed_table("shares"),
         run_examples(mode, engine, surface="cartesian-tsm"),
+        committed_table("claims"),
     )
 
 
@@ -339,6 +401,88 @@ def flaw_figures(
     }
 
 
+def _final_range(result: SimulationResult, name: str) -> float:
+    tr = result.robot(name)
+    tail = tr.time >= tr.time[-1] - 1.0
+    return float(np.median(tr.r[tail]))
+
+
+def flaw_numbers(
+    results: Mapping[tuple[str, str], SimulationResult],
+    flaw_runs: Mapping[str, SimulationResult],
+    steps: Sequence[float],
+) -> dict:
+    """The numbers section 9 of the report quotes, measured in the runs behind the flaw figures.
+
+    Parameters
+    ----------
+    results : mapping
+        ``(example, potential)`` -> the reproduction's main runs.
+    flaw_runs : mapping
+        Name -> result (:func:`~tsm_analysis.paper.examples.flaw_scenarios`).
+    steps : sequence of float
+        The steps of the ``h-<value>`` runs.
+
+    Returns
+    -------
+    dict
+        ``{"numbers": [{"flaw", "what", "value", "unit"}, ...]}`` (``paper/figures/flaws.json``).
+    """
+    from tsm_analysis.paper.examples import FAST_TARGET_OMEGA, TINY_HOLD
+
+    p71, c71 = results[("7.1", "paper")], results[("7.1", "corrected")]
+    names = p71.scenario.robot_names
+    nums = []
+
+    def add(flaw: int, what: str, value, unit: str = "") -> None:
+        nums.append({"flaw": flaw, "what": what, "value": value, "unit": unit})
+
+    add(
+        1,
+        "7.1, paper potential: each robot's range over its last second (median), R1, R2",
+        [_final_range(p71, n) for n in names],
+    )
+    add(1, "7.1, corrected potential: the same", [_final_range(c71, n) for n in names])
+    tiny = flaw_runs["hold-tiny"]
+    add(2, "7.2 corrected with the polar law down to r ~ 0: its hold radius", TINY_HOLD)
+    add(2, "the smallest range it reaches, R1, R2", [float(np.min(tiny.robot(n).r)) for n in tiny.scenario.robot_names])
+    ff, noff = flaw_runs["feedforward-fast"], flaw_runs["no-feedforward-fast"]
+    radius = ff.scenario.robots[0].target.radius
+    add(3, "7.1 corrected with fast targets: their angular speed", FAST_TARGET_OMEGA, "rad/s")
+    add(3, "their acceleration radius x speed^2", radius * FAST_TARGET_OMEGA**2)
+    for label, run in (("with", ff), ("without", noff)):
+        conv = [run.metrics[n]["convergence_time"] for n in run.scenario.robot_names]
+        add(
+            3,
+            f"convergence times {label} feed-forward, R1, R2",
+            [math.nan if c is None else float(c) for c in conv],
+            "s",
+        )
+        add(3, f"largest peak |a| {label} feed-forward", max(float(m["peak_accel"]) for m in run.metrics.values()))
+    units = {1.0: results[("7.2", "paper")], 0.5: flaw_runs["unit-0.5"], 2.0: flaw_runs["unit-2"]}
+    for s in sorted(units):
+        conv = [units[s].metrics[n]["convergence_time"] for n in units[s].scenario.robot_names]
+        add(
+            4,
+            f"7.2 paper in a unit {s:g} times the paper's: the latest convergence",
+            max(float(c) for c in conv if c is not None),
+            "s",
+        )
+    bands, convs = [], []
+    for h in steps:
+        run = flaw_runs[f"h-{h:g}"]
+        tr = run.robot(names[0])
+        reach = run.metrics[names[0]]["reaching_time"]
+        after = tr.time > (reach if reach is not None else tr.time[-1])
+        bands.append(float(np.max(np.abs(tr.S1[after]))) if after.any() else math.nan)
+        convs.append(run.metrics[names[0]]["convergence_time"])
+    add(6, "7.1 paper, R1: max |S1| in tracking mode at h = " + ", ".join(f"{h:g}" for h in steps), bands)
+    add(6, "the 2 K h band at those steps", [2 * p71.scenario.controller.K * h for h in steps])
+    known = [float(c) for c in convs if c is not None]
+    add(6, "R1's convergence time: its spread over those steps", (max(known) - min(known)) if known else math.nan, "s")
+    return {"numbers": nums}
+
+
 #: The file in which :func:`reproduce` records its own run.
 RUN_RECORD = "reproduce.json"
 
@@ -384,7 +528,12 @@ def reproduce(
     paths: list[Path] = []
 
     def examples() -> None:
-        state["results"] = run_examples(mode, engine)
+        if mode.robust:
+            state["steps"] = run_at_steps(mode, engine)
+            state["results"] = {key: _reference(runs) for key, runs in state["steps"].items()}
+        else:
+            state["results"] = run_examples(mode, engine)
+            state["steps"] = state["results"]
 
     def gains() -> None:
         state["gains"] = run_gain_study(mode, engine)
@@ -396,7 +545,12 @@ def reproduce(
         state["ideal_gains"] = run_gain_study(mode, engine, "ideal")
 
     def best_examples() -> None:
-        state["best"] = run_examples(mode, engine, setting="B")
+        if mode.robust:
+            state["best_steps"] = run_at_steps(mode, engine, "B")
+            state["best"] = {key: _reference(runs) for key, runs in state["best_steps"].items()}
+        else:
+            state["best"] = run_examples(mode, engine, setting="B")
+            state["best_steps"] = state["best"]
 
     def earlier_examples() -> None:
         state["earlier"] = run_examples(mode, engine, surface="cartesian-tsm")
@@ -407,14 +561,15 @@ def reproduce(
 
     def tables() -> Iterator[list[Path]]:
         rows = claim_rows(
-            state["results"],
+            state["steps"],
             state["gains"],
             mode,
             state["ideal"],
             state["ideal_gains"],
-            state["best"],
+            state["best_steps"],
             committed_table("shares"),
             state["earlier"],
+            committed_table("claims"),
         )
         md, js = out / "claims.md", out / "claims.json"
         md.write_text(claims_markdown(rows))
@@ -433,6 +588,9 @@ def reproduce(
 
     def draw_flaws() -> Iterator[list[Path]]:
         r, f = state["results"], state["flaws"]
+        numbers = out / "flaws.json"
+        numbers.write_text(json.dumps(flaw_numbers(r, f, mode.steps), indent=2) + "\n")
+        yield [numbers]
         for name, fig in flaw_figures(r, f, mode.steps).items():
             yield save_figure(fig, out / f"flaw-{name}")
 
@@ -543,7 +701,7 @@ def summary(out: Path) -> str:
     for key, label in (("holds", "sampled"), ("ideal_holds", "ideal"), ("best_holds", "B, sampled")):
         for pot in (*POTENTIAL_KINDS, "both"):
             verdicts = [r.get(key, "") for r in doc["rows"] if r["potential"] == pot]
-            counts = {v: verdicts.count(v) for v in ("yes", "partly", "no", "n/a") if v in verdicts}
+            counts = {v: verdicts.count(v) for v in VERDICTS if v in verdicts}
             if counts:
                 lines.append(f"{pot} ({label}): " + ", ".join(f"{k} {n}" for k, n in counts.items()))
     return "\n".join(lines)
@@ -555,10 +713,12 @@ __all__ = [
     "compute_claims",
     "example_figures",
     "flaw_figures",
+    "flaw_numbers",
     "reproduce",
     "run_examples",
     "run_record",
     "run_record_markdown",
+    "run_at_steps",
     "run_gain_study",
     "summary",
     "write_run_data",

@@ -1,176 +1,254 @@
-"""How well one run reproduces an example: claim verdicts as numbers, margins, a score.
+"""How well one setting reproduces an example: which sentences hold robustly, and by how much.
 
-The joint search (:mod:`tsm_analysis.paper.search`) compares settings by the
-claims of section 7 they make hold. For one run of one example:
+The joint search (:mod:`tsm_analysis.paper.search`) judges a setting by the
+robust margins of :mod:`tsm_analysis.paper.claims` (each sentence's smallest
+margin over the runs of the setting at every step of the space): a search
+row holds them as ``KEY: margin`` columns, one per sentence of the example.
 
-* every claim row of :func:`~tsm_analysis.paper.claims.example_claims` (one
-  per claim and control signal, as in the claims table) counts ``1`` if it
-  holds, ``0.5`` if it partly holds, ``0`` if not: :func:`claims_held`;
-* each row also gets a *margin* (:func:`claim_margin`), a signed,
-  unit-free distance of the measured value from the claim's bound, positive
-  inside it: ``(bound - x) / bound`` for "< bound" and "within T",
-  ``(tolerance - error) / tolerance`` for "about v" (tolerance the 20 % of
-  a ``yes``), ``(ratio - DROP_RATIO) / DROP_RATIO`` for the sharp drop, and
-  +-0.5 by the verdict for the diversion; -1 where the value is missing or
-  the run collided (a collision fails every claim);
-* the score is ``claims held + 0.1 mean(tanh(margins))``: the count decides,
-  the margins (each inside (-0.1, 0.1) on average) only break ties and give
-  an optimiser a slope.
-
-The measured value of a claim that never happened (no convergence, no
-switch to tracking mode) is recorded as missing; :func:`sensitivity_value`
-gives the number the sensitivity analysis uses for it (the horizon for a
-time, 0 for a drop ratio), stated so a reader can judge it.
+* A sentence **holds** at a setting if its margin exceeds its resolution
+  (:func:`~tsm_analysis.paper.claims.holds_robustly`).
+* A setting **is the example** if every scene of the example holds
+  (:func:`scene_ok`); one that is not has a *scene violation*
+  (:func:`scene_violation`): the sum over its failing scenes of how far each
+  falls short of its resolution, each over its scale.
+* Margins of different sentences are compared as **relative margins**
+  (:func:`relative_margin`): the margin over the sentence's scale (the
+  paper's value: 6 for "< 6", 2 s for "within 2 s", the 20 % tolerance for
+  "about", the drop ratio of 2), floored at :data:`FLOOR` (a collision's
+  ``-inf`` counts as the floor).
+* **B** of an example is, among the settings that are the example, one
+  holding the most claims, and among those the one whose smallest relative
+  margin over the claims it holds is largest (:func:`b_key`).
+* The optimisers minimise :func:`claim_objective` (one claim's relative
+  margin) and :func:`b_objective` (claims held, then that smallest relative
+  margin); a setting that is not the example scores :data:`PENALTY` plus its
+  scene violation, so every setting that is the example beats every one that
+  is not.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping
+from typing import Any
 
-from tsm_analysis.paper.claims import ABOUT_TOLERANCE, DROP_RATIO, ClaimRow
+from tsm_analysis.paper.claims import Sentence, holds_robustly, sentences
 
-#: Weight of the mean tanh margin in the score (below one claim's half).
-MARGIN_WEIGHT = 0.1
-#: Points per verdict.
-VERDICT_POINTS = {"yes": 1.0, "partly": 0.5, "no": 0.0}
-
-
-def claim_key(row: ClaimRow) -> str:
-    """A short column name for a claim row: ``claim [signal]``.
-
-    Parameters
-    ----------
-    row : ClaimRow
-        The row.
-
-    Returns
-    -------
-    str
-        Unique within an example.
-    """
-    return f"{row.claim} [{row.signal}]"
+#: What a setting that is not its example's scene scores (plus its violation).
+PENALTY = 1e3
+#: Relative margins are floored here (a collision's -inf; a runaway peak).
+FLOOR = -100.0
 
 
-def claim_name(key: str) -> str:
-    """The claim of a :func:`claim_key`, without its signal.
+def margin_column(key: str) -> str:
+    """The search row's column of a sentence's robust margin.
 
     Parameters
     ----------
     key : str
-        ``claim [signal]``.
+        The sentence's key.
 
     Returns
     -------
     str
-        ``claim``.
+        ``'KEY: margin'``.
     """
-    return key.rsplit(" [", 1)[0]
+    return f"{key}: margin"
 
 
-def _number(text: str) -> float:
-    return float("".join(ch for ch in text if ch.isdigit() or ch == "."))
+def _margin(row: Mapping[str, Any], s: Sentence) -> float:
+    m = row.get(margin_column(s.key))
+    if m is None:
+        return -math.inf
+    m = float(m)
+    return -math.inf if math.isnan(m) else m
 
 
-def claim_margin(row: ClaimRow, collided: bool = False) -> float:
-    """Signed distance of a claim's measured value inside its bound (see the module notes).
+def relative_margin(margin: float, scale: float) -> float:
+    """A margin over its sentence's scale, floored at :data:`FLOOR`.
 
     Parameters
     ----------
-    row : ClaimRow
-        The measured claim.
-    collided : bool
-        Whether a robot of the run collided.
+    margin : float
+        The margin (``-inf`` and NaN count as the floor).
+    scale : float
+        The sentence's scale, > 0.
 
     Returns
     -------
     float
-        Positive inside the bound, negative outside; -1 when missing or collided.
+        ``max(margin / scale, FLOOR)``.
     """
-    if collided:
-        return -1.0
-    paper = row.paper
-    if paper == "both":
-        return {"yes": 0.5, "partly": 0.0}.get(row.holds, -0.5)
-    if row.value is None or not math.isfinite(row.value):
-        return -1.0
-    x = float(row.value)
-    if paper == "sharp drop":
-        return (x - DROP_RATIO) / DROP_RATIO
-    if paper.startswith(("<", "within", "under")):
-        bound = _number(paper)
-        return (bound - x) / bound
-    if paper.startswith("about"):
-        target = _number(paper)
-        return (ABOUT_TOLERANCE[0] - abs(x - target) / target) / ABOUT_TOLERANCE[0]
-    raise ValueError(f"row.paper: no margin rule for {paper!r}")
+    if scale <= 0:
+        raise ValueError(f"scale: expected > 0, got {scale!r}")
+    if margin is None or math.isnan(margin):
+        return FLOOR
+    return max(float(margin) / scale, FLOOR)
 
 
-def claims_held(rows: Sequence[ClaimRow]) -> float:
-    """Claims held: 1 per ``yes``, 0.5 per ``partly``.
+def held(row: Mapping[str, Any], example: str) -> list[str]:
+    """The keys of the claims (not scenes) that hold robustly at a row.
 
     Parameters
     ----------
-    rows : sequence of ClaimRow
-        The rows of one run.
+    row : mapping
+        A search row.
+    example : str
+        Its example.
+
+    Returns
+    -------
+    list of str
+        In the claims table's order.
+    """
+    return [s.key for s in sentences(example, "claim") if holds_robustly(_margin(row, s), s.resolution)]
+
+
+def scene_ok(row: Mapping[str, Any], example: str) -> bool:
+    """Whether every scene of the example holds robustly at a row.
+
+    Parameters
+    ----------
+    row : mapping
+        A search row.
+    example : str
+        Its example.
+
+    Returns
+    -------
+    bool
+        True if the setting is the example.
+    """
+    return all(holds_robustly(_margin(row, s), s.resolution) for s in sentences(example, "scene"))
+
+
+def scene_violation(row: Mapping[str, Any], example: str) -> float:
+    """How far a row is from being its example: over the failing scenes, the shortfall below the resolution.
+
+    Parameters
+    ----------
+    row : mapping
+        A search row.
+    example : str
+        Its example.
 
     Returns
     -------
     float
-        The count.
+        ``sum max(0, (resolution - margin) / scale)`` (margins floored), 0
+        where every scene holds.
     """
-    return float(sum(VERDICT_POINTS[r.holds] for r in rows))
+    total = 0.0
+    for s in sentences(example, "scene"):
+        m = _margin(row, s)
+        if not holds_robustly(m, s.resolution):
+            total += max(s.resolution / s.scale - relative_margin(m, s.scale), 1e-12)
+    return total
 
 
-def score(rows: Sequence[ClaimRow], margins: Sequence[float]) -> float:
-    """``claims_held + MARGIN_WEIGHT * mean(tanh(margins))``.
+def smallest_held(row: Mapping[str, Any], example: str) -> float:
+    """The smallest relative margin over the claims a row holds (the largest over all claims if none holds).
 
     Parameters
     ----------
-    rows : sequence of ClaimRow
-        The rows of one run.
-    margins : sequence of float
-        Their margins, in the same order.
+    row : mapping
+        A search row.
+    example : str
+        Its example.
 
     Returns
     -------
     float
-        The score; higher is better.
+        A relative margin.
     """
-    if len(rows) != len(margins) or not rows:
-        raise ValueError("margins: expected one margin per row, and at least one row")
-    mean = sum(math.tanh(m) for m in margins) / len(margins)
-    return claims_held(rows) + MARGIN_WEIGHT * mean
+    claims = sentences(example, "claim")
+    keys = set(held(row, example))
+    rel = {s.key: relative_margin(_margin(row, s), s.scale) for s in claims}
+    if keys:
+        return min(rel[k] for k in keys)
+    return max(rel.values())
 
 
-def sensitivity_value(row: ClaimRow, horizon: float) -> float:
-    """The number the sensitivity analysis takes for a claim's measured value.
+def b_key(row: Mapping[str, Any], example: str) -> tuple[bool, int, float]:
+    """What B maximises: being the example, then the claims held, then the smallest held relative margin.
 
     Parameters
     ----------
-    row : ClaimRow
-        The measured claim.
-    horizon : float
-        The run's horizon, s.
+    row : mapping
+        A search row.
+    example : str
+        Its example.
+
+    Returns
+    -------
+    tuple
+        ``(scene_ok, claims held, smallest relative margin)``, compared in order.
+    """
+    return scene_ok(row, example), len(held(row, example)), smallest_held(row, example)
+
+
+def claim_objective(row: Mapping[str, Any], example: str, key: str) -> float:
+    """What a claim's optimiser minimises: minus its relative margin, in the example's scene.
+
+    Parameters
+    ----------
+    row : mapping
+        A search row (an infeasible setting: ``feasible`` False).
+    example : str
+        Its example.
+    key : str
+        The claim's key.
 
     Returns
     -------
     float
-        The value; a missing time is the horizon (censored), a missing drop
-        ratio 0 (no drop seen).
+        ``-relative margin`` where the setting is the example; otherwise
+        :data:`PENALTY` plus its scene violation (2 :data:`PENALTY` for a
+        setting outside the space).
     """
-    if row.value is not None and math.isfinite(row.value):
-        return float(row.value)
-    return float(horizon) if row.signal in ("S1, S2", "r") else 0.0
+    if not row.get("feasible", True):
+        return 2 * PENALTY
+    if not scene_ok(row, example):
+        return PENALTY + scene_violation(row, example)
+    (s,) = [s for s in sentences(example) if s.key == key]
+    return -relative_margin(_margin(row, s), s.scale)
+
+
+def b_objective(row: Mapping[str, Any], example: str) -> float:
+    """What B's optimiser minimises: minus (claims held + a squashed smallest held relative margin).
+
+    Parameters
+    ----------
+    row : mapping
+        A search row.
+    example : str
+        Its example.
+
+    Returns
+    -------
+    float
+        ``-(n + 1/2 + atan(m) / pi)`` for ``n`` claims held with smallest
+        relative margin ``m`` (so one more claim always wins), where the
+        setting is the example; otherwise as :func:`claim_objective`.
+    """
+    if not row.get("feasible", True):
+        return 2 * PENALTY
+    if not scene_ok(row, example):
+        return PENALTY + scene_violation(row, example)
+    n = len(held(row, example))
+    return -(n + 0.5 + math.atan(smallest_held(row, example)) / math.pi)
 
 
 __all__ = [
-    "MARGIN_WEIGHT",
-    "VERDICT_POINTS",
-    "claim_key",
-    "claim_name",
-    "claim_margin",
-    "claims_held",
-    "score",
-    "sensitivity_value",
+    "FLOOR",
+    "PENALTY",
+    "b_key",
+    "b_objective",
+    "claim_objective",
+    "held",
+    "margin_column",
+    "relative_margin",
+    "scene_ok",
+    "scene_violation",
+    "smallest_held",
 ]

@@ -1,7 +1,10 @@
-"""The joint search of the paper's open values: a design, a refinement, maps.
+"""The joint search of the paper's open values: a design, per-claim optimisations, B, the alternatives.
 
 For every example of section 7 and each potential, the plausible space
-(:mod:`tsm_analysis.paper.space`) is searched jointly, on the batch engine:
+(:mod:`tsm_analysis.paper.space`) is searched jointly, on the batch engine.
+Every setting is run at every step of the space's robustness axis and every
+sentence of its example measured robustly (the smallest margin over the
+steps, :mod:`tsm_analysis.paper.claims`).
 
 1. **Design.** Saltelli's design for Sobol' indices on the example's unit
    cube: two scrambled Sobol' matrices ``A`` and ``B`` of ``n`` points each
@@ -9,27 +12,31 @@ For every example of section 7 and each potential, the plausible space
    ``AB_i`` (``A`` with column ``i`` from ``B``): ``n (d + 2)`` settings.
    ``n`` is the smallest power of two giving at least :data:`MIN_DESIGN`
    settings (``--samples`` sets it). Assumption set A is evaluated beside it.
-2. **Refinement.** Differential evolution (:func:`scipy.optimize.differential_evolution`,
-   one vectorised call per generation, so a generation is one batch) on the
-   score of :mod:`tsm_analysis.paper.scoring` over the continuous
-   parameters, the discrete choices held at those of the best design
-   setting, the population started at the best design settings.
-   **Assumption set B** is the best setting evaluated in either stage.
-3. **Maps.** Grids about B over two axes: for 7.1 a common shift of both
-   targets' starting phases against the targets' speed; for 7.2 and 7.3 the
-   two continuous parameters with the largest summed total Sobol' index.
+2. **Optimisations** (:mod:`tsm_analysis.paper.search_optimise`): for each
+   claim, differential evolution of its relative margin over the whole
+   space, subject to the example's scenes; and for B, of the claims held
+   and then their smallest relative margin. ``restarts`` runs per target,
+   restart 0 from the design's best settings for it, the others from a
+   seeded Latin hypercube; a population of ``population`` for
+   ``generations`` generations each.
+3. **Alternatives.** B and every claim's best setting again with each
+   alternative reading of the space (a robot that stops at capture).
 
-From the design come, per claim, the share of the space where it holds
-(over the ``2n`` points of ``A`` and ``B``, with a Wilson 95 % interval; a
-setting that breaks a constraint is outside the space and not counted) and
-first-order and total Sobol' indices of every claim's measured value with
-bootstrap 95 % intervals (SALib's estimators on the evaluations; a base row
-with an infeasible setting anywhere in it is left out, and the count of
-those is reported).
+From the rows (:mod:`tsm_analysis.paper.search_analysis`): **B** per example
+and potential (among the settings that are the example, the most claims
+holding robustly, then the largest smallest relative margin), each claim's
+**best margin** and where, the **conflicts** (pairs of claims no setting
+found holds together), the **share** of the space where each sentence holds
+(over the ``2n`` points of ``A`` and ``B``, with a Wilson 95 % interval) and
+first-order and total **Sobol' indices** of each sentence's margin with
+bootstrap 95 % intervals (SALib's estimators on the design; a base row with
+an infeasible setting anywhere in it is left out, and the count of those is
+reported).
 
 Every stage runs on the sweep runner (:func:`~tsm_analysis.studies.runner.run_chunks`):
-chunks on an executor, written as they end, resumable. ``tsm-analysis sweep
-paper-search [--quick] [--samples N]`` runs it all.
+chunks on an executor, written as they end, resumable; the design's chunks
+follow the batch shapes, the optimisations' are one per potential and
+restart. ``tsm-analysis sweep paper-search [--quick] [--samples N]`` runs it all.
 """
 
 from __future__ import annotations
@@ -42,19 +49,22 @@ from pathlib import Path
 import pandas as pd
 
 from tsm_analysis.paper.search_analysis import (
-    SEARCH_SEED,
     STAGES,
-    best_rows,
+    alternative_cases,
+    alternative_table,
+    best_table,
+    claim_table,
+    conflict_table,
     share_table,
     sobol_table,
     stage_order,
-    summary_frame,
 )
 from tsm_analysis.paper.search_cases import (
     FULL,
     MIN_DESIGN,
     QUICK,
     SEARCH_CHUNK_SIZE,
+    SEARCH_SEED,
     SearchCase,
     SearchConfig,
     check_samples,
@@ -62,12 +72,10 @@ from tsm_analysis.paper.search_cases import (
     design_matrices,
     design_points,
     evaluate,
-    map_cases,
     shape_chunks,
 )
-from tsm_analysis.paper.search_refine import RefineCase, refine, refine_cases, refine_chunks
+from tsm_analysis.paper.search_optimise import EvolveJob, evolve, evolve_chunks, evolve_jobs
 from tsm_analysis.paper.search_report import write_outcome
-from tsm_analysis.scenario import Scenario
 from tsm_analysis.studies.runner import run_chunks
 from tsm_analysis.studies.study import Study
 
@@ -81,30 +89,38 @@ class SearchOutcome:
     config : SearchConfig
         Its size.
     table : pandas.DataFrame
-        Every evaluated setting (stages A, design, refine, map).
+        Every evaluated setting (stages A, design, evolve, alternative).
     best : pandas.DataFrame
         Assumption set B per example and potential, beside A.
+    claims : pandas.DataFrame
+        Each sentence's best margin.
+    conflicts : pandas.DataFrame
+        Pairs of claims and whether any setting holds both.
     shares : pandas.DataFrame
         :func:`share_table`.
     sobol : pandas.DataFrame
         :func:`sobol_table`.
+    alternatives : pandas.DataFrame
+        :func:`alternative_table`.
     seconds : float
         Wall time.
     stage_seconds : dict
-        Wall time of each stage (``design``, ``refine``, ``maps``), s.
+        Wall time of each stage (``design``, ``evolve``, ``alternatives``), s.
     """
 
     config: SearchConfig
     table: pd.DataFrame
     best: pd.DataFrame
+    claims: pd.DataFrame
+    conflicts: pd.DataFrame
     shares: pd.DataFrame
     sobol: pd.DataFrame
+    alternatives: pd.DataFrame
     seconds: float = 0.0
-    scenes: dict[str, Scenario] = field(default_factory=dict)
     stage_seconds: dict[str, float] = field(default_factory=dict)
 
     def write(self, out: Path) -> list[Path]:
-        """Write the tables (CSV), B's scenario files and the figures.
+        """Write the tables (CSV), B's and each claim's scenario files and the figures.
 
         Parameters
         ----------
@@ -138,7 +154,7 @@ def run_search(
     engine : {'batch', 'control'}
         Simulation engine.
     chunk_size : int
-        Most cases per chunk of the design and the maps (default
+        Most cases per chunk of the design and the alternatives (default
         :data:`SEARCH_CHUNK_SIZE`); chunks follow the batch shapes
         (:func:`~tsm_analysis.paper.search_cases.shape_chunks`).
     executor : concurrent.futures.Executor, optional
@@ -172,20 +188,26 @@ def run_search(
         return pd.DataFrame([r for rows in got for r in rows])
 
     first = stage("design", evaluate, shape_chunks(design_cases(config), chunk_size))
-    second = stage("refine", refine, refine_chunks(refine_cases(first, config)))
-    both = pd.concat([first, second], ignore_index=True)
-    sobol = sobol_table(first, config.bootstrap, config.seed)
-    third = stage("maps", evaluate, shape_chunks(map_cases(best_rows(both), sobol, config), chunk_size))
-    table = pd.concat([both, third], ignore_index=True)
+    second = stage("evolve", evolve, evolve_chunks(evolve_jobs(first, config)))
+    searched = pd.concat([first, second], ignore_index=True)
+    third = stage("alternatives", evaluate, shape_chunks(alternative_cases(searched, config), chunk_size))
+    table = pd.concat([searched, third], ignore_index=True)
+    table["job"] = table["job"].fillna("")
     table["_order"] = stage_order(table["stage"])
-    table = table.sort_values(["example", "potential", "_order", "index"]).drop(columns="_order").reset_index(drop=True)
-    searched = table[table["stage"] != "map"]
+    table = (
+        table.sort_values(["example", "potential", "_order", "job", "index"], kind="stable")
+        .drop(columns="_order")
+        .reset_index(drop=True)
+    )
     return SearchOutcome(
         config,
         table,
-        summary_frame(searched),
-        share_table(first),
-        sobol,
+        best_table(table),
+        claim_table(table),
+        conflict_table(table),
+        share_table(table),
+        sobol_table(table, config.bootstrap, config.seed),
+        alternative_table(table),
         time.perf_counter() - start,
         stage_seconds=took,
     )
@@ -243,7 +265,8 @@ def run_stages(
 
 STUDY = Study(
     "paper-search",
-    "the joint search of the paper's open values: design, refinement, maps, Sobol' indices, shares",
+    "the joint search of the paper's open values: design, per-claim optimisations, B, alternatives, "
+    "Sobol' indices, shares",
     cases,
     evaluate,
     run=run_stages,
@@ -258,7 +281,7 @@ __all__ = [
     "SEARCH_SEED",
     "STAGES",
     "STUDY",
-    "RefineCase",
+    "EvolveJob",
     "SearchCase",
     "SearchConfig",
     "SearchOutcome",
@@ -268,10 +291,9 @@ __all__ = [
     "design_matrices",
     "design_points",
     "evaluate",
-    "map_cases",
-    "refine",
-    "refine_cases",
-    "refine_chunks",
+    "evolve",
+    "evolve_chunks",
+    "evolve_jobs",
     "run_search",
     "run_stages",
 ]

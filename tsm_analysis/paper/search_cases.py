@@ -2,37 +2,37 @@
 
 A :class:`SearchCase` is one setting (a point of an example's unit cube,
 :mod:`tsm_analysis.paper.space`); :func:`evaluate` runs a chunk of them on
-the batch engine and measures every claim (:mod:`tsm_analysis.paper.scoring`).
-:func:`design_cases` is Saltelli's design with assumption set A beside it,
-:func:`map_cases` the grids about B. The stages are put together in
-:mod:`tsm_analysis.paper.search`.
+the batch engine, each at every step of the space's robustness axis, and
+measures every sentence of its example robustly
+(:func:`~tsm_analysis.paper.claims.robust_rows`: the smallest margin over
+the steps). :func:`design_cases` is Saltelli's design with assumption set A
+beside it. The stages are put together in :mod:`tsm_analysis.paper.search`.
 """
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import pandas as pd
 
 from tsm_analysis.engines import run_scenarios, simulate_batch
-from tsm_analysis.paper.claims import EXAMPLES, POTENTIAL_KINDS, example_claims
-from tsm_analysis.paper.scoring import claim_key, claim_margin, claims_held, score, sensitivity_value
-from tsm_analysis.paper.search_analysis import SEARCH_SEED, unit_points
-from tsm_analysis.paper.search_maps import map_axes
+from tsm_analysis.paper.claims import EXAMPLES, POTENTIAL_KINDS, example_claims, robust_rows, sentences
+from tsm_analysis.paper.scoring import held, margin_column, scene_ok, smallest_held
 from tsm_analysis.paper.space import PlausibleSpace, load_space, setting_scenario, violations
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.scenario.edit import with_settings
 
+#: The search's seed (design scrambling, evolution, bootstrap).
+SEARCH_SEED = 2004
 #: Fewest settings in an example's design (full mode).
-MIN_DESIGN = 4096
-#: Most cases per chunk of the search's design and maps. Chunks follow the
-#: batch shapes (:func:`shape_chunks`): the full design's runs of one shape
-#: (2,048 cases, 2,051 with the three A settings) are cut in two.
-SEARCH_CHUNK_SIZE = 1100
+MIN_DESIGN = 1024
+#: Most cases per chunk of the search's design. Chunks follow the batch shapes
+#: (:func:`shape_chunks`); each case is run at every step of the space.
+SEARCH_CHUNK_SIZE = 600
 #: Record budget of the search's batches (the batch engine's own): the
 #: compiled step costs the same per scene from a few dozen scenes a block,
 #: and a smaller block's record is gathered faster into results (at the
@@ -54,9 +54,9 @@ class SearchConfig:
     horizon : float or None
         Horizon of every run, s; None keeps the scenarios' own.
     population, generations : int
-        Differential evolution's population and generations.
-    map_size : tuple of int
-        Grid points along a map's two axes.
+        Each differential-evolution run's population and generations.
+    restarts : int
+        Differential-evolution runs per target (each claim, and B).
     bootstrap : int
         Resamples of the Sobol' intervals.
     seed : int
@@ -66,9 +66,9 @@ class SearchConfig:
     samples: int | None = None
     potentials: tuple[str, ...] = POTENTIAL_KINDS
     horizon: float | None = None
-    population: int = 24
+    population: int = 12
     generations: int = 8
-    map_size: tuple[int, int] = (24, 12)
+    restarts: int = 3
     bootstrap: int = 999
     seed: int = SEARCH_SEED
 
@@ -92,10 +92,20 @@ class SearchConfig:
             n *= 2
         return n
 
+    def evolution_budget(self) -> int:
+        """Settings one differential-evolution run evaluates: its population, then one per member a generation.
+
+        Returns
+        -------
+        int
+            ``population (generations + 1)``.
+        """
+        return self.population * (self.generations + 1)
+
 
 FULL = SearchConfig()
-#: For tests and a first look: the paper potential, 4 base samples, 5 s runs.
-QUICK = SearchConfig(samples=4, potentials=("paper",), horizon=5.0, population=5, generations=2, map_size=(3, 3))
+#: For tests and a first look: the paper potential, 4 base samples, 5 s runs, small evolutions.
+QUICK = SearchConfig(samples=4, potentials=("paper",), horizon=5.0, population=5, generations=2, restarts=1)
 
 
 def check_samples(samples: int) -> int:
@@ -124,7 +134,7 @@ class SearchCase:
     ----------
     example, potential : str
         Which search.
-    stage : {'A', 'design', 'refine', 'map'}
+    stage : {'A', 'design', 'evolve', 'alternative'}
         Where it comes from.
     index : int
         Its index in the stage (design: row of the stacked ``A; B; AB_1 ... AB_d``).
@@ -132,8 +142,11 @@ class SearchCase:
         Its point on the example's unit cube.
     horizon : float or None
         Horizon override, s.
-    label : tuple
-        Map coordinates ``(map name, x, y)``; empty otherwise.
+    job : str
+        The optimiser run it belongs to (``TARGET/RESTART``), or what it
+        re-runs (stage ``alternative``); empty otherwise.
+    after_capture : str
+        What a robot does after capture; empty: the paper's reading.
     """
 
     example: str
@@ -142,11 +155,12 @@ class SearchCase:
     index: int
     unit: tuple[float, ...]
     horizon: float | None = None
-    label: tuple = ()
+    job: str = ""
+    after_capture: str = ""
 
 
-def case_scenario(case: SearchCase, space: PlausibleSpace) -> tuple[dict[str, Any], Scenario | None, list[str]]:
-    """The setting, scene and broken constraints of a case.
+def case_scenarios(case: SearchCase, space: PlausibleSpace) -> tuple[dict[str, Any], list[Scenario] | None, list[str]]:
+    """The setting, its scene at every step of the space, and the constraints it breaks.
 
     Parameters
     ----------
@@ -159,53 +173,43 @@ def case_scenario(case: SearchCase, space: PlausibleSpace) -> tuple[dict[str, An
     -------
     setting : dict
         Name -> value.
-    scenario : Scenario or None
-        The scene (None if it has none or breaks a constraint).
+    scenarios : list of Scenario or None
+        One per step of ``space.h_values`` (None if it has no scene or breaks a constraint).
     broken : list of str
         The constraints broken (``['scene']`` if there is no scene).
     """
     setting = space.from_unit(case.example, case.unit)
-    sc = setting_scenario(case.example, case.potential, setting)
+    after = case.after_capture or None
+    # Validated once, at the smallest step (the largest record); the other steps are copies.
+    sc = setting_scenario(case.example, case.potential, setting, min(space.h_values), after, case.horizon)
     broken = violations(space, case.example, sc)
     if broken:
         return setting, None, broken
-    if case.horizon is not None:
-        sc = with_settings(sc, horizon=float(case.horizon))
-    return setting, sc, []
+    return setting, [at_step(sc, h) for h in space.h_values], []
 
 
-def measure(case: SearchCase, setting: dict[str, Any], result) -> dict[str, Any]:
-    """A table row: the case, its setting, and every claim's value, verdict and margin.
+def at_step(scenario: Scenario, h: float) -> Scenario:
+    """A validated scene at another step, without validating it again.
 
     Parameters
     ----------
-    case : SearchCase
-        The case.
-    setting : dict
-        Its setting.
-    result : SimulationResult
-        Its run.
+    scenario : Scenario
+        A validated scene at a step no larger than `h` (a larger step needs
+        no more memory and meets every rule the scene met).
+    h : float
+        The step.
 
     Returns
     -------
-    dict
-        ``score``, ``held`` and per claim ``KEY: value``, ``KEY: holds``,
-        ``KEY: margin``, ``KEY: x`` (the sensitivity value).
+    Scenario
+        The same scene with ``simulation.h = h``.
     """
-    rows = example_claims(case.example, result, case.potential, "search")
-    collided = any(result.metrics[n]["status"] == "collision" for n in result.scenario.robot_names)
-    margins = [claim_margin(r, collided) for r in rows]
-    out = _base(case, setting, feasible=True, broken="")
-    out["score"] = score(rows, margins)
-    out["held"] = claims_held(rows)
-    out["collided"] = collided
-    horizon = result.scenario.simulation.horizon
-    for r, m in zip(rows, margins, strict=True):
-        key = claim_key(r)
-        out[f"{key}: value"] = math.nan if r.value is None else float(r.value)
-        out[f"{key}: holds"] = r.holds
-        out[f"{key}: margin"] = float(m)
-        out[f"{key}: x"] = sensitivity_value(r, horizon)
+    if h == scenario.simulation.h:
+        return scenario
+    if h < scenario.simulation.h:
+        raise ValueError(f"h: expected a step of at least the validated {scenario.simulation.h}, got {h}")
+    out = copy.copy(scenario)
+    object.__setattr__(out, "simulation", dataclasses.replace(scenario.simulation, h=float(h)))
     return out
 
 
@@ -215,19 +219,62 @@ def _base(case: SearchCase, setting: dict[str, Any], feasible: bool, broken: str
         "potential": case.potential,
         "stage": case.stage,
         "index": case.index,
+        "job": case.job,
+        "after_capture": case.after_capture or load_space().reading("after_capture"),
         "feasible": feasible,
         "broken": broken,
-        "map": case.label[0] if case.label else "",
-        "map_x": case.label[1] if case.label else math.nan,
-        "map_y": case.label[2] if case.label else math.nan,
     }
     row.update({f"p:{k}": v for k, v in setting.items()})
     row["unit"] = " ".join(f"{u:.17g}" for u in case.unit)
     return row
 
 
+def measure(case: SearchCase, setting: dict[str, Any], runs: Sequence[list], steps: Sequence[float]) -> dict[str, Any]:
+    """A table row: the case, its setting, and every sentence's robust margin, verdict and value.
+
+    Parameters
+    ----------
+    case : SearchCase
+        The case.
+    setting : dict
+        Its setting.
+    runs : sequence of list of ClaimRow
+        :func:`~tsm_analysis.paper.claims.example_claims` of its run at each step.
+    steps : sequence of float
+        The steps, in the order of `runs`.
+
+    Returns
+    -------
+    dict
+        Per sentence ``KEY: margin`` (the smallest over the steps), ``KEY:
+        partial``, ``KEY: holds`` (its verdict), ``KEY: value`` (at the
+        space's reference step), ``KEY: worst_h`` and ``KEY: margin h=H`` for
+        each step; ``scene_ok``, ``held`` (claims holding), ``held_claims``
+        and ``smallest`` (the smallest relative margin of those).
+    """
+    space = load_space()
+    ref = list(steps).index(space.h_reference) if space.h_reference in steps else 0
+    rows = robust_rows(runs, ref)
+    out = _base(case, setting, feasible=True, broken="")
+    for r, *per_h in zip(rows, *runs, strict=True):
+        key = r.key
+        out[margin_column(key)] = float(r.margin)
+        out[f"{key}: partial"] = float(r.partial)
+        out[f"{key}: holds"] = r.holds
+        out[f"{key}: value"] = math.nan if r.value is None else float(r.value)
+        out[f"{key}: worst_h"] = r.worst_h
+        for h, x in zip(steps, per_h, strict=True):
+            out[f"{key}: margin h={h:g}"] = float(x.margin)
+    out["scene_ok"] = scene_ok(out, case.example)
+    keys = held(out, case.example)
+    out["held"] = len(keys)
+    out["held_claims"] = " ".join(keys)
+    out["smallest"] = smallest_held(out, case.example)
+    return out
+
+
 def evaluate(chunk: list[SearchCase], engine: str = "batch") -> list[dict]:
-    """Rows for a chunk of cases (the runner's ``evaluate``).
+    """Rows for a chunk of cases (the runner's ``evaluate``): each case run at every step.
 
     Parameters
     ----------
@@ -239,26 +286,32 @@ def evaluate(chunk: list[SearchCase], engine: str = "batch") -> list[dict]:
     Returns
     -------
     list of dict
-        One row per case, in order; infeasible cases have ``feasible = False``
-        and the constraints they break.
+        One row per case, in order (:func:`measure`); infeasible cases have
+        ``feasible = False`` and the constraints they break.
     """
     space = load_space()
-    built = [case_scenario(c, space) for c in chunk]
-    runnable = [i for i, (_, sc, _) in enumerate(built) if sc is not None]
-    scenes = [built[i][1] for i in runnable]
+    steps = space.h_values
+    built = [case_scenarios(c, space) for c in chunk]
+    runnable = [i for i, (_, scs, _) in enumerate(built) if scs is not None]
+    scenes = [sc for i in runnable for sc in built[i][1]]
+    slots = [(i, j) for i in runnable for j in range(len(steps))]
 
-    def row(k: int, result) -> dict[str, Any]:
-        i = runnable[k]
-        return measure(chunk[i], built[i][0], result)
+    def rows_of(k: int, result) -> list:
+        i, _ = slots[k]
+        return example_claims(chunk[i].example, result, chunk[i].potential, "search")
 
     if engine == "batch":
         # Each run measured as it is made, so a chunk holds its record and one run's signals.
-        measured = simulate_batch(scenes, SEARCH_RECORD_BUDGET, reduce=row)
+        measured = simulate_batch(scenes, SEARCH_RECORD_BUDGET, reduce=rows_of)
     else:
-        measured = [row(k, res) for k, res in enumerate(run_scenarios(scenes, engine))]
-    rows = dict(zip(runnable, measured, strict=True))
+        measured = [rows_of(k, res) for k, res in enumerate(run_scenarios(scenes, engine))]
+    per_case: dict[int, list] = {}
+    for (i, _), rows in zip(slots, measured, strict=True):
+        per_case.setdefault(i, []).append(rows)
     return [
-        rows[i] if i in rows else _base(case, setting, feasible=False, broken=" ".join(broken))
+        measure(case, setting, per_case[i], steps)
+        if i in per_case
+        else _base(case, setting, feasible=False, broken=" ".join(broken))
         for i, (case, (setting, _, broken)) in enumerate(zip(chunk, built, strict=True))
     ]
 
@@ -309,7 +362,7 @@ def design_points(d: int, n: int, seed: int) -> np.ndarray:
 
 
 def search_seed(config: SearchConfig, example: str, potential: str) -> int:
-    """The seed of one example and potential's design and evolution.
+    """The seed of one example and potential's design.
 
     Parameters
     ----------
@@ -326,12 +379,13 @@ def search_seed(config: SearchConfig, example: str, potential: str) -> int:
     return config.seed * 100 + EXAMPLES.index(example) * 10 + POTENTIAL_KINDS.index(potential)
 
 
-def batch_shape(space: PlausibleSpace, example: str, potential: str, unit: Sequence[float]) -> tuple[str, float, str]:
-    """What of a setting sets the batch engine's shape: potential, step, feed-forward.
+def batch_shape(space: PlausibleSpace, example: str, potential: str, unit: Sequence[float]) -> tuple[str, str]:
+    """What of a setting sets the batch engine's shape (its step aside): potential, feed-forward.
 
     The examples share the rest of :func:`~tsm_analysis.engines.batch.shape_key`
-    (two robots, the window's walls, one disc), so settings of all three
-    examples with one ``batch_shape`` are advanced together.
+    (two robots, the window's walls, one disc), and every setting is run at
+    every step, so settings of all three examples with one ``batch_shape``
+    are advanced together, one batch per step.
 
     Parameters
     ----------
@@ -345,10 +399,10 @@ def batch_shape(space: PlausibleSpace, example: str, potential: str, unit: Seque
     Returns
     -------
     tuple
-        ``(potential, h, str(feedforward))``.
+        ``(potential, str(feedforward))``.
     """
     s = space.from_unit(example, unit)
-    return (potential, s["h"], str(s["feedforward"]))
+    return (potential, str(s["feedforward"]))
 
 
 def _shape_order(space: PlausibleSpace, case: SearchCase) -> tuple:
@@ -365,7 +419,7 @@ def shape_chunks(cases: Sequence[SearchCase], size: int, space: PlausibleSpace |
     Parameters
     ----------
     cases : sequence of SearchCase
-        In batch-shape order (:func:`design_cases`, :func:`map_cases`).
+        In batch-shape order (:func:`design_cases`).
     size : int
         Most cases per chunk, >= 1.
     space : PlausibleSpace, optional
@@ -426,50 +480,22 @@ def design_cases(config: SearchConfig, space: PlausibleSpace | None = None) -> l
     return sorted(cases, key=lambda c: _shape_order(space, c))
 
 
-def map_cases(best: pd.DataFrame, sobol: pd.DataFrame | None, config: SearchConfig) -> list[SearchCase]:
-    """Grids about B for every example (paper potential, or the first searched).
+def sentence_keys(example: str, kind: str | None = None) -> list[str]:
+    """The keys of an example's sentences, in the claims table's order.
 
     Parameters
     ----------
-    best : pandas.DataFrame
-        :func:`best_rows`.
-    sobol : pandas.DataFrame or None
-        The Sobol' table.
-    config : SearchConfig
-        Grid size.
+    example : str
+        The example.
+    kind : {'claim', 'scene'}, optional
+        Only those of one kind.
 
     Returns
     -------
-    list of SearchCase
-        In batch-shape order; ``label`` holds ``(example, x, y)`` in the
-        axes' own units (degrees of shift for phases).
+    list of str
+        Keys.
     """
-    space = load_space()
-    pot = config.potentials[0]
-    cases = []
-    nx, ny = config.map_size
-    for _, row in best[best["potential"] == pot].iterrows():
-        ex = str(row["example"])
-        names = space.names(ex)
-        b = unit_points(pd.DataFrame([row]))[0]
-        ax, ay = map_axes(ex, sobol, space)
-        xs = np.linspace(0.0, 1.0, nx, endpoint=not ax.shift)
-        ys = np.linspace(0.0, 1.0, ny)
-        for j, y in enumerate(ys):
-            for i, x in enumerate(xs):
-                u = b.copy()
-                for axis, v in ((ax, x), (ay, y)):
-                    for name in axis.names:
-                        k = names.index(name)
-                        u[k] = (b[k] + v) % 1.0 if axis.shift else v
-                setting = space.from_unit(ex, u)
-                lx = 360.0 * x if ax.shift else setting[ax.names[0]]
-                cases.append(
-                    SearchCase(
-                        ex, pot, "map", j * nx + i, tuple(map(float, u)), config.horizon, (ex, lx, setting[ay.names[0]])
-                    )
-                )
-    return sorted(cases, key=lambda c: _shape_order(space, c))
+    return [s.key for s in sentences(example, kind)]
 
 
 __all__ = [
@@ -478,17 +504,19 @@ __all__ = [
     "QUICK",
     "SEARCH_CHUNK_SIZE",
     "SEARCH_RECORD_BUDGET",
+    "SEARCH_SEED",
     "SearchCase",
     "SearchConfig",
+    "at_step",
     "batch_shape",
-    "case_scenario",
+    "case_scenarios",
     "check_samples",
     "design_cases",
     "design_matrices",
     "design_points",
     "evaluate",
-    "shape_chunks",
-    "map_cases",
     "measure",
     "search_seed",
+    "sentence_keys",
+    "shape_chunks",
 ]

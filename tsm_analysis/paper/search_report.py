@@ -1,9 +1,14 @@
-"""Writing a joint search's outcome: tables, assumption set B as scenario files, figures.
+"""Writing a joint search's outcome: tables, B's and every claim's best setting as scene files, the report's text.
 
 ``OUT/paper-search.csv`` holds every evaluated setting; the smaller tables
-(``-best``, ``-shares``, ``-sobol``, ``-maps``) are what the report and the
-figures read; ``OUT/scenarios/paper-7.x-best[-corrected].toml`` are B's
-scenes with a header saying how they were found.
+(``-best``, ``-claims``, ``-conflicts``, ``-shares``, ``-sobol``,
+``-alternatives``) are what the report and the figures read;
+``OUT/scenarios/paper-7.x-best[-corrected].toml`` are B's scenes and
+``OUT/scenes/paper-7.x-KEY[-corrected].toml`` each claim's best setting,
+each with a header saying how it was found and what it makes hold. The
+Markdown renderers here (:func:`search_markdown`, :func:`findings_markdown`,
+:func:`cost_text`) are the report's search blocks: every number in them comes
+from those tables.
 """
 
 from __future__ import annotations
@@ -15,23 +20,36 @@ from typing import Any
 
 import pandas as pd
 
-from tsm_analysis.paper.claims import table_cell
-from tsm_analysis.paper.search_analysis import claim_keys, evidence_table
-from tsm_analysis.paper.search_maps import map_axes
+from tsm_analysis.paper.claims import margin_text, sentence, sentences, table_cell
+from tsm_analysis.paper.search_analysis import claim_table
 from tsm_analysis.paper.space import load_space, setting_scenario
 from tsm_analysis.scenario import Scenario, write_scenario
 
-#: Columns of the committed map table.
-MAP_COLUMNS = ("example", "potential", "index", "feasible", "map", "map_x", "map_y", "held", "score")
+#: Fraction of a range within which a value is said to sit at its edge.
+EDGE = 0.02
 
 
-def best_scenario(row: pd.Series) -> Scenario:
-    """The scene of a best row (at the scenarios' own horizon).
+def _unit(text: str) -> list[float]:
+    return [float(u) for u in str(text).split()]
+
+
+def _scene(example: str, potential: str, unit: str, horizon: float | None, name: str, description: str) -> Scenario:
+    space = load_space()
+    sc = setting_scenario(example, potential, space.from_unit(example, _unit(unit)), horizon=horizon)
+    if sc is None:
+        raise ValueError(f"unit: the setting of {name} has no scene")
+    return sc.replace(name=name, description=description)
+
+
+def best_scenario(row: pd.Series, horizon: float | None = None) -> Scenario:
+    """The scene of a B row (at the space's reference step and the paper's reading).
 
     Parameters
     ----------
     row : pandas.Series
-        A row of :func:`summary_frame`.
+        A row of :func:`~tsm_analysis.paper.search_analysis.best_table`.
+    horizon : float, optional
+        The search's horizon (None: the scenarios' own).
 
     Returns
     -------
@@ -39,15 +57,54 @@ def best_scenario(row: pd.Series) -> Scenario:
         Assumption set B's scene, named ``paper-7.x-best`` (``-corrected``
         for the corrected potential).
     """
-    space = load_space()
     ex, pot = str(row["example"]), str(row["potential"])
-    setting = space.from_unit(ex, [float(u) for u in str(row["unit"]).split()])
-    sc = setting_scenario(ex, pot, setting)
-    if sc is None:
-        raise ValueError(f"row: B of {ex} ({pot}) has no scene")
     name = f"paper-{ex}-best" + ("" if pot == "paper" else "-corrected")
-    return sc.replace(
-        name=name, description=f"Assumption set B of section {ex} ({pot} potential): the joint search's best setting"
+    return _scene(
+        ex,
+        pot,
+        row["unit"],
+        horizon,
+        name,
+        f"Assumption set B of section {ex} ({pot} potential): the joint search's best setting",
+    )
+
+
+def claim_scenario(row: pd.Series, horizon: float | None = None) -> Scenario:
+    """The scene of a claim's best setting.
+
+    Parameters
+    ----------
+    row : pandas.Series
+        A claim row of :func:`~tsm_analysis.paper.search_analysis.claim_table`.
+    horizon : float, optional
+        The search's horizon.
+
+    Returns
+    -------
+    Scenario
+        Named after its file.
+    """
+    ex, pot = str(row["example"]), str(row["potential"])
+    return _scene(
+        ex,
+        pot,
+        row["best_unit"],
+        horizon,
+        str(row["file"]).removesuffix(".toml"),
+        f"Section {ex} ({pot} potential): the joint search's largest margin for '{row['claim']} {row['paper']}'",
+    )
+
+
+def _values(row: pd.Series, example: str) -> str:
+    space = load_space()
+    setting = space.from_unit(example, _unit(row["unit"] if "unit" in row.index else row["best_unit"]))
+    return ", ".join(f"{k} = {v}" for k, v in setting.items())
+
+
+def _margins(row: pd.Series, example: str, what: str = "margin") -> str:
+    return "; ".join(
+        f"{s.key} {margin_text(float(row[f'{s.key}: {what}']), s.unit)} ({row[f'{s.key}: holds']})"
+        for s in sentences(example)
     )
 
 
@@ -64,25 +121,89 @@ def best_header(row: pd.Series, outcome: Any) -> str:
     Returns
     -------
     str
-        Lines: what the file is, how it was found, what it makes hold.
+        Lines: what the file is, how it was found, what it makes hold, robustly.
     """
     cfg = outcome.config
-    d = len(load_space().of(str(row["example"])))
+    ex = str(row["example"])
+    d = len(load_space().of(ex))
     n = cfg.base_samples(d)
-    names = [c.removeprefix("p:") for c in row.index if c.startswith("p:") and pd.notna(row[c])]
-    values = ", ".join(f"{k} = {row['p:' + k]}" for k in names)
+    steps = ", ".join(f"{h:g}" for h in load_space().h_values)
+    where = f"the {row['B_stage']} setting {row['B_index']}" + (f" of run {row['B_job']}" if row["B_job"] else "")
     return "\n".join(
         [
-            f"Assumption set B of section {row['example']} ({row['potential']} potential).",
-            "Found by `tsm-analysis sweep paper-search`: a Saltelli design of "
-            f"{n * (d + 2)} settings (n = {n}, scrambled Sobol', seed {cfg.seed}), then differential "
-            f"evolution ({cfg.population} x {cfg.generations} generations) on the continuous values; "
-            f"B is the {row['B_stage']} setting {row['B_index']}, of {row['evaluated']} evaluated.",
-            f"Claims held (partly = 1/2): B {row['B_held']:g}, A {row['A_held']:g}; score {row['B_score']:.4f}.",
-            f"Open values: {values}.",
+            f"Assumption set B of section {ex} ({row['potential']} potential).",
+            "Found by `tsm-analysis sweep paper-search`: among the settings that are the example (every scene "
+            "holds), the one holding the most claims robustly, then the largest smallest relative margin; of "
+            f"{row['evaluated']} settings (a Saltelli design of {n * (d + 2)}, n = {n}, seed {cfg.seed}, then "
+            f"differential evolution, {cfg.restarts} runs per target of {cfg.population} x {cfg.generations} "
+            f"generations); B is {where}.",
+            f"Every margin is the smallest over the steps h = {steps} (this file runs at the reference step).",
+            f"Claims holding: {row['B_claims'] or 'none'} (A: {row['A_claims'] or 'none'}).",
+            f"Margins: {_margins(row, ex)}.",
+            f"Open values: {_values(row, ex)}.",
             "Everything else is the built-in paper scenario's (the values the paper states).",
         ]
     )
+
+
+def claim_header(row: pd.Series, table: pd.DataFrame, config: Any) -> str:
+    """The comment header of a claim's best-setting file.
+
+    Parameters
+    ----------
+    row : pandas.Series
+        The claim's row of the claim table.
+    table : pandas.DataFrame
+        The search's rows (for the setting's margins at each step).
+    config : SearchConfig
+        The search.
+
+    Returns
+    -------
+    str
+        Lines: the claim, its margin at each step, the scenes, where it was found.
+    """
+    ex, pot, key = str(row["example"]), str(row["potential"]), str(row["key"])
+    s = sentence(ex, key)
+    hit = table[
+        (table["example"].astype(str) == ex)
+        & (table["potential"] == pot)
+        & (table["stage"] == row["best_stage"])
+        & (table["job"].fillna("") == (row["best_job"] if isinstance(row["best_job"], str) else ""))
+        & (table["index"] == row["best_index"])
+    ].iloc[0]
+    steps = "; ".join(
+        f"h = {h:g}: {margin_text(float(hit[f'{key}: margin h={h:g}']), s.unit)}" for h in load_space().h_values
+    )
+    job = row["best_job"] if isinstance(row["best_job"], str) and row["best_job"] else ""
+    scenes = "; ".join(f"{x.key} {margin_text(float(hit[x.key + ': margin']), x.unit)}" for x in sentences(ex, "scene"))
+    return "\n".join(
+        [
+            f"Section {ex} ({pot} potential): the joint search's largest margin for '{s.claim} {s.paper}'.",
+            f"Robust margin {margin_text(float(row['best_margin']), s.unit)} ({row['verdict']}; resolution "
+            f"{s.resolution:g}), the smallest over the steps: {steps}.",
+            f"Scenes: {scenes}.",
+            f"Found in the {row['best_stage']} stage{', run ' + job if job else ''}, setting {row['best_index']}, "
+            f"of {row['tried']} settings evaluated by `tsm-analysis sweep paper-search`.",
+            f"All margins: {_margins(hit, ex)}.",
+            f"Open values: {_values(hit, ex)}.",
+            "Everything else is the built-in paper scenario's. Run it at each step of the space to check the margin.",
+        ]
+    )
+
+
+def _pot(p: str) -> str:
+    return "paper" if p == "paper" else "corrected"
+
+
+def _held_text(keys: str, row: pd.Series, example: str) -> str:
+    if not isinstance(keys, str) or not keys:
+        return "none"
+    out = []
+    for k in keys.split():
+        s = sentence(example, k)
+        out.append(f"{k} {margin_text(float(row[f'{k}: margin']), s.unit)}")
+    return ", ".join(out)
 
 
 def _fmt(v: Any) -> str:
@@ -93,64 +214,189 @@ def _fmt(v: Any) -> str:
     return f"{v:.4g}"
 
 
-def search_markdown(best: pd.DataFrame, evidence: pd.DataFrame, sobol: pd.DataFrame, top: int = 3) -> str:
-    """The report's summary of a search: B against A, the evidence per claim, what drives each claim, B's values.
+def search_markdown(
+    best: pd.DataFrame,
+    claims: pd.DataFrame,
+    conflicts: pd.DataFrame,
+    alternatives: pd.DataFrame,
+    sobol: pd.DataFrame,
+    top: int = 3,
+) -> str:
+    """The report's tables of a search: B beside A, best margins, conflicts, alternatives, drivers, B's values.
 
     Parameters
     ----------
-    best : pandas.DataFrame
-        The ``best`` table.
-    evidence : pandas.DataFrame
-        The ``evidence`` table.
-    sobol : pandas.DataFrame
-        The ``sobol`` table.
+    best, claims, conflicts, alternatives, sobol : pandas.DataFrame
+        The committed tables.
     top : int
-        Parameters listed per claim, by total index.
+        Parameters listed per sentence, by total index.
 
     Returns
     -------
     str
-        Markdown: four tables, ending in a newline.
+        Markdown tables, ending in a newline.
     """
     out = [
-        "| example | potential | claims held under A | under B | settings evaluated | infeasible | B is |",
-        "|---|---|---|---|---|---|---|",
+        "| example | potential | settings evaluated | outside the space | that are the example | A is the example "
+        "| A holds | B holds (robust margins) | B's smallest relative margin | B is |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for _, r in best.iterrows():
+        ex = str(r["example"])
+        where = f"{r['B_stage']} {int(r['B_index'])}" + (
+            f" of {r['B_job']}" if isinstance(r["B_job"], str) and r["B_job"] else ""
+        )
         out.append(
-            f"| {r['example']} | {r['potential']} | {r['A_held']:g} | {r['B_held']:g} | {int(r['evaluated']):,} "
-            f"| {int(r['infeasible'])} | {r['B_stage']} setting {int(r['B_index'])} |"
+            f"| {ex} | {r['potential']} | {int(r['evaluated']):,} | {int(r['infeasible']):,} "
+            f"| {int(r['scene_settings']):,} | {'yes' if r['A_scene_ok'] else 'no'} "
+            f"| {r['A_claims'] if isinstance(r['A_claims'], str) and r['A_claims'] else 'none'} "
+            f"| {_held_text(r['B_claims'], r, ex) if r['B_scene_ok'] else 'no setting is the example'} "
+            f"| {float(r['B_smallest']):+.3g} | {where} |"
         )
     out += [
         "",
-        "| example | claim | paper | potential | settings tried | holds | partly | closest value found |",
-        "|---|---|---|---|---|---|---|---|",
+        "| example | sentence | paper | potential | settings tried | that are the example | hold | at the edge "
+        "| largest margin (the example) | verdict | largest margin (anywhere) | B's margin | setting file |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for _, r in evidence.iterrows():
+    for _, r in claims.iterrows():
+        ex = str(r["example"])
+        unit = r["unit"] if isinstance(r["unit"], str) else ""
+        b = best[(best["example"].astype(str) == ex) & (best["potential"] == r["potential"])]
+        bm = margin_text(float(b.iloc[0][f"{r['key']}: margin"]), unit) if len(b) else "-"
+        f = r["file"] if isinstance(r["file"], str) and r["file"] else "-"
         out.append(
-            f"| {r['example']} | {table_cell(r['claim'])} | {r['paper']} | {r['potential']} | {int(r['tried']):,} "
-            f"| {int(r['yes']):,} | {int(r['partly']):,} | {_fmt(float(r['best_value']))} |"
+            f"| {ex} | {table_cell(r['key'])} | {r['paper']} | {r['potential']} | {int(r['tried']):,} "
+            f"| {int(r['scene_settings']):,} | {int(r['holds']):,} | {int(r['edge']):,} "
+            f"| {margin_text(float(r['best_margin']), unit)} | {r['verdict']} "
+            f"| {margin_text(float(r['any_margin']), unit)} | {bm} | {f} |"
         )
-    out += ["", "| example | claim | potential | largest total Sobol' indices (95 % interval) |", "|---|---|---|---|"]
+    out += ["", "| example | potential | pairs of claims no setting found holding together |", "|---|---|---|"]
+    for (ex, pot), part in conflicts.groupby(["example", "potential"], sort=True):
+        pairs = [f"{a} + {b}" for a, b, c in zip(part["first"], part["second"], part["conflict"], strict=True) if c]
+        out.append(f"| {ex} | {pot} | {', '.join(pairs) if pairs else 'none'} |")
+    out += [
+        "",
+        "| example | potential | setting | sentence | tracking after capture (the paper) | stopping at capture |",
+        "|---|---|---|---|---|---|",
+    ]
+    changed = alternatives[alternatives["changed"].astype(bool)] if not alternatives.empty else alternatives
+    for _, r in changed.iterrows():
+        s = sentence(str(r["example"]), str(r["key"]))
+        out.append(
+            f"| {r['example']} | {r['potential']} | {r['setting']} | {table_cell(r['key'])} "
+            f"| {margin_text(float(r['margin']), s.unit)} ({r['holds']}) "
+            f"| {margin_text(float(r['alt_margin']), s.unit)} ({r['alt_holds']}) |"
+        )
+    if changed.empty:
+        out.append("| - | - | - | - | no verdict changes | - |")
+    out += [
+        "",
+        "| example | sentence | potential | largest total Sobol' indices (95 % interval) |",
+        "|---|---|---|---|",
+    ]
     for (ex, claim, pot), part in sobol.groupby(["example", "claim", "potential"], sort=False):
         ranked = part.sort_values("ST", ascending=False, kind="stable").head(top)
         cells = ", ".join(
             f"{r['parameter']} {r['ST']:.2f} ({r['ST_low']:.2f}-{r['ST_high']:.2f})" for _, r in ranked.iterrows()
         )
-        out.append(f"| {ex} | {table_cell(claim)} | {pot} | {cells if ranked['ST'].notna().any() else 'no variance'} |")
+        rows = int(part["rows"].iloc[0])
+        out.append(
+            f"| {ex} | {table_cell(claim)} | {pot} | "
+            f"{cells if ranked['ST'].notna().any() else 'no variance'} ({rows} base rows) |"
+        )
     space = load_space()
     for ex in sorted(set(best["example"].astype(str))):
         part = best[best["example"].astype(str) == ex]
         pots = list(part["potential"])
         out += [
             "",
-            f"| {ex}: parameter | A | " + " | ".join(f"B ({p})" for p in pots) + " |",
-            "|---|---|" + "---|" * len(pots),
+            f"| {ex}: parameter | status | A | " + " | ".join(f"B ({p})" for p in pots) + " |",
+            "|---|---|---|" + "---|" * len(pots),
         ]
         for p in space.of(ex):
-            cells = " | ".join(_fmt(v) for v in part[f"p:{p.name}"])
-            out.append(f"| {p.name} | {_fmt(p.A)} | {cells} |")
+            cells = []
+            for _, b in part.iterrows():
+                v = b[f"p:{p.name}"]
+                setting = space.from_unit(ex, _unit(b["unit"]))
+                edge = p.at_edge(v, EDGE) if not p.upto else ("high" if p.to_unit(v, setting) >= 1 - EDGE else "")
+                cells.append(_fmt(v) + (f" ({edge} end)" if edge else ""))
+            out.append(f"| {p.name} | {p.status} | {_fmt(p.A)} | {' | '.join(cells)} |")
     return "\n".join(out) + "\n"
+
+
+def _evals(info: dict, evaluated: int) -> str:
+    cfg = info["config"]
+    runs = "run" if cfg["restarts"] == 1 else "runs"
+    starts = "the design's best" + (" and seeded Latin hypercubes" if cfg["restarts"] > 1 else "")
+    return (
+        f"{evaluated:,} settings (a Saltelli design, then differential evolution: {cfg['restarts']} {runs} per "
+        f"target of a population of {cfg['population']} for {cfg['generations']} generations, started from "
+        f"{starts}), each at {len(info['steps'])} steps"
+    )
+
+
+def findings_markdown(best: pd.DataFrame, claims: pd.DataFrame, conflicts: pd.DataFrame, info: dict) -> str:
+    """What the search says, per example and potential, in words whose numbers come from the tables.
+
+    Parameters
+    ----------
+    best, claims, conflicts : pandas.DataFrame
+        The committed tables.
+    info : dict
+        ``paper-search.json``.
+
+    Returns
+    -------
+    str
+        A bullet list, ending in a newline: per example and potential, the
+        claims B holds together with their margins, each claim found (with its
+        margin and file) or not found (in how many evaluations of what),
+        and the conflicts.
+    """
+    lines = []
+    for _, b in best.iterrows():
+        ex, pot = str(b["example"]), str(b["potential"])
+        part = claims[(claims["example"].astype(str) == ex) & (claims["potential"] == pot)]
+        head = f"* **{ex}, {pot} potential.** "
+        if not b["B_scene_ok"]:
+            head += "No setting found is the example (every scene holding). "
+        else:
+            head += (
+                f"B holds {int(b['B_held'])} of {len(sentences(ex, 'claim'))} claims together, robustly: "
+                f"{_held_text(b['B_claims'], b, ex)}. "
+            )
+        found, missing, edge = [], [], []
+        for _, c in part[part["kind"] == "claim"].iterrows():
+            unit = c["unit"] if isinstance(c["unit"], str) else ""
+            m = margin_text(float(c["best_margin"]), unit)
+            if c["verdict"] == "found":
+                found.append(f"{c['key']} ({m}, `{c['file']}`)")
+            elif c["verdict"] == "at the edge":
+                edge.append(f"{c['key']} ({m}, within its resolution: at the edge)")
+            else:
+                missing.append(
+                    f"{c['key']} (largest margin {m} in {int(c['scene_settings']):,} settings that are the example"
+                    f"; {margin_text(float(c['any_margin']), unit)} anywhere in the space)"
+                )
+        if found:
+            head += "Found, each alone: " + ", ".join(found) + ". "
+        if edge:
+            head += "At the edge: " + ", ".join(edge) + ". "
+        if missing:
+            head += f"Not found in {_evals(info, int(b['evaluated']))}: " + ", ".join(missing) + ". "
+        pairs = conflicts[
+            (conflicts["example"].astype(str) == ex)
+            & (conflicts["potential"] == pot)
+            & conflicts["conflict"].astype(bool)
+        ]
+        if len(pairs):
+            head += "No setting found holds together: " + ", ".join(
+                f"{a} and {c}" for a, c in zip(pairs["first"], pairs["second"], strict=True)
+            )
+            head += "."
+        lines.append(head.rstrip())
+    return "\n".join(lines) + "\n"
 
 
 def cost_text(info: dict) -> str:
@@ -160,10 +406,10 @@ def cost_text(info: dict) -> str:
     ----------
     info : dict
         ``paper-search.json`` with its ``full_run`` and ``quick_run`` records:
-        each a ``command``, its ``wall_s`` and the ``conditions`` it ran
-        under; the full run also its ``cpu_user_s``, each stage's wall
-        time (``stages_wall_s``: ``design``, ``refine``, ``maps``) and the
-        largest resident memory of a process (``peak_rss_gb``).
+        each a ``command``, its ``wall_s``, ``cpu_user_s`` and the
+        ``conditions`` it ran under; the full run also each stage's wall
+        time (``stages_wall_s``: ``design``, ``evolve``, ``alternatives``)
+        and the largest resident memory of a process (``peak_rss_gb``).
 
     Returns
     -------
@@ -173,17 +419,18 @@ def cost_text(info: dict) -> str:
     full, quick = info["full_run"], info["quick_run"]
     stages = full["stages_wall_s"]
     return (
-        f"The full search (`{full['command']}`: {info['evaluated']:,} settings, 3 examples x 2 potentials) "
-        f"took {full['wall_s'] / 60:.1f} min of wall time and {full['cpu_user_s'] / 60:.1f} CPU min on this "
-        f"2-core machine, {full['conditions']} ({stages['design'] / 60:.1f} min the design, "
-        f"{stages['refine'] / 60:.1f} min the refinement, {stages['maps'] / 60:.1f} min the maps), a worker "
-        f"holding at most {full['peak_rss_gb']:.2f} GB; "
-        f"`{quick['command']}` took {quick['wall_s']:.0f} s ({quick['conditions']}).\n"
+        f"The full search (`{full['command']}`: {info['evaluated']:,} settings, each at {len(info['steps'])} steps, "
+        f"3 examples x 2 potentials) took {full['wall_s'] / 60:.1f} min of wall time and "
+        f"{full['cpu_user_s'] / 60:.1f} CPU min on this 2-core machine, {full['conditions']} "
+        f"({stages['design'] / 60:.1f} min the design, {stages['evolve'] / 60:.1f} min the optimisations, "
+        f"{stages['alternatives'] / 60:.1f} min the alternatives), a worker holding at most "
+        f"{full['peak_rss_gb']:.2f} GB; `{quick['command']}` took {quick['wall_s']:.0f} s of wall time and "
+        f"{quick['cpu_user_s']:.0f} CPU s ({quick['conditions']}).\n"
     )
 
 
 def write_outcome(outcome: Any, out: Path) -> list[Path]:
-    """Write a search's tables, B's scenario files and figures.
+    """Write a search's tables, B's and each claim's scene files, and figures.
 
     Parameters
     ----------
@@ -202,7 +449,7 @@ def write_outcome(outcome: Any, out: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from tsm_analysis.plotting.search import map_figure, sobol_figure
+    from tsm_analysis.plotting.search import sobol_figure
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -210,57 +457,44 @@ def write_outcome(outcome: Any, out: Path) -> list[Path]:
     tables = {
         "paper-search.csv": outcome.table,
         "paper-search-best.csv": outcome.best,
+        "paper-search-claims.csv": outcome.claims,
+        "paper-search-conflicts.csv": outcome.conflicts,
         "paper-search-shares.csv": outcome.shares,
         "paper-search-sobol.csv": outcome.sobol,
-        "paper-search-evidence.csv": evidence_table(outcome.table),
-        "paper-search-maps.csv": outcome.table[outcome.table["stage"] == "map"][
-            [*MAP_COLUMNS, *[c for c in outcome.table.columns if c.endswith((": x", ": holds"))]]
-        ],
+        "paper-search-alternatives.csv": outcome.alternatives,
     }
     for name, frame in tables.items():
         frame.to_csv(out / name, index=False)
         paths.append(out / name)
+    space = load_space()
     info = {
         "seconds": round(outcome.seconds, 1),
         "stages_s": {name: round(t, 1) for name, t in outcome.stage_seconds.items()},
-        "evaluated": int(len(outcome.table)),
-        "infeasible": int((~outcome.table["feasible"]).sum()),
+        "evaluated": int((outcome.table["stage"] != "alternative").sum()),
+        "alternatives": int((outcome.table["stage"] == "alternative").sum()),
+        "infeasible": int((~outcome.table["feasible"].astype(bool)).sum()),
+        "steps": list(space.h_values),
         "config": {k: (list(v) if isinstance(v, tuple) else v) for k, v in vars(outcome.config).items()},
     }
     (out / "paper-search.json").write_text(json.dumps(info, indent=2) + "\n")
     paths.append(out / "paper-search.json")
     (out / "paper-search.md").write_text(
-        search_markdown(outcome.best, tables["paper-search-evidence.csv"], outcome.sobol)
+        search_markdown(outcome.best, outcome.claims, outcome.conflicts, outcome.alternatives, outcome.sobol)
+        + "\n"
+        + findings_markdown(outcome.best, outcome.claims, outcome.conflicts, info)
     )
     paths.append(out / "paper-search.md")
+    horizon = outcome.config.horizon
     for _, row in outcome.best.iterrows():
-        sc = best_scenario(row)
+        sc = best_scenario(row, horizon)
         paths.append(write_scenario(sc, out / "scenarios" / f"{sc.name}.toml", best_header(row, outcome)))
-    space = load_space()
-    for ex in sorted(set(outcome.table["example"])):
+    claims = claim_table(outcome.table)
+    for _, row in claims[claims["kind"] == "claim"].iterrows():
+        sc = claim_scenario(row, horizon)
+        paths.append(write_scenario(sc, out / "scenes" / row["file"], claim_header(row, outcome.table, outcome.config)))
+    for ex in sorted(set(outcome.sobol["example"].astype(str))) if not outcome.sobol.empty else []:
         pot = outcome.config.potentials[0]
-        b = outcome.best[(outcome.best["example"] == ex) & (outcome.best["potential"] == pot)]
-        ax, ay = map_axes(ex, outcome.sobol, space)
-        maps = outcome.table[(outcome.table["stage"] == "map") & (outcome.table["map"] == ex)]
-        if not maps.empty and not b.empty:
-            star = (0.0, float(b[f"p:{ay.names[0]}"].iloc[0])) if ax.shift else None
-            if star is None:
-                star = (float(b[f"p:{ax.names[0]}"].iloc[0]), float(b[f"p:{ay.names[0]}"].iloc[0]))
-            keys = claim_keys(outcome.table, ex)
-            fig = map_figure(
-                outcome.table,
-                ex,
-                ax.label,
-                ay.label,
-                len(keys),
-                star,
-                log_y=ay.names == ("target_speed",),
-                together=tuple(k for k in keys if not k.startswith("controls drop")),
-            )
-            paths.append(out / f"search-map-{ex}.png")
-            fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
-            plt.close(fig)
-        if not outcome.sobol.empty and ((outcome.sobol["example"] == ex) & (outcome.sobol["potential"] == pot)).any():
+        if ((outcome.sobol["example"].astype(str) == ex) & (outcome.sobol["potential"] == pot)).any():
             fig = sobol_figure(outcome.sobol, ex, pot)
             paths.append(out / f"search-sobol-{ex}.png")
             fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
@@ -268,4 +502,14 @@ def write_outcome(outcome: Any, out: Path) -> list[Path]:
     return paths
 
 
-__all__ = ["MAP_COLUMNS", "best_header", "best_scenario", "cost_text", "search_markdown", "write_outcome"]
+__all__ = [
+    "EDGE",
+    "best_header",
+    "best_scenario",
+    "claim_header",
+    "claim_scenario",
+    "cost_text",
+    "findings_markdown",
+    "search_markdown",
+    "write_outcome",
+]

@@ -11,7 +11,7 @@ Parameters varied (full range; quick mode takes the two ends):
 name                 what                                           default
 ===================  =============================================  =======
 ``target_radius``    radius of the targets' circle                  2.0
-``target_omega``     angular speed of the targets (rad/s)           0.2
+``target_speed``     speed of the targets (units/s)                 0.4
 ``disc_radius``      radius of the origin obstacle                  0.5
 ``robot_radius``     radius of each robot                           0.25
 ``h``                step size                                      1e-3
@@ -26,6 +26,7 @@ variants re-measure the default run instead of simulating again.
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any
 
 import pandas as pd
@@ -41,7 +42,7 @@ from tsm_analysis.studies.study import Study
 #: Parameter -> values tried (full mode). The defaults are the scenarios' own.
 RANGES: dict[str, tuple] = {
     "target_radius": (1.5, 2.0, 2.5, 3.0),
-    "target_omega": (0.1, 0.2, 0.4, 0.8),
+    "target_speed": (0.2, 0.4, 0.8, 1.2),
     "disc_radius": (0.25, 0.5, 1.0),
     "robot_radius": (0.0, 0.1, 0.25, 0.4),
     "h": (5e-4, 1e-3, 2e-3, 4e-3),
@@ -50,7 +51,7 @@ RANGES: dict[str, tuple] = {
 }
 DEFAULTS: dict[str, Any] = {
     "target_radius": 2.0,
-    "target_omega": 0.2,
+    "target_speed": 0.4,
     "disc_radius": 0.5,
     "robot_radius": 0.25,
     "h": 1e-3,
@@ -84,9 +85,15 @@ def vary(scenario: Scenario, parameter: str, value: Any) -> Scenario:
             dataclasses.replace(r, target=dataclasses.replace(r.target, radius=float(value))) for r in scenario.robots
         )
         return scenario.replace(robots=robots)
-    if parameter == "target_omega":
+    if parameter == "target_speed":
         robots = tuple(
-            dataclasses.replace(r, target=dataclasses.replace(r.target, omega=float(value))) for r in scenario.robots
+            dataclasses.replace(
+                r,
+                target=dataclasses.replace(
+                    r.target, omega=math.copysign(float(value) / r.target.radius, r.target.omega)
+                ),
+            )
+            for r in scenario.robots
         )
         return scenario.replace(robots=robots)
     if parameter == "disc_radius":
@@ -165,9 +172,13 @@ def _rows(result: SimulationResult, ex: str, pot: str, par: str, value: Any) -> 
                 "example": ex,
                 "potential": pot,
                 "claim": c.claim,
+                "key": c.key,
+                "kind": c.kind,
                 "paper": c.paper,
                 "signal": c.signal,
                 "measured": c.value,
+                "margin": c.margin,
+                "unit": c.unit,
                 "holds": c.holds,
             }
         )
@@ -187,8 +198,10 @@ def evaluate_cases(chunk: list, engine: str) -> list[dict]:
     Returns
     -------
     list of dict
-        One row per case and claim: parameter, value, example, potential,
-        claim, paper, signal, measured (the worst robot's number) and holds.
+        One row per case and sentence: parameter, value, example, potential,
+        claim, key, kind, paper, signal, measured (the number at the
+        limiting robot and signal), margin, unit and holds (one run, one
+        step: not judged robustly).
     """
     sims, keys = [], []
     for ex, pot, par, value, quick in chunk:
@@ -221,9 +234,7 @@ def sensitivity_table(rows: list[dict]) -> pd.DataFrame:
     if frame.empty:
         return frame
     frame["value"] = frame["value"].astype(str)
-    return frame.sort_values(["example", "potential", "parameter", "claim", "signal"], kind="stable").reset_index(
-        drop=True
-    )
+    return frame.sort_values(["example", "potential", "parameter", "key"], kind="stable").reset_index(drop=True)
 
 
 def claim_spread(table: pd.DataFrame) -> pd.DataFrame:
@@ -237,9 +248,9 @@ def claim_spread(table: pd.DataFrame) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Columns example, potential, claim, signal, parameter, min, max, verdicts.
+        Columns example, potential, key, parameter, min, max, verdicts.
     """
-    grouped = table.groupby(["example", "potential", "claim", "signal", "parameter"], sort=True)
+    grouped = table.groupby(["example", "potential", "key", "parameter"], sort=True)
     return grouped.agg(
         min=("measured", "min"),
         max=("measured", "max"),
@@ -248,14 +259,14 @@ def claim_spread(table: pd.DataFrame) -> pd.DataFrame:
 
 
 FIGURE_CLAIMS = (
-    ("peak control", "|a|", "peak |a|"),
-    ("tracking mode reached", "S1, S2", "reaching time (s)"),
-    ("convergence", "r", "convergence time (s)"),
+    ("peak", "largest peak of u_r, u_theta, |a|"),
+    ("reaching", "reaching time (s)"),
+    ("convergence", "convergence time (s)"),
 )
 
 
 def sensitivity_figure(table: pd.DataFrame):
-    """One row of panels per parameter: peak ``|a|``, reaching and convergence time.
+    """One row of panels per parameter: the largest peak control, reaching and convergence time.
 
     Parameters
     ----------
@@ -278,9 +289,9 @@ def sensitivity_figure(table: pd.DataFrame):
         for i, par in enumerate(params):
             sub = table[table["parameter"] == par]
             order = list(dict.fromkeys(sub["value"]))
-            for j, (claim, signal, label) in enumerate(FIGURE_CLAIMS):
+            for j, (key, label) in enumerate(FIGURE_CLAIMS):
                 ax = axes[i][j]
-                pick = sub[(sub["signal"] == signal) & (sub["claim"].str.startswith(claim))]
+                pick = sub[sub["key"] == key]
                 for (ex, pot), g in pick.groupby(["example", "potential"]):
                     g = g.set_index("value").reindex(order)
                     y = pd.to_numeric(g["measured"], errors="coerce").to_numpy(dtype=float)

@@ -180,38 +180,20 @@ def disturbance_checks(D: float = 0.3, seed: int = 2004) -> list[Check]:
     ]
 
 
-def study_checks(engine: str = "batch") -> list[Check]:
-    """Checks from the quick form of the analysis studies 1-3.
-
-    Runs :mod:`tsm_analysis.analysis` ``convergence``, ``singularity`` and
-    ``lyapunov`` at their quick sizes (this takes a few seconds) and states
-    each comparison with its tolerance:
-
-    * convergence: every ``t_f`` within 1 % of theory at ``h <= 1e-3``; every
-      reaching time within 1 % of ``max |S_i(0)| / K`` and at most the
-      Liapunov bound; the fitted order of the error in ``h`` within 10 % of 1;
-    * singularity: fitted exponents of the range term of ``u_r`` within 0.01
-      of theory for the pure law (on and off the surface), 0.02 for the
-      simulation on the surface and 0.06 off it (the fit window there cannot
-      reach ``r^(m/n) << |S1|``); every numerical verdict (vanishing,
-      bounded, unbounded) equal to the theory's;
-    * lyapunov: on the paper's scenes, ``sqrt(2 S)`` never above
-      ``sqrt(2 S0) - K t`` by more than the sliding band during reaching,
-      every reaching time at most ``sqrt(2 S0)/K``, and no tracking-mode
-      sample where the relative term of ``L'`` is positive beyond the band's
-      tolerance.
+def convergence_study_checks(engine: str = "batch") -> list[Check]:
+    """The convergence study's checks (:func:`study_checks`), its quick form run now.
 
     Parameters
     ----------
     engine : {'batch', 'control'}
-        Simulation engine of the studies.
+        Simulation engine of the study.
 
     Returns
     -------
     list of Check
-        The checks, their measured values already computed.
+        Its checks, their measured values already computed.
     """
-    from tsm_analysis.studies import convergence, lyapunov, singularity
+    from tsm_analysis.studies import convergence
 
     checks: list[Check] = []
     conv = convergence.run(quick=True, engine=engine)
@@ -246,6 +228,25 @@ def study_checks(engine: str = "batch") -> list[Check]:
                 0.1,
             )
         )
+    return checks
+
+
+def singularity_study_checks(engine: str = "batch") -> list[Check]:
+    """The singularity study's checks (:func:`study_checks`), its quick form run now.
+
+    Parameters
+    ----------
+    engine : {'batch', 'control'}
+        Simulation engine of the study.
+
+    Returns
+    -------
+    list of Check
+        Its checks, their measured values already computed.
+    """
+    from tsm_analysis.studies import singularity
+
+    checks: list[Check] = []
     sing = singularity.run(quick=True, engine=engine)
     tolerances = {
         "ideal_sliding": 0.01,
@@ -275,6 +276,25 @@ def study_checks(engine: str = "batch") -> list[Check]:
             absolute=True,
         )
     )
+    return checks
+
+
+def lyapunov_study_checks(engine: str = "batch") -> list[Check]:
+    """The Liapunov study's checks (:func:`study_checks`), its quick form run now.
+
+    Parameters
+    ----------
+    engine : {'batch', 'control'}
+        Simulation engine of the study.
+
+    Returns
+    -------
+    list of Check
+        Its checks, their measured values already computed.
+    """
+    from tsm_analysis.studies import lyapunov
+
+    checks: list[Check] = []
     lyap = lyapunov.run(quick=True, engine=engine)
     checks.append(
         Check(
@@ -307,46 +327,138 @@ def study_checks(engine: str = "batch") -> list[Check]:
     return checks
 
 
-def run_checks(checks: list[Check] | None = None) -> pd.DataFrame:
+#: The studies whose quick form :func:`study_checks` runs, each a builder of its checks.
+STUDY_CHECKS: dict[str, Callable[[str], list[Check]]] = {
+    "convergence": convergence_study_checks,
+    "singularity": singularity_study_checks,
+    "lyapunov": lyapunov_study_checks,
+}
+
+
+def study_checks(engine: str = "batch") -> list[Check]:
+    """Checks from the quick form of the analysis studies 1-3.
+
+    Runs :mod:`tsm_analysis.analysis` ``convergence``, ``singularity`` and
+    ``lyapunov`` at their quick sizes (this takes a few seconds) and states
+    each comparison with its tolerance:
+
+    * convergence: every ``t_f`` within 1 % of theory at ``h <= 1e-3``; every
+      reaching time within 1 % of ``max |S_i(0)| / K`` and at most the
+      Liapunov bound; the fitted order of the error in ``h`` within 10 % of 1;
+    * singularity: fitted exponents of the range term of ``u_r`` within 0.01
+      of theory for the pure law (on and off the surface), 0.02 for the
+      simulation on the surface and 0.06 off it (the fit window there cannot
+      reach ``r^(m/n) << |S1|``); every numerical verdict (vanishing,
+      bounded, unbounded) equal to the theory's;
+    * lyapunov: on the paper's scenes, ``sqrt(2 S)`` never above
+      ``sqrt(2 S0) - K t`` by more than the sliding band during reaching,
+      every reaching time at most ``sqrt(2 S0)/K``, and no tracking-mode
+      sample where the relative term of ``L'`` is positive beyond the band's
+      tolerance.
+
+    Parameters
+    ----------
+    engine : {'batch', 'control'}
+        Simulation engine of the studies.
+
+    Returns
+    -------
+    list of Check
+        The checks, their measured values already computed.
+    """
+    return [chk for build in STUDY_CHECKS.values() for chk in build(engine)]
+
+
+def default_checks() -> list[Check | Callable[[], list[Check]]]:
+    """What ``tsm-analysis verify`` runs, in order, the studies still to run.
+
+    Returns
+    -------
+    list
+        :func:`theory_checks` in both modes, the surface family's
+        :func:`~tsm_analysis.paper.surface_checks.surface_checks` in both
+        modes and :func:`disturbance_checks`, then one builder per study of
+        :data:`STUDY_CHECKS` (called by :func:`run_checks`, which runs its study).
+    """
+    checks: list[Check | Callable[[], list[Check]]] = []
+    checks += theory_checks() + theory_checks(mode="ideal") + surface_checks() + surface_checks(mode="ideal")
+    checks += disturbance_checks()
+    checks += list(STUDY_CHECKS.values())
+    return checks
+
+
+def check_error(chk: Check, measured: float) -> float:
+    """The error a check compares with its tolerance.
+
+    Parameters
+    ----------
+    chk : Check
+        The check.
+    measured : float
+        Its measured value.
+
+    Returns
+    -------
+    float
+        ``|measured - theory| / |theory|`` (relative), ``|measured - theory|``
+        (``absolute``), or for a bound how far the measured value lies above
+        it, ``max(measured - theory, 0) / |theory|`` (0 when within the bound;
+        a margin below the bound is no error).
+    """
+    if chk.bound:
+        return max(measured - chk.theory, 0.0) / abs(chk.theory)
+    err = abs(measured - chk.theory)
+    return err if chk.absolute else err / abs(chk.theory)
+
+
+def run_checks(checks: list | None = None, progress: bool = False) -> pd.DataFrame:
     """Run theory checks and tabulate them.
 
     Parameters
     ----------
     checks : list of Check, optional
-        Default :func:`theory_checks` in both modes, the surface family's
-        :func:`~tsm_analysis.paper.surface_checks.surface_checks` in both
-        modes, :func:`disturbance_checks` and :func:`study_checks`.
+        Checks, or builders ``build() -> list of Check`` of checks still to
+        run; default :func:`default_checks`.
+    progress : bool
+        Show a bar of the checks (tqdm, on stderr), each named as it runs.
 
     Returns
     -------
     pandas.DataFrame
-        Columns ``case, rule, theory, measured, relative_error, tolerance,
-        passed, result``: ``rule`` says what is compared, in words;
-        ``relative_error`` is the absolute error for an ``absolute`` check;
-        ``result`` is ``PASS`` or ``FAIL``.
+        Columns ``case, rule, theory, measured, error, tolerance, passed,
+        result``: ``rule`` says what is compared, in words; ``error`` is
+        :func:`check_error` (relative, absolute, or a bound's excess), passed
+        when at most ``tolerance``; ``result`` is ``PASS`` or ``FAIL``.
     """
+    from tqdm.auto import tqdm
+
+    items = default_checks() if checks is None else list(checks)
     rows = []
-    if checks is None:  # the studies run when their checks are built: only when asked for
-        checks = theory_checks() + theory_checks(mode="ideal") + surface_checks() + surface_checks(mode="ideal")
-        checks += disturbance_checks() + study_checks()
-    for chk in checks:
-        measured = chk.measure()
-        err = abs(measured - chk.theory)
-        rel = err if chk.absolute else err / abs(chk.theory)
-        passed = measured <= chk.theory * (1 + chk.tolerance) if chk.bound else rel <= chk.tolerance
-        rows.append(
-            {
-                "case": chk.case,
-                "rule": _rule(chk),
-                "theory": chk.theory,
-                "measured": measured,
-                "relative_error": rel,
-                "tolerance": chk.tolerance,
-                "passed": bool(passed),
-                "result": "PASS" if passed else "FAIL",
-            }
-        )
-    return pd.DataFrame(rows)
+    with tqdm(items, desc="verify", unit="check", disable=not progress, delay=0.5) as bar:
+        for item in bar:
+            if isinstance(item, Check):
+                bar.set_postfix_str(item.case, refresh=False)
+                rows.append(_row(item, item.measure()))
+            else:
+                name = getattr(item, "__name__", "study").removesuffix("_study_checks")
+                bar.set_postfix_str(f"{name} study (quick)", refresh=True)
+                rows += [_row(chk, chk.measure()) for chk in item()]
+    return pd.DataFrame(rows, columns=["case", "rule", "theory", "measured", "error", "tolerance", "passed", "result"])
+
+
+def _row(chk: Check, measured: float) -> dict:
+    err = check_error(chk, measured)
+    passed = bool(err <= chk.tolerance)
+    return {
+        "case": chk.case,
+        "rule": _rule(chk),
+        "theory": chk.theory,
+        "measured": measured,
+        "error": err,
+        "tolerance": chk.tolerance,
+        "passed": passed,
+        "result": "PASS" if passed else "FAIL",
+    }
 
 
 def _rule(chk: Check) -> str:
@@ -358,4 +470,17 @@ def _rule(chk: Check) -> str:
     return f"|measured - theory| / theory <= {chk.tolerance:g}"
 
 
-__all__ = ["TOLERANCES", "Check", "disturbance_checks", "run_checks", "study_checks", "theory_checks"]
+__all__ = [
+    "STUDY_CHECKS",
+    "TOLERANCES",
+    "Check",
+    "check_error",
+    "convergence_study_checks",
+    "default_checks",
+    "disturbance_checks",
+    "lyapunov_study_checks",
+    "run_checks",
+    "singularity_study_checks",
+    "study_checks",
+    "theory_checks",
+]
