@@ -27,11 +27,12 @@ from tsm_analysis.core.baselines import KhatibGains, PDGains, command_output, kh
 from tsm_analysis.core.cbf import CBFGains, clarabel_safe_command, filter_output
 from tsm_analysis.core.mpc import MPCPlanner, MPCSettings
 from tsm_analysis.core.obstacles import Obstacles, nearest_clearance
-from tsm_analysis.core.signals import CONTROLLER
+from tsm_analysis.core.signals import CONTROLLER, FILTER, expand
 from tsm_analysis.core.tsm import ControlOutput, TSMGains, with_others_steps
 
-#: Outputs of the safety filter.
-FILTER_OUTPUTS = ["a[0]", "a[1]", "halt_at", "slack", "infeasible"]
+#: Outputs of the safety filter: the safe command and its step's contact test, then the signal
+#: table's filter group (the nominal command passed through, the slack, the infeasible flag).
+FILTER_OUTPUTS = ["a[0]", "a[1]", "halt_at", *expand(FILTER, "port")]
 
 
 def _split(u: np.ndarray, n_others: int):
@@ -239,6 +240,7 @@ def cbf_filter_block(
     bound: str = "norm",
     name: str = "filter",
     dt: float = 0.0,
+    solver: str = "clarabel",
 ) -> ct.NonlinearIOSystem:
     """The safety filter (:func:`~tsm_analysis.core.cbf.filter_output`) as a block between controller and plant.
 
@@ -258,16 +260,25 @@ def cbf_filter_block(
         System name.
     dt : float
         Time base of the loop.
+    solver : {'clarabel', 'exact'}
+        The programme's solver: Clarabel's interior point
+        (:func:`~tsm_analysis.core.cbf.clarabel_safe_command`, default) or
+        the exact enumeration the batch engine runs
+        (:func:`~tsm_analysis.core.cbf.safe_command`); they agree to 1e-8.
 
     Returns
     -------
     control.NonlinearIOSystem
         Static. Inputs ``u[0], u[1]`` (the nominal command), ``p[0], p[1],
         v[0], v[1]``, ``halt_at`` (the controller's), then per other robot
-        ``obs{k}_p, obs{k}_v, obs{k}_a``; outputs :data:`FILTER_OUTPUTS`:
-        the safe command, its step's ``halt_at``, the slack and 1 where the
+        ``obs{k}_p, obs{k}_v, obs{k}_a`` (its position, velocity and safe
+        command); outputs :data:`FILTER_OUTPUTS`: the safe command, its
+        step's ``halt_at``, the nominal command, the slack and 1 where the
         programme was infeasible.
     """
+    solvers = {"clarabel": clarabel_safe_command, "exact": None}
+    if solver not in solvers:
+        raise ValueError(f"solver: expected one of {tuple(solvers)}, got {solver!r}")
     n_others = obstacles.n_mobile
     inputs = ["u[0]", "u[1]", "p[0]", "p[1]", "v[0]", "v[1]", "halt_at"]
     for k in range(1, n_others + 1):
@@ -284,9 +295,9 @@ def cbf_filter_block(
             nominal = ControlOutput(u[None, 0:2], *(zero for _ in range(10)), u[None, 6], None)
             res = filter_output(
                 nominal, u[None, 2:4], u[None, 4:6], obs[:, :, 0], obs[:, :, 1], obs[:, :, 2], obstacles, cbf,
-                gains.sample_time, u_max, bound, solver=clarabel_safe_command,
+                gains.sample_time, u_max, bound, solver=solvers[solver],
             )  # fmt: skip
-            hit = np.array([*res.out.acceleration[0], float(res.out.halt_at[0]), float(res.slack[0]),
+            hit = np.array([*res.out.acceleration[0], float(res.out.halt_at[0]), *u[0:2], float(res.slack[0]),
                             float(res.infeasible[0])])  # fmt: skip
             if len(memo) >= 2:
                 memo.pop(next(iter(memo)))

@@ -18,9 +18,14 @@ group              width  signals
                           ``grad_L`` (``|grad L|``), ``clearance``, ``halt_at``
 ``estimator``      2, 1   ``est_p``, ``est_v``, ``est_a``, ``est_var_p``,
                           ``est_var_v``, ``est_var_a``, ``meas_z``; ``meas_valid``
+``filter``         2, 1   ``a_nom`` the controller's command; ``cbf_slack``,
+                          ``cbf_infeasible``
 =================  =====  ======================================================
 
-The estimator group is present only for a robot with a Kalman filter.
+The estimator group is present only for a robot with a Kalman filter, the
+filter group only in a scene with a safety filter (``[controller.filter]``),
+whose ``a`` and ``halt_at`` are then the filter's: the command the plant
+gets and the contact test along the step it makes.
 """
 
 from __future__ import annotations
@@ -40,8 +45,8 @@ class Signal(NamedTuple):
     width : int
         1 (scalar) or 2 (planar vector, fixed frame).
     group : str
-        ``plant``, ``target``, ``controller`` or ``estimator``: the block
-        that produces it.
+        ``plant``, ``target``, ``controller``, ``estimator``, ``sensor`` or
+        ``filter``: the block that produces it.
     port : str
         The producing block's output name (``p`` of the plant, ``u_theta``
         of the controller, ``var_p`` of the Kalman filter, ...).
@@ -102,6 +107,14 @@ ESTIMATOR: tuple[Signal, ...] = (
     Signal("meas_z", 2, "sensor", "z", "measurement", "measured target position (0 during drop-outs)"),
     Signal("meas_valid", 1, "sensor", "valid", "valid", "1 measured, 0 drop-out"),
 )
+FILTER: tuple[Signal, ...] = (
+    Signal("a_nom", 2, "filter", "u_nom", "nominal_acceleration", "the controller's command, before the safety filter"),
+    Signal(
+        "cbf_slack", 1, "filter", "slack", "slack",
+        "largest slack a softened barrier condition needed (0: the programme was feasible)",
+    ),
+    Signal("cbf_infeasible", 1, "filter", "infeasible", "infeasible", "1 where no command met every barrier condition"),
+)  # fmt: skip
 
 #: What the batch engine records per robot: the plant and the controller
 #: (the target's motion is known before stepping and joined in afterwards).
@@ -116,20 +129,23 @@ OLD_NAMES: dict[str, str] = {
 }
 
 
-def robot_signals(estimator: bool = False) -> tuple[Signal, ...]:
+def robot_signals(estimator: bool = False, safety_filter: bool = False) -> tuple[Signal, ...]:
     """Every signal of one robot, in the closed loop's output order.
 
     Parameters
     ----------
     estimator : bool
         Whether the robot runs a Kalman filter (then the estimator group follows).
+    safety_filter : bool
+        Whether a safety filter sits after its controller (then the filter group follows).
 
     Returns
     -------
     tuple of Signal
-        Plant, target, controller, and the estimator group if `estimator`.
+        Plant, target, controller, the estimator group if `estimator`, the
+        filter group if `safety_filter`.
     """
-    return PLANT + TARGET + CONTROLLER + (ESTIMATOR if estimator else ())
+    return PLANT + TARGET + CONTROLLER + (ESTIMATOR if estimator else ()) + (FILTER if safety_filter else ())
 
 
 def expand(signals: Sequence[Signal], attr: str = "name") -> list[str]:
@@ -190,7 +206,7 @@ def offsets(signals: Sequence[Signal]) -> dict[str, slice]:
     return out
 
 
-def robot_signal_labels(name: str, estimator: bool = False) -> list[str]:
+def robot_signal_labels(name: str, estimator: bool = False, safety_filter: bool = False) -> list[str]:
     """Closed-loop output labels of robot `name`, in output order.
 
     Parameters
@@ -199,18 +215,21 @@ def robot_signal_labels(name: str, estimator: bool = False) -> list[str]:
         Robot name.
     estimator : bool
         Whether the robot runs a Kalman filter.
+    safety_filter : bool
+        Whether a safety filter follows its controller.
 
     Returns
     -------
     list of str
         ``{name}_{label}`` for every component of :func:`robot_signals`.
     """
-    return [f"{name}_{label}" for label in expand(robot_signals(estimator))]
+    return [f"{name}_{label}" for label in expand(robot_signals(estimator, safety_filter))]
 
 
 __all__ = [
     "CONTROLLER",
     "ESTIMATOR",
+    "FILTER",
     "OLD_NAMES",
     "PLANT",
     "RECORDED",

@@ -40,25 +40,21 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from tsm_analysis.core.actuator import lag_factor
-from tsm_analysis.core.direction import DirectionField
-from tsm_analysis.core.obstacles import Obstacles
-from tsm_analysis.core.signals import PLANT, RECORDED, robot_signal_labels, width
+from tsm_analysis.core.signals import PLANT, robot_signal_labels, width
 from tsm_analysis.core.targets import CircleTarget, LineTarget
-from tsm_analysis.core.tsm import TSMGains
 from tsm_analysis.engines.batch_filters import (
-    ESTIMATOR_SIGNALS,
-    FilterBank,
     filter_banks,
     filter_sample,
     initial_filter_state,
     measurement,
 )
+from tsm_analysis.engines.batch_loop import FILTER_SIGNALS, RECORDED_PER_ROBOT, ActuatorBank, BatchLoop, record_width
+from tsm_analysis.engines.reference import reference_advance
 from tsm_analysis.engines.stacking import (
     COLUMN_FIELD,
     COLUMN_GAINS,
@@ -66,7 +62,7 @@ from tsm_analysis.engines.stacking import (
     stacked_field,
     stacked_gains,
 )
-from tsm_analysis.kernels import LawArrays, pack_law
+from tsm_analysis.kernels import pack_law
 from tsm_analysis.kernels.compiled import (
     ACTUATOR,
     MOBILE_STATE,
@@ -79,11 +75,6 @@ from tsm_analysis.kernels.compiled import (
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario, as_scenario
 from tsm_analysis.scenario.plan import Plan, build_plan, check_memory, controller_gains, n_steps
-
-#: Columns :func:`advance` records per robot: the signal table's plant and
-#: controller groups (the target's motion, known before stepping, is joined
-#: in by :func:`results_from_record`).
-RECORDED_PER_ROBOT = width(RECORDED)
 
 #: Most scenarios per block: a larger group is advanced block by block
 #: (beyond about this many a step costs no less per scene).
@@ -112,7 +103,8 @@ def shape_key(scenario: Scenario) -> tuple:
     tuple
         ``(robots, walls, discs, field kind, b scaling, h, steps, estimator
         kind of each robot, each robot's actuator stages (with its delay and
-        saturation shape), whether any robot is disturbed, and every gain of
+        saturation shape), whether any robot is disturbed, the method with its
+        gains and the safety filter with its gains, and every gain of
         :func:`~tsm_analysis.scenario.plan.controller_gains` but those in
         COLUMN_GAINS: m, n, switching, feed-forward, sample time)``.
 
@@ -137,6 +129,11 @@ def shape_key(scenario: Scenario) -> tuple:
         # Each robot's actuator stages, its delay line's length and saturation shape; whether any is disturbed.
         tuple((rob.actuator.stages, rob.actuator.delay, rob.actuator.saturation) for rob in scenario.robots),
         any(rob.disturbance.kind != "none" for rob in scenario.robots),
+        # The method, its gains and the safety filter's (scalars of the step).
+        scenario.controller.method,
+        scenario.controller.pd if scenario.controller.method == "pd" else None,
+        scenario.controller.khatib if scenario.controller.method == "khatib" else None,
+        scenario.controller.filter,
         tuple(
             (item.name, getattr(gains, item.name))
             for item in dataclasses.fields(gains)
@@ -156,10 +153,10 @@ def batchable(scenario: Scenario) -> bool:
     Returns
     -------
     bool
-        True for sampled mode (with or without Kalman filters); the other
-        modes run on their own engine.
+        True for sampled mode (with or without Kalman filters) and every
+        method but MPC; the other modes and MPC run on python-control's engine.
     """
-    return scenario.simulation.mode == "sampled"
+    return scenario.simulation.mode == "sampled" and scenario.controller.method != "mpc"
 
 
 def group_by_shape(scenarios: Sequence[Scenario]) -> dict[tuple, list[int]]:
@@ -179,34 +176,6 @@ def group_by_shape(scenarios: Sequence[Scenario]) -> dict[tuple, list[int]]:
     for i, sc in enumerate(scenarios):
         groups.setdefault(shape_key(sc), []).append(i)
     return groups
-
-
-@dataclass(frozen=True)
-class ActuatorBank:
-    """One robot's actuator stages across the batch (``core.actuator``).
-
-    Attributes
-    ----------
-    robot : int
-        The robot's index.
-    stages : tuple of str
-        Its stages, in the order applied.
-    delay : int
-        Delay-line length in samples.
-    saturation : str
-        Saturation shape.
-    lag_factor, rate_step, u_max : ndarray
-        ``(N,)``: ``exp(-h / tau)``, ``rate_max h`` and the bound of each scene
-        (unused entries where a stage is absent).
-    """
-
-    robot: int
-    stages: tuple[str, ...]
-    delay: int
-    saturation: str
-    lag_factor: np.ndarray
-    rate_step: np.ndarray
-    u_max: np.ndarray
 
 
 def actuator_banks(plans: Sequence[Plan]) -> tuple[ActuatorBank, ...]:
@@ -252,71 +221,6 @@ def _disturbance(plans: Sequence[Plan], time: np.ndarray) -> np.ndarray | None:
             if rob.disturbance is not None:
                 d[:, i, j] = rob.disturbance
     return d
-
-
-@dataclass(frozen=True)
-class BatchLoop:
-    """``N`` closed loops of one shape, stacked and ready to step.
-
-    Attributes
-    ----------
-    scenarios : tuple of Scenario
-        The scenes, in batch order.
-    time : ndarray
-        The common time grid, ``(T,)``.
-    h : float
-        Sample time.
-    position, velocity : ndarray
-        Initial robot states, ``(N, R, 2)``.
-    target_position, target_velocity, target_acceleration : ndarray
-        Every target's motion on the grid, ``(T, N, R, 2)``.
-    others : ndarray
-        ``others[i]`` lists the robots that are robot ``i``'s mobile obstacles,
-        ``(R, R - 1)`` integer indices.
-    obstacles : Obstacles
-        Stacked obstacles, every array with leading axes ``(N, R)``.
-    field : DirectionField
-        The direction field on the stacked obstacles.
-    gains : TSMGains
-        Gains; ``K``, ``phi`` and ``hold_radius`` are ``(N, R)`` arrays (each
-        scene's value repeated for its robots).
-    filters : tuple of FilterBank
-        The Kalman filters, one bank per model (empty: oracle targets).
-    actuators : tuple of ActuatorBank
-        One per robot with an actuator stage (empty: the ideal actuator).
-    disturbance : ndarray or None
-        Every robot's disturbance on the grid, ``(T, N, R, 2)`` (None: none).
-    law : LawArrays or None
-        The law as the compiled kernel takes it (:func:`~tsm_analysis.kernels.pack_law`
-        of `field`, `obstacles` and `gains`); :func:`prepare` packs it.
-    """
-
-    scenarios: tuple[Scenario, ...]
-    time: np.ndarray
-    h: float
-    position: np.ndarray
-    velocity: np.ndarray
-    target_position: np.ndarray
-    target_velocity: np.ndarray
-    target_acceleration: np.ndarray
-    others: np.ndarray
-    obstacles: Obstacles
-    field: DirectionField
-    gains: TSMGains
-    filters: tuple[FilterBank, ...] = ()
-    actuators: tuple[ActuatorBank, ...] = ()
-    disturbance: np.ndarray | None = None
-    law: LawArrays | None = None
-
-    @property
-    def n_scenarios(self) -> int:
-        """Batch size ``N``."""
-        return int(self.position.shape[0])
-
-    @property
-    def n_robots(self) -> int:
-        """Robots per scenario ``R``."""
-        return int(self.position.shape[1])
 
 
 def _target_motion(plans: Sequence[Plan], time: np.ndarray) -> np.ndarray:
@@ -403,6 +307,11 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
     gains = stacked_gains(plans)
     # The others' true steps are known once every command is: the first contact test is left to them.
     law = pack_law(field, obstacles, gains, defer_contact=n_robots > 1)
+    method = plans[0].method
+    bound = None
+    if method.cbf is not None:
+        bound = np.array([[np.inf if rob.actuator.u_max is None else rob.actuator.u_max for rob in sc.robots]
+                          for sc in scenarios])  # fmt: skip
     return BatchLoop(
         scenarios=scenarios,
         time=time,
@@ -420,15 +329,13 @@ def prepare(scenarios: Sequence[Scenario]) -> BatchLoop:
         actuators=actuator_banks(plans),
         disturbance=_disturbance(plans, time),
         law=law,
+        method=method,
+        filter_bound=bound,
+        filter_shapes=tuple(rob.actuator.saturation for rob in scenarios[0].robots),
     )
 
 
 _NO_DISTURBANCE = np.zeros((0, 0, 0, 2))
-
-
-def _record_width(filtered: bool) -> int:
-    # Recorded columns of a robot (or of every robot, with a filter in the batch).
-    return RECORDED_PER_ROBOT + (ESTIMATOR_SIGNALS if filtered else 0)
 
 
 def _actuator_arrays(loop: BatchLoop) -> tuple:
@@ -475,13 +382,16 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
         ``(T, N, R, S)``: per robot p, v, the command a and the diagnostics,
         in ``robot_signal_labels`` order without the target's motion
         (``S = RECORDED_PER_ROBOT``); with filters in the batch ``S`` adds
-        ``ESTIMATOR_SIGNALS`` columns, filled for the filtered robots.
+        ``ESTIMATOR_SIGNALS`` columns, filled for the filtered robots, and
+        with a safety filter ``FILTER_SIGNALS`` columns after them.
     """
+    if loop.stepped_in_numpy:
+        return reference_advance(loop, steps)
     n_t = len(loop.time) if steps is None else int(steps)
     if not 1 <= n_t <= len(loop.time):
         raise ValueError(f"steps: expected 1..{len(loop.time)}, got {steps}")
     N, R = loop.n_scenarios, loop.n_robots
-    width = _record_width(bool(loop.filters))
+    width = record_width(bool(loop.filters))
     rec = np.zeros((n_t, N, R, width)) if loop.filters else np.empty((n_t, N, R, width))
     p, v = loop.position.copy(), loop.velocity.copy()
     halted = np.zeros((N, R), dtype=bool)
@@ -530,10 +440,13 @@ def iter_results(loop: BatchLoop, rec: np.ndarray) -> Iterator[SimulationResult]
     n_t = rec.shape[0]
     N, R = loop.n_scenarios, loop.n_robots
     first = loop.scenarios[0]
-    widths = [_record_width(rob.estimator.is_filter) for rob in first.robots]
+    safe = loop.method.cbf is not None
+    widths = [record_width(rob.estimator.is_filter) for rob in first.robots]
     plant = width(PLANT)
-    # Per robot, in the signal table's order: plant, target, controller (and filter), each as
-    # (first row, end row, source, robot, first column, end column).
+    # The safety filter's columns follow the Kalman filters' (present for every robot when any has one).
+    safe_at = record_width(bool(loop.filters))
+    # Per robot, in the signal table's order: plant, target, controller (and Kalman filter, and safety
+    # filter), each as (first row, end row, source, robot, first column, end column).
     layout = []
     row = 0
     for j, w in enumerate(widths):
@@ -544,6 +457,9 @@ def iter_results(loop: BatchLoop, rec: np.ndarray) -> Iterator[SimulationResult]
             row += 2
         layout.append((row, row + w - plant, "rec", j, plant, w))
         row += w - plant
+        if safe:
+            layout.append((row, row + FILTER_SIGNALS, "rec", j, safe_at, safe_at + FILTER_SIGNALS))
+            row += FILTER_SIGNALS
     # Scenes in blocks whose time-last copies take about GATHER_BUDGET bytes.
     size = max(1, min(N, GATHER_BUDGET // max(1, n_t * R * (rec.shape[3] + 6) * 8)))
     for start in range(0, N, size):
@@ -559,7 +475,9 @@ def iter_results(loop: BatchLoop, rec: np.ndarray) -> Iterator[SimulationResult]
             for lo, hi, source, j, a, c in layout:
                 outputs[lo:hi] = parts[source][b, j, a:c]
             labels = [
-                label for rob in sc.robots for label in robot_signal_labels(rob.name, estimator=rob.estimator.is_filter)
+                label
+                for rob in sc.robots
+                for label in robot_signal_labels(rob.name, estimator=rob.estimator.is_filter, safety_filter=safe)
             ]
             yield SimulationResult(sc, loop.time[:n_t], outputs, labels)
 
@@ -601,7 +519,9 @@ def block_size(scenario: Scenario, record_budget: int | None = None) -> int:
     budget = RECORD_BUDGET if record_budget is None else int(record_budget)
     if budget < 1:
         raise ValueError(f"record_budget: expected a positive number of bytes, got {record_budget!r}")
-    width = _record_width(any(rob.estimator.is_filter for rob in scenario.robots))
+    width = record_width(
+        any(rob.estimator.is_filter for rob in scenario.robots), scenario.controller.filter.kind != "none"
+    )
     per_scene = (n_steps(scenario) + 1) * len(scenario.robots) * width * 8
     return int(max(1, min(MAX_BLOCK, budget // per_scene)))
 
@@ -670,6 +590,7 @@ __all__ = [
     "ActuatorBank",
     "COLUMN_FIELD",
     "COLUMN_GAINS",
+    "FILTER_SIGNALS",
     "MAX_BLOCK",
     "RECORDED_PER_ROBOT",
     "RECORD_BUDGET",

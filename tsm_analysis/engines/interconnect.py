@@ -9,6 +9,17 @@ signal name::
     R_ctrl.obs{k}_p, _v, _a     <- (k-th other robot).p, .v, its controller's .a
     R.a, R.halt_at              <- R_ctrl.a, R_ctrl.halt_at
 
+The controller is the scene's method (``controller.method``): the TSM block,
+or PD, Khatib's field or MPC (:mod:`tsm_analysis.blocks.baselines`), all
+with the same inputs and outputs. With a safety filter
+(``[controller.filter] kind = "cbf"``) the block ``R_filter`` sits between
+the controller and what follows it::
+
+    R_filter.u, .halt_at        <- R_ctrl.a, R_ctrl.halt_at
+    R_filter.p, .v              <- R.p, R.v
+    R_filter.obs{k}_p, _v, _a   <- (k-th other robot).p, .v, its filter's .a
+    R.a, R.halt_at              <- R_filter.a, R_filter.halt_at
+
 A robot with an actuator (``[robots.actuator]``) gets its stages between
 its controller and its plant, in order, each with inputs ``u`` and outputs
 ``y`` (:mod:`tsm_analysis.blocks.actuator`)::
@@ -36,6 +47,12 @@ import control as ct
 import numpy as np
 
 from tsm_analysis.blocks.actuator import actuator_blocks, actuator_stage_names
+from tsm_analysis.blocks.baselines import (
+    cbf_filter_block,
+    khatib_controller_block,
+    mpc_controller_block,
+    pd_controller_block,
+)
 from tsm_analysis.blocks.controller import TWISTING_STATES, tsm_controller_block
 from tsm_analysis.blocks.estimator import estimator_initial_state, estimator_states, kalman_estimator
 from tsm_analysis.blocks.measurement import measurement_block
@@ -110,7 +127,40 @@ def block_names(plan: Plan, index: int) -> dict[str, str]:
         "controller": f"{name}_ctrl",
         "sensor": f"{name}_measurement",
         "estimator": f"{name}_estimator",
+        "filter": f"{name}_filter",
     }
+
+
+def controller_block(plan: Plan, index: int, field: DirectionField, dt: float) -> ct.NonlinearIOSystem:
+    """Robot `index`'s controller: the block of the scene's ``controller.method``.
+
+    Parameters
+    ----------
+    plan : Plan
+        The scene's plan.
+    index : int
+        Robot index.
+    field : DirectionField
+        Its direction field (the TSM law's).
+    dt : float
+        Time base of the loop.
+
+    Returns
+    -------
+    control.NonlinearIOSystem
+        Named ``R_ctrl``, with :func:`~tsm_analysis.blocks.controller.controller_inputs`
+        and :data:`~tsm_analysis.blocks.controller.CONTROLLER_OUTPUTS`.
+    """
+    rob, method = plan.robots[index], plan.method
+    name = block_names(plan, index)["controller"]
+    if method.name == "pd":
+        return pd_controller_block(rob.obstacles, method.pd, plan.gains, name, dt)
+    if method.name == "khatib":
+        return khatib_controller_block(rob.obstacles, method.khatib, plan.gains, name, dt)
+    if method.name == "mpc":
+        act = rob.actuator
+        return mpc_controller_block(rob.obstacles, method.mpc, plan.gains, act.u_max, act.saturation, name, dt)
+    return tsm_controller_block(field, rob.obstacles, plan.gains, name, dt)
 
 
 def _estimator_blocks(plan: Plan, index: int, names: dict[str, str], dt: float) -> tuple[list, list]:
@@ -219,7 +269,7 @@ def closed_loop(
         systems += [
             point_mass(plant, dt, disturbance=True),
             target_generator(rob.target, names["target"], dt),
-            tsm_controller_block(field, rob.obstacles, plan.gains, ctrl, dt),
+            controller_block(plan, i, field, dt),
         ]
         source = names["target"]
         if rob.estimator is not None:
@@ -227,15 +277,35 @@ def closed_loop(
             systems += blocks
             connections += wires
             source = names["estimator"]
-        # The command runs through the actuator's stages, if any, to the plant.
-        command = f"{ctrl}.a"
+        # The command runs through the safety filter and the actuator's stages, if any, to the plant.
+        command, halt = f"{ctrl}.a", f"{ctrl}.halt_at"
+        if plan.method.cbf is not None:
+            filt = names["filter"]
+            act = rob.actuator
+            systems.append(
+                cbf_filter_block(rob.obstacles, plan.method.cbf, plan.gains, act.u_max, act.saturation, filt, dt)
+            )
+            connections += [
+                [f"{filt}.u", command],
+                [f"{filt}.halt_at", halt],
+                [f"{filt}.p", f"{plant}.p"],
+                [f"{filt}.v", f"{plant}.v"],
+            ]
+            for j, other in enumerate(rob.others, start=1):
+                their = block_names(plan, other)
+                connections += [
+                    [f"{filt}.obs{j}_p", f"{their['plant']}.p"],
+                    [f"{filt}.obs{j}_v", f"{their['plant']}.v"],
+                    [f"{filt}.obs{j}_a", f"{their['filter']}.a"],
+                ]
+            command, halt = f"{filt}.a", f"{filt}.halt_at"
         systems += actuator_blocks(rob.name, rob.actuator, dt)
         for _stage, block in actuator_stage_names(rob.name, rob.actuator):
             connections.append([f"{block}.u", command])
             command = f"{block}.y"
         connections += [
             [f"{plant}.a", command],
-            [f"{plant}.halt_at", f"{ctrl}.halt_at"],
+            [f"{plant}.halt_at", halt],
             [f"{ctrl}.p", f"{plant}.p"],
             [f"{ctrl}.v", f"{plant}.v"],
             [f"{ctrl}.halted", f"{plant}.halted"],
@@ -250,9 +320,13 @@ def closed_loop(
                 [f"{ctrl}.obs{j}_v", f"{name}.v"],
                 [f"{ctrl}.obs{j}_a", f"{their_ctrl}.a"],
             ]
-        filtered = rob.estimator is not None
-        outlist += [f"{names[s.group]}.{s.port}" for s in robot_signals(filtered)]
-        outputs += robot_signal_labels(rob.name, estimator=filtered)
+        filtered, safe = rob.estimator is not None, plan.method.cbf is not None
+        # With a safety filter, the command and the contact test are the filter's (what the plant gets).
+        outlist += [
+            f"{names['filter']}.{s.port}" if safe and s.name in ("a", "halt_at") else f"{names[s.group]}.{s.port}"
+            for s in robot_signals(filtered, safe)
+        ]
+        outputs += robot_signal_labels(rob.name, estimator=filtered, safety_filter=safe)
     return ct.interconnect(
         systems,
         connections=connections,
@@ -430,8 +504,8 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem | None = N
     ndarray
         ``X0`` in the order of ``system.state_labels``: each robot's state,
         each filter at zero mean, ``P0`` and not yet initialised, each
-        super-twisting controller's integrators and every actuator stage's
-        state at 0.
+        super-twisting controller's integrators, each MPC controller's held
+        command and every actuator stage's state at 0.
     """
     if system is None:
         system = closed_loop(scenario)
@@ -442,8 +516,10 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem | None = N
             values[f"{rob.name}_p[{k}]"] = rob.position[k]
             values[f"{rob.name}_v[{k}]"] = rob.velocity[k]
         values[f"{rob.name}_halted"] = 0.0
-        if plan.gains.switching == "super-twisting":
-            ctrl = block_names(plan, i)["controller"]
+        ctrl = block_names(plan, i)["controller"]
+        if plan.method.name == "mpc":
+            values.update({f"{ctrl}_u[{k}]": 0.0 for k in (0, 1)})  # the held command, solved at t = 0
+        elif plan.gains.switching == "super-twisting":
             values.update({f"{ctrl}_{z}": 0.0 for z in TWISTING_STATES})  # the integrators start at rest
         for _stage, block in actuator_stage_names(rob.name, rob.actuator):
             values.update({label: 0.0 for label in system.state_labels if label.startswith(f"{block}_")})

@@ -15,11 +15,13 @@ from collections.abc import Sequence
 import numpy as np
 
 from tsm_analysis.core.actuator import delay_shift, lag_step, rate_limit, saturate
+from tsm_analysis.core.baselines import khatib_controller, pd_controller
+from tsm_analysis.core.cbf import FilterOutcome, filter_commands, filter_output
 from tsm_analysis.core.plant import halting_step
 from tsm_analysis.core.signals import RECORDED
-from tsm_analysis.core.tsm import tsm_controller, with_others_steps
-from tsm_analysis.engines.batch import RECORDED_PER_ROBOT, ActuatorBank, BatchLoop, _record_width
+from tsm_analysis.core.tsm import ControlOutput, tsm_controller, with_others_steps
 from tsm_analysis.engines.batch_filters import filter_sample, initial_filter_state, measurement
+from tsm_analysis.engines.batch_loop import FILTER_SIGNALS, RECORDED_PER_ROBOT, ActuatorBank, BatchLoop, record_width
 
 
 def _actuate(banks: Sequence[ActuatorBank], command: np.ndarray, states: list[dict]) -> np.ndarray:
@@ -59,12 +61,65 @@ def _recorded(p: np.ndarray, v: np.ndarray, halted: np.ndarray, out) -> list[np.
     return parts
 
 
+def _law(loop: BatchLoop, p, v, tp, tv, ta, centres, centre_velocities, halted, twist, defer: bool) -> ControlOutput:
+    # The scene's method on the stack, as its controller block calls it.
+    method, obstacles, gains = loop.method, loop.obstacles, loop.gains
+    if method.name == "pd":
+        return pd_controller(p, v, tp, tv, ta, centres, centre_velocities, obstacles, method.pd, gains, halted)
+    if method.name == "khatib":
+        return khatib_controller(p, v, tp, tv, ta, centres, centre_velocities, obstacles, method.khatib, gains, halted)
+    return tsm_controller(
+        p,
+        v,
+        tp,
+        tv,
+        ta,
+        centres,
+        centre_velocities,
+        loop.field,
+        obstacles,
+        gains,
+        halted=halted,
+        twisting=None if twist is None else (twist[..., 0], twist[..., 1]),
+        defer_contact=defer,
+    )
+
+
+def _safety_filter(loop: BatchLoop, out: ControlOutput, p, v, centres, centre_velocities) -> tuple:
+    # Every robot's safe command first (the others' steps need them), then each robot's contact test along its
+    # own and the others' filtered steps: the filter blocks' arithmetic on the stack.
+    cbf, bound = loop.method.cbf, loop.filter_bound
+    parts = []
+    for shape in dict.fromkeys(loop.filter_shapes):
+        robots = [j for j, s in enumerate(loop.filter_shapes) if s == shape]
+        parts.append((robots, filter_commands(
+            out, p, v, centres, centre_velocities, loop.obstacles, cbf, bound, shape
+        )))  # fmt: skip
+    outcome = parts[0][1]
+    if len(parts) > 1:  # robots whose bounds differ in shape: each robot's from its own shape's programme
+        fields = [np.array(x, copy=True) for x in outcome]
+        for robots, other in parts[1:]:
+            for x, y in zip(fields, other, strict=True):
+                x[:, robots] = y[:, robots]
+        outcome = FilterOutcome(*fields)
+    safe = np.take(outcome.command, loop.others, axis=1)
+    filtered = filter_output(
+        out, p, v, centres, centre_velocities, safe, loop.obstacles, cbf, loop.h, bound, loop.filter_shapes[0],
+        outcome=outcome,
+    )  # fmt: skip
+    return filtered.out, filtered.slack, filtered.infeasible
+
+
 def reference_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     """:func:`~tsm_analysis.engines.batch.advance` in numpy: the reference the compiled steps are held to.
 
     At grid point ``k``: the sensors read and the filters give their estimate
     (robots with a Kalman filter), ``out = tsm_controller(x_k, target_k,
-    others_k)``, record, the filters update; then
+    others_k)`` (or the scene's other method: PD, Khatib's field) with the
+    contact test along the others' steps, then the safety filter where the
+    scene has one (every robot's safe command, then each robot's contact
+    test along its own and the others' safe steps, as the filter blocks
+    settle); record, the filters update; then
     ``x_{k+1} = halting_step(x_k, a_k + d_k, h, out.halt_at)`` (not after the last
     point), where ``a_k`` is the command through each robot's actuator
     stages and ``d_k`` its disturbance, exactly as python-control's discrete
@@ -83,13 +138,16 @@ def reference_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
         ``(T, N, R, S)``: per robot p, v, the command a and the diagnostics,
         in ``robot_signal_labels`` order without the target's motion
         (``S = RECORDED_PER_ROBOT``); with filters in the batch ``S`` adds
-        ``ESTIMATOR_SIGNALS`` columns, filled for the filtered robots.
+        ``ESTIMATOR_SIGNALS`` columns, filled for the filtered robots, and
+        with a safety filter ``FILTER_SIGNALS`` columns after them.
     """
     n_t = len(loop.time) if steps is None else int(steps)
     if not 1 <= n_t <= len(loop.time):
         raise ValueError(f"steps: expected 1..{len(loop.time)}, got {steps}")
     N, R = loop.n_scenarios, loop.n_robots
-    width = _record_width(bool(loop.filters))
+    safe = loop.method.cbf is not None
+    safe_at = record_width(bool(loop.filters))
+    width = safe_at + (FILTER_SIGNALS if safe else 0)
     rec = np.zeros((n_t, N, R, width)) if loop.filters else np.empty((n_t, N, R, width))
     p, v = loop.position, loop.velocity
     halted = np.zeros((N, R), dtype=bool)
@@ -100,7 +158,9 @@ def reference_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     twist = np.zeros((N, R, 2)) if loop.gains.switching == "super-twisting" else None
     stage_states = _actuator_states(loop.actuators, N)
     # with_others_steps redoes the contact test along the others' true steps, so the first is skipped.
-    defer = R > 1 and bool(loop.obstacles.n_mobile)
+    tsm, has_others = loop.method.name == "tsm", R > 1 and bool(loop.obstacles.n_mobile)
+    # The other methods' blocks test once, then again along the others' steps, as their blocks do.
+    defer = tsm and has_others
     for k in range(n_t):
         tp, tv, ta = loop.target_position[k], loop.target_velocity[k], loop.target_acceleration[k]
         if loop.filters:
@@ -117,22 +177,8 @@ def reference_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
                 rec[k][:, bank.robots, RECORDED_PER_ROBOT:] = est.signals
         # np.take: the same (N, R, R - 1, 2) copy as p[:, others], by a faster route.
         centres, centre_velocities = np.take(p, others, axis=1), np.take(v, others, axis=1)
-        out = tsm_controller(
-            p,
-            v,
-            tp,
-            tv,
-            ta,
-            centres,
-            centre_velocities,
-            loop.field,
-            loop.obstacles,
-            loop.gains,
-            halted=halted,
-            twisting=None if twist is None else (twist[..., 0], twist[..., 1]),
-            defer_contact=defer,
-        )
-        if defer:
+        out = _law(loop, p, v, tp, tv, ta, centres, centre_velocities, halted, twist, defer)
+        if has_others:
             out = with_others_steps(
                 out,
                 p,
@@ -143,6 +189,12 @@ def reference_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
                 loop.obstacles,
                 loop.gains,
             )
+        if safe:
+            nominal = out.acceleration
+            out, slack, infeasible = _safety_filter(loop, out, p, v, centres, centre_velocities)
+            rec[k, :, :, safe_at : safe_at + 2] = nominal
+            rec[k, :, :, safe_at + 2] = slack
+            rec[k, :, :, safe_at + 3] = infeasible
         # Signal-major staging, then one transposing copy: strided writes are slower.
         column = 0
         for signal in _recorded(p, v, halted, out):

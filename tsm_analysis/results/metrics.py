@@ -41,7 +41,8 @@ it stands stopped (the next one, after a contact along the step).
 ``timeout``
     None of the above within the horizon.
 
-``reaching_time`` is the first time ``max(|S1|, |S2|)`` falls inside the
+``reaching_time`` (TSM only; None for the other methods, which have no
+sliding surface) is the first time ``max(|S1|, |S2|)`` falls inside the
 sliding band: ``2 K h`` for ``sign`` (a sampled ``sgn`` law holds S only to
 ``O(K h)``), ``max(2 K h, phi)`` for the boundary-layer laws.
 ``tracking_error`` is the largest range after the robot first entered the
@@ -75,6 +76,32 @@ METRIC_KEYS = (
     "final_range",
     "tracking_error",
 )
+
+#: Metrics of a scene with a safety filter (``[controller.filter]``), after :data:`METRIC_KEYS`.
+FILTER_METRIC_KEYS = ("cbf_peak_slack", "cbf_infeasible_share")
+
+
+def filter_metrics(slack: np.ndarray, infeasible: np.ndarray) -> dict[str, float]:
+    """What the safety filter needed over a run.
+
+    Parameters
+    ----------
+    slack, infeasible : ndarray
+        The robot's ``cbf_slack`` and ``cbf_infeasible`` signals, ``(T,)``.
+
+    Returns
+    -------
+    dict
+        ``cbf_peak_slack``, the largest slack a softened barrier condition
+        needed (0: every programme was feasible), and
+        ``cbf_infeasible_share``, the share of samples whose programme was
+        infeasible.
+    """
+    slack = np.asarray(slack, dtype=float)
+    return {
+        "cbf_peak_slack": float(np.max(slack, initial=0.0)),
+        "cbf_infeasible_share": float(np.mean(np.asarray(infeasible) > 0.5)) if len(slack) else 0.0,
+    }
 
 
 def sliding_band(K: float, h: float, switching: str, phi: float) -> float:

@@ -18,7 +18,15 @@ import numpy as np
 
 from tsm_analysis.core.signals import CONTROLLER, OLD_NAMES, PLANT, TARGET, Signal
 from tsm_analysis.core.tsm import CAPTURED
-from tsm_analysis.results.metrics import METRIC_KEYS, held, is_trapped, robot_metrics, sliding_band
+from tsm_analysis.results.metrics import (
+    FILTER_METRIC_KEYS,
+    METRIC_KEYS,
+    filter_metrics,
+    held,
+    is_trapped,
+    robot_metrics,
+    sliding_band,
+)
 from tsm_analysis.scenario import Scenario
 
 if TYPE_CHECKING:
@@ -296,6 +304,10 @@ class SimulationResult:
                 # Captured by the samples' account but not held the dwell by the located entry's.
                 trap = -1.0 if self.scenario.field.kind == "directionless" else sim.trap_tolerance
                 metrics["status"] = "trapped" if is_trapped(tr.time, tr.r, tr.grad_L, trap) else "timeout"
+        if c.method != "tsm":
+            metrics["reaching_time"] = None  # no sliding surface to reach
+        if c.filter.kind != "none":
+            metrics.update(filter_metrics(self.signal(f"{name}_cbf_slack"), self.signal(f"{name}_cbf_infeasible")))
         return metrics
 
     def to_pandas(self, index: str = "column") -> pd.DataFrame:
@@ -367,12 +379,14 @@ class SimulationResult:
         Returns
         -------
         pandas.DataFrame
-            One row per robot (index ``robot``), columns the metric keys.
+            One row per robot (index ``robot``), columns the metric keys
+            (and :data:`~tsm_analysis.results.metrics.FILTER_METRIC_KEYS` with a safety filter).
         """
         import pandas as pd
 
         rows = [{"robot": name, **self.metrics[name]} for name in self.scenario.robot_names]
-        return pd.DataFrame(rows, columns=["robot", *METRIC_KEYS]).set_index("robot")
+        extra = list(FILTER_METRIC_KEYS) if self.scenario.controller.filter.kind != "none" else []
+        return pd.DataFrame(rows, columns=["robot", *METRIC_KEYS, *extra]).set_index("robot")
 
     def __repr__(self) -> str:
         status = ", ".join(f"{k}: {v['status']}" for k, v in self.metrics.items())

@@ -1,4 +1,4 @@
-"""Editing scenes: change settings by name, rescale lengths, vary one parameter.
+"""Editing scenes: change settings by name, rescale lengths, vary one parameter, change the method.
 
 Each function returns a new, validated :class:`~tsm_analysis.scenario.Scenario`.
 """
@@ -8,7 +8,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-from tsm_analysis.scenario.spec import Scenario
+from tsm_analysis.scenario.spec import ControllerSpec, FilterSpec, Scenario
 
 
 def with_settings(scenario: Scenario, **changes: float | str | bool) -> Scenario:
@@ -53,6 +53,52 @@ def with_settings(scenario: Scenario, **changes: float | str | bool) -> Scenario
         sections[owner[key]][key] = value
     updates = {sec: dataclasses.replace(getattr(scenario, sec), **vals) for sec, vals in sections.items() if vals}
     return scenario.replace(**updates)
+
+
+def with_method(scenario: Scenario, method: str, safety_filter: str = "none", **gains: Any) -> Scenario:
+    """The same scene under another control method, the settings every method shares kept.
+
+    The TSM law's own settings (``K``, ``m``, ``n``, the surface, the
+    switching law, ``hold_radius``, ...) go back to their defaults, so the
+    scene validates under a method that does not use them; ``feedforward``
+    and ``after_capture`` stay.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+    method : {'tsm', 'pd', 'khatib', 'mpc'}
+        ``controller.method``; ``tsm`` keeps the scene's TSM settings.
+    safety_filter : {'none', 'cbf'}
+        ``controller.filter.kind`` (with its default gains).
+    **gains
+        The method's gains, as its sub-table's keys (``kp = 2.0`` for
+        ``pd``); ``filter`` a mapping for ``[controller.filter]``.
+
+    Returns
+    -------
+    Scenario
+        Validated like any scene.
+
+    Examples
+    --------
+    >>> from tsm_analysis.scenario import builtin_scenarios
+    >>> sc = with_method(builtin_scenarios()["paper-7.3"], "pd", "cbf")
+    >>> sc.controller.method, sc.controller.filter.kind
+    ('pd', 'cbf')
+    """
+    c = scenario.controller
+    safe = FilterSpec(**{"kind": safety_filter, **gains.pop("filter", {})})
+    if method == "tsm":
+        if gains:
+            raise ValueError(f"gains: method 'tsm' takes its settings from the scene, got {sorted(gains)}")
+        return scenario.replace(controller=dataclasses.replace(c, filter=safe))
+    fresh = ControllerSpec(method=method, feedforward=c.feedforward, after_capture=c.after_capture, filter=safe)
+    if gains:
+        if not hasattr(fresh, method) or not dataclasses.is_dataclass(getattr(fresh, method)):
+            raise ValueError(f"gains: method {method!r} has no gains table, got {sorted(gains)}")
+        fresh = dataclasses.replace(fresh, **{method: dataclasses.replace(getattr(fresh, method), **gains)})
+    return scenario.replace(controller=fresh)
 
 
 def scale_lengths(scenario: Scenario, factor: float) -> Scenario:
@@ -149,4 +195,4 @@ def vary(scenario: Scenario, parameter: str, value: Any) -> Scenario:
     raise ValueError(f"parameter: expected one of {list(VARIABLE_PARAMETERS)}, got {parameter!r}")
 
 
-__all__ = ["VARIABLE_PARAMETERS", "scale_lengths", "vary", "with_settings"]
+__all__ = ["VARIABLE_PARAMETERS", "scale_lengths", "vary", "with_method", "with_settings"]

@@ -85,8 +85,18 @@ def _target_from_dict(where: str, table: Any) -> Target:
 
 def _section(cls: type, where: str, table: Any, header: str) -> Any:
     table = _table(where, table, header)
-    _check_keys(where, table, {f.name for f in dataclasses.fields(cls)})
-    return cls(**{k: _tuples(v) for k, v in table.items()})
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    _check_keys(where, table, set(fields))
+    values = {}
+    for key, value in table.items():
+        # A field whose default is a dataclass is a sub-table ([controller.filter]).
+        default = fields[key].default
+        if dataclasses.is_dataclass(default) and isinstance(value, dict):
+            sub = f"[{header.strip('[]')}.{key}]" if header else ""
+            values[key] = _section(type(default), f"{where}.{key}", value, sub)
+        else:
+            values[key] = _tuples(value)
+    return cls(**values)
 
 
 def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:

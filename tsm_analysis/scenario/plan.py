@@ -14,10 +14,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tsm_analysis.core.baselines import KhatibGains, PDGains
+from tsm_analysis.core.cbf import CBFGains
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.disturbance import disturbance_signal
 from tsm_analysis.core.field import direction_field
 from tsm_analysis.core.kalman import KalmanModel, motion_model
+from tsm_analysis.core.mpc import MPCSettings
 from tsm_analysis.core.obstacles import Obstacles, clearance, obstacle_terms
 from tsm_analysis.core.sensor import windows_array
 from tsm_analysis.core.signals import robot_signals, width
@@ -60,7 +63,8 @@ def record_bytes(scenario: Scenario) -> int:
     int
         ``(steps + 1) x signals x 8``.
     """
-    signals = sum(width(robot_signals(rob.estimator.is_filter)) for rob in scenario.robots)
+    safe = scenario.controller.filter.kind != "none"
+    signals = sum(width(robot_signals(rob.estimator.is_filter, safe)) for rob in scenario.robots)
     return (n_steps(scenario) + 1) * signals * 8
 
 
@@ -379,6 +383,48 @@ class RobotPlan:
 
 
 @dataclass(frozen=True)
+class MethodPlan:
+    """The scene's control method, its gains and its safety filter.
+
+    Attributes
+    ----------
+    name : str
+        ``tsm``, ``pd``, ``khatib`` or ``mpc`` (``controller.method``).
+    pd : PDGains
+        PD tracking's gains.
+    khatib : KhatibGains
+        Khatib's field's gains.
+    mpc : MPCSettings
+        The planner's settings.
+    cbf : CBFGains or None
+        The safety filter's gains (None: no filter).
+    """
+
+    name: str = "tsm"
+    pd: PDGains = PDGains()
+    khatib: KhatibGains = KhatibGains()
+    mpc: MPCSettings = MPCSettings()
+    cbf: CBFGains | None = None
+
+    @classmethod
+    def of(cls, scenario: Scenario) -> MethodPlan:
+        """The method of a scene.
+
+        Parameters
+        ----------
+        scenario : Scenario
+            The scene.
+
+        Returns
+        -------
+        MethodPlan
+            From ``scenario.controller``.
+        """
+        c = scenario.controller
+        return cls(c.method, c.pd, c.khatib, c.mpc, c.filter.gains)
+
+
+@dataclass(frozen=True)
 class Plan:
     """Everything the engines need to run one scene.
 
@@ -394,6 +440,8 @@ class Plan:
         The field settings every robot's field was built from.
     robots : tuple of RobotPlan
         Per robot, in order.
+    method : MethodPlan
+        The control method and the safety filter.
     """
 
     scenario: Scenario
@@ -401,6 +449,7 @@ class Plan:
     gains: TSMGains
     field: FieldParameters
     robots: tuple[RobotPlan, ...]
+    method: MethodPlan = MethodPlan()
 
     @property
     def h(self) -> float:
@@ -445,7 +494,7 @@ def build_plan(scenario: Scenario) -> Plan:
                 disturbance=disturbance_plan(rob.disturbance, time),
             )
         )
-    return Plan(scenario, time, controller_gains(scenario), params, tuple(robots))
+    return Plan(scenario, time, controller_gains(scenario), params, tuple(robots), MethodPlan.of(scenario))
 
 
 def disturbance_plan(spec: DisturbanceSpec, time: np.ndarray, horizon: float | None = None) -> np.ndarray | None:
@@ -474,6 +523,7 @@ def disturbance_plan(spec: DisturbanceSpec, time: np.ndarray, horizon: float | N
 __all__ = [
     "EstimatorPlan",
     "FieldParameters",
+    "MethodPlan",
     "Plan",
     "RobotPlan",
     "RECORD_COPIES",

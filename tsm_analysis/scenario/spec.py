@@ -20,7 +20,10 @@ from typing import Any
 import numpy as np
 
 from tsm_analysis.core.actuator import ACTUATOR_STAGES
+from tsm_analysis.core.baselines import KhatibGains, PDGains
+from tsm_analysis.core.cbf import CBFGains
 from tsm_analysis.core.kalman import KF_MODELS, initial_covariance
+from tsm_analysis.core.mpc import MPCSettings
 from tsm_analysis.core.targets import Target
 from tsm_analysis.core.tsm import TSMGains
 
@@ -43,6 +46,10 @@ AFTER_CAPTURE = ("track", "stop")
 DWELL_FRACTION = 0.02
 #: Estimator kinds: the true target signals, or a Kalman filter on noisy positions.
 ESTIMATOR_KINDS = ("oracle", *KF_MODELS)
+#: Control methods: the paper's terminal sliding mode, PD tracking, Khatib's potential field, nonlinear MPC.
+METHODS = ("tsm", "pd", "khatib", "mpc")
+#: Safety filters between the controller and the plant: none, or the control-barrier-function programme.
+FILTER_KINDS = ("none", "cbf")
 
 
 class SingularExponentWarning(UserWarning):
@@ -269,8 +276,37 @@ class WallSpec:
 
 
 @dataclass(frozen=True)
+class FilterSpec:
+    """The safety filter between the controller and the plant (``[controller.filter]``).
+
+    Parameters
+    ----------
+    kind : {'none', 'cbf'}
+        No filter, or the control-barrier-function programme of
+        :mod:`tsm_analysis.core.cbf`: the command nearest the controller's
+        that keeps ``h'' + k1 h' + k0 h >= 0`` on every clearance ``h``.
+    k0, k1 : float
+        The barrier's gains, > 0; ``k1^2 >= 4 k0`` (real roots) is what makes
+        the clearance stay positive (a warning otherwise).
+    slack_weight : float
+        The weight ``W`` of a condition's slack when no command meets them
+        all, > 0.
+    """
+
+    kind: str = "none"
+    k0: float = CBFGains.k0
+    k1: float = CBFGains.k1
+    slack_weight: float = CBFGains.slack_weight
+
+    @property
+    def gains(self) -> CBFGains | None:
+        """The filter's gains as the core takes them, or None for ``kind = 'none'``."""
+        return None if self.kind == "none" else CBFGains(self.k0, self.k1, self.slack_weight)
+
+
+@dataclass(frozen=True)
 class ControllerSpec:
-    """TSM law settings (paper eq. 4).
+    """Controller settings: the method, the TSM law's (paper eq. 4) and the other methods' gains, the filter.
 
     Parameters
     ----------
@@ -312,6 +348,21 @@ class ControllerSpec:
         With super-twisting: a bound ``C`` on the rate of the perturbation of
         ``S'`` that the gains must reject (0: none). Levant's sufficient
         condition ``K > C``, ``lambda^2 >= 4 C (K + C) / (K - C)`` is checked.
+    method : {'tsm', 'pd', 'khatib', 'mpc'}
+        The control law: the paper's terminal sliding mode (every setting
+        above), PD tracking (``[controller.pd]``), Khatib's potential field
+        (``[controller.khatib]``) or nonlinear MPC (``[controller.mpc]``,
+        sampled mode); see :mod:`tsm_analysis.core.baselines`,
+        :mod:`tsm_analysis.core.mpc`. Every method shares ``feedforward``,
+        ``after_capture`` and the stops (contact, divergence, capture).
+    pd : PDGains
+        ``kp``, ``kd`` of ``method = 'pd'``.
+    khatib : KhatibGains
+        ``kp``, ``kd``, ``eta``, ``influence`` of ``method = 'khatib'``.
+    mpc : MPCSettings
+        Horizon, step, weights and margin of ``method = 'mpc'``.
+    filter : FilterSpec
+        The safety filter after the law (``[controller.filter]``).
     """
 
     # The core law's own defaults, so a scene and TSMGains() agree.
@@ -328,6 +379,11 @@ class ControllerSpec:
     alpha: float = TSMGains.alpha
     twisting_gain: float = TSMGains.twisting_gain
     twisting_bound: float = 0.0
+    method: str = "tsm"
+    pd: PDGains = PDGains()
+    khatib: KhatibGains = KhatibGains()
+    mpc: MPCSettings = MPCSettings()
+    filter: FilterSpec = FilterSpec()
 
 
 @dataclass(frozen=True)
@@ -581,6 +637,9 @@ SCENE_RULES: list[Callable[[Scenario], None]] = []
 __all__ = [
     "AFTER_CAPTURE",
     "DWELL_FRACTION",
+    "FILTER_KINDS",
+    "FilterSpec",
+    "METHODS",
     "ActuatorSpec",
     "DisturbanceSpec",
     "ESTIMATOR_KINDS",

@@ -16,9 +16,11 @@ from typing import Any
 import numpy as np
 
 from tsm_analysis.core.actuator import SATURATION_KINDS
+from tsm_analysis.core.baselines import KhatibGains, PDGains
 from tsm_analysis.core.disturbance import DISTURBANCE_KINDS
 from tsm_analysis.core.field import FIELD_KINDS
 from tsm_analysis.core.kalman import state_dim
+from tsm_analysis.core.mpc import MPCSettings
 from tsm_analysis.core.scaling import SCALING_RULES
 from tsm_analysis.core.sensor import line_of_sight_blocked
 from tsm_analysis.core.sliding import SWITCHING_CHOICES
@@ -28,7 +30,9 @@ from tsm_analysis.scenario.plan import initial_clearance
 from tsm_analysis.scenario.spec import (
     AFTER_CAPTURE,
     ESTIMATOR_KINDS,
+    FILTER_KINDS,
     HOLD_FACTOR,
+    METHODS,
     MODES,
     SCENE_RULES,
     SOLVERS,
@@ -39,6 +43,7 @@ from tsm_analysis.scenario.spec import (
     DisturbanceSpec,
     EstimatorSpec,
     FieldSpec,
+    FilterSpec,
     RobotSpec,
     Scenario,
     SimulationSpec,
@@ -259,7 +264,25 @@ FIELD_TYPES: dict[type, dict[str, Any]] = {
         "alpha": "number",
         "twisting_gain": "number",
         "twisting_bound": "number",
+        "method": "str",
+        "pd": PDGains,
+        "khatib": KhatibGains,
+        "mpc": MPCSettings,
+        "filter": FilterSpec,
     },
+    PDGains: {"kp": "number", "kd": "number"},
+    KhatibGains: {"kp": "number", "kd": "number", "eta": "number", "influence": "number"},
+    MPCSettings: {
+        "horizon": "integer",
+        "step": "number",
+        "position_weight": "number",
+        "velocity_weight": "number",
+        "control_weight": "number",
+        "terminal_weight": "number",
+        "margin": "number",
+        "max_iterations": "integer",
+    },
+    FilterSpec: {"kind": "str", "k0": "number", "k1": "number", "slack_weight": "number"},
     FieldSpec: {
         "kind": "str",
         "beta_r": "number",
@@ -461,6 +484,116 @@ def super_twisting_rules(sc: Scenario) -> None:
             )
 
 
+#: The controller settings of the TSM law alone, which the other methods do not read.
+TSM_SETTINGS = (
+    "K", "m", "n", "switching", "phi", "allow_singular", "hold_radius", "surface", "alpha", "twisting_gain",
+    "twisting_bound",
+)  # fmt: skip
+#: Each method's own sub-table of ``[controller]``.
+METHOD_TABLES = {"pd": "pd", "khatib": "khatib", "mpc": "mpc"}
+
+
+def method_rules(sc: Scenario) -> None:
+    """The rules of ``controller.method``, the other methods' gains and ``[controller.filter]``.
+
+    A setting of one method given to another is an error, not silently
+    unused: ``[controller.pd]`` with ``method = 'khatib'``, or the TSM law's
+    ``K`` with ``method = 'pd'``; so are the filter's gains with
+    ``kind = 'none'``. The ideal engine slides the TSM law as the paper
+    states it, so it takes no other method and no filter; MPC is a
+    sampled-data planner.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scene.
+
+    Returns
+    -------
+    None
+        Raises ValueError naming the field; warns (UserWarning) for barrier
+        gains with complex roots.
+    """
+    c, mode = sc.controller, sc.simulation.mode
+    if c.method not in METHODS:
+        raise ValueError(f"controller.method: expected one of {METHODS}, got {c.method!r}")
+    default = ControllerSpec()
+    for method, table in METHOD_TABLES.items():
+        if method != c.method and getattr(c, table) != getattr(default, table):
+            raise ValueError(
+                f"controller.{table}: set, but controller.method is {c.method!r}; "
+                f"remove [controller.{table}] or set controller.method = {method!r}"
+            )
+    if c.method != "tsm":
+        for name in TSM_SETTINGS:
+            if getattr(c, name) != getattr(default, name):
+                raise ValueError(
+                    f"controller.{name}: a setting of the TSM law, which method {c.method!r} does not use; "
+                    "remove it or set controller.method = 'tsm'"
+                )
+        if mode == "ideal":
+            raise ValueError(
+                f"controller.method: the ideal engine slides the TSM law; method {c.method!r} runs in "
+                "simulation.mode 'sampled' or 'continuous'"
+            )
+    if c.method == "pd":
+        positive("controller.pd.kp", c.pd.kp)
+        positive("controller.pd.kd", c.pd.kd)
+    elif c.method == "khatib":
+        for name in ("kp", "kd", "eta", "influence"):
+            positive(f"controller.khatib.{name}", getattr(c.khatib, name))
+    elif c.method == "mpc":
+        _mpc_rules(sc)
+    _filter_rules(sc)
+
+
+def _mpc_rules(sc: Scenario) -> None:
+    m, h = sc.controller.mpc, sc.simulation.h
+    if sc.simulation.mode != "sampled":
+        raise ValueError("controller.method: MPC is a sampled-data planner; use simulation.mode = 'sampled'")
+    if m.horizon < 1:
+        raise ValueError(f"controller.mpc.horizon: expected a number of steps >= 1, got {m.horizon}")
+    positive("controller.mpc.step", m.step)
+    ratio = m.step / h
+    if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-9 * ratio:
+        raise ValueError(
+            f"controller.mpc.step: the planner re-solves every step, a whole number of samples h = {h:g}; "
+            f"got {m.step:g} ({ratio:.6g} samples)"
+        )
+    for name in ("position_weight", "velocity_weight", "terminal_weight", "margin"):
+        positive(f"controller.mpc.{name}", getattr(m, name), allow_zero=True)
+    positive("controller.mpc.control_weight", m.control_weight)
+    if m.max_iterations < 1:
+        raise ValueError(f"controller.mpc.max_iterations: expected an integer >= 1, got {m.max_iterations}")
+
+
+def _filter_rules(sc: Scenario) -> None:
+    f = sc.controller.filter
+    if f.kind not in FILTER_KINDS:
+        raise ValueError(f"controller.filter.kind: expected one of {FILTER_KINDS}, got {f.kind!r}")
+    if f.kind == "none":
+        if f != FilterSpec():
+            raise ValueError(
+                "controller.filter: gains set, but controller.filter.kind is 'none'; set kind = 'cbf' or remove them"
+            )
+        return
+    if sc.simulation.mode == "ideal":
+        raise ValueError(
+            "controller.filter.kind: the ideal engine applies the law as the paper states it, with no filter; "
+            "use simulation.mode = 'sampled' or 'continuous'"
+        )
+    positive("controller.filter.k0", f.k0)
+    positive("controller.filter.k1", f.k1)
+    positive("controller.filter.slack_weight", f.slack_weight)
+    if f.k1**2 < 4.0 * f.k0:
+        warnings.warn(
+            f"{sc.name}: controller.filter: k1^2 < 4 k0 (k0 = {f.k0:g}, k1 = {f.k1:g}): s^2 + k1 s + k0 has complex "
+            "roots, and the clearance can swing through 0 while every condition holds",
+            UserWarning,
+            stacklevel=user_stacklevel(),
+        )
+
+
 def validate_scenario(sc: Scenario) -> None:
     """Check every field of a scene and how they fit together.
 
@@ -507,6 +640,7 @@ def validate_scenario(sc: Scenario) -> None:
         )
     if c.after_capture not in AFTER_CAPTURE:
         raise ValueError(f"controller.after_capture: expected one of {AFTER_CAPTURE}, got {c.after_capture!r}")
+    method_rules(sc)
     if f.kind not in FIELD_KINDS:
         raise ValueError(f"field.kind: expected one of {FIELD_KINDS}, got {f.kind!r}")
     positive("field.beta_r", f.beta_r)
@@ -682,6 +816,9 @@ SCENE_RULES.extend([check_types, normalise_walls, validate_scenario])
 
 __all__ = [
     "FIELD_TYPES",
+    "METHOD_TABLES",
+    "TSM_SETTINGS",
+    "method_rules",
     "user_stacklevel",
     "TARGET_CLASSES",
     "check_fields",

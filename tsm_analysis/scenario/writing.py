@@ -26,8 +26,21 @@ def _plain(value: Any) -> Any:
     return value
 
 
+#: Settings written only when they differ from their default (with every sub-table, such as
+#: ``[controller.filter]``), so a scene that does not use them is written as before they existed.
+WRITTEN_WHEN_SET = {"method"}
+
+
 def _fields(obj: Any) -> dict[str, Any]:
-    return {f.name: _plain(getattr(obj, f.name)) for f in dataclasses.fields(obj) if getattr(obj, f.name) is not None}
+    out = {}
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        if dataclasses.is_dataclass(value) or f.name in WRITTEN_WHEN_SET:
+            if value != f.default:
+                out[f.name] = _fields(value) if dataclasses.is_dataclass(value) else _plain(value)
+        elif value is not None:
+            out[f.name] = _plain(value)
+    return out
 
 
 def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
