@@ -142,10 +142,12 @@ def mpc_controller_block(
 ) -> ct.NonlinearIOSystem:
     """Nonlinear MPC (:class:`~tsm_analysis.core.mpc.MPCPlanner`) as a sampled controller block.
 
-    The planner solves at every multiple of ``settings.step`` and the block
-    holds its first command in between (its states ``u[0], u[1]``), so the
-    loop's step ``dt`` may be finer than the planner's. The stops and the
-    contact test of the coming step are the other laws' (``core.tsm.halt_outcome``).
+    The planner solves at every multiple of ``settings.step`` from the state
+    the block sees then, and the block holds that command (its states
+    ``u[0], u[1]``) from the next sample on: one sample ``dt`` of
+    computation delay, as a controller on a real machine has, so the loop's
+    step may be finer than the planner's. The stops and the contact test of
+    the coming step are the other laws' (``core.tsm.halt_outcome``).
 
     Parameters
     ----------
@@ -167,43 +169,40 @@ def mpc_controller_block(
     Returns
     -------
     control.NonlinearIOSystem
-        The controller inputs and outputs, states ``u[0], u[1]`` (the held command).
+        The controller inputs and outputs, states ``u[0], u[1]`` (the held
+        command, 0 until the first solve takes effect); ``planner_stats``
+        counts the solves and those that failed.
 
     Notes
     -----
-    python-control evaluates the output several times per step; the solves
-    are memoised by time and input, so the planner solves once per planning
-    instant. The planner's warm start makes a solve depend on the one before:
-    a run is deterministic, a block reused for a second run is not the same
-    block (build a new one).
+    The solve is in the block's update, which python-control calls once per
+    step with the settled inputs; the output, evaluated several times per
+    step while the loop settles, only reads the held command. The planner's
+    warm start makes a solve depend on the one before: a run is
+    deterministic, a block reused for a second run is not the same block
+    (build a new one).
     """
     if not dt:
         raise ValueError("dt: the MPC controller is a sampled-data block; expected dt > 0")
     n_others = obstacles.n_mobile
     planner = MPCPlanner(obstacles, settings, u_max, bound)
     every = max(1, int(round(settings.step / dt)))
-    solves: dict[tuple[int, bytes], np.ndarray] = {}
     # Statistics of the solves, for the study's compute-time column.
     planner_stats = {"solves": 0, "failed": 0}
 
-    def command(t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
-        k = int(round(t / dt))
-        if k % every:
+    def update(t, x, u, params):
+        if int(round(t / dt)) % every:
             return np.asarray(x, dtype=float)
-        p, v, halted, tp, tv, ta, c, cv, _ = _split(u, n_others)
-        key = (k, u[: 11 + 6 * n_others].tobytes())
-        if key not in solves:
-            sol = planner.solve(p[0], v[0], tp[0], tv[0], ta[0], c[0], cv[0])
-            planner_stats["solves"] += 1
-            planner_stats["failed"] += not sol.converged
-            solves.clear()
-            solves[key] = sol.command
-        return solves[key]
+        p, v, halted, tp, tv, ta, c, cv, _ = _split(np.asarray(u, dtype=float), n_others)
+        sol = planner.solve(p[0], v[0], tp[0], tv[0], ta[0], c[0], cv[0])
+        planner_stats["solves"] += 1
+        planner_stats["failed"] += not sol.converged
+        return sol.command
 
     def evaluate(t, x, u) -> ControlOutput:
         u = np.asarray(u, dtype=float)
         p, v, halted, tp, tv, ta, c, cv, ca = _split(u, n_others)
-        a = command(t, x, u)
+        a = np.asarray(x, dtype=float)
         ff = ta if gains.feedforward else np.zeros_like(ta)
         gap = nearest_clearance(p, c, obstacles)
         out = command_output(
@@ -215,9 +214,6 @@ def mpc_controller_block(
 
     def output(t, x, u, params):
         return _outputs(evaluate(t, x, u))
-
-    def update(t, x, u, params):
-        return command(t, x, np.asarray(u, dtype=float))
 
     block = ct.nlsys(
         update,

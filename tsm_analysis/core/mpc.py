@@ -44,7 +44,10 @@ class MPCSettings:
     position_weight, velocity_weight, control_weight, terminal_weight : float
         ``w_p``, ``w_v``, ``w_u``, ``w_N``, >= 0 (``w_u > 0``).
     margin : float
-        Extra clearance the constraints ask for, >= 0.
+        Extra clearance the constraints ask for, >= 0. The programme checks
+        the clearance at its knots only, ``step`` apart; between them the
+        robot's path bends and the held command starts a sample late, so
+        with no margin a plan that grazes a disc at two knots cuts into it.
     max_iterations : int
         IPOPT's iteration limit per solve.
     """
@@ -55,7 +58,7 @@ class MPCSettings:
     velocity_weight: float = 1.0
     control_weight: float = 0.1
     terminal_weight: float = 50.0
-    margin: float = 0.0
+    margin: float = 0.1
     max_iterations: int = 200
 
 
