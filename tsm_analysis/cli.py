@@ -145,6 +145,10 @@ def check_arguments(args: argparse.Namespace) -> None:
         value = getattr(args, dest, None)
         if value is not None and value < 1:
             raise ValueError(f"{flag}: expected an integer >= 1, got {value}")
+    if getattr(args, "workers", None) is not None:
+        from tsm_analysis.studies.executors import check_workers
+
+        check_workers(args.workers, "--workers")  # a bound on the cores, before any process is forked
     seed = getattr(args, "seed", None)
     if seed is not None and seed < 0:
         raise ValueError(f"--seed: expected an integer >= 0, got {seed}")
@@ -310,6 +314,31 @@ def _print_summary(name: str, table: pd.DataFrame, csv: Path) -> None:
     print(f"the whole table: {csv} (or sweep --table to print it)")
 
 
+def holding_out(command: Callable[[argparse.Namespace], int]) -> Callable[[argparse.Namespace], int]:
+    """Run a command that writes into ``--out`` while holding that folder's lock.
+
+    Parameters
+    ----------
+    command : callable
+        A subcommand taking the parsed arguments (with ``out``).
+
+    Returns
+    -------
+    callable
+        The command, refused with one line (ValueError naming ``--out`` and the
+        owner's pid) while another sweep holds the folder
+        (:mod:`tsm_analysis.studies.lock`).
+    """
+
+    def run(args: argparse.Namespace) -> int:
+        from tsm_analysis.studies.lock import folder_lock
+
+        with folder_lock(Path(args.out), "--out"):
+            return command(args)
+
+    return run
+
+
 def _runner_options(p: argparse.ArgumentParser) -> None:
     # Where a study's chunks run and how they are kept: shared by sweep and fuzz.
     from tsm_analysis.studies import DEFAULT_CHUNK_SIZE
@@ -381,7 +410,7 @@ def add_fuzz(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=fuzz.DEFAULT_SEED, metavar="S", help="seed (default %(default)s)")
     p.add_argument("--out", default="out/fuzz", metavar="DIR", help="output folder (default out/fuzz)")
     _runner_options(p)
-    p.set_defaults(func=_cmd_fuzz)
+    p.set_defaults(func=holding_out(_cmd_fuzz))
 
 
 def add_sweep(sub: argparse._SubParsersAction) -> None:
@@ -422,7 +451,7 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
         "--table", action="store_true", help="print the whole table (default: its size, first rows and where it is)"
     )
     _runner_options(p)
-    p.set_defaults(func=_cmd_sweep)
+    p.set_defaults(func=holding_out(_cmd_sweep))
 
 
 #: Where `bench` finds the recorded history by default (relative to the working directory: a clone's root).

@@ -6,9 +6,14 @@ exists with the same digest is read back instead of evaluated.
 
 A write cut short (the sweep killed) leaves its temporary file behind;
 :func:`remove_temporaries` deletes every such file of a chunk folder, which
-the runner does when a run starts: one sweep owns its chunk folder, so no
-other writer can be half-way through a file there (checking the writer's
-process id instead would trust ids that the system reuses).
+the runner does when a run starts: one sweep owns its chunk folder (the
+command line holds the output folder's lock, :mod:`~tsm_analysis.studies.lock`),
+so no other writer can be half-way through a file there (checking the
+writer's process id instead would trust ids that the system reuses).
+
+A write that fails (a full disk, a quota) removes its temporary file and
+leaves the destination as it was: the chunk files written before are never
+touched, and the runner reports the failure as a :class:`ChunkWriteError`.
 """
 
 from __future__ import annotations
@@ -20,6 +25,22 @@ from collections.abc import Sequence
 from pathlib import Path
 
 Rows = list[dict]
+
+
+class ChunkWriteError(OSError):
+    """A finished chunk could not be saved; its message says which and what is intact.
+
+    Parameters
+    ----------
+    message : str
+        One line: the file, the system's reason, and what is left on disk.
+    errno : int, optional
+        The failed write's error number (``errno.ENOSPC`` for a full disk).
+    """
+
+    def __init__(self, message: str, errno: int | None = None) -> None:
+        super().__init__(message)
+        self.errno = errno
 
 
 def chunk_digest(chunk: Sequence, engine: str) -> str:
@@ -114,15 +135,25 @@ def write_atomic(path: Path, data: bytes) -> None:
     -------
     None
         The file is in place when this returns.
+
+    Raises
+    ------
+    OSError
+        If the write fails (a full disk: ``errno.ENOSPC``); the temporary
+        file is removed and `path` is left as it was.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = temporary_path(path)
-    with open(tmp, "wb") as fh:
-        fh.write(data)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def save_chunk(folder: Path, index: int, digest: str, rows: Rows) -> Path:
@@ -178,6 +209,7 @@ def load_chunk(folder: Path, index: int, digest: str) -> Rows | None:
 
 
 __all__ = [
+    "ChunkWriteError",
     "Rows",
     "chunk_digest",
     "chunk_path",

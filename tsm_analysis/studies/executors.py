@@ -3,6 +3,13 @@
 A local pool's workers end when the sweep's process ends, however it ends
 (even by SIGKILL, which runs no clean-up in the parent): see
 :func:`exit_with_parent`.
+
+A local pool has at most :func:`max_workers` processes,
+:data:`WORKERS_PER_CORE` times the cores this process may run on
+(:func:`usable_cores`): a chunk is CPU-bound work in one process, so workers
+beyond the cores only queue for them while each holds a chunk's results in
+memory, and a typo such as ``--workers 100000`` would fork until the machine
+stalls. :func:`check_workers` refuses more, with the bound in the message.
 """
 
 from __future__ import annotations
@@ -24,6 +31,62 @@ DASK_TIMEOUT = "5s"
 PARENT_POLL_INTERVAL = 0.5
 #: ``PR_SET_PDEATHSIG`` of ``<linux/prctl.h>``.
 _PR_SET_PDEATHSIG = 1
+#: Local worker processes allowed per usable core (:func:`max_workers`).
+WORKERS_PER_CORE = 2
+
+
+def usable_cores() -> int:
+    """The cores this process may run on.
+
+    Returns
+    -------
+    int
+        ``len(os.sched_getaffinity(0))`` where the system has it (it honours
+        ``taskset`` and container CPU sets), else ``os.cpu_count()``, at least 1.
+    """
+    if hasattr(os, "sched_getaffinity"):
+        try:
+            return max(1, len(os.sched_getaffinity(0)))
+        except OSError:  # pragma: no cover - a system that lists no CPU set
+            pass
+    return max(1, os.cpu_count() or 1)
+
+
+def max_workers() -> int:
+    """The most local worker processes a sweep may start.
+
+    Returns
+    -------
+    int
+        :data:`WORKERS_PER_CORE` x :func:`usable_cores`.
+    """
+    return WORKERS_PER_CORE * usable_cores()
+
+
+def check_workers(workers: object, flag: str = "workers") -> None:
+    """Refuse a worker count below 1 or above :func:`max_workers`.
+
+    Parameters
+    ----------
+    workers : int
+        The count asked for.
+    flag : str
+        The name of the option, for the message (``--workers`` on the command line).
+
+    Returns
+    -------
+    None
+        Raises ValueError naming `flag`, the value and, above the bound, the
+        bound and the cores it comes from.
+    """
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"{flag}: expected an integer >= 1, got {workers!r}")
+    bound = max_workers()
+    if workers > bound:
+        raise ValueError(
+            f"{flag}: {workers} is above the bound of {bound} ({WORKERS_PER_CORE} x the {usable_cores()} usable "
+            "cores): chunks are CPU-bound, so more workers than that only queue for the cores and hold memory"
+        )
 
 
 def _watch_parent(parent: int, interval: float) -> None:
@@ -86,8 +149,9 @@ def make_executor(workers: int = 1, dask: str | None = None) -> Iterator[Executo
     Parameters
     ----------
     workers : int
-        Local worker processes; 1 runs in this process (yields None). The
-        workers end with this process (:func:`exit_with_parent`).
+        Local worker processes, at most :func:`max_workers`; 1 runs in this
+        process (yields None). The workers end with this process
+        (:func:`exit_with_parent`).
     dask : str, optional
         A dask.distributed scheduler address, or ``'local'`` to start a
         ``LocalCluster(n_workers=2, threads_per_worker=1, processes=True)``
@@ -102,10 +166,10 @@ def make_executor(workers: int = 1, dask: str | None = None) -> Iterator[Executo
     Raises
     ------
     ValueError
-        For `workers` < 1, a missing dask, or a scheduler that cannot be reached.
+        For `workers` < 1 or above :func:`max_workers`, a missing dask, or a
+        scheduler that cannot be reached.
     """
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"workers: expected an integer >= 1, got {workers!r}")
+    check_workers(workers)
     if dask is not None:
         try:
             from distributed import Client, LocalCluster
@@ -134,4 +198,13 @@ def make_executor(workers: int = 1, dask: str | None = None) -> Iterator[Executo
         yield None
 
 
-__all__ = ["DASK_TIMEOUT", "PARENT_POLL_INTERVAL", "exit_with_parent", "make_executor"]
+__all__ = [
+    "DASK_TIMEOUT",
+    "PARENT_POLL_INTERVAL",
+    "WORKERS_PER_CORE",
+    "check_workers",
+    "exit_with_parent",
+    "make_executor",
+    "max_workers",
+    "usable_cores",
+]

@@ -16,7 +16,11 @@ the chunk folder at once (:mod:`~tsm_analysis.studies.chunks`); with
 ``resume=True`` a chunk already on disk with the same cases and engine is
 read back instead of evaluated, so a killed sweep resumes where it stopped;
 the temporary files of writes the kill cut short are removed when a run
-starts (:func:`~tsm_analysis.studies.chunks.remove_temporaries`).
+starts (:func:`~tsm_analysis.studies.chunks.remove_temporaries`). A chunk
+that cannot be saved (a full disk) stops the run with a
+:class:`~tsm_analysis.studies.chunks.ChunkWriteError` that names the file and
+the reason; the chunks not yet started are cancelled and the files saved
+before are left as they were, so ``--resume`` goes on from them.
 This is the one way studies run: the CLI's ``sweep``, the notebooks and each
 study module's ``run`` all call :func:`run_study`.
 """
@@ -32,7 +36,15 @@ import pandas as pd
 
 from tsm_analysis.engines import check_engine
 from tsm_analysis.engines.progress import scene_progress
-from tsm_analysis.studies.chunks import Rows, chunk_digest, load_chunk, remove_temporaries, save_chunk
+from tsm_analysis.studies.chunks import (
+    ChunkWriteError,
+    Rows,
+    chunk_digest,
+    chunk_path,
+    load_chunk,
+    remove_temporaries,
+    save_chunk,
+)
 from tsm_analysis.studies.study import Study
 
 #: Cases per chunk unless a caller says otherwise. The batch engine advances
@@ -103,6 +115,12 @@ def run_chunks(
     -------
     list of list of dict
         Each chunk's rows, in the order of `chunks`.
+
+    Raises
+    ------
+    ChunkWriteError
+        If a finished chunk cannot be written to `folder`; the chunks not yet
+        started are cancelled, and every chunk file written before is intact.
     """
     from tqdm.auto import tqdm
 
@@ -119,21 +137,38 @@ def run_chunks(
     pending = [i for i, rows in enumerate(done) if rows is None]
     bar = tqdm(total=len(chunks), initial=len(chunks) - len(pending), desc=desc, disable=not progress, unit="chunk")
 
+    saved = [False] * len(chunks)
+
     def finish(i: int, rows: Rows) -> None:
         if folder is not None:
-            save_chunk(folder, i, digests[i], rows)
+            try:
+                save_chunk(folder, i, digests[i], rows)
+            except OSError as exc:
+                kept = sum(saved) + len(chunks) - len(pending)
+                reason = exc.strerror or str(exc)
+                raise ChunkWriteError(
+                    f"{chunk_path(folder, i)}: {reason}: chunk {i + 1} of {len(chunks)} not saved; the {kept} chunk "
+                    "files saved before are intact, and --resume goes on from them",
+                    exc.errno,
+                ) from exc
+            saved[i] = True
         done[i] = rows
         bar.update(1)
 
+    futures: dict[Future, int] = {}
     try:
         if executor is None:
             with scene_progress(desc) if progress else nullcontext():
                 for i in pending:
                     finish(i, evaluate(chunks[i], engine))
         else:
-            futures: dict[Future, int] = {executor.submit(evaluate, chunks[i], engine): i for i in pending}
+            futures = {executor.submit(evaluate, chunks[i], engine): i for i in pending}
             for fut in as_completed(futures):
                 finish(futures[fut], fut.result())
+    except BaseException:
+        for fut in futures:  # what has not started yet will not be wanted
+            fut.cancel()
+        raise
     finally:
         bar.close()
     return done  # type: ignore[return-value]
