@@ -44,7 +44,10 @@ def scenes() -> list[ta.Scenario]:
 
 def disturbed(scene: ta.Scenario, kind: str) -> ta.Scenario:
     robots = tuple(
-        dataclasses.replace(rob, disturbance=dataclasses.replace(DISTURBANCES[kind], seed=7 + i))
+        dataclasses.replace(
+            rob,
+            disturbance=dataclasses.replace(DISTURBANCES[kind], seed=7 + i) if kind == "random" else DISTURBANCES[kind],
+        )
         for i, rob in enumerate(scene.robots)
     )
     return scene.replace(robots=robots)

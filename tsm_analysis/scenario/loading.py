@@ -27,7 +27,7 @@ from tsm_analysis.scenario.spec import (
     SimulationSpec,
     WallSpec,
 )
-from tsm_analysis.scenario.validate import describe, vec2
+from tsm_analysis.scenario.validate import check_disturbance_keys, describe, vec2
 
 
 def _check_keys(where: str, table: dict, allowed: set[str]) -> None:
@@ -99,6 +99,12 @@ def _section(cls: type, where: str, table: Any, header: str) -> Any:
     return cls(**values)
 
 
+def _disturbance(where: str, table: Any) -> DisturbanceSpec:
+    spec = _section(DisturbanceSpec, where, table, "[robots.disturbance]")
+    check_disturbance_keys(where, table)  # after the unknown keys: each kind its own keys, the required ones given
+    return spec
+
+
 def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:
     """Build a :class:`Scenario` from a parsed TOML document.
 
@@ -144,9 +150,7 @@ def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:
                 radius=rob.get("radius", 0.0),
                 estimator=_section(EstimatorSpec, f"{where}.estimator", rob.get("estimator", {}), "[robots.estimator]"),
                 actuator=_section(ActuatorSpec, f"{where}.actuator", rob.get("actuator", {}), "[robots.actuator]"),
-                disturbance=_section(
-                    DisturbanceSpec, f"{where}.disturbance", rob.get("disturbance", {}), "[robots.disturbance]"
-                ),
+                disturbance=_disturbance(f"{where}.disturbance", rob.get("disturbance", {})),
             )
         )
     discs = [_section(DiscSpec, f"discs[{i}]", d, "") for i, d in enumerate(_array_of_tables(data, "discs", "disc"))]

@@ -484,6 +484,85 @@ def super_twisting_rules(sc: Scenario) -> None:
             )
 
 
+class DisturbanceWarning(UserWarning):
+    """A disturbance that does nothing, or one the switching gain ``K`` does not dominate (``D >= K``)."""
+
+
+#: Each disturbance kind's keys in ``[robots.disturbance]`` besides ``kind``: (required, optional).
+DISTURBANCE_KEYS = {"none": ((), ()), "constant": (("value",), ()), "random": (("bound",), ("hold", "seed"))}
+
+
+def check_disturbance_keys(where: str, table: dict) -> None:
+    """The keys of a ``[robots.disturbance]`` table as its kind reads them.
+
+    Parameters
+    ----------
+    where : str
+        The table's name in messages (``robots[0].disturbance``).
+    table : dict
+        The table as the scene file wrote it.
+
+    Returns
+    -------
+    None
+        Raises ValueError for a key the kind requires and the table lacks
+        (``value`` of a constant, ``bound`` of a random disturbance: a
+        default would be a disturbance of zero), or a key of another kind.
+    """
+    kind = table.get("kind", "none")
+    if kind not in DISTURBANCE_KEYS:
+        return  # the kind itself is refused, by name, in validate_scenario
+    required, optional = DISTURBANCE_KEYS[kind]
+    missing = [key for key in required if key not in table]
+    if missing:
+        raise ValueError(f"{where}: a {kind} disturbance needs {missing}")
+    for key in table:
+        if key != "kind" and key not in required + optional:
+            owner = [k for k, (req, opt) in DISTURBANCE_KEYS.items() if key in req + opt]
+            read = f"a key of kind {owner[0]!r}" if owner else "not a disturbance key"
+            raise ValueError(f"{where}.{key}: {read}, which kind {kind!r} does not read; remove it or set kind")
+
+
+def law_rules(sc: Scenario) -> None:
+    """A surface's or law's parameters given to another are errors; the ideal engine takes the sign law.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scene (TSM method).
+
+    Returns
+    -------
+    None
+        Raises ValueError naming the field: ``alpha`` without surface
+        ``fast-tsm``, ``twisting_gain`` or ``twisting_bound`` without law
+        ``super-twisting`` and ``phi`` (a boundary layer) with law ``sign``.
+        The ideal engine takes ``sign``, ``sat`` and ``tanh``: with the sign
+        law it slides exactly (equivalent control on the surface); with a
+        boundary layer the right-hand side is smooth, so it integrates the
+        law as the continuous mode does, with the same hold, contact and
+        trap events and no sliding mode.
+    """
+    c, default = sc.controller, ControllerSpec()
+    if c.surface != "fast-tsm" and c.alpha != default.alpha:
+        raise ValueError(
+            f"controller.alpha: the linear gain of surface 'fast-tsm', which surface {c.surface!r} does not read; "
+            "remove it or set controller.surface = 'fast-tsm'"
+        )
+    if c.switching != "super-twisting":
+        for name in ("twisting_gain", "twisting_bound"):
+            if getattr(c, name) != getattr(default, name):
+                raise ValueError(
+                    f"controller.{name}: a setting of switching 'super-twisting', which switching {c.switching!r} "
+                    "does not read; remove it or set controller.switching = 'super-twisting'"
+                )
+    if c.switching == "sign" and c.phi != default.phi:
+        raise ValueError(
+            "controller.phi: the boundary layer of switching 'sat' and 'tanh', which the sign law does not read; "
+            "remove it or set controller.switching = 'sat' or 'tanh'"
+        )
+
+
 #: The controller settings of the TSM law alone, which the other methods do not read.
 TSM_SETTINGS = (
     "K", "m", "n", "switching", "phi", "allow_singular", "hold_radius", "surface", "alpha", "twisting_gain",
@@ -633,6 +712,8 @@ def validate_scenario(sc: Scenario) -> None:
         super_twisting_rules(sc)
     positive("controller.phi", c.phi)
     positive("controller.alpha", c.alpha)
+    if c.method == "tsm":
+        law_rules(sc)
     if c.surface == "cartesian-tsm" and sc.simulation.mode == "ideal":
         raise ValueError(
             "simulation.mode: the ideal engine slides on polar components; surface 'cartesian-tsm' "
@@ -753,6 +834,31 @@ def _validate_disturbance(sc: Scenario, i: int) -> None:
         raise ValueError(
             f"{where}.kind: the ideal engine has no disturbance input; use simulation.mode = 'sampled' or 'continuous'"
         )
+    default = DisturbanceSpec()
+    required, optional = DISTURBANCE_KEYS[d.kind]
+    for name in ("value", "bound", "hold", "seed"):
+        if name not in required + optional and getattr(d, name) != getattr(default, name):
+            raise ValueError(f"{where}.{name}: set, but kind {d.kind!r} does not read it; remove it or set kind")
+    if d.kind == "none":
+        return
+    # A zero disturbance is a warning, not an error: D = 0 is the baseline of a sweep over D.
+    size = float(np.hypot(*d.value)) if d.kind == "constant" else float(d.bound)
+    key = "value" if d.kind == "constant" else "bound"
+    if size == 0.0:
+        warnings.warn(
+            f"{sc.name}: {where}.{key}: a {d.kind} disturbance of size 0 does nothing; set kind = 'none' or give it "
+            "a size",
+            DisturbanceWarning,
+            stacklevel=user_stacklevel(),
+        )
+    K = sc.controller.K
+    if sc.controller.method == "tsm" and size >= K:
+        warnings.warn(
+            f"{sc.name}: {where}.{key}: D = {size:g} >= controller.K = {K:g}, outside the matched condition "
+            "|d| <= D < K under which each S_i reaches 0 within |S_i(0)| / (K - D); the surface may not be reached",
+            DisturbanceWarning,
+            stacklevel=user_stacklevel(),
+        )
 
 
 def _validate_estimator(sc: Scenario, i: int) -> None:
@@ -815,6 +921,8 @@ def _validate_estimator(sc: Scenario, i: int) -> None:
 SCENE_RULES.extend([check_types, normalise_walls, validate_scenario])
 
 __all__ = [
+    "DISTURBANCE_KEYS",
+    "DisturbanceWarning",
     "FIELD_TYPES",
     "METHOD_TABLES",
     "TSM_SETTINGS",
@@ -822,12 +930,14 @@ __all__ = [
     "user_stacklevel",
     "TARGET_CLASSES",
     "check_fields",
+    "check_disturbance_keys",
     "check_types",
     "describe",
     "finite",
     "is_number",
     "normalise_walls",
     "positive",
+    "law_rules",
     "validate_scenario",
     "vec2",
 ]

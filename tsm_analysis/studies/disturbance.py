@@ -35,6 +35,7 @@ intervals.
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,6 +45,7 @@ from tsm_analysis import theory
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.scenario import ActuatorSpec, DisturbanceSpec, Scenario, load_scenario
 from tsm_analysis.scenario.edit import with_settings
+from tsm_analysis.scenario.validate import DisturbanceWarning
 from tsm_analysis.studies.runner import quick_runner
 from tsm_analysis.studies.stats import mean_interval, wilson_interval
 from tsm_analysis.studies.study import Study
@@ -153,7 +155,10 @@ def scene(case: DisturbanceCase) -> Scenario:
             robots.append(dataclasses.replace(rob, actuator=ActuatorSpec(u_max=case.level * K)))
         else:
             raise ValueError(f"axis: expected 'disturbance' or 'saturation', got {case.axis!r}")
-    return sc.replace(robots=tuple(robots))
+    with warnings.catch_warnings():
+        # D = 0 and D >= K are levels of the study, not slips in a scene file.
+        warnings.simplefilter("ignore", DisturbanceWarning)
+        return sc.replace(robots=tuple(robots))
 
 
 def reaching_bound(S1: float, S2: float, K: float, D: float) -> float:

@@ -172,12 +172,14 @@ def draw_scene(case: FuzzCase) -> Scenario:
     """
     shape = draw_shape(case.seed, case.index // FAMILY_SIZE)
     g = seeded_rng(case.seed, case.index // FAMILY_SIZE, case.index)
+    K = float(g.uniform(0.2, 5.0))
+    phi = float(g.uniform(0.01, 0.2))  # drawn for every law, so the draws that follow are the same for each
     controller = ControllerSpec(
-        K=float(g.uniform(0.2, 5.0)),
+        K=K,
         m=shape.m,
         n=shape.n,
         switching=shape.switching,
-        phi=float(g.uniform(0.01, 0.2)),
+        phi=phi if shape.switching in ("sat", "tanh") else ControllerSpec.phi,  # a boundary layer only where read
         feedforward=shape.feedforward,
     )
     field = FieldSpec(
