@@ -19,7 +19,7 @@ from tsm_analysis.core.cbf import CBFGains
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.disturbance import disturbance_signal
 from tsm_analysis.core.field import direction_field
-from tsm_analysis.core.kalman import KalmanModel, motion_model
+from tsm_analysis.core.kalman import KalmanModel, motion_model, state_dim
 from tsm_analysis.core.mpc import MPCSettings
 from tsm_analysis.core.obstacles import Obstacles, clearance, obstacle_terms
 from tsm_analysis.core.sensor import windows_array
@@ -68,8 +68,89 @@ def record_bytes(scenario: Scenario) -> int:
     return (n_steps(scenario) + 1) * signals * 8
 
 
+@dataclass(frozen=True)
+class MemoryItem:
+    """One buffer a scene implies, for :func:`check_memory`.
+
+    Parameters
+    ----------
+    field : str
+        The setting that drives its size (``robots[0].actuator.delay``).
+    what : str
+        The buffer in words, for the message.
+    size : int
+        Bytes, all the copies an engine holds at once.
+    advice : str
+        How to make it smaller.
+    """
+
+    field: str
+    what: str
+    size: int
+    advice: str
+
+
+def memory_items(scenario: Scenario) -> list[MemoryItem]:
+    """Every buffer a scene implies, with the setting that drives each.
+
+    The record (every signal at every sample, :data:`RECORD_COPIES` copies);
+    per robot, the actuator's delay line (python-control keeps its ``delay x
+    2`` samples as states, recorded at every sample like the signals), a
+    disturbance on the grid and a random one's pieces (two draws and the
+    ``(P, 2)`` pieces, ``P = horizon / hold + 1``), and a Kalman filter's
+    ``n + n^2 + 1`` states (mean, covariance, a flag), recorded alike.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scene.
+
+    Returns
+    -------
+    list of MemoryItem
+        The record first, then each robot's buffers that exist.
+    """
+    sim = scenario.simulation
+    samples = n_steps(scenario) + 1
+    grid = "raise simulation.h, shorten simulation.horizon"
+    items = [MemoryItem("simulation.h, simulation.horizon", "the record", RECORD_COPIES * record_bytes(scenario), grid)]
+    for i, rob in enumerate(scenario.robots):
+        where = f"robots[{i}]"
+        delay = int(rob.actuator.delay)
+        if delay > 0:
+            line = delay * 2 * 8
+            items.append(
+                MemoryItem(
+                    f"{where}.actuator.delay",
+                    f"the delay line of {delay:,} samples, recorded at each of {samples:,} samples",
+                    line * (RECORD_COPIES * samples + 1),
+                    f"lower {where}.actuator.delay",
+                )
+            )
+        kind = rob.disturbance.kind
+        if kind != "none":
+            size, what, advice = samples * 2 * 8, "the disturbance on the grid", grid
+            if kind == "random":
+                pieces = int(np.floor(sim.horizon / rob.disturbance.hold)) + 1  # as random_pieces counts them
+                size += 4 * pieces * 8  # the draws of angle and size, then the (P, 2) pieces
+                what = f"the disturbance's {pieces:,} random pieces"
+                advice = f"raise {where}.disturbance.hold"
+            items.append(MemoryItem(f"{where}.disturbance.hold" if kind == "random" else grid, what, size, advice))
+        if rob.estimator.is_filter:
+            n = state_dim(rob.estimator.kind)
+            items.append(
+                MemoryItem(
+                    f"{where}.estimator.kind",
+                    f"the {rob.estimator.kind} filter's {n + n * n + 1} states at each of {samples:,} samples",
+                    RECORD_COPIES * samples * (n + n * n + 1) * 8,
+                    grid,
+                )
+            )
+    return items
+
+
 def check_memory(scenario: Scenario) -> None:
-    """Refuse, before it starts, a simulation whose record would not fit ``simulation.max_memory_mb``.
+    """Refuse, before it starts, a simulation whose buffers would not fit ``simulation.max_memory_mb``.
 
     Parameters
     ----------
@@ -79,17 +160,24 @@ def check_memory(scenario: Scenario) -> None:
     Returns
     -------
     None
-        Raises ValueError naming ``simulation.h`` and ``simulation.horizon``,
-        the estimated size and how to proceed.
+        Raises ValueError naming the field that drives the largest buffer
+        (:func:`memory_items`), its size, the total and how to proceed.
     """
     sim = scenario.simulation
-    size = RECORD_COPIES * record_bytes(scenario)
-    if size > sim.max_memory_mb * 2**20:
-        raise ValueError(
-            f"simulation.h, simulation.horizon: {n_steps(scenario):,} steps ({sim.horizon:g} s at h = {sim.h:g}) "
-            f"would take about {size / 2**30:,.3g} GiB for the record, above simulation.max_memory_mb = "
-            f"{sim.max_memory_mb:g}; raise simulation.h, shorten simulation.horizon, or raise simulation.max_memory_mb"
-        )
+    items = memory_items(scenario)
+    total = sum(item.size for item in items)
+    if total <= sim.max_memory_mb * 2**20:
+        return
+    top = max(items, key=lambda item: item.size)
+    if top is items[0]:
+        what = f"{n_steps(scenario):,} steps ({sim.horizon:g} s at h = {sim.h:g}) would take about"
+        what += f" {top.size / 2**30:,.3g} GiB for the record"
+    else:
+        what = f"{top.what} would take about {top.size / 2**30:,.3g} GiB"
+    raise ValueError(
+        f"{top.field}: {what} ({total / 2**30:,.3g} GiB in all), above simulation.max_memory_mb = "
+        f"{sim.max_memory_mb:g}; {top.advice}, or raise simulation.max_memory_mb"
+    )
 
 
 def time_grid(scenario: Scenario) -> np.ndarray:
@@ -528,7 +616,9 @@ __all__ = [
     "RobotPlan",
     "RECORD_COPIES",
     "build_plan",
+    "MemoryItem",
     "check_memory",
+    "memory_items",
     "disturbance_plan",
     "controller_gains",
     "estimator_plan",
