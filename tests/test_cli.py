@@ -243,6 +243,7 @@ def test_the_output_checks_try_what_they_check(tmp_path, monkeypatch):
 
 def test_an_os_error_after_the_checks_is_one_line(tmp_path, monkeypatch, capsys):
     import tsm_analysis.studies
+    import tsm_analysis.studies.demo  # noqa: F401  (registers runner-demo)
 
     def full(*args, **kwargs):
         raise OSError(28, "No space left on device")
@@ -296,12 +297,35 @@ def test_help_shows_percent_signs_once(command, capsys):
 
 
 def test_sweep_prints_a_summary_and_where_the_table_is_unless_asked(tmp_path, capsys):
+    import tsm_analysis.studies.demo  # noqa: F401  (registers runner-demo)
+
     assert main(["sweep", "runner-demo", "--quick", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert out[0].startswith("runner-demo: 24 rows x ") and out[0].endswith("; the first 5:")
-    assert f"the whole table: {tmp_path / 'runner-demo.csv'} (or sweep --table to print it)" in out
-    assert len(out) < 15 and (tmp_path / "runner-demo.csv").exists()
+    columns = len(pd.read_csv(tmp_path / "runner-demo.csv").columns)
+    shown = min(columns, 8)
+    assert out[0] == f"runner-demo: 24 rows x {columns} columns; the first 5 rows, {shown} columns:"
+    written = sorted(p for p in tmp_path.iterdir() if p.is_file())
+    assert len(out[1].split()) == shown and sorted(out[8:]) == [f"wrote {p}" for p in written]  # 5 rows at 2-6
+    assert out[7] == f"the whole table: {tmp_path / 'runner-demo.csv'} (or sweep --table to print it)"
     assert main(["sweep", "runner-demo", "--quick", "--out", str(tmp_path), "--table"]) == 0
     whole = capsys.readouterr().out.splitlines()
     table = pd.read_csv(tmp_path / "runner-demo.csv")
     assert len(whole) == len(table) + 1 + len([p for p in tmp_path.iterdir() if p.is_file()])
+
+
+def test_verify_shows_a_bar_of_its_checks_each_named(monkeypatch, capsys):
+    import time
+
+    import tsm_analysis.paper.verification as verification
+
+    def slow() -> float:
+        time.sleep(0.6)  # past the bar's half-second delay, so it is drawn
+        return 1.0
+
+    checks = [verification.Check("slow case", 1.0, slow, 0.1), verification.Check("quick case", 2.0, lambda: 2.0, 0.1)]
+    monkeypatch.setattr(verification, "default_checks", lambda: checks)
+    assert main(["verify"]) == 0
+    captured = capsys.readouterr()
+    bar = captured.err.replace("\r", "\n")
+    assert "verify: " in bar and "2/2 [" in bar and "check" in bar and "quick case" in bar, bar
+    assert captured.out.rstrip().splitlines()[-1] == "2 passed, 0 failed"

@@ -220,7 +220,7 @@ def add_simulate(sub: argparse._SubParsersAction) -> None:
 def _cmd_verify(args: argparse.Namespace) -> int:
     from tsm_analysis.paper.verification import run_checks
 
-    table = run_checks()
+    table = run_checks(progress=True)  # a bar of the checks, each named as it runs
     _print_frame(table.drop(columns="passed"))
     failed = int((~table["passed"]).sum())
     print(f"{len(table) - failed} passed, {failed} failed")
@@ -302,15 +302,16 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
-#: Rows of a study's table ``sweep`` shows without ``--table``.
+#: Rows and columns of a study's table ``sweep`` shows without ``--table``.
 SUMMARY_ROWS = 5
+SUMMARY_COLUMNS = 8
 
 
 def _print_summary(name: str, table: pd.DataFrame, csv: Path) -> None:
-    # A study's table runs to hundreds of lines: its size, its first rows, and where the rest is.
-    print(f"{name}: {len(table):,} rows x {len(table.columns)} columns; the first {min(SUMMARY_ROWS, len(table))}:")
-    with pd.option_context("display.max_columns", 8, "display.width", 120):
-        _print_frame(table.head(SUMMARY_ROWS))
+    # A study's table runs to hundreds of lines and dozens of columns: its size, a corner, where the rest is.
+    rows, columns = min(SUMMARY_ROWS, len(table)), min(SUMMARY_COLUMNS, len(table.columns))
+    print(f"{name}: {len(table):,} rows x {len(table.columns)} columns; the first {rows} rows, {columns} columns:")
+    _print_frame(table.iloc[:rows, :columns])
     print(f"the whole table: {csv} (or sweep --table to print it)")
 
 

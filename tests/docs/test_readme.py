@@ -137,3 +137,25 @@ def test_readme_names_every_notebook():
     text = " ".join(README.read_text().split())
     stems = [p.stem for p in sorted((README.parent / "notebooks").glob("*.ipynb"))]
     assert stems and [s for s in stems if f"`{s}`" not in text] == []
+
+
+def test_sweep_example_is_what_sweep_prints(tmp_path, capsys):
+    from tsm_analysis.cli import main
+
+    (block,) = [b for b in blocks("console") if b.startswith("$ tsm-analysis sweep singularity --quick")]
+    command, *expected = block.rstrip("\n").split("\n")
+    args = command.removeprefix("$ tsm-analysis ").split()
+    assert args[-2:] == ["--out", "out/sweeps"]
+    assert main([*args[:-1], str(tmp_path)]) == 0
+    assert capsys.readouterr().out.replace(str(tmp_path), "out/sweeps").rstrip("\n").split("\n") == expected
+
+
+def test_toml_example_converges():
+    # The full-feature block, copied verbatim (filtered target, actuator, disturbance), holds its capture.
+    import tsm_analysis as ta
+
+    (example,) = blocks("toml")
+    sc = scenario_from_dict(tomllib.loads(example))
+    metrics = ta.simulate_batch([sc])[0].metrics["robot1"]
+    assert metrics["status"] == "converged", metrics
+    assert metrics["convergence_time"] < sc.simulation.horizon - sc.dwell
