@@ -11,7 +11,7 @@ from tsm_analysis.paper.verification import Check, run_checks
 def test_verify_passes_and_prints_the_table(capsys):
     assert main(["verify"]) == 0
     out = capsys.readouterr().out
-    assert "relative_error" in out and "failed" in out and " PASS" in out and "FAIL" not in out
+    assert " rule " in out and " error " in out and "failed" in out and " PASS" in out and "FAIL" not in out
     # The README quotes the last line.
     readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
     (quoted,) = re.findall(r"Its last\s+line reads `([^`]+)`", readme)

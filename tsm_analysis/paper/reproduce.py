@@ -465,7 +465,7 @@ def flaw_numbers(
         add(
             4,
             f"7.2 paper in a unit {s:g} times the paper's: the latest convergence",
-            max(float(c) for c in conv if c is not None),
+            max((float(c) for c in conv if c is not None), default=math.nan),
             "s",
         )
     bands, convs = [], []

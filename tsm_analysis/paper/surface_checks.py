@@ -83,8 +83,10 @@ def surface_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
             continue
 
         def scene(on_surface: bool, surface: str = surface) -> Scenario:
+            # Only the fast TSM reads alpha; a scene refuses it on another surface.
+            gain = {"alpha": ALPHA} if surface == "fast-tsm" else {}
             sc = sliding_scenario(
-                R0, 1.0, h=h, capture_radius=EPS, on_surface=on_surface, bearing=BEARING, surface=surface, alpha=ALPHA
+                R0, 1.0, h=h, capture_radius=EPS, on_surface=on_surface, bearing=BEARING, surface=surface, **gain
             )
             return sc.replace(simulation=dataclasses.replace(sc.simulation, mode=mode))
 
