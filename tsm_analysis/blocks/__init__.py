@@ -12,6 +12,13 @@ from tsm_analysis.blocks.actuator import (
     rate_limit_block,
     saturation_block,
 )
+from tsm_analysis.blocks.baselines import (
+    FILTER_OUTPUTS,
+    cbf_filter_block,
+    khatib_controller_block,
+    mpc_controller_block,
+    pd_controller_block,
+)
 from tsm_analysis.blocks.controller import CONTROLLER_OUTPUTS, controller_inputs, tsm_controller_block
 from tsm_analysis.blocks.estimator import kalman_estimator
 from tsm_analysis.blocks.measurement import measurement_block
@@ -20,12 +27,17 @@ from tsm_analysis.blocks.targets import target_generator
 
 __all__ = [
     "CONTROLLER_OUTPUTS",
+    "FILTER_OUTPUTS",
     "actuator_blocks",
+    "cbf_filter_block",
     "controller_inputs",
     "delay_block",
     "kalman_estimator",
+    "khatib_controller_block",
     "lag_block",
     "measurement_block",
+    "mpc_controller_block",
+    "pd_controller_block",
     "point_mass",
     "rate_limit_block",
     "saturation_block",

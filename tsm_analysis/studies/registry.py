@@ -24,6 +24,7 @@ BUILTIN: dict[str, str] = {
     "fuzz": "tsm_analysis.studies.fuzz",
     "surfaces": "tsm_analysis.studies.surfaces",
     "disturbance": "tsm_analysis.studies.disturbance",
+    "baselines": "tsm_analysis.studies.baselines",
     "paper-sensitivity": "tsm_analysis.paper.sensitivity",
     "paper-search": "tsm_analysis.paper.search",
 }
