@@ -322,10 +322,18 @@ def test_verify_shows_a_bar_of_its_checks_each_named(monkeypatch, capsys):
         time.sleep(0.6)  # past the bar's half-second delay, so it is drawn
         return 1.0
 
-    checks = [verification.Check("slow case", 1.0, slow, 0.1), verification.Check("quick case", 2.0, lambda: 2.0, 0.1)]
+    checks = [
+        verification.Check("slow case", 1.0, slow, 0.1),
+        verification.Check("quick case", 2.0, lambda: 2.0, 0.1),
+        verification.Check("bound case", 1.0, lambda: 0.61, 0.0, bound=True),  # 0.39 inside its bound
+    ]
     monkeypatch.setattr(verification, "default_checks", lambda: checks)
     assert main(["verify"]) == 0
     captured = capsys.readouterr()
     bar = captured.err.replace("\r", "\n")
-    assert "verify: " in bar and "2/2 [" in bar and "check" in bar and "quick case" in bar, bar
-    assert captured.out.rstrip().splitlines()[-1] == "2 passed, 0 failed"
+    assert "verify: " in bar and "3/3 [" in bar and "check/s, slow case]" in bar, bar
+    header, *rows, last = captured.out.rstrip().splitlines()
+    assert header.split() == ["case", "rule", "theory", "measured", "error", "tolerance", "result"]
+    # A bound's row shows how far above the bound the value lies (0 inside it), never the margin below.
+    assert rows[2].split()[-5:] == ["1", "0.61", "0", "0", "PASS"], rows
+    assert last == "3 passed, 0 failed"
