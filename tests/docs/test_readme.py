@@ -159,3 +159,14 @@ def test_toml_example_converges():
     metrics = ta.simulate_batch([sc])[0].metrics["robot1"]
     assert metrics["status"] == "converged", metrics
     assert metrics["convergence_time"] < sc.simulation.horizon - sc.dwell
+
+
+def test_the_search_cost_block_is_the_committed_search_record():
+    import json
+    from importlib import resources
+
+    from tsm_analysis.paper.search_report import cost_text
+
+    info = json.loads((resources.files("tsm_analysis.paper") / "searched" / "paper-search.json").read_text())
+    block = README.read_text().split("<!-- search-cost -->\n")[1].split("\n<!-- /search-cost -->")[0]
+    assert block == cost_text(info)
