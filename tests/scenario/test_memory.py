@@ -91,3 +91,13 @@ def test_the_cli_refuses_a_delay_that_would_take_the_machine_in_one_line(tmp_pat
     err = capsys.readouterr().err.strip()
     assert err.startswith("error: ") and "robots[0].actuator.delay: the delay line of 1,000,000,000 samples" in err
     assert "\n" not in err
+
+
+def test_the_readme_quotes_the_guards_as_they_are():
+    from pathlib import Path
+
+    readme = (Path(__file__).parents[2] / "README.md").read_text()
+    delay = refused(robot(actuator=ActuatorSpec(delay=1_000_000_000)))
+    hold = refused(robot(disturbance=DisturbanceSpec(kind="random", bound=0.3, hold=1e-9)))
+    quoted = [message.split(" would take ")[1].split(" (")[0] for message in (delay, hold)]
+    assert f"refused at once ({quoted[0]}), as is `hold = 1e-9` ({quoted[1]})." in readme

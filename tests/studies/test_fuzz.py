@@ -76,3 +76,69 @@ def test_readme_fuzz_table_is_the_recorded_run():
     readme = (root / "README.md").read_text()
     block = readme.split("<!-- fuzz-table -->\n")[1].split("<!-- /fuzz-table -->")[0]
     assert block == summary_markdown(recorded)
+
+
+def _orbiting(speed: float):
+    """A robot 0.1 from a stationary target, moving across the line to it at `speed`: theta' = 10 speed."""
+    import dataclasses
+
+    from tsm_analysis.scenario import load_scenario
+
+    base = load_scenario("directionless")
+    robot = dataclasses.replace(base.robots[0], position=(0.1, 0.0), velocity=(0.0, speed))
+    return base.replace(robots=(robot,), simulation=dataclasses.replace(base.simulation, horizon=0.05))
+
+
+@pytest.mark.slow
+def test_a_planted_fast_orbit_is_classed_by_its_centripetal_command():
+    from tsm_analysis.engines import run_scenarios
+
+    result = run_scenarios([_orbiting(12.0)])[0]
+    cause, when = fuzz.peak_cause(result, 0)
+    peak = result.metrics["robot1"]["peak_accel"]
+    assert cause == "in a fast orbit of the target" and peak > 0.5 * 0.1 * 120.0**2 and when < 0.01
+    slow = run_scenarios([_orbiting(0.0)])[0]  # at rest, at the same range: the peak is eq. 4's near the target
+    assert fuzz.peak_cause(slow, 0)[0] == "at the start"
+
+
+def test_every_cause_has_its_note_and_the_causes_count_only_robots_outside_failures():
+    import pandas as pd
+
+    assert set(fuzz.CAUSE_NOTES) == set(fuzz.PEAK_CAUSES)
+    table = pd.DataFrame(
+        {
+            "status": ["timeout", "collision", "converged", "timeout"],
+            "blowup_1e3": [True, True, True, False],
+            "peak_cause": ["at a field switch", "near a wall or disc", "at a field switch", "elsewhere"],
+        }
+    )
+    assert fuzz.peak_causes(table) == {"at a field switch": 2}
+
+
+def test_readme_causes_table_is_the_recorded_run():
+    from pathlib import Path
+
+    import pandas as pd
+
+    root = Path(__file__).resolve().parents[2]
+    recorded = pd.read_csv(root / "benchmarks" / "fuzz-causes-summary.csv")
+    readme = (root / "README.md").read_text()
+    block = readme.split("<!-- fuzz-causes -->\n")[1].split("<!-- /fuzz-causes -->")[0]
+    assert block == fuzz.causes_markdown(recorded)
+    assert recorded["item"].str.startswith(fuzz.CAUSE_ITEM).sum() >= 3
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("index", "robot", "cause"),
+    [
+        (207, "robot1", "in a fast orbit of the target"),
+        (10, "robot2", "near the target"),
+        (450, "robot1", "at a field switch"),
+        (3506, "robot2", "at a field switch"),  # robot3's jump at the same sample, seen by robot2's field
+    ],
+)
+def test_the_recorded_runs_causes_come_back_case_by_case(index, robot, cause):
+    (row,) = [r for r in evaluate([FuzzCase(fuzz.DEFAULT_SEED, index)]) if r["robot"] == robot]
+    assert row["blowup_1e3"] and row["status"] not in ("collision", "diverged")
+    assert row["peak_cause"] == cause

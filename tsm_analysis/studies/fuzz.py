@@ -307,6 +307,71 @@ def swept_overlap(result: SimulationResult, index: int) -> float:
     return worst
 
 
+#: Distance (scene units) within which a peak is "near" the target, an obstacle or another robot.
+NEAR = 0.1
+#: Causes of a large command, in the order :func:`peak_cause` tries them.
+PEAK_CAUSES = ("at a hold", "in a fast orbit of the target", "near the target", "near a wall or disc",
+               "near another robot", "at a field switch", "at the start", "elsewhere")  # fmt: skip
+#: Share of the peak command that the polar frame's r theta'^2 and 2 r' theta' carry in an orbit's peak.
+ORBIT_SHARE = 0.5
+#: A step of beta_r or beta_theta above this share of its size (at least 1) is a switch of the direction field.
+SWITCH_STEP = 0.01
+
+
+def peak_cause(result: SimulationResult, index: int) -> tuple[str, float]:
+    """Where a robot's largest command falls, measured from its trace at that sample.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run.
+    index : int
+        The robot.
+
+    Returns
+    -------
+    tuple of (str, float)
+        The first of :data:`PEAK_CAUSES` that holds at the sample of the
+        peak ``|a|`` (within twice the hold radius of the target; the
+        polar frame's ``r theta'^2`` and ``2 r' theta'`` of the relative
+        motion at least :data:`ORBIT_SHARE` of ``|a|``; within
+        :data:`NEAR` of it, of a wall or disc (the clearance) or of another
+        robot's surface; a step of ``beta_r`` or ``beta_theta`` into that
+        sample above :data:`SWITCH_STEP` of its size; the first 5 samples),
+        and the time of the peak.
+    """
+    sc = result.scenario
+    rob = sc.robots[index]
+    tr = result.robot(rob.name)
+    peak = np.hypot(*tr.acceleration.T)
+    k = int(np.argmax(peak))
+    # The relative motion in polar form: r theta'^2 and 2 r' theta' are what a = (u_r - r theta'^2) e_r + ... adds.
+    d, w = tr.position[k] - tr.target_position[k], tr.velocity[k] - tr.target_velocity[k]
+    r = max(float(np.hypot(*d)), 1e-300)
+    turn, closing = (d[0] * w[1] - d[1] * w[0]) / r**2, float(d @ w) / r
+    orbit = float(np.hypot(r * turn**2, 2.0 * closing * turn))
+    others = [
+        float(np.hypot(*(tr.position[k] - result.robot(o.name).position[k]))) - rob.radius - o.radius
+        for j, o in enumerate(sc.robots)
+        if j != index
+    ]
+    previous = max(k - 1, 0)
+    switched = any(
+        abs(b[k] - b[previous]) > SWITCH_STEP * max(1.0, abs(b[previous])) for b in (tr.beta_r, tr.beta_theta)
+    )
+    tests = (
+        tr.r[k] <= 2.0 * sc.hold_radius,
+        orbit >= ORBIT_SHARE * peak[k],
+        tr.r[k] < NEAR,
+        tr.clearance[k] < NEAR,
+        min(others, default=np.inf) < NEAR,
+        switched,
+        k < 5,
+        True,
+    )
+    return next(cause for cause, hit in zip(PEAK_CAUSES, tests, strict=True) if hit), float(tr.time[k])
+
+
 def robot_rows(case: FuzzCase, result: SimulationResult) -> list[dict]:
     """The checks of every robot of one run.
 
@@ -335,6 +400,7 @@ def robot_rows(case: FuzzCase, result: SimulationResult) -> list[dict]:
         eps = sc.simulation.capture_radius
         touched_wall = bool(sc.walls) and m["status"] == "collision" and _wall_gap(sc, i, tr.position[-1]) < 1e-9
         overlap = swept_overlap(result, i)
+        cause, peak_time = peak_cause(result, i)
         rows.append(
             {
                 "index": case.index,
@@ -350,6 +416,8 @@ def robot_rows(case: FuzzCase, result: SimulationResult) -> list[dict]:
                 "K": sc.controller.K,
                 "status": m["status"],
                 "peak_accel": m["peak_accel"],
+                "peak_time": peak_time,
+                "peak_cause": cause,
                 "final_range": m["final_range"],
                 "exception": "",
                 "non_finite": not bool(np.all(np.isfinite(result.outputs))),
@@ -447,6 +515,7 @@ def summary(table: pd.DataFrame) -> pd.DataFrame:
     # Where the largest peaks end: contact, divergence, or a transient.
     big = table[table["blowup_1e6"].fillna(False).astype(bool)]
     items += [(f"blowup_1e6, status {s}", int((big["status"] == s).sum())) for s in sorted(big["status"].unique())]
+    items += [(CAUSE_ITEM + cause, count) for cause, count in peak_causes(table).items()]
     lo, hi = wilson_interval([c for _, c in items], n)
     return pd.DataFrame(
         {
@@ -458,6 +527,70 @@ def summary(table: pd.DataFrame) -> pd.DataFrame:
             "high": hi,
         }
     )
+
+
+def peak_causes(table: pd.DataFrame) -> dict[str, int]:
+    """Robots whose peak command exceeds 1e3 without a collision or divergence, counted by cause.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        From :func:`tabulate` (with ``peak_cause``).
+
+    Returns
+    -------
+    dict
+        Count per cause of :data:`PEAK_CAUSES` that occurs, in that order.
+    """
+    if "peak_cause" not in table:
+        return {}
+    big = table[table["blowup_1e3"].fillna(False).astype(bool) & ~table["status"].isin(["collision", "diverged"])]
+    counts = big["peak_cause"].value_counts()
+    return {cause: int(counts[cause]) for cause in PEAK_CAUSES if cause in counts}
+
+
+#: What produces each cause of a large command: the method's own behaviour, with the paper's equations.
+CAUSE_NOTES = {
+    "at a hold": "the sampled law inside twice the hold radius 30 K h^2, where the polar frame is singular: eq. 4's "
+    "`r^((m-n)/n) r'` at its largest",
+    "in a fast orbit of the target": "the robot circles its target at short range: the plant's acceleration "
+    "`(u_r - r theta'^2) e_r + (r u_theta + 2 r' theta') e_theta` carries `r theta'^2` and `2 r' theta'` to give "
+    "`r'' = u_r`, `theta'' = u_theta` (eq. 1), and `S2 = theta' - beta_theta` falls only at rate K "
+    "(eq. 4, `S2' = -K sgn(S2)`), so the orbit lasts about `|S2|/K`",
+    "near the target": "eq. 4's `-beta_r (m/n) r^((m-n)/n) r'`, unbounded as r -> 0 off the surface S1 = 0 "
+    "(eqs. 6-7 bound it on the surface only)",
+    "near a wall or disc": "eq. 4's `-beta_r' r^(m/n)` and `beta_theta'`: the direction field (eqs. 13-17) turns "
+    "fastest close to an obstacle, whose potential term grows there",
+    "near another robot": "as near a disc: another robot is a disc obstacle of the field (eq. 12), eq. 4's `beta'` "
+    "terms",
+    "at a field switch": "`beta_r` or `beta_theta` jumps (the direction field changes branch, or another robot "
+    "halts and becomes an obstacle of the field): eq. 4's `beta'` is the jump over one step h",
+    "at the start": "the first samples: eq. 4's `beta'` from the field at the start and the initial velocity",
+    "elsewhere": "none of the above at the sample of the peak",
+}
+#: The summary's items of the causes (:func:`summary`), ``blowup_1e3 outside failures, CAUSE``.
+CAUSE_ITEM = "blowup_1e3 outside failures, "
+
+
+def causes_markdown(summary: pd.DataFrame) -> str:
+    """The causes of the large commands in a fuzz summary, as the README's table.
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        From :func:`summary` (or its CSV).
+
+    Returns
+    -------
+    str
+        A pipe table: cause, robots, count, rate, and what produces it (:data:`CAUSE_NOTES`).
+    """
+    lines = ["| cause | robots | count | rate (95 % interval) | what produces it |", "|---|---|---|---|---|"]
+    for _, r in summary[summary["item"].str.startswith(CAUSE_ITEM)].iterrows():
+        cause = r["item"].removeprefix(CAUSE_ITEM)
+        rate = f"{100 * r['rate']:.3g} % ({100 * r['low']:.3g}-{100 * r['high']:.3g} %)"
+        lines.append(f"| {cause} | {int(r['robots']):,} | {int(r['count']):,} | {rate} | {CAUSE_NOTES[cause]} |")
+    return "\n".join(lines) + "\n"
 
 
 def summary_markdown(summary: pd.DataFrame) -> str:
@@ -521,7 +654,16 @@ STUDY = Study(
 run = quick_runner(STUDY)
 
 __all__ = [
+    "CAUSE_ITEM",
+    "CAUSE_NOTES",
     "CHECKS",
+    "NEAR",
+    "ORBIT_SHARE",
+    "PEAK_CAUSES",
+    "SWITCH_STEP",
+    "causes_markdown",
+    "peak_cause",
+    "peak_causes",
     "FAMILY_SIZE",
     "STUDY",
     "FuzzCase",
