@@ -107,7 +107,9 @@ def test_singularity_exponents():
 
 def _scene(surface: str, mode: str, on_surface: bool, alpha: float = 1.0):
     # One robot 5 from a stationary target, beta_r = 1, beta_theta = 0.
-    sc = with_settings(load_scenario("directionless"), mode=mode, surface=surface, alpha=alpha, horizon=12.0)
+    # alpha only where the surface reads it (a scene refuses another surface's gain).
+    gains = {"alpha": alpha} if surface == "fast-tsm" else {}
+    sc = with_settings(load_scenario("directionless"), mode=mode, surface=surface, horizon=12.0, **gains)
     if on_surface:
         p = np.asarray(sc.robots[0].position)
         d = p / np.linalg.norm(p)
