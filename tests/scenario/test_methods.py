@@ -110,3 +110,11 @@ def test_with_method_resets_the_tsm_settings_and_keeps_what_every_method_shares(
     )
     with pytest.raises(ValueError, match="^gains: method 'tsm' takes its settings from the scene"):
         with_method(paper, "tsm", kp=1.0)
+
+
+def test_the_hold_radius_rule_is_the_tsm_laws_alone():
+    # 30 K h^2 = 0.003 at h = 0.01 is above a 1e-3 capture radius: refused for the TSM law (its hold), not for
+    # a method without that hold.
+    with pytest.raises(ValueError, match=r"^simulation\.capture_radius: 0\.001 is inside the hold radius"):
+        build({}, {"h": 0.01, "capture_radius": 1e-3}, drop_tsm=False)
+    assert build({"method": "pd"}, {"h": 0.01, "capture_radius": 1e-3}).simulation.h == 0.01

@@ -69,6 +69,22 @@ def describe(value: Any) -> str:
     return f"{value!r} ({type(value).__name__})"
 
 
+def as_toml(value: Any) -> Any:
+    """A value as the scene file wrote it: tuples (how a scene stores arrays) back to lists.
+
+    Parameters
+    ----------
+    value : object
+        The value, possibly nested tuples.
+
+    Returns
+    -------
+    object
+        ``[1.0, 0.0]`` for ``(1.0, 0.0)``, nested alike; anything else unchanged.
+    """
+    return [as_toml(v) for v in value] if isinstance(value, tuple) else value
+
+
 def is_number(value: Any) -> bool:
     """Whether `value` is a real number: int, float or a numpy number, not a bool.
 
@@ -117,7 +133,7 @@ def finite(name: str, value: Any) -> None:
         raise ValueError(f"{name}: expected {what}, got {describe(value)}")
     arr = np.asarray(value, dtype=float)
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: expected finite numbers, got {value!r}")
+        raise ValueError(f"{name}: expected finite numbers, got {as_toml(value)}")
 
 
 def _is_pair(value: Any) -> bool:
@@ -419,7 +435,7 @@ def normalise_walls(sc: Scenario) -> None:
         nrm = np.asarray(vec2(f"walls[{i}].normal", w.normal))
         length = float(np.hypot(*nrm))
         if length == 0.0:
-            raise ValueError(f"walls[{i}].normal: expected a non-zero vector, got {w.normal!r}")
+            raise ValueError(f"walls[{i}].normal: expected a non-zero vector, got {as_toml(w.normal)}")
         walls.append(dataclasses.replace(w, normal=tuple(float(c) for c in nrm / length)))
     object.__setattr__(sc, "walls", tuple(walls))
 
@@ -442,7 +458,7 @@ def _validate_target(where: str, target: Any) -> None:
             vec2(f"{where}.points[{k}]", pt)
         finite(f"{where}.times", target.times)
         if np.any(np.diff(target.times) <= 0):
-            raise ValueError(f"{where}.times: expected strictly increasing times, got {target.times!r}")
+            raise ValueError(f"{where}.times: expected strictly increasing times, got {as_toml(target.times)}")
     else:
         raise ValueError(f"{where}: expected a stationary, circle, line or waypoints target, got {target!r}")
 
@@ -754,7 +770,7 @@ def validate_scenario(sc: Scenario) -> None:
                 f"controller.hold_radius: expected a radius below simulation.capture_radius={s.capture_radius}, "
                 f"got {c.hold_radius}"
             )
-    elif sc.hold_radius >= s.capture_radius:
+    elif c.method == "tsm" and sc.hold_radius >= s.capture_radius:  # the hold is the TSM law's
         raise ValueError(
             f"simulation.capture_radius: {s.capture_radius} is inside the hold radius "
             f"{HOLD_FACTOR:g} K h^2 = {sc.hold_radius:.3g}, which a sampled law cannot resolve; "
@@ -885,11 +901,11 @@ def _validate_estimator(sc: Scenario, i: int) -> None:
     for k, w in enumerate(e.dropout_windows):
         start, stop = vec2(f"{where}.dropout_windows[{k}]", w)
         if not start < stop:
-            raise ValueError(f"{where}.dropout_windows[{k}]: expected start < stop, got {w!r}")
+            raise ValueError(f"{where}.dropout_windows[{k}]: expected start < stop, got {as_toml(w)}")
         if start <= 0.0:
             raise ValueError(
                 f"{where}.dropout_windows[{k}]: the filter initialises from the measurement at t = 0, "
-                f"so a window must start after 0, got {w!r}"
+                f"so a window must start after 0, got {as_toml(w)}"
             )
     if e.initial_covariance is not None:
         n = state_dim(e.kind)
