@@ -142,3 +142,26 @@ def test_the_recorded_runs_causes_come_back_case_by_case(index, robot, cause):
     (row,) = [r for r in evaluate([FuzzCase(fuzz.DEFAULT_SEED, index)]) if r["robot"] == robot]
     assert row["blowup_1e3"] and row["status"] not in ("collision", "diverged")
     assert row["peak_cause"] == cause
+
+
+@pytest.mark.parametrize("engine", ["batch", "control"])
+def test_a_chunk_holds_one_run_at_a_time(engine, monkeypatch):
+    # Each run is checked as it is made and dropped: when a run is checked, no earlier run is still alive.
+    import weakref
+
+    seen: list = []
+    alive_at_each: list[int] = []
+    real = fuzz.robot_rows
+
+    def watched(case, result):
+        alive_at_each.append(sum(ref() is not None for ref in seen))
+        seen.append(weakref.ref(result))
+        return real(case, result)
+
+    monkeypatch.setattr(fuzz, "robot_rows", watched)
+    chunk = [FuzzCase(7, i) for i in range(4)]
+    if engine == "control":
+        chunk = chunk[:2]
+    rows = evaluate(chunk, engine)
+    assert len(alive_at_each) == len(chunk) and max(alive_at_each) == 0
+    assert {r["index"] for r in rows} == {c.index for c in chunk}

@@ -304,7 +304,7 @@ def evaluate(chunk: list[SearchCase], engine: str = "batch") -> list[dict]:
         # Each run measured as it is made, so a chunk holds its record and one run's signals.
         measured = simulate_batch(scenes, SEARCH_RECORD_BUDGET, reduce=rows_of)
     else:
-        measured = [rows_of(k, res) for k, res in enumerate(run_scenarios(scenes, engine))]
+        measured = [rows_of(k, run_scenarios([sc], engine)[0]) for k, sc in enumerate(scenes)]
     per_case: dict[int, list] = {}
     for (i, _), rows in zip(slots, measured, strict=True):
         per_case.setdefault(i, []).append(rows)

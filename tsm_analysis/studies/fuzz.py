@@ -39,7 +39,7 @@ import pandas as pd
 
 from tsm_analysis.core.sliding import SWITCHING_LAWS
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
-from tsm_analysis.engines import run_scenarios
+from tsm_analysis.engines import run_scenarios, simulate_batch
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import (
     ControllerSpec,
@@ -455,24 +455,33 @@ def evaluate(chunk: list[FuzzCase], engine: str = "batch") -> list[dict]:
         per robot with ``status = 'exception'`` and the message.
     """
     scenes = [draw_scene(c) for c in chunk]
+
+    def checked(k: int, res: SimulationResult) -> list[dict]:
+        return robot_rows(chunk[k], res)
+
+    # Each run checked as it is made and then dropped, so a chunk holds one block's record and one run's
+    # signals, not every run of the chunk at once.
     try:
-        results = run_scenarios(scenes, engine)
+        if engine == "batch":
+            measured = simulate_batch(scenes, reduce=checked)
+        else:
+            measured = [checked(k, run_scenarios([sc], engine)[0]) for k, sc in enumerate(scenes)]
     except Exception:  # noqa: BLE001 - the fuzz reports any failure, scene by scene
-        results = []
-        for sc in scenes:
+        measured = []
+        for k, sc in enumerate(scenes):
             try:
-                results.append(run_scenarios([sc], engine)[0])
+                measured.append(checked(k, run_scenarios([sc], engine)[0]))
             except Exception as exc:  # noqa: BLE001
-                results.append(exc)
+                measured.append(exc)
     rows: list[dict] = []
-    for case, sc, res in zip(chunk, scenes, results, strict=True):
+    for case, sc, res in zip(chunk, scenes, measured, strict=True):
         if isinstance(res, Exception):
             rows += [
                 {"index": case.index, "seed": case.seed, "robot": r.name, "status": "exception", "exception": repr(res)}
                 for r in sc.robots
             ]
         else:
-            rows += robot_rows(case, res)
+            rows += res
     return rows
 
 
