@@ -2,6 +2,9 @@
 
 * :mod:`~tsm_analysis.scenario.spec`: the dataclasses (:class:`Scenario` and its parts);
 * :mod:`~tsm_analysis.scenario.validate`: the rules every scene is checked against;
+* :mod:`~tsm_analysis.scenario.errors`: :class:`ScenarioError`, what they raise, under
+  :class:`UserError`, every error of the user's input;
+* :mod:`~tsm_analysis.scenario.values`: what a field's value is (a number, a pair);
 * :mod:`~tsm_analysis.scenario.loading`: TOML files and the built-in scenes;
 * :mod:`~tsm_analysis.scenario.writing`: scenes back to TOML files;
 * :mod:`~tsm_analysis.scenario.plan`: a scene to the core objects the engines run;
@@ -10,6 +13,7 @@
 """
 
 from tsm_analysis.scenario import validate as _validate  # noqa: F401  (registers the rules)
+from tsm_analysis.scenario.errors import ScenarioError, UserError
 from tsm_analysis.scenario.loading import as_scenario, builtin_scenarios, load_scenario, scenario_from_dict
 from tsm_analysis.scenario.spec import (
     AFTER_CAPTURE,
@@ -45,6 +49,7 @@ __all__ = [
     "METHODS",
     "MODES",
     "SOLVERS",
+    "ScenarioError",
     "WALL_DISTANCES",
     "ActuatorSpec",
     "ControllerSpec",
@@ -57,6 +62,7 @@ __all__ = [
     "Scenario",
     "SimulationSpec",
     "SingularExponentWarning",
+    "UserError",
     "WallSpec",
     "as_scenario",
     "builtin_scenarios",

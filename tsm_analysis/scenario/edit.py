@@ -8,6 +8,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
+from tsm_analysis.scenario.errors import ScenarioError
 from tsm_analysis.scenario.spec import ControllerSpec, FilterSpec, Scenario
 
 
@@ -49,7 +50,7 @@ def with_settings(scenario: Scenario, **changes: float | str | bool) -> Scenario
     }
     for key, value in changes.items():
         if key not in owner:
-            raise ValueError(f"changes: unknown setting {key!r}; expected one of {sorted(owner)}")
+            raise ScenarioError(f"changes: unknown setting {key!r}; expected one of {sorted(owner)}")
         sections[owner[key]][key] = value
     updates = {sec: dataclasses.replace(getattr(scenario, sec), **vals) for sec, vals in sections.items() if vals}
     return scenario.replace(**updates)
@@ -91,12 +92,12 @@ def with_method(scenario: Scenario, method: str, safety_filter: str = "none", **
     safe = FilterSpec(**{"kind": safety_filter, **gains.pop("filter", {})})
     if method == "tsm":
         if gains:
-            raise ValueError(f"gains: method 'tsm' takes its settings from the scene, got {sorted(gains)}")
+            raise ScenarioError(f"gains: method 'tsm' takes its settings from the scene, got {sorted(gains)}")
         return scenario.replace(controller=dataclasses.replace(c, filter=safe))
     fresh = ControllerSpec(method=method, feedforward=c.feedforward, after_capture=c.after_capture, filter=safe)
     if gains:
         if not hasattr(fresh, method) or not dataclasses.is_dataclass(getattr(fresh, method)):
-            raise ValueError(f"gains: method {method!r} has no gains table, got {sorted(gains)}")
+            raise ScenarioError(f"gains: method {method!r} has no gains table, got {sorted(gains)}")
         fresh = dataclasses.replace(fresh, **{method: dataclasses.replace(getattr(fresh, method), **gains)})
     return scenario.replace(controller=fresh)
 
@@ -122,7 +123,7 @@ def scale_lengths(scenario: Scenario, factor: float) -> Scenario:
         The scaled scene.
     """
     if factor <= 0:
-        raise ValueError(f"factor: expected a positive scale, got {factor!r}")
+        raise ScenarioError(f"factor: expected a positive scale, got {factor!r}")
     s = float(factor)
 
     def vec(v: tuple[float, float]) -> tuple[float, float]:
@@ -192,7 +193,7 @@ def vary(scenario: Scenario, parameter: str, value: Any) -> Scenario:
         return with_settings(scenario, h=float(value))
     if parameter == "wall_distance":
         return with_settings(scenario, wall_distance=str(value))
-    raise ValueError(f"parameter: expected one of {list(VARIABLE_PARAMETERS)}, got {parameter!r}")
+    raise ScenarioError(f"parameter: expected one of {list(VARIABLE_PARAMETERS)}, got {parameter!r}")
 
 
 __all__ = ["VARIABLE_PARAMETERS", "scale_lengths", "vary", "with_method", "with_settings"]

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from tsm_analysis.core.targets import TARGET_KINDS, Target
+from tsm_analysis.scenario.errors import ScenarioError
 from tsm_analysis.scenario.spec import (
     ActuatorSpec,
     ControllerSpec,
@@ -33,7 +34,7 @@ from tsm_analysis.scenario.validate import check_disturbance_keys, describe, vec
 def _check_keys(where: str, table: dict, allowed: set[str]) -> None:
     unknown = set(table) - allowed
     if unknown:
-        raise ValueError(f"{where}: unknown key(s) {sorted(unknown)}; expected some of {sorted(allowed)}")
+        raise ScenarioError(f"{where}: unknown key(s) {sorted(unknown)}; expected some of {sorted(allowed)}")
 
 
 def _tuples(value: Any) -> Any:
@@ -45,41 +46,43 @@ def _table(where: str, value: Any, header: str) -> dict:
     if isinstance(value, dict):
         return value
     if isinstance(value, list):
-        raise ValueError(f"{where}: expected one table {header}, got an array of {len(value)}")
-    raise ValueError(f"{where}: expected a table {header}, got {describe(value)}")
+        raise ScenarioError(f"{where}: expected one table {header}, got an array of {len(value)}")
+    raise ScenarioError(f"{where}: expected a table {header}, got {describe(value)}")
 
 
 def _array_of_tables(data: dict, key: str, what: str) -> list[dict]:
     value = data.get(key, [])
     if isinstance(value, dict):
-        raise ValueError(
+        raise ScenarioError(
             f"{key}: expected an array of tables [[{key}]] (one per {what}), got a single table [{key}]; "
             f"write [[{key}]] with double brackets"
         )
     if not isinstance(value, list):
-        raise ValueError(f"{key}: expected an array of tables [[{key}]] (one per {what}), got {describe(value)}")
+        raise ScenarioError(f"{key}: expected an array of tables [[{key}]] (one per {what}), got {describe(value)}")
     for i, item in enumerate(value):
         if not isinstance(item, dict):
-            raise ValueError(f"{key}[{i}]: expected a table (one {what}), got {describe(item)}")
+            raise ScenarioError(f"{key}[{i}]: expected a table (one {what}), got {describe(item)}")
     return value
 
 
 def _target_from_dict(where: str, table: Any) -> Target:
     kinds = sorted(TARGET_KINDS)
     if not isinstance(table, dict):
-        raise ValueError(f"{where}: expected a table [robots.target] with a 'kind' of {kinds}, got {describe(table)}")
+        raise ScenarioError(
+            f"{where}: expected a table [robots.target] with a 'kind' of {kinds}, got {describe(table)}"
+        )
     if "kind" not in table:
-        raise ValueError(f"{where}: expected a table with a 'kind' of {kinds}")
+        raise ScenarioError(f"{where}: expected a table with a 'kind' of {kinds}")
     kind = table["kind"]
     if not isinstance(kind, str) or kind not in TARGET_KINDS:
-        raise ValueError(f"{where}.kind: expected one of {kinds}, got {describe(kind)}")
+        raise ScenarioError(f"{where}.kind: expected one of {kinds}, got {describe(kind)}")
     cls = TARGET_KINDS[kind]
     fields = dataclasses.fields(cls)
     body = {k: _tuples(v) for k, v in table.items() if k != "kind"}
     _check_keys(where, body, {f.name for f in fields})
     missing = [f.name for f in fields if f.default is dataclasses.MISSING and f.name not in body]
     if missing:
-        raise ValueError(f"{where}: a {kind} target needs {missing}")
+        raise ScenarioError(f"{where}: a {kind} target needs {missing}")
     return cls(**body)
 
 
@@ -122,13 +125,13 @@ def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:
 
     Raises
     ------
-    ValueError
+    ScenarioError
         Naming the field, for unknown keys, values of the wrong type (a
         string where a number belongs, a table where an array of tables
         does) or invalid values.
     """
     if not isinstance(data, dict):
-        raise ValueError(f"scenario: expected a table of sections, got {describe(data)}")
+        raise ScenarioError(f"scenario: expected a table of sections, got {describe(data)}")
     top = {"name", "description", "robots", "discs", "walls", "controller", "field", "simulation"}
     _check_keys("scenario", data, top)
     robots = []
@@ -138,9 +141,9 @@ def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:
             where, rob, {"name", "position", "velocity", "radius", "target", "estimator", "actuator", "disturbance"}
         )
         if "target" not in rob:
-            raise ValueError(f"{where}.target: every robot needs a target table")
+            raise ScenarioError(f"{where}.target: every robot needs a target table")
         if "position" not in rob:
-            raise ValueError(f"{where}.position: every robot needs a position [x, y]")
+            raise ScenarioError(f"{where}.position: every robot needs a position [x, y]")
         robots.append(
             RobotSpec(
                 name=rob.get("name", f"robot{i + 1}"),
@@ -196,11 +199,11 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     ------
     FileNotFoundError
         If a ``.toml`` path names no file (``IsADirectoryError`` for a folder).
-    ValueError
+    ScenarioError
         If the name is unknown, the file is not valid TOML, or a field is invalid.
     """
     if not isinstance(name_or_path, (str, os.PathLike)):
-        raise ValueError(f"name_or_path: expected a scenario name or a path, got {describe(name_or_path)}")
+        raise ScenarioError(f"name_or_path: expected a scenario name or a path, got {describe(name_or_path)}")
     path = Path(name_or_path)
     if path.suffix == ".toml" or path.exists():
         if not path.is_file():
@@ -212,20 +215,20 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     else:
         name = str(name_or_path)
         if name not in builtin_scenarios():
-            raise ValueError(f"name_or_path: unknown scenario {name!r}; built-ins are {builtin_scenarios()}")
+            raise ScenarioError(f"name_or_path: unknown scenario {name!r}; built-ins are {builtin_scenarios()}")
         source = resources.files("tsm_analysis.scenario") / "builtin" / f"{name}.toml"
         default_name = name
     try:
         # utf-8-sig: editors on Windows start UTF-8 files with a byte-order mark, which TOML forbids.
         text = source.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError as exc:
-        raise ValueError(f"name_or_path: {name_or_path} is not UTF-8 text: {exc}") from None
+        raise ScenarioError(f"name_or_path: {name_or_path} is not UTF-8 text: {exc}") from None
     except OSError as exc:
-        raise ValueError(f"name_or_path: cannot read {name_or_path}: {exc.strerror or exc}") from None
+        raise ScenarioError(f"name_or_path: cannot read {name_or_path}: {exc.strerror or exc}") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"name_or_path: {name_or_path} is not valid TOML: {exc}") from None
+        raise ScenarioError(f"name_or_path: {name_or_path} is not valid TOML: {exc}") from None
     return scenario_from_dict(data, default_name)
 
 
@@ -246,14 +249,14 @@ def as_scenario(scenario: Scenario | str | os.PathLike, where: str = "scenario")
 
     Raises
     ------
-    ValueError
+    ScenarioError
         If `scenario` is none of these (or as :func:`load_scenario`).
     """
     if isinstance(scenario, Scenario):
         return scenario
     if isinstance(scenario, str | os.PathLike):
         return load_scenario(scenario)
-    raise ValueError(f"{where}: expected a Scenario, a built-in name or a path, got {describe(scenario)}")
+    raise ScenarioError(f"{where}: expected a Scenario, a built-in name or a path, got {describe(scenario)}")
 
 
 __all__ = ["as_scenario", "builtin_scenarios", "load_scenario", "scenario_from_dict"]

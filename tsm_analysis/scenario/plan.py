@@ -26,6 +26,7 @@ from tsm_analysis.core.sensor import windows_array
 from tsm_analysis.core.signals import robot_signals, width
 from tsm_analysis.core.targets import Target
 from tsm_analysis.core.tsm import TSMGains
+from tsm_analysis.scenario.errors import ScenarioError
 from tsm_analysis.scenario.spec import WALL_DISTANCES, ActuatorSpec, DisturbanceSpec, Scenario
 
 
@@ -160,7 +161,7 @@ def check_memory(scenario: Scenario) -> None:
     Returns
     -------
     None
-        Raises ValueError naming the field that drives the largest buffer
+        Raises ScenarioError naming the field that drives the largest buffer
         (:func:`memory_items`), its size, the total and how to proceed.
     """
     sim = scenario.simulation
@@ -174,7 +175,7 @@ def check_memory(scenario: Scenario) -> None:
         what += f" {top.size / 2**30:,.3g} GiB for the record"
     else:
         what = f"{top.what} would take about {top.size / 2**30:,.3g} GiB"
-    raise ValueError(
+    raise ScenarioError(
         f"{top.field}: {what} ({total / 2**30:,.3g} GiB in all), above simulation.max_memory_mb = "
         f"{sim.max_memory_mb:g}; {top.advice}, or raise simulation.max_memory_mb"
     )

@@ -4,7 +4,8 @@ A :class:`Scenario` holds everything about a scene: robots (initial state,
 radius, target motion), stationary discs, walls, the controller's gains, the
 direction field, and the simulation settings. It checks itself on
 construction against the rules of :mod:`tsm_analysis.scenario.validate`, so
-a bad scene raises :class:`ValueError` naming the field before any
+a bad scene raises :class:`~tsm_analysis.scenario.errors.ScenarioError` (a
+:class:`ValueError`) naming the field before any
 simulation starts. :mod:`tsm_analysis.scenario.loading` reads the TOML form
 (documented in the README), :mod:`tsm_analysis.scenario.plan` turns a scene
 into the core objects the engines run.
@@ -26,6 +27,8 @@ from tsm_analysis.core.kalman import KF_MODELS, initial_covariance
 from tsm_analysis.core.mpc import MPCSettings
 from tsm_analysis.core.targets import Target
 from tsm_analysis.core.tsm import TSMGains
+from tsm_analysis.scenario.errors import ScenarioError
+from tsm_analysis.scenario.values import is_pair
 
 #: Simulation modes: the sampled-data loop (exact zero-order hold), solve_ivp on a
 #: boundary-layer law, or the ideal continuous-time system with exact sliding (events).
@@ -274,6 +277,15 @@ class WallSpec:
     normal: tuple[float, float]
     lam: float | None = None
 
+    def __post_init__(self) -> None:
+        # The wall builds its own unit normal; a normal that is not two finite numbers with a length is
+        # kept as given, for the rules to refuse by name (validate.check_wall_normals).
+        if is_pair(self.normal):
+            nrm = np.array([float(self.normal[0]), float(self.normal[1])])
+            length = float(np.hypot(*nrm))
+            if np.all(np.isfinite(nrm)) and length != 0.0:
+                object.__setattr__(self, "normal", tuple(float(c) for c in nrm / length))
+
 
 @dataclass(frozen=True)
 class FilterSpec:
@@ -502,7 +514,7 @@ class Scenario:
 
     Raises
     ------
-    ValueError
+    ScenarioError
         Naming the offending field, for any invalid setting.
     """
 
@@ -546,20 +558,20 @@ class Scenario:
 
         Raises
         ------
-        ValueError
+        ScenarioError
             Naming the key, for a setting or robot the scene does not have.
         """
         names = {f.name for f in dataclasses.fields(self)}
         unknown = sorted(set(changes) - names)
         if unknown:
-            raise ValueError(f"changes: unknown field {unknown[0]!r}; expected one of {sorted(names)}")
+            raise ScenarioError(f"changes: unknown field {unknown[0]!r}; expected one of {sorted(names)}")
         merged = {}
         for key, value in changes.items():
             if key == "robots" and isinstance(value, Mapping):
                 by_name = {rob.name: rob for rob in self.robots}
                 missing = sorted(set(value) - set(by_name))
                 if missing:
-                    raise ValueError(f"robots: no robot named {missing[0]!r}; robots are {self.robot_names}")
+                    raise ScenarioError(f"robots: no robot named {missing[0]!r}; robots are {self.robot_names}")
                 merged[key] = tuple(
                     _merged(rob, value[rob.name], f"robots.{rob.name}") if rob.name in value else rob
                     for rob in self.robots
@@ -613,11 +625,11 @@ def _merged(obj: Any, changes: Mapping[str, Any], where: str) -> Any:
         The changed copy.
     """
     if not isinstance(changes, Mapping):
-        raise ValueError(f"{where}: expected a mapping of settings, got {changes!r}")
+        raise ScenarioError(f"{where}: expected a mapping of settings, got {changes!r}")
     names = [f.name for f in dataclasses.fields(obj)]
     unknown = sorted(set(changes) - set(names))
     if unknown:
-        raise ValueError(f"{where}: unknown setting {unknown[0]!r}; expected one of {sorted(names)}")
+        raise ScenarioError(f"{where}: unknown setting {unknown[0]!r}; expected one of {sorted(names)}")
     values = {}
     for key, value in changes.items():
         current = getattr(obj, key)
@@ -629,7 +641,7 @@ def _merged(obj: Any, changes: Mapping[str, Any], where: str) -> Any:
 
 
 #: Checks a :class:`Scenario` runs on construction, each ``rule(scenario)``
-#: raising ValueError; :mod:`tsm_analysis.scenario.validate` adds them when
+#: raising ScenarioError; :mod:`tsm_analysis.scenario.validate` adds them when
 #: the package is imported, so this module needs nothing from the builders.
 SCENE_RULES: list[Callable[[Scenario], None]] = []
 

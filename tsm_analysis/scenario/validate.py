@@ -1,6 +1,7 @@
 """The rules a scene must satisfy, checked when a Scenario is built.
 
-Every failure is a :class:`ValueError` whose message starts with the field
+Every failure is a :class:`~tsm_analysis.scenario.errors.ScenarioError` (a
+:class:`ValueError`) whose message starts with the field
 it names (``controller.K: ...``, ``robots[1].position: ...``), raised before
 any simulation. The rules are registered with
 :data:`tsm_analysis.scenario.spec.SCENE_RULES` when this package is imported.
@@ -10,22 +11,23 @@ from __future__ import annotations
 
 import dataclasses
 import numbers
+import types
+import typing
 import warnings
 from typing import Any
 
 import numpy as np
 
 from tsm_analysis.core.actuator import SATURATION_KINDS
-from tsm_analysis.core.baselines import KhatibGains, PDGains
 from tsm_analysis.core.disturbance import DISTURBANCE_KINDS
 from tsm_analysis.core.field import FIELD_KINDS
 from tsm_analysis.core.kalman import state_dim
-from tsm_analysis.core.mpc import MPCSettings
 from tsm_analysis.core.scaling import SCALING_RULES
 from tsm_analysis.core.sensor import line_of_sight_blocked
 from tsm_analysis.core.sliding import SWITCHING_CHOICES
 from tsm_analysis.core.surfaces import NEEDS_2M_GT_N, SURFACES
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
+from tsm_analysis.scenario.errors import ScenarioError
 from tsm_analysis.scenario.plan import initial_clearance
 from tsm_analysis.scenario.spec import (
     AFTER_CAPTURE,
@@ -37,19 +39,13 @@ from tsm_analysis.scenario.spec import (
     SCENE_RULES,
     SOLVERS,
     WALL_DISTANCES,
-    ActuatorSpec,
     ControllerSpec,
-    DiscSpec,
     DisturbanceSpec,
-    EstimatorSpec,
-    FieldSpec,
     FilterSpec,
-    RobotSpec,
     Scenario,
-    SimulationSpec,
     SingularExponentWarning,
-    WallSpec,
 )
+from tsm_analysis.scenario.values import is_number, is_pair
 from tsm_analysis.theory.surfaces import levant_gain_floor, super_twisting_gains_suffice
 
 
@@ -85,26 +81,6 @@ def as_toml(value: Any) -> Any:
     return [as_toml(v) for v in value] if isinstance(value, tuple) else value
 
 
-def is_number(value: Any) -> bool:
-    """Whether `value` is a real number: int, float or a numpy number, not a bool.
-
-    Parameters
-    ----------
-    value : object
-        The value.
-
-    Returns
-    -------
-    bool
-        True for ``1``, ``1.5``, ``np.float64(1)``, a 0-d numeric array;
-        False for ``True``, ``'1.5'``, None.
-    """
-    if isinstance(value, np.ndarray):
-        return value.ndim == 0 and value.dtype.kind in "iuf"
-    # bool is an Integral, but a switch given where a gain belongs is a mistake.
-    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
-
-
 def _numeric_leaves(value: Any) -> bool:
     if isinstance(value, np.ndarray):
         return value.dtype.kind in "iuf"
@@ -126,20 +102,14 @@ def finite(name: str, value: Any) -> None:
     Returns
     -------
     None
-        Raises ValueError otherwise.
+        Raises ScenarioError otherwise.
     """
     if not _numeric_leaves(value):
         what = "a number" if not isinstance(value, (tuple, list, np.ndarray)) else "numbers"
-        raise ValueError(f"{name}: expected {what}, got {describe(value)}")
+        raise ScenarioError(f"{name}: expected {what}, got {describe(value)}")
     arr = np.asarray(value, dtype=float)
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: expected finite numbers, got {as_toml(value)}")
-
-
-def _is_pair(value: Any) -> bool:
-    if isinstance(value, np.ndarray):
-        return value.shape == (2,) and value.dtype.kind in "iuf"
-    return isinstance(value, (tuple, list)) and len(value) == 2 and all(is_number(v) for v in value)
+        raise ScenarioError(f"{name}: expected finite numbers, got {as_toml(value)}")
 
 
 def vec2(name: str, value: Any) -> tuple[float, float]:
@@ -157,8 +127,8 @@ def vec2(name: str, value: Any) -> tuple[float, float]:
     tuple of float
         ``(x, y)``.
     """
-    if not _is_pair(value):
-        raise ValueError(f"{name}: expected two numbers [x, y], got {describe(value)}")
+    if not is_pair(value):
+        raise ScenarioError(f"{name}: expected two numbers [x, y], got {describe(value)}")
     finite(name, value)
     return float(value[0]), float(value[1])
 
@@ -178,24 +148,17 @@ def positive(name: str, value: Any, allow_zero: bool = False) -> None:
     Returns
     -------
     None
-        Raises ValueError otherwise.
+        Raises ScenarioError otherwise.
     """
     finite(name, value)
     if (value < 0) if allow_zero else (value <= 0):
-        raise ValueError(f"{name}: expected a number {'>= 0' if allow_zero else '> 0'}, got {value!r}")
+        raise ScenarioError(f"{name}: expected a number {'>= 0' if allow_zero else '> 0'}, got {value!r}")
 
 
 #: The targets a robot can follow, as the message names them.
 TARGET_CLASSES = (StationaryTarget, CircleTarget, LineTarget, WaypointTarget)
 
 
-#: The type of every field of a scene's dataclasses, checked before any
-#: rule compares values: ``number``, ``integer``, ``bool``, ``str``,
-#: ``pair`` (two numbers), ``pairs`` (a sequence of pairs), ``numbers``
-#: (a sequence of numbers), ``matrix`` (numbers or rows of numbers),
-#: ``target`` (one of :data:`TARGET_CLASSES`); a trailing ``?`` also
-#: accepts None; a class is a nested dataclass, a 1-tuple ``(cls,)`` a
-#: sequence of them.
 def user_stacklevel() -> int:  # pragma: no mutate block (it counts stack frames, which mutmut's trampolines add)
     """The ``stacklevel`` that points a warning at the first caller outside this package.
 
@@ -223,109 +186,105 @@ def user_stacklevel() -> int:  # pragma: no mutate block (it counts stack frames
     return 1
 
 
-FIELD_TYPES: dict[type, dict[str, Any]] = {
-    Scenario: {
-        "name": "str",
-        "robots": (RobotSpec,),
-        "discs": (DiscSpec,),
-        "walls": (WallSpec,),
-        "controller": ControllerSpec,
-        "field": FieldSpec,
-        "simulation": SimulationSpec,
-        "description": "str",
-    },
-    RobotSpec: {
-        "name": "str",
-        "position": "pair",
-        "velocity": "pair",
-        "target": "target",
-        "radius": "number",
-        "estimator": EstimatorSpec,
-        "actuator": ActuatorSpec,
-        "disturbance": DisturbanceSpec,
-    },
-    ActuatorSpec: {
-        "u_max": "number?",
-        "saturation": "str",
-        "rate_max": "number?",
-        "lag": "number",
-        "delay": "integer",
-    },
-    DisturbanceSpec: {"kind": "str", "value": "pair", "bound": "number", "hold": "number", "seed": "integer"},
-    EstimatorSpec: {
-        "kind": "str",
-        "process_noise": "number",
-        "measurement_std": "number",
-        "seed": "integer",
-        "dropout_windows": "pairs",
-        "line_of_sight": "bool",
-        "velocity_std": "number",
-        "acceleration_std": "number",
-        "initial_covariance": "matrix?",
-        "h": "number?",
-    },
-    DiscSpec: {"centre": "pair", "radius": "number", "lam": "number?"},
-    WallSpec: {"point": "pair", "normal": "pair", "lam": "number?"},
-    ControllerSpec: {
-        "K": "number",
-        "m": "integer",
-        "n": "integer",
-        "switching": "str",
-        "phi": "number",
-        "feedforward": "bool",
-        "allow_singular": "bool",
-        "hold_radius": "number?",
-        "after_capture": "str",
-        "surface": "str",
-        "alpha": "number",
-        "twisting_gain": "number",
-        "twisting_bound": "number",
-        "method": "str",
-        "pd": PDGains,
-        "khatib": KhatibGains,
-        "mpc": MPCSettings,
-        "filter": FilterSpec,
-    },
-    PDGains: {"kp": "number", "kd": "number"},
-    KhatibGains: {"kp": "number", "kd": "number", "eta": "number", "influence": "number"},
-    MPCSettings: {
-        "horizon": "integer",
-        "step": "number",
-        "position_weight": "number",
-        "velocity_weight": "number",
-        "control_weight": "number",
-        "terminal_weight": "number",
-        "margin": "number",
-        "max_iterations": "integer",
-    },
-    FilterSpec: {"kind": "str", "k0": "number", "k1": "number", "slack_weight": "number"},
-    FieldSpec: {
-        "kind": "str",
-        "beta_r": "number",
-        "lam": "number",
-        "wall_distance": "str",
-        "grad_tolerance": "number",
-        "b_scaling": "str",
-        "scaling_distance": "number",
-    },
-    SimulationSpec: {
-        "mode": "str",
-        "h": "number",
-        "horizon": "number",
-        "capture_radius": "number",
-        "trap_tolerance": "number",
-        "solver": "str",
-        "rtol": "number",
-        "atol": "number",
-        "divergence_limit": "number",
-        "max_memory_mb": "number",
-        "dwell": "number?",
-    },
-    StationaryTarget: {"position": "pair"},
-    CircleTarget: {"centre": "pair", "radius": "number", "omega": "number", "phase": "number"},
-    LineTarget: {"start": "pair", "velocity": "pair"},
-    WaypointTarget: {"points": "pairs", "times": "numbers"},
+#: How an annotation of a scene's dataclasses reads as a kind of :data:`FIELD_TYPES`.
+#: ``tuple`` alone is a matrix: numbers, or rows of numbers.
+ANNOTATION_KINDS: dict[Any, str] = {
+    float: "number",
+    int: "integer",
+    bool: "bool",
+    str: "str",
+    tuple[float, float]: "pair",
+    tuple[tuple[float, float], ...]: "pairs",
+    tuple[float, ...]: "numbers",
+    tuple: "matrix",
 }
+
+
+def field_kind(annotation: Any) -> Any:
+    """The kind of :data:`FIELD_TYPES` a field's annotation stands for.
+
+    Parameters
+    ----------
+    annotation : type or typing form
+        The field's annotation, evaluated (``typing.get_type_hints``).
+
+    Returns
+    -------
+    str, type or tuple
+        ``'number'`` for ``float``, ``'integer'``, ``'bool'``, ``'str'``,
+        ``'pair'`` for ``tuple[float, float]``, ``'pairs'``, ``'numbers'``,
+        ``'matrix'`` (see :data:`ANNOTATION_KINDS`); ``'target'`` for
+        ``core.targets.Target`` (the union of :data:`TARGET_CLASSES`); the class of a nested
+        dataclass, ``(cls,)`` for ``tuple[cls, ...]``; with a trailing ``?``
+        for ``X | None``.
+
+    Raises
+    ------
+    TypeError
+        For an annotation no check is known for (a field added with a new
+        kind of type needs a kind here and in the checks).
+    """
+    args = typing.get_args(annotation)
+    if isinstance(annotation, types.UnionType) or typing.get_origin(annotation) is typing.Union:
+        if set(args) == set(TARGET_CLASSES):
+            return "target"
+        rest = [a for a in args if a is not type(None)]
+        if len(rest) == 1 and len(args) == 2:
+            kind = field_kind(rest[0])
+            if isinstance(kind, str):
+                return kind + "?"
+        raise TypeError(f"no field check for the annotation {annotation!r}")
+    if annotation in ANNOTATION_KINDS:
+        return ANNOTATION_KINDS[annotation]
+    if dataclasses.is_dataclass(annotation):
+        return annotation
+    if typing.get_origin(annotation) is tuple and len(args) == 2 and args[1] is Ellipsis:
+        if dataclasses.is_dataclass(args[0]):
+            return (args[0],)
+    raise TypeError(f"no field check for the annotation {annotation!r}")
+
+
+def field_types(root: type) -> dict[type, dict[str, Any]]:
+    """The kind of every field of `root` and of the dataclasses its fields hold, from their annotations.
+
+    Parameters
+    ----------
+    root : type
+        A dataclass (:class:`~tsm_analysis.scenario.spec.Scenario`).
+
+    Returns
+    -------
+    dict
+        Each dataclass reached from `root` (nested, in a ``tuple[cls, ...]``,
+        or a target class) -> its field names, in order, -> their kinds
+        (:func:`field_kind`).
+    """
+    found: dict[type, dict[str, Any]] = {}
+    pending = [root]
+    while pending:
+        cls = pending.pop(0)
+        if cls in found:
+            continue
+        hints = typing.get_type_hints(cls)
+        found[cls] = {f.name: field_kind(hints[f.name]) for f in dataclasses.fields(cls)}
+        for kind in found[cls].values():
+            if isinstance(kind, type):
+                pending.append(kind)
+            elif isinstance(kind, tuple):
+                pending.append(kind[0])
+            elif kind == "target":
+                pending.extend(TARGET_CLASSES)
+    return found
+
+
+#: The type of every field of a scene's dataclasses, derived from their
+#: annotations (:func:`field_types`) and checked before any rule compares
+#: values: ``number``, ``integer``, ``bool``, ``str``, ``pair`` (two
+#: numbers), ``pairs`` (a sequence of pairs), ``numbers`` (a sequence of
+#: numbers), ``matrix`` (numbers or rows of numbers), ``target`` (one of
+#: :data:`TARGET_CLASSES`); a trailing ``?`` also accepts None; a class is
+#: a nested dataclass, a 1-tuple ``(cls,)`` a sequence of them.
+FIELD_TYPES: dict[type, dict[str, Any]] = field_types(Scenario)
 
 
 def _is_sequence(value: Any) -> bool:
@@ -341,36 +300,38 @@ def _check_value(name: str, kind: Any, value: Any) -> None:
         check_fields(name, value, kind)
     elif isinstance(kind, tuple):
         if not isinstance(value, (tuple, list)):
-            raise ValueError(f"{name}: expected a sequence of {kind[0].__name__}, got {describe(value)}")
+            raise ScenarioError(f"{name}: expected a sequence of {kind[0].__name__}, got {describe(value)}")
         for k, item in enumerate(value):
             check_fields(f"{name}[{k}]", item, kind[0])
     elif kind == "number":
         if not is_number(value):
-            raise ValueError(f"{name}: expected a number, got {describe(value)}")
+            raise ScenarioError(f"{name}: expected a number, got {describe(value)}")
     elif kind == "integer":
         if not (isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))):
-            raise ValueError(f"{name}: expected an integer, got {describe(value)}")
+            raise ScenarioError(f"{name}: expected an integer, got {describe(value)}")
     elif kind == "bool":
         if not isinstance(value, (bool, np.bool_)):
-            raise ValueError(f"{name}: expected true or false, got {describe(value)}")
+            raise ScenarioError(f"{name}: expected true or false, got {describe(value)}")
     elif kind == "str":
         if not isinstance(value, str):
-            raise ValueError(f"{name}: expected a string, got {describe(value)}")
+            raise ScenarioError(f"{name}: expected a string, got {describe(value)}")
     elif kind == "pair":
-        if not _is_pair(value):
-            raise ValueError(f"{name}: expected two numbers [x, y], got {describe(value)}")
+        if not is_pair(value):
+            raise ScenarioError(f"{name}: expected two numbers [x, y], got {describe(value)}")
     elif kind in ("pairs", "numbers"):
         if not _is_sequence(value):
             what = "[x, y] pairs" if kind == "pairs" else "numbers"
-            raise ValueError(f"{name}: expected a sequence of {what}, got {describe(value)}")
+            raise ScenarioError(f"{name}: expected a sequence of {what}, got {describe(value)}")
         for k, item in enumerate(value):
             _check_value(f"{name}[{k}]", kind[:-1] if kind == "pairs" else "number", item)
     elif kind == "matrix":
         if not (_is_sequence(value) and _numeric_leaves(value)):
-            raise ValueError(f"{name}: expected numbers or rows of numbers, got {describe(value)}")
+            raise ScenarioError(f"{name}: expected numbers or rows of numbers, got {describe(value)}")
     elif kind == "target":
         if not isinstance(value, TARGET_CLASSES):
-            raise ValueError(f"{name}: expected a stationary, circle, line or waypoints target, got {describe(value)}")
+            raise ScenarioError(
+                f"{name}: expected a stationary, circle, line or waypoints target, got {describe(value)}"
+            )
         check_fields(name, value, type(value))
     else:  # pragma: no cover - a typo in FIELD_TYPES
         raise AssertionError(f"unknown field type {kind!r}")
@@ -392,10 +353,10 @@ def check_fields(where: str, obj: Any, cls: type) -> None:
     Returns
     -------
     None
-        Raises ValueError naming the first field of the wrong type.
+        Raises ScenarioError naming the first field of the wrong type.
     """
     if not isinstance(obj, cls):
-        raise ValueError(f"{where or 'scenario'}: expected a {cls.__name__}, got {describe(obj)}")
+        raise ScenarioError(f"{where or 'scenario'}: expected a {cls.__name__}, got {describe(obj)}")
     for name, kind in FIELD_TYPES[cls].items():
         _check_value(f"{where}.{name}" if where else name, kind, getattr(obj, name))
 
@@ -411,33 +372,32 @@ def check_types(sc: Scenario) -> None:
     Returns
     -------
     None
-        Raises ValueError naming the first field of the wrong type
+        Raises ScenarioError naming the first field of the wrong type
         (``controller.K: expected a number, got '1.5' (str)``).
     """
     check_fields("", sc, Scenario)
 
 
-def normalise_walls(sc: Scenario) -> None:
-    """Check each wall's normal and store it as a unit vector.
+def check_wall_normals(sc: Scenario) -> None:
+    """Check each wall's normal: two finite numbers, not both zero.
+
+    The rule only checks: :class:`~tsm_analysis.scenario.spec.WallSpec`
+    scales a valid normal to unit length when it is built.
 
     Parameters
     ----------
     sc : Scenario
-        The scene (its walls are replaced by the normalised ones).
+        The scene.
 
     Returns
     -------
     None
-        Raises ValueError for a zero or malformed normal.
+        Raises ScenarioError for a zero or malformed normal.
     """
-    walls = []
     for i, w in enumerate(sc.walls):
         nrm = np.asarray(vec2(f"walls[{i}].normal", w.normal))
-        length = float(np.hypot(*nrm))
-        if length == 0.0:
-            raise ValueError(f"walls[{i}].normal: expected a non-zero vector, got {as_toml(w.normal)}")
-        walls.append(dataclasses.replace(w, normal=tuple(float(c) for c in nrm / length)))
-    object.__setattr__(sc, "walls", tuple(walls))
+        if float(np.hypot(*nrm)) == 0.0:
+            raise ScenarioError(f"walls[{i}].normal: expected a non-zero vector, got {as_toml(w.normal)}")
 
 
 def _validate_target(where: str, target: Any) -> None:
@@ -453,14 +413,14 @@ def _validate_target(where: str, target: Any) -> None:
         vec2(f"{where}.velocity", target.velocity)
     elif isinstance(target, WaypointTarget):
         if len(target.points) < 2 or len(target.points) != len(target.times):
-            raise ValueError(f"{where}.points: expected at least two waypoints, one time each")
+            raise ScenarioError(f"{where}.points: expected at least two waypoints, one time each")
         for k, pt in enumerate(target.points):
             vec2(f"{where}.points[{k}]", pt)
         finite(f"{where}.times", target.times)
         if np.any(np.diff(target.times) <= 0):
-            raise ValueError(f"{where}.times: expected strictly increasing times, got {as_toml(target.times)}")
+            raise ScenarioError(f"{where}.times: expected strictly increasing times, got {as_toml(target.times)}")
     else:
-        raise ValueError(f"{where}: expected a stationary, circle, line or waypoints target, got {target!r}")
+        raise ScenarioError(f"{where}: expected a stationary, circle, line or waypoints target, got {target!r}")
 
 
 def super_twisting_rules(sc: Scenario) -> None:
@@ -474,15 +434,15 @@ def super_twisting_rules(sc: Scenario) -> None:
     Returns
     -------
     None
-        Raises ValueError naming the field that is wrong.
+        Raises ScenarioError naming the field that is wrong.
     """
     c = sc.controller
     if sc.simulation.mode != "sampled":
-        raise ValueError(
+        raise ScenarioError(
             "simulation.mode: super-twisting carries an integrator in the controller and runs in 'sampled' mode"
         )
     if c.surface == "ntsm":
-        raise ValueError(
+        raise ScenarioError(
             "controller.switching: super-twisting needs S' = u + ..., and the NTSM's s' is scaled by |r'|^(n/m - 1); "
             "use it with tsm, fast-tsm, linear or cartesian-tsm"
         )
@@ -491,10 +451,10 @@ def super_twisting_rules(sc: Scenario) -> None:
     C = c.twisting_bound
     if C > 0:
         if not c.K > C:
-            raise ValueError(f"controller.K: super-twisting needs K > twisting_bound={C} (Levant), got {c.K}")
+            raise ScenarioError(f"controller.K: super-twisting needs K > twisting_bound={C} (Levant), got {c.K}")
         if not super_twisting_gains_suffice(c.K, c.twisting_gain, C):
             need = levant_gain_floor(c.K, C)
-            raise ValueError(
+            raise ScenarioError(
                 f"controller.twisting_gain: Levant's condition needs twisting_gain^2 >= 4 C (K + C) / (K - C) "
                 f"= {need:.4g} (C = {C}, K = {c.K}), got {c.twisting_gain}"
             )
@@ -521,7 +481,7 @@ def check_disturbance_keys(where: str, table: dict) -> None:
     Returns
     -------
     None
-        Raises ValueError for a key the kind requires and the table lacks
+        Raises ScenarioError for a key the kind requires and the table lacks
         (``value`` of a constant, ``bound`` of a random disturbance: a
         default would be a disturbance of zero), or a key of another kind.
     """
@@ -531,12 +491,12 @@ def check_disturbance_keys(where: str, table: dict) -> None:
     required, optional = DISTURBANCE_KEYS[kind]
     missing = [key for key in required if key not in table]
     if missing:
-        raise ValueError(f"{where}: a {kind} disturbance needs {missing}")
+        raise ScenarioError(f"{where}: a {kind} disturbance needs {missing}")
     for key in table:
         if key != "kind" and key not in required + optional:
             owner = [k for k, (req, opt) in DISTURBANCE_KEYS.items() if key in req + opt]
             read = f"a key of kind {owner[0]!r}" if owner else "not a disturbance key"
-            raise ValueError(f"{where}.{key}: {read}, which kind {kind!r} does not read; remove it or set kind")
+            raise ScenarioError(f"{where}.{key}: {read}, which kind {kind!r} does not read; remove it or set kind")
 
 
 def law_rules(sc: Scenario) -> None:
@@ -550,7 +510,7 @@ def law_rules(sc: Scenario) -> None:
     Returns
     -------
     None
-        Raises ValueError naming the field: ``alpha`` without surface
+        Raises ScenarioError naming the field: ``alpha`` without surface
         ``fast-tsm``, ``twisting_gain`` or ``twisting_bound`` without law
         ``super-twisting`` and ``phi`` (a boundary layer) with law ``sign``.
         The ideal engine takes ``sign``, ``sat`` and ``tanh``: with the sign
@@ -561,19 +521,19 @@ def law_rules(sc: Scenario) -> None:
     """
     c, default = sc.controller, ControllerSpec()
     if c.surface != "fast-tsm" and c.alpha != default.alpha:
-        raise ValueError(
+        raise ScenarioError(
             f"controller.alpha: the linear gain of surface 'fast-tsm', which surface {c.surface!r} does not read; "
             "remove it or set controller.surface = 'fast-tsm'"
         )
     if c.switching != "super-twisting":
         for name in ("twisting_gain", "twisting_bound"):
             if getattr(c, name) != getattr(default, name):
-                raise ValueError(
+                raise ScenarioError(
                     f"controller.{name}: a setting of switching 'super-twisting', which switching {c.switching!r} "
                     "does not read; remove it or set controller.switching = 'super-twisting'"
                 )
     if c.switching == "sign" and c.phi != default.phi:
-        raise ValueError(
+        raise ScenarioError(
             "controller.phi: the boundary layer of switching 'sat' and 'tanh', which the sign law does not read; "
             "remove it or set controller.switching = 'sat' or 'tanh'"
         )
@@ -606,28 +566,28 @@ def method_rules(sc: Scenario) -> None:
     Returns
     -------
     None
-        Raises ValueError naming the field; warns (UserWarning) for barrier
+        Raises ScenarioError naming the field; warns (UserWarning) for barrier
         gains with complex roots.
     """
     c, mode = sc.controller, sc.simulation.mode
     if c.method not in METHODS:
-        raise ValueError(f"controller.method: expected one of {METHODS}, got {c.method!r}")
+        raise ScenarioError(f"controller.method: expected one of {METHODS}, got {c.method!r}")
     default = ControllerSpec()
     for method, table in METHOD_TABLES.items():
         if method != c.method and getattr(c, table) != getattr(default, table):
-            raise ValueError(
+            raise ScenarioError(
                 f"controller.{table}: set, but controller.method is {c.method!r}; "
                 f"remove [controller.{table}] or set controller.method = {method!r}"
             )
     if c.method != "tsm":
         for name in TSM_SETTINGS:
             if getattr(c, name) != getattr(default, name):
-                raise ValueError(
+                raise ScenarioError(
                     f"controller.{name}: a setting of the TSM law, which method {c.method!r} does not use; "
                     "remove it or set controller.method = 'tsm'"
                 )
         if mode == "ideal":
-            raise ValueError(
+            raise ScenarioError(
                 f"controller.method: the ideal engine slides the TSM law; method {c.method!r} runs in "
                 "simulation.mode 'sampled' or 'continuous'"
             )
@@ -645,13 +605,13 @@ def method_rules(sc: Scenario) -> None:
 def _mpc_rules(sc: Scenario) -> None:
     m, h = sc.controller.mpc, sc.simulation.h
     if sc.simulation.mode != "sampled":
-        raise ValueError("controller.method: MPC is a sampled-data planner; use simulation.mode = 'sampled'")
+        raise ScenarioError("controller.method: MPC is a sampled-data planner; use simulation.mode = 'sampled'")
     if m.horizon < 1:
-        raise ValueError(f"controller.mpc.horizon: expected a number of steps >= 1, got {m.horizon}")
+        raise ScenarioError(f"controller.mpc.horizon: expected a number of steps >= 1, got {m.horizon}")
     positive("controller.mpc.step", m.step)
     ratio = m.step / h
     if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-9 * ratio:
-        raise ValueError(
+        raise ScenarioError(
             f"controller.mpc.step: the planner re-solves every step, a whole number of samples h = {h:g}; "
             f"got {m.step:g} ({ratio:.6g} samples)"
         )
@@ -659,21 +619,21 @@ def _mpc_rules(sc: Scenario) -> None:
         positive(f"controller.mpc.{name}", getattr(m, name), allow_zero=True)
     positive("controller.mpc.control_weight", m.control_weight)
     if m.max_iterations < 1:
-        raise ValueError(f"controller.mpc.max_iterations: expected an integer >= 1, got {m.max_iterations}")
+        raise ScenarioError(f"controller.mpc.max_iterations: expected an integer >= 1, got {m.max_iterations}")
 
 
 def _filter_rules(sc: Scenario) -> None:
     f = sc.controller.filter
     if f.kind not in FILTER_KINDS:
-        raise ValueError(f"controller.filter.kind: expected one of {FILTER_KINDS}, got {f.kind!r}")
+        raise ScenarioError(f"controller.filter.kind: expected one of {FILTER_KINDS}, got {f.kind!r}")
     if f.kind == "none":
         if f != FilterSpec():
-            raise ValueError(
+            raise ScenarioError(
                 "controller.filter: gains set, but controller.filter.kind is 'none'; set kind = 'cbf' or remove them"
             )
         return
     if sc.simulation.mode == "ideal":
-        raise ValueError(
+        raise ScenarioError(
             "controller.filter.kind: the ideal engine applies the law as the paper states it, with no filter; "
             "use simulation.mode = 'sampled' or 'continuous'"
         )
@@ -700,19 +660,19 @@ def validate_scenario(sc: Scenario) -> None:
     Returns
     -------
     None
-        Raises ValueError naming the first field that is wrong.
+        Raises ScenarioError naming the first field that is wrong.
     """
     c, f, s = sc.controller, sc.field, sc.simulation
     if c.m < 1:
-        raise ValueError(f"controller.m: expected an integer >= 1, got {c.m}")
+        raise ScenarioError(f"controller.m: expected an integer >= 1, got {c.m}")
     if c.n <= c.m:
-        raise ValueError(f"controller.n: expected an integer greater than m={c.m}, got {c.n}")
+        raise ScenarioError(f"controller.n: expected an integer greater than m={c.m}, got {c.n}")
     if c.surface not in SURFACES:
-        raise ValueError(f"controller.surface: expected one of {SURFACES}, got {c.surface!r}")
+        raise ScenarioError(f"controller.surface: expected one of {SURFACES}, got {c.surface!r}")
     if 2 * c.m <= c.n and c.surface in NEEDS_2M_GT_N:
         if not c.allow_singular:
             why = "a finite law at r' = 0 (n/m < 2)" if c.surface == "ntsm" else "a non-singular u_r"
-            raise ValueError(
+            raise ScenarioError(
                 f"controller.m: 2m > n is needed for {why} with surface {c.surface!r} (got m={c.m}, n={c.n}); "
                 "set controller.allow_singular = true to study the singular case"
             )
@@ -723,7 +683,7 @@ def validate_scenario(sc: Scenario) -> None:
         )
     positive("controller.K", c.K)
     if c.switching not in SWITCHING_CHOICES:
-        raise ValueError(f"controller.switching: expected one of {SWITCHING_CHOICES}, got {c.switching!r}")
+        raise ScenarioError(f"controller.switching: expected one of {SWITCHING_CHOICES}, got {c.switching!r}")
     if c.switching == "super-twisting":
         super_twisting_rules(sc)
     positive("controller.phi", c.phi)
@@ -731,29 +691,29 @@ def validate_scenario(sc: Scenario) -> None:
     if c.method == "tsm":
         law_rules(sc)
     if c.surface == "cartesian-tsm" and sc.simulation.mode == "ideal":
-        raise ValueError(
+        raise ScenarioError(
             "simulation.mode: the ideal engine slides on polar components; surface 'cartesian-tsm' "
             "runs in 'sampled' or 'continuous' mode"
         )
     if c.after_capture not in AFTER_CAPTURE:
-        raise ValueError(f"controller.after_capture: expected one of {AFTER_CAPTURE}, got {c.after_capture!r}")
+        raise ScenarioError(f"controller.after_capture: expected one of {AFTER_CAPTURE}, got {c.after_capture!r}")
     method_rules(sc)
     if f.kind not in FIELD_KINDS:
-        raise ValueError(f"field.kind: expected one of {FIELD_KINDS}, got {f.kind!r}")
+        raise ScenarioError(f"field.kind: expected one of {FIELD_KINDS}, got {f.kind!r}")
     positive("field.beta_r", f.beta_r)
     positive("field.lam", f.lam)
     if f.wall_distance not in WALL_DISTANCES:
-        raise ValueError(f"field.wall_distance: expected one of {tuple(WALL_DISTANCES)}, got {f.wall_distance!r}")
+        raise ScenarioError(f"field.wall_distance: expected one of {tuple(WALL_DISTANCES)}, got {f.wall_distance!r}")
     positive("field.grad_tolerance", f.grad_tolerance, allow_zero=True)
     if f.b_scaling not in SCALING_RULES:
-        raise ValueError(f"field.b_scaling: expected one of {SCALING_RULES}, got {f.b_scaling!r}")
+        raise ScenarioError(f"field.b_scaling: expected one of {SCALING_RULES}, got {f.b_scaling!r}")
     positive("field.scaling_distance", f.scaling_distance)
     if s.mode not in MODES:
-        raise ValueError(f"simulation.mode: expected one of {MODES}, got {s.mode!r}")
+        raise ScenarioError(f"simulation.mode: expected one of {MODES}, got {s.mode!r}")
     if s.solver not in SOLVERS:
-        raise ValueError(f"simulation.solver: expected one of {SOLVERS} (explicit Runge-Kutta), got {s.solver!r}")
+        raise ScenarioError(f"simulation.solver: expected one of {SOLVERS} (explicit Runge-Kutta), got {s.solver!r}")
     if s.mode == "continuous" and c.switching == "sign":
-        raise ValueError(
+        raise ScenarioError(
             "controller.switching: continuous mode needs a boundary-layer law ('sat' or 'tanh'); "
             "with 'sign' the solver stalls on the discontinuity. Use simulation.mode = 'sampled', "
             "or 'ideal' for exact sliding located by events."
@@ -761,17 +721,17 @@ def validate_scenario(sc: Scenario) -> None:
     positive("simulation.h", s.h)
     positive("simulation.horizon", s.horizon)
     if s.horizon < s.h:
-        raise ValueError(f"simulation.horizon: expected at least one step h={s.h}, got {s.horizon}")
+        raise ScenarioError(f"simulation.horizon: expected at least one step h={s.h}, got {s.horizon}")
     positive("simulation.capture_radius", s.capture_radius)
     if c.hold_radius is not None:
         positive("controller.hold_radius", c.hold_radius)
         if c.hold_radius >= s.capture_radius:
-            raise ValueError(
+            raise ScenarioError(
                 f"controller.hold_radius: expected a radius below simulation.capture_radius={s.capture_radius}, "
                 f"got {c.hold_radius}"
             )
     elif c.method == "tsm" and sc.hold_radius >= s.capture_radius:  # the hold is the TSM law's
-        raise ValueError(
+        raise ScenarioError(
             f"simulation.capture_radius: {s.capture_radius} is inside the hold radius "
             f"{HOLD_FACTOR:g} K h^2 = {sc.hold_radius:.3g}, which a sampled law cannot resolve; "
             "lower simulation.h or raise the capture radius"
@@ -780,19 +740,19 @@ def validate_scenario(sc: Scenario) -> None:
     if s.dwell is not None:
         positive("simulation.dwell", s.dwell, allow_zero=True)
         if s.dwell > s.horizon:
-            raise ValueError(f"simulation.dwell: expected at most the horizon {s.horizon:g}, got {s.dwell:g}")
+            raise ScenarioError(f"simulation.dwell: expected at most the horizon {s.horizon:g}, got {s.dwell:g}")
     positive("simulation.rtol", s.rtol)
     positive("simulation.atol", s.atol)
     positive("simulation.divergence_limit", s.divergence_limit)
     positive("simulation.max_memory_mb", s.max_memory_mb)
     if not sc.robots:
-        raise ValueError("robots: expected at least one robot")
+        raise ScenarioError("robots: expected at least one robot")
     names = [r.name for r in sc.robots]
     for i, r in enumerate(sc.robots):
         if not isinstance(r.name, str) or not r.name.isidentifier():
-            raise ValueError(f"robots[{i}].name: expected an identifier (letters, digits, _), got {r.name!r}")
+            raise ScenarioError(f"robots[{i}].name: expected an identifier (letters, digits, _), got {r.name!r}")
         if names.count(r.name) > 1:
-            raise ValueError(f"robots[{i}].name: duplicate robot name {r.name!r}")
+            raise ScenarioError(f"robots[{i}].name: duplicate robot name {r.name!r}")
         vec2(f"robots[{i}].position", r.position)
         vec2(f"robots[{i}].velocity", r.velocity)
         positive(f"robots[{i}].radius", r.radius, allow_zero=True)
@@ -812,7 +772,7 @@ def validate_scenario(sc: Scenario) -> None:
     for i, r in enumerate(sc.robots):
         gap = initial_clearance(sc, i)
         if gap <= 0.0:
-            raise ValueError(
+            raise ScenarioError(
                 f"robots[{i}].position: {r.name} starts inside an obstacle or outside the walls (clearance {gap:.3g})"
             )
 
@@ -822,39 +782,39 @@ def _validate_actuator(sc: Scenario, i: int) -> None:
     if a.u_max is not None:
         positive(f"{where}.u_max", a.u_max)
     if a.saturation not in SATURATION_KINDS:
-        raise ValueError(f"{where}.saturation: expected one of {SATURATION_KINDS}, got {a.saturation!r}")
+        raise ScenarioError(f"{where}.saturation: expected one of {SATURATION_KINDS}, got {a.saturation!r}")
     if a.rate_max is not None:
         positive(f"{where}.rate_max", a.rate_max)
     positive(f"{where}.lag", a.lag, allow_zero=True)
     if a.delay < 0:
-        raise ValueError(f"{where}.delay: expected a number of samples >= 0, got {a.delay!r}")
+        raise ScenarioError(f"{where}.delay: expected a number of samples >= 0, got {a.delay!r}")
     if a.stages and mode == "ideal":
-        raise ValueError(
+        raise ScenarioError(
             f"{where}: the ideal engine applies the law as the paper states it, with no actuator; "
             "use simulation.mode = 'sampled' or 'continuous'"
         )
     if mode == "continuous" and (a.delay or a.rate_max is not None):
-        raise ValueError(f"{where}: a delay and a rate limit are sampled stages; use simulation.mode = 'sampled'")
+        raise ScenarioError(f"{where}: a delay and a rate limit are sampled stages; use simulation.mode = 'sampled'")
 
 
 def _validate_disturbance(sc: Scenario, i: int) -> None:
     d, where = sc.robots[i].disturbance, f"robots[{i}].disturbance"
     if d.kind not in DISTURBANCE_KINDS:
-        raise ValueError(f"{where}.kind: expected one of {DISTURBANCE_KINDS}, got {d.kind!r}")
+        raise ScenarioError(f"{where}.kind: expected one of {DISTURBANCE_KINDS}, got {d.kind!r}")
     vec2(f"{where}.value", d.value)
     positive(f"{where}.bound", d.bound, allow_zero=True)
     positive(f"{where}.hold", d.hold)
     if d.seed < 0:
-        raise ValueError(f"{where}.seed: expected an integer >= 0, got {d.seed!r}")
+        raise ScenarioError(f"{where}.seed: expected an integer >= 0, got {d.seed!r}")
     if d.kind != "none" and sc.simulation.mode == "ideal":
-        raise ValueError(
+        raise ScenarioError(
             f"{where}.kind: the ideal engine has no disturbance input; use simulation.mode = 'sampled' or 'continuous'"
         )
     default = DisturbanceSpec()
     required, optional = DISTURBANCE_KEYS[d.kind]
     for name in ("value", "bound", "hold", "seed"):
         if name not in required + optional and getattr(d, name) != getattr(default, name):
-            raise ValueError(f"{where}.{name}: set, but kind {d.kind!r} does not read it; remove it or set kind")
+            raise ScenarioError(f"{where}.{name}: set, but kind {d.kind!r} does not read it; remove it or set kind")
     if d.kind == "none":
         return
     # A zero disturbance is a warning, not an error: D = 0 is the baseline of a sweep over D.
@@ -880,11 +840,11 @@ def _validate_disturbance(sc: Scenario, i: int) -> None:
 def _validate_estimator(sc: Scenario, i: int) -> None:
     e, where, sim = sc.robots[i].estimator, f"robots[{i}].estimator", sc.simulation
     if e.kind not in ESTIMATOR_KINDS:
-        raise ValueError(f"{where}.kind: expected one of {ESTIMATOR_KINDS}, got {e.kind!r}")
+        raise ScenarioError(f"{where}.kind: expected one of {ESTIMATOR_KINDS}, got {e.kind!r}")
     if not e.is_filter:
         return
     if sim.mode != "sampled":
-        raise ValueError(
+        raise ScenarioError(
             f"{where}.kind: a Kalman filter is a discrete block (dt = h); "
             "use simulation.mode = 'sampled' or estimator kind 'oracle'"
         )
@@ -893,17 +853,19 @@ def _validate_estimator(sc: Scenario, i: int) -> None:
     positive(f"{where}.velocity_std", e.velocity_std)
     positive(f"{where}.acceleration_std", e.acceleration_std)
     if e.seed < 0:
-        raise ValueError(f"{where}.seed: expected an integer >= 0, got {e.seed!r}")
+        raise ScenarioError(f"{where}.seed: expected an integer >= 0, got {e.seed!r}")
     if e.h is not None:
         positive(f"{where}.h", e.h)
         if not np.isclose(e.h, sim.h, rtol=1e-12, atol=0.0):
-            raise ValueError(f"{where}.h: the filter's sample time {e.h} differs from the loop's simulation.h={sim.h}")
+            raise ScenarioError(
+                f"{where}.h: the filter's sample time {e.h} differs from the loop's simulation.h={sim.h}"
+            )
     for k, w in enumerate(e.dropout_windows):
         start, stop = vec2(f"{where}.dropout_windows[{k}]", w)
         if not start < stop:
-            raise ValueError(f"{where}.dropout_windows[{k}]: expected start < stop, got {as_toml(w)}")
+            raise ScenarioError(f"{where}.dropout_windows[{k}]: expected start < stop, got {as_toml(w)}")
         if start <= 0.0:
-            raise ValueError(
+            raise ScenarioError(
                 f"{where}.dropout_windows[{k}]: the filter initialises from the measurement at t = 0, "
                 f"so a window must start after 0, got {as_toml(w)}"
             )
@@ -912,29 +874,29 @@ def _validate_estimator(sc: Scenario, i: int) -> None:
         try:
             P = np.asarray(e.initial_covariance, dtype=float)
         except (TypeError, ValueError):
-            raise ValueError(f"{where}.initial_covariance: expected numbers, got {e.initial_covariance!r}") from None
+            raise ScenarioError(f"{where}.initial_covariance: expected numbers, got {e.initial_covariance!r}") from None
         if P.shape not in ((n,), (n, n)):
-            raise ValueError(
+            raise ScenarioError(
                 f"{where}.initial_covariance: expected shape ({n}, {n}) or ({n},) for {e.kind}, got {P.shape}"
             )
         finite(f"{where}.initial_covariance", P)
         P = np.diag(P) if P.ndim == 1 else P
         if not np.allclose(P, P.T, rtol=1e-12, atol=1e-12 * np.max(np.abs(P))):
-            raise ValueError(f"{where}.initial_covariance: expected a symmetric matrix")
+            raise ScenarioError(f"{where}.initial_covariance: expected a symmetric matrix")
         if np.min(np.linalg.eigvalsh(0.5 * (P + P.T))) <= 0.0:
-            raise ValueError(f"{where}.initial_covariance: expected a positive definite matrix")
+            raise ScenarioError(f"{where}.initial_covariance: expected a positive definite matrix")
     if e.line_of_sight and sc.discs:
         r = sc.robots[i]
         centres = np.array([d.centre for d in sc.discs])
         radii = np.array([d.radius for d in sc.discs])
         if line_of_sight_blocked(np.asarray(r.position), r.target(0.0).position, centres, radii):
-            raise ValueError(
+            raise ScenarioError(
                 f"{where}.line_of_sight: a disc hides the target at t = 0, and the filter initialises "
                 "from that first measurement"
             )
 
 
-SCENE_RULES.extend([check_types, normalise_walls, validate_scenario])
+SCENE_RULES.extend([check_types, check_wall_normals, validate_scenario])
 
 __all__ = [
     "DISTURBANCE_KEYS",
@@ -944,14 +906,17 @@ __all__ = [
     "TSM_SETTINGS",
     "method_rules",
     "user_stacklevel",
+    "ANNOTATION_KINDS",
     "TARGET_CLASSES",
     "check_fields",
     "check_disturbance_keys",
     "check_types",
+    "check_wall_normals",
     "describe",
+    "field_kind",
+    "field_types",
     "finite",
     "is_number",
-    "normalise_walls",
     "positive",
     "law_rules",
     "validate_scenario",

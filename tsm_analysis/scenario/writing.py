@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from tsm_analysis.core.targets import TARGET_KINDS
+from tsm_analysis.scenario.errors import ScenarioError
 from tsm_analysis.scenario.spec import Scenario
 
 
@@ -61,7 +62,7 @@ def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
     robots = []
     for rob in scenario.robots:
         if type(rob.target) not in kinds:
-            raise ValueError(f"{rob.name}.target: {type(rob.target).__name__} has no TOML kind")
+            raise ScenarioError(f"{rob.name}.target: {type(rob.target).__name__} has no TOML kind")
         table = {
             "name": rob.name,
             "position": _plain(rob.position),
