@@ -19,6 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from tsm_analysis.results.metrics import METRIC_KEYS
+from tsm_analysis.scenario.errors import UserError
 
 
 def _scenario_message(message: str, given: str) -> str:
@@ -40,7 +41,7 @@ def _probe(flag: str, value: str, folder: Path, make_folder: bool = False) -> No
             os.unlink(name)
     except OSError as exc:
         what = "a folder" if make_folder else "a file"
-        raise ValueError(f"{flag}: {value}: cannot create {what} in {folder} ({exc.strerror or exc})") from None
+        raise UserError(f"{flag}: {value}: cannot create {what} in {folder} ({exc.strerror or exc})") from None
 
 
 def check_output_file(flag: str, value: str) -> None:
@@ -56,7 +57,7 @@ def check_output_file(flag: str, value: str) -> None:
     Returns
     -------
     None
-        Raises ValueError (``--json: /x/y.json: no such folder /x``) if the
+        Raises UserError (``--json: /x/y.json: no such folder /x``) if the
         path is a folder, its folder is missing or not a folder, or the file
         or its folder is not writable: by its permissions, and by trying (a
         file is made and removed in the folder, an existing file opened for
@@ -67,22 +68,22 @@ def check_output_file(flag: str, value: str) -> None:
     parent = path.parent
     try:
         if path.is_dir():
-            raise ValueError(f"{flag}: {value}: is a folder, not a file")
+            raise UserError(f"{flag}: {value}: is a folder, not a file")
         if not parent.exists():
-            raise ValueError(f"{flag}: {value}: no such folder {parent}")
+            raise UserError(f"{flag}: {value}: no such folder {parent}")
         if not parent.is_dir():
-            raise ValueError(f"{flag}: {value}: {parent} is not a folder")
+            raise UserError(f"{flag}: {value}: {parent} is not a folder")
         if path.exists():
             if not os.access(path, os.W_OK):
-                raise ValueError(f"{flag}: {value}: the file is not writable")
+                raise UserError(f"{flag}: {value}: the file is not writable")
             with path.open("a"):  # opened for appending, so nothing in it changes
                 pass
         elif not os.access(parent, os.W_OK | os.X_OK):
-            raise ValueError(f"{flag}: {value}: the folder {parent} is not writable")
+            raise UserError(f"{flag}: {value}: the folder {parent} is not writable")
         else:
             _probe(flag, value, parent)
     except OSError as exc:
-        raise ValueError(f"{flag}: {value}: {exc.strerror or exc}") from None
+        raise UserError(f"{flag}: {value}: {exc.strerror or exc}") from None
 
 
 def check_output_folder(flag: str, value: str) -> None:
@@ -99,24 +100,24 @@ def check_output_folder(flag: str, value: str) -> None:
     Returns
     -------
     None
-        Raises ValueError (``--out: x: is a file, not a folder``) otherwise,
+        Raises UserError (``--out: x: is a file, not a folder``) otherwise,
         after trying: a file is made and removed in the folder, or a folder
         in the nearest one that exists.
     """
     path = Path(value)
     try:
         if path.exists() and not path.is_dir():
-            raise ValueError(f"{flag}: {value}: is a file, not a folder")
+            raise UserError(f"{flag}: {value}: is a file, not a folder")
         existing = path
         while not existing.exists() and existing != existing.parent:
             existing = existing.parent
         if not existing.is_dir():
-            raise ValueError(f"{flag}: {value}: {existing} is a file, not a folder")
+            raise UserError(f"{flag}: {value}: {existing} is a file, not a folder")
         if not os.access(existing, os.W_OK | os.X_OK):
-            raise ValueError(f"{flag}: {value}: the folder {existing} is not writable")
+            raise UserError(f"{flag}: {value}: the folder {existing} is not writable")
         _probe(flag, value, existing, make_folder=existing != path)
     except OSError as exc:
-        raise ValueError(f"{flag}: {value}: {exc.strerror or exc}") from None
+        raise UserError(f"{flag}: {value}: {exc.strerror or exc}") from None
 
 
 def check_arguments(args: argparse.Namespace) -> None:
@@ -133,7 +134,7 @@ def check_arguments(args: argparse.Namespace) -> None:
     Returns
     -------
     None
-        Raises ValueError naming the flag and the value.
+        Raises UserError naming the flag and the value.
     """
     if getattr(args, "json", None) is not None:
         check_output_file("--json", args.json)
@@ -144,14 +145,14 @@ def check_arguments(args: argparse.Namespace) -> None:
     for flag, dest in (("--workers", "workers"), ("--chunk-size", "chunk_size"), ("--scenes", "scenes")):
         value = getattr(args, dest, None)
         if value is not None and value < 1:
-            raise ValueError(f"{flag}: expected an integer >= 1, got {value}")
+            raise UserError(f"{flag}: expected an integer >= 1, got {value}")
     if getattr(args, "workers", None) is not None:
         from tsm_analysis.studies.executors import check_workers
 
         check_workers(args.workers, "--workers")  # a bound on the cores, before any process is forked
     seed = getattr(args, "seed", None)
     if seed is not None and seed < 0:
-        raise ValueError(f"--seed: expected an integer >= 0, got {seed}")
+        raise UserError(f"--seed: expected an integer >= 0, got {seed}")
     samples = getattr(args, "samples", None)
     if samples is not None:
         from tsm_analysis.paper.search_cases import check_samples
@@ -159,7 +160,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         try:
             check_samples(samples)
         except ValueError as exc:
-            raise ValueError("--samples: " + str(exc).removeprefix("samples: ")) from None
+            raise UserError("--samples: " + str(exc).removeprefix("samples: ")) from None
 
 
 def _print_frame(frame: pd.DataFrame) -> None:
@@ -177,8 +178,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     try:
         scenario = load_scenario(args.scenario)
         check_memory(scenario)  # before the run, named like every other error of the scene
-    except (ValueError, OSError) as exc:
-        raise ValueError(_scenario_message(str(exc), args.scenario)) from None
+    except (UserError, OSError) as exc:
+        raise UserError(_scenario_message(str(exc), args.scenario)) from None
     result = simulate(scenario, progress=True)
     _print_frame(result.metrics_frame())
     if args.json:
@@ -262,9 +263,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     try:
         study = get_study(args.study)
     except ValueError as exc:
-        raise ValueError("STUDY: " + str(exc).removeprefix("study: ")) from None
+        raise UserError("STUDY: " + str(exc).removeprefix("study: ")) from None
     if study.run is None and args.samples is not None:
-        raise ValueError(f"--samples: {study.name} has no sample count (paper-search has)")
+        raise UserError(f"--samples: {study.name} has no sample count (paper-search has)")
     chunk_size = study_chunk_size(study, args.chunk_size)
     if study.run is not None:
         with make_executor(args.workers, args.dask) as executor:
@@ -326,7 +327,7 @@ def holding_out(command: Callable[[argparse.Namespace], int]) -> Callable[[argpa
     Returns
     -------
     callable
-        The command, refused with one line (ValueError naming ``--out`` and the
+        The command, refused with one line (UserError naming ``--out`` and the
         owner's pid) while another sweep holds the folder
         (:mod:`tsm_analysis.studies.lock`).
     """
@@ -598,7 +599,10 @@ def main(argv: list[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit status.
+        Exit status: 2 for a mistake in the input (a
+        :class:`~tsm_analysis.scenario.errors.UserError`, shown as one line
+        ``error: ...``), 1 for an OSError no check foresaw (one line too).
+        Any other exception is a bug and propagates with its traceback.
     """
     args = build_parser().parse_args(argv)
     with warnings.catch_warnings():
@@ -607,7 +611,8 @@ def main(argv: list[str] | None = None) -> int:
             # Before anything runs: a typo in an output path must not cost a whole sweep.
             check_arguments(args)
             return int(args.func(args) or 0)
-        except ValueError as exc:
+        except UserError as exc:
+            # A mistake in what the user gave: one line. Any other exception is a bug, and keeps its traceback.
             print(f"error: {exc}", file=sys.stderr)
             return 2
         except OSError as exc:

@@ -17,6 +17,8 @@ from typing import Any
 
 import pandas as pd
 
+from tsm_analysis.scenario.errors import UserError
+
 #: Rates (scenario-steps per CPU second) of a full bench, by column name: (engine, N).
 RATES = {
     "control": ("control", None),
@@ -108,7 +110,7 @@ def read_history(path: Path) -> pd.DataFrame:
     frame = pd.read_csv(path)
     missing = set(COLUMNS) - set(frame.columns)
     if missing:
-        raise ValueError(f"{path}: expected the columns {list(COLUMNS)}; missing {sorted(missing)}")
+        raise UserError(f"{path}: expected the columns {list(COLUMNS)}; missing {sorted(missing)}")
     return frame
 
 

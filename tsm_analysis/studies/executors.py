@@ -25,6 +25,8 @@ from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import contextmanager
 from typing import Any
 
+from tsm_analysis.scenario.errors import UserError
+
 #: How long ``--dask ADDRESS`` waits for its scheduler before giving up.
 DASK_TIMEOUT = "5s"
 #: Seconds between two looks at the parent where ``prctl`` is unavailable.
@@ -76,14 +78,14 @@ def check_workers(workers: object, flag: str = "workers") -> None:
     Returns
     -------
     None
-        Raises ValueError naming `flag`, the value and, above the bound, the
+        Raises UserError naming `flag`, the value and, above the bound, the
         bound and the cores it comes from.
     """
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"{flag}: expected an integer >= 1, got {workers!r}")
+        raise UserError(f"{flag}: expected an integer >= 1, got {workers!r}")
     bound = max_workers()
     if workers > bound:
-        raise ValueError(
+        raise UserError(
             f"{flag}: {workers} is above the bound of {bound} ({WORKERS_PER_CORE} x the {usable_cores()} usable "
             "cores): chunks are CPU-bound, so more workers than that only queue for the cores and hold memory"
         )
@@ -165,7 +167,7 @@ def make_executor(workers: int = 1, dask: str | None = None) -> Iterator[Executo
 
     Raises
     ------
-    ValueError
+    UserError
         For `workers` < 1 or above :func:`max_workers`, a missing dask, or a
         scheduler that cannot be reached.
     """
@@ -174,7 +176,7 @@ def make_executor(workers: int = 1, dask: str | None = None) -> Iterator[Executo
         try:
             from distributed import Client, LocalCluster
         except ImportError:  # pragma: no cover - depends on the environment
-            raise ValueError("--dask: dask.distributed is not installed (pip install 'tsm-analysis[dask]')") from None
+            raise UserError("--dask: dask.distributed is not installed (pip install 'tsm-analysis[dask]')") from None
         cluster: Any = None
         if dask == "local":
             cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
@@ -184,7 +186,7 @@ def make_executor(workers: int = 1, dask: str | None = None) -> Iterator[Executo
                 client = Client(dask, timeout=DASK_TIMEOUT)
             except (OSError, TimeoutError, ValueError) as exc:
                 reason = (str(exc).splitlines() or [type(exc).__name__])[0]
-                raise ValueError(f"--dask: cannot reach scheduler at {dask!r} ({reason})") from None
+                raise UserError(f"--dask: cannot reach scheduler at {dask!r} ({reason})") from None
         try:
             yield client.get_executor()
         finally:

@@ -31,13 +31,15 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from tsm_analysis.scenario.errors import UserError
+
 #: The lock file's name inside the output folder (hidden: it is not an output).
 LOCK_NAME = ".tsm-analysis.lock"
 #: How many times :func:`acquire` retries after losing a race for a stale lock.
 ATTEMPTS = 5
 
 
-class FolderInUseError(ValueError):
+class FolderInUseError(UserError):
     """The output folder is locked by a sweep that is (or may be) still running."""
 
 
