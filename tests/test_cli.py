@@ -59,8 +59,8 @@ def test_python_dash_m(module):
 def test_sweep_chunk_size_defaults_agree():
     # One rule for the CLI and the runner: a chunk is what the batch engine
     # advances together, so a drift would change sweep speed silently.
-    from tsm_analysis.paper.search import SEARCH_CHUNK_SIZE
-    from tsm_analysis.paper.search import STUDY as SEARCH
+    from tsm_analysis.paper.search.run import SEARCH_CHUNK_SIZE
+    from tsm_analysis.paper.search.run import STUDY as SEARCH
     from tsm_analysis.studies import DEFAULT_CHUNK_SIZE, get_study
     from tsm_analysis.studies.runner import study_chunk_size
 
@@ -316,7 +316,7 @@ def test_sweep_prints_a_summary_and_where_the_table_is_unless_asked(tmp_path, ca
 def test_verify_shows_a_bar_of_its_checks_each_named(monkeypatch, capsys):
     import time
 
-    import tsm_analysis.paper.verification as verification
+    import tsm_analysis.verification.theorems as verification
 
     def slow() -> float:
         time.sleep(0.6)  # past the bar's half-second delay, so it is drawn

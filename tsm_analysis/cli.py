@@ -155,7 +155,7 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise UserError(f"--seed: expected an integer >= 0, got {seed}")
     samples = getattr(args, "samples", None)
     if samples is not None:
-        from tsm_analysis.paper.search_cases import check_samples
+        from tsm_analysis.paper.search.cases import check_samples
 
         try:
             check_samples(samples)
@@ -219,7 +219,7 @@ def add_simulate(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_verify(args: argparse.Namespace) -> int:
-    from tsm_analysis.paper.verification import run_checks
+    from tsm_analysis.verification.theorems import run_checks
 
     table = run_checks(progress=True)  # a bar of the checks, each named as it runs
     _print_frame(table.drop(columns="passed"))

@@ -10,13 +10,11 @@ import tsm_analysis
 
 #: Packages of the optional extras; modules that need them are skipped when they are absent.
 OPTIONAL = {"numba", "dask", "distributed"}
-#: Old import paths kept for one release; they only re-export.
-DEPRECATED = {"tsm_analysis.batch"}
 
 
 def public_callables():
     for info in pkgutil.walk_packages(tsm_analysis.__path__, "tsm_analysis."):
-        if info.name.endswith("__main__") or info.name in DEPRECATED:
+        if info.name.endswith("__main__"):
             continue
         try:
             module = importlib.import_module(info.name)

@@ -14,16 +14,16 @@ LAYERS = {
     "results": 2,
     "blocks": 3,
     "engines": 4,
-    "batch": 4,  # deprecated alias of engines.batch
     "plotting": 5,
     "studies": 6,
+    "verification": 7,  # the theorem checks: engines, theory and the theory studies
     "paper": 7,
     "bench": 8,
     "cli": 9,
     "__main__": 10,
 }
 #: What may sit at the package root besides its __init__.
-ROOT_MODULES = {"__main__", "cli", "theory", "batch"}
+ROOT_MODULES = {"__main__", "cli", "theory"}
 
 
 def module_names() -> dict[str, Path]:
@@ -59,6 +59,13 @@ def import_edges() -> dict[str, set[str]]:
     return edges
 
 
+def registry_edges() -> dict[str, set[str]]:
+    """The modules the study registry imports by name (``importlib``), which ``ast`` does not see as imports."""
+    from tsm_analysis.studies.registry import BUILTIN
+
+    return {"tsm_analysis.studies.registry": set(BUILTIN.values())}
+
+
 def layer(module: str) -> int:
     part = module.split(".")[1] if "." in module else "__main__"
     return LAYERS[part]
@@ -78,8 +85,21 @@ def test_imports_only_go_to_the_same_or_a_lower_layer():
     assert not upward
 
 
+def test_the_registry_names_modules_that_exist_and_only_studies_are_looked_up_upward():
+    # The registry imports a study module when its study is first asked for; a
+    # module of a higher layer may be named there only as a study (a STUDY and
+    # nothing else is taken from it), never imported at module level.
+    mods = module_names()
+    for m, targets in registry_edges().items():
+        for d in targets:
+            assert d in mods, f"{m} names {d}, which is not a module"
+            assert "STUDY" in mods[d].read_text(), f"{d} defines no STUDY"
+
+
 def test_there_are_no_import_cycles():
     edges = import_edges()
+    for m, targets in registry_edges().items():  # the imports by name count too
+        edges[m] |= targets
     state: dict[str, int] = {}
     cycles = []
 

@@ -82,7 +82,7 @@ def test_ci_runs_the_readme_test_command():
 
 
 def test_chunk_size_default_is_the_codes():
-    from tsm_analysis.paper.search import STUDY
+    from tsm_analysis.paper.search.run import STUDY
     from tsm_analysis.studies import DEFAULT_CHUNK_SIZE
 
     text = README.read_text()
@@ -165,8 +165,8 @@ def test_the_search_cost_block_is_the_committed_search_record():
     import json
     from importlib import resources
 
-    from tsm_analysis.paper.search_report import cost_text
+    from tsm_analysis.paper.search.report import cost_text
 
-    info = json.loads((resources.files("tsm_analysis.paper") / "searched" / "paper-search.json").read_text())
+    info = json.loads((resources.files("tsm_analysis.paper.search") / "searched" / "paper-search.json").read_text())
     block = README.read_text().split("<!-- search-cost -->\n")[1].split("\n<!-- /search-cost -->")[0]
     assert block == cost_text(info)

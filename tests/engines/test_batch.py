@@ -7,116 +7,19 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import assume
-from hypothesis import strategies as st
 
 from tsm_analysis.core.signals import robot_signal_labels
-from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
 from tsm_analysis.engines.batch import RECORDED_PER_ROBOT, advance, group_by_shape, prepare, shape_key, simulate_batch
 from tsm_analysis.engines.control import simulate
 from tsm_analysis.scenario import (
     ControllerSpec,
-    DiscSpec,
-    EstimatorSpec,
-    FieldSpec,
-    RobotSpec,
     Scenario,
     SimulationSpec,
-    WallSpec,
     load_scenario,
 )
 from tsm_analysis.scenario.plan import robot_field, time_grid
 
 H = 1e-3
-
-
-def _window(half: float) -> tuple[WallSpec, ...]:
-    return (
-        WallSpec((half, 0.0), (-1.0, 0.0)),
-        WallSpec((-half, 0.0), (1.0, 0.0)),
-        WallSpec((0.0, half), (0.0, -1.0)),
-        WallSpec((0.0, -half), (0.0, 1.0)),
-    )
-
-
-coord = st.floats(-3.0, 3.0, allow_nan=False)
-speed = st.floats(-1.5, 1.5, allow_nan=False)
-
-
-@st.composite
-def targets(draw):
-    kind = draw(st.sampled_from(["stationary", "circle", "line", "waypoints"]))
-    c = (draw(coord), draw(coord))
-    if kind == "stationary":
-        return StationaryTarget(c)
-    if kind == "circle":
-        return CircleTarget((0.0, 0.0), draw(st.floats(0.5, 2.5)), draw(st.floats(-0.6, 0.6)), draw(st.floats(-3, 3)))
-    if kind == "line":
-        return LineTarget(c, (draw(speed) / 3, draw(speed) / 3))
-    return WaypointTarget((c, (draw(coord), draw(coord))), (0.0, draw(st.floats(0.3, 3.0))))
-
-
-@st.composite
-def estimators(draw):
-    kind = draw(st.sampled_from(["oracle", "kf-cv", "kf-ca"]))
-    if kind == "oracle":
-        return EstimatorSpec()
-    start = draw(st.floats(0.1, 0.5))
-    return EstimatorSpec(
-        kind=kind,
-        process_noise=draw(st.floats(0.1, 2.0)),
-        measurement_std=draw(st.floats(0.005, 0.05)),
-        seed=draw(st.integers(0, 10_000)),
-        dropout_windows=draw(st.sampled_from([(), ((start, start + 0.2),)])),
-        line_of_sight=draw(st.booleans()),
-    )
-
-
-@st.composite
-def scenes(draw, horizon: float = 0.8):
-    """A random scene: walls on a square window, 0-2 discs, two robots, moving targets."""
-    half = draw(st.floats(4.0, 6.0))
-    n_discs = draw(st.integers(0, 2))
-    discs = tuple(
-        DiscSpec((draw(st.floats(-1.0, 1.0)), draw(st.floats(-1.0, 1.0))), draw(st.floats(0.2, 0.6)))
-        for _ in range(n_discs)
-    )
-    robots = []
-    for k, sx in enumerate((1.0, -1.0)):
-        # Each robot starts in its own half, outside the central discs' region.
-        pos = (sx * draw(st.floats(2.0, half - 0.7)), draw(st.floats(-half + 0.7, half - 0.7)))
-        robots.append(
-            RobotSpec(
-                f"robot{k + 1}",
-                pos,
-                (draw(speed), draw(speed)),
-                draw(targets()),
-                radius=draw(st.sampled_from([0.0, 0.2])),
-                estimator=draw(estimators()),
-            )
-        )
-    switching = draw(st.sampled_from(["sign", "sat", "tanh"]))
-    controller = ControllerSpec(K=draw(st.floats(0.5, 3.0)), switching=switching, phi=draw(st.floats(0.02, 0.2)))
-    field = FieldSpec(
-        kind=draw(st.sampled_from(["paper", "corrected", "directionless"])),
-        lam=draw(st.floats(0.05, 0.3)),
-        wall_distance=draw(st.sampled_from(["abs", "square"])),
-        beta_r=draw(st.floats(0.5, 1.5)),
-        b_scaling=draw(st.sampled_from(["none", "clearance"])),
-        scaling_distance=draw(st.floats(0.3, 2.0)),
-    )
-    try:
-        return Scenario(
-            "random",
-            tuple(robots),
-            discs=discs,
-            walls=_window(half),
-            controller=controller,
-            field=field,
-            simulation=SimulationSpec(h=H, horizon=horizon, capture_radius=0.05),
-        )
-    except ValueError:
-        assume(False)
 
 
 def _short(sc: Scenario, horizon: float) -> Scenario:

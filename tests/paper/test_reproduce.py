@@ -123,10 +123,10 @@ def test_report_timings_are_the_committed_run_records():
     """paper/README.md section 10 is rendered from reproduce.json and the search's own record."""
     from importlib import resources
 
-    from tsm_analysis.paper.search_report import cost_text
+    from tsm_analysis.paper.search.report import cost_text
 
     root = Path(__file__).resolve().parents[2]
-    info = json.loads((resources.files("tsm_analysis.paper") / "searched" / "paper-search.json").read_text())
+    info = json.loads((resources.files("tsm_analysis.paper.search") / "searched" / "paper-search.json").read_text())
     record = run_record(root / "paper" / "figures")
     report = (root / "paper" / "README.md").read_text()
     block = report.split("<!-- timings:begin -->\n")[1].split("<!-- timings:end -->")[0]

@@ -29,8 +29,6 @@ reconstruction of the authors' earlier method is
 
 from __future__ import annotations
 
-from typing import Literal
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -53,8 +51,6 @@ NEEDS_2M_GT_N = ("tsm", "ntsm", "fast-tsm", "cartesian-tsm")
 #: ``beta_r`` at or below which the NTSM has no direction towards the target
 #: (its gain ``beta_r^(n/m)`` divides): the law is then the directionless one.
 NTSM_BETA_FLOOR = 1e-6
-
-Surface = Literal["tsm", "ntsm", "fast-tsm", "linear", "cartesian-tsm"]
 
 
 def surface_exponent(surface: str, m: int, n: int) -> float:

@@ -74,7 +74,7 @@ DROP_WINDOW = 0.5
 DROP_RATIO = 2.0
 #: Relative errors for "about" claims: yes within the first, partly within the second.
 ABOUT_TOLERANCE = (0.2, 0.5)
-#: Resolution of a time: one step of the space's largest step (tsm_analysis/paper/space.toml).
+#: Resolution of a time: one step of the space's largest step (tsm_analysis/paper/search/space.toml).
 TIME_RESOLUTION = 4e-3
 #: Resolution of a length: a pixel of a 1200-pixel figure of the paper's 12-unit window.
 LENGTH_RESOLUTION = 0.01
@@ -91,8 +91,6 @@ KINDS = ("claim", "scene")
 COLUMNS = ("example", "claim", "paper", "measured", "holds", "assumptions", "signal", "potential")
 #: The ideal engine's columns of a row, beside :data:`COLUMNS`.
 IDEAL_COLUMNS = ("ideal_measured", "ideal_holds")
-#: Assumption set B's columns and the share of the plausible space where the claim holds.
-BEST_COLUMNS = ("best_measured", "best_holds", "share")
 
 
 @dataclass(frozen=True)

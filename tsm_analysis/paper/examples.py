@@ -42,7 +42,7 @@ class Mode:
         1e-9 s, a third of the cost of the scenario default.
     robust : bool
         Judge the sampled runs robustly: each example run at every step of
-        the plausible space (``tsm_analysis/paper/space.toml``), a claim
+        the plausible space (``tsm_analysis/paper/search/space.toml``), a claim
         holding only if it holds at each (:func:`~tsm_analysis.paper.claims.robust_rows`).
     """
 
@@ -74,7 +74,7 @@ def best_name(example: str, potential: str) -> str:
     """The scenario file of assumption set B for an example and potential.
 
     B is the joint search's output (``tsm-analysis sweep paper-search``),
-    committed as ``tsm_analysis/paper/searched/scenarios/``; it is read from
+    committed as ``tsm_analysis/paper/search/searched/scenarios/``; it is read from
     there, not from the built-in scenarios, so a new search replaces it.
 
     Parameters
@@ -92,7 +92,7 @@ def best_name(example: str, potential: str) -> str:
     from importlib import resources
 
     name = f"paper-{example}-best" + ("" if potential == "paper" else "-corrected")
-    return str(resources.files("tsm_analysis.paper") / "searched" / "scenarios" / f"{name}.toml")
+    return str(resources.files("tsm_analysis.paper.search") / "searched" / "scenarios" / f"{name}.toml")
 
 
 def example_scenario(

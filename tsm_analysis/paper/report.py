@@ -37,7 +37,7 @@ from tsm_analysis.paper.claims import (
     sentence,
     table_cell,
 )
-from tsm_analysis.paper.space import load_space
+from tsm_analysis.paper.search.space import load_space
 
 #: A rendered block: its name and its body.
 BLOCK = re.compile(r"<!-- ([a-z0-9-]+):begin -->\n(.*?)<!-- \1:end -->", re.S)
@@ -237,7 +237,7 @@ def assumptions_markdown() -> str:
     Returns
     -------
     str
-        Two tables from ``tsm_analysis/paper/space.toml``, ending in a newline.
+        Two tables from ``tsm_analysis/paper/search/space.toml``, ending in a newline.
     """
     space = load_space()
     out = ["| value | the paper | status | read as |", "|---|---|---|---|"]
@@ -374,24 +374,24 @@ def flaws_markdown(record: dict) -> str:
 
 
 def _searched(name: str) -> pd.DataFrame:
-    from tsm_analysis.paper.search_analysis import committed_table
+    from tsm_analysis.paper.search.analysis import committed_table
 
     return committed_table(name)
 
 
 def _search_info() -> dict:
-    return json.loads((resources.files("tsm_analysis.paper") / "searched" / "paper-search.json").read_text())
+    return json.loads((resources.files("tsm_analysis.paper.search") / "searched" / "paper-search.json").read_text())
 
 
 def render_search() -> str:
-    """The search block (:func:`~tsm_analysis.paper.search_report.search_markdown` of the committed tables).
+    """The search block (:func:`~tsm_analysis.paper.search.report.search_markdown` of the committed tables).
 
     Returns
     -------
     str
         Markdown.
     """
-    from tsm_analysis.paper.search_report import search_markdown
+    from tsm_analysis.paper.search.report import search_markdown
 
     return search_markdown(
         _searched("best"), _searched("claims"), _searched("conflicts"), _searched("alternatives"), _searched("sobol")
@@ -399,14 +399,14 @@ def render_search() -> str:
 
 
 def render_findings() -> str:
-    """The findings block (:func:`~tsm_analysis.paper.search_report.findings_markdown`).
+    """The findings block (:func:`~tsm_analysis.paper.search.report.findings_markdown`).
 
     Returns
     -------
     str
         Markdown.
     """
-    from tsm_analysis.paper.search_report import findings_markdown
+    from tsm_analysis.paper.search.report import findings_markdown
 
     return findings_markdown(_searched("best"), _searched("claims"), _searched("conflicts"), _search_info())
 
@@ -425,7 +425,7 @@ def render_timings(root: Path) -> str:
         Markdown.
     """
     from tsm_analysis.paper.reproduce import run_record, run_record_markdown
-    from tsm_analysis.paper.search_report import cost_text
+    from tsm_analysis.paper.search.report import cost_text
 
     return run_record_markdown(run_record(root / "paper" / "figures")) + "\n" + cost_text(_search_info())
 

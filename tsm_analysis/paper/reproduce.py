@@ -50,8 +50,8 @@ from tsm_analysis.paper.claims import (
     with_ideal,
 )
 from tsm_analysis.paper.examples import FULL, Mode, example_scenario, flaw_scenarios, gain_scenarios
-from tsm_analysis.paper.search_analysis import committed_table, found_text, share_text
-from tsm_analysis.paper.space import load_space
+from tsm_analysis.paper.search.analysis import committed_table, found_text, share_text
+from tsm_analysis.paper.search.space import load_space
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.edit import with_settings

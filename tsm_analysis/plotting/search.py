@@ -1,7 +1,7 @@
 """Figures of the joint search: maps of claims over two parameters, Sobol' indices per claim.
 
 Both take the search's tables (pandas DataFrames with the columns that
-:mod:`tsm_analysis.paper.search` writes), so they draw a committed CSV as
+:mod:`tsm_analysis.paper.search.run` writes), so they draw a committed CSV as
 well as a fresh run.
 """
 

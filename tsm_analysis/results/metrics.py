@@ -61,6 +61,7 @@ from tsm_analysis.core.obstacles import CLEARANCE_FAR
 from tsm_analysis.core.polar import R_FLOOR
 from tsm_analysis.core.tsm import CAPTURED
 
+#: How a robot's run ends: every status a metric can report.
 STATUSES = ("converged", "collision", "diverged", "trapped", "timeout")
 METRIC_KEYS = (
     "status",

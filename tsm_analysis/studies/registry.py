@@ -25,8 +25,8 @@ BUILTIN: dict[str, str] = {
     "surfaces": "tsm_analysis.studies.surfaces",
     "disturbance": "tsm_analysis.studies.disturbance",
     "baselines": "tsm_analysis.studies.baselines",
-    "paper-sensitivity": "tsm_analysis.paper.sensitivity",
-    "paper-search": "tsm_analysis.paper.search",
+    "paper-sensitivity": "tsm_analysis.paper.search.sensitivity",
+    "paper-search": "tsm_analysis.paper.search.run",
 }
 
 _REGISTERED: dict[str, Study] = {}

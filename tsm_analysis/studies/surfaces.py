@@ -41,7 +41,7 @@ from tsm_analysis import theory
 from tsm_analysis.core.surfaces import SURFACES
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget
 from tsm_analysis.engines import run_scenarios
-from tsm_analysis.results import SimulationResult
+from tsm_analysis.results import STATUSES, SimulationResult
 from tsm_analysis.scenario import (
     ControllerSpec,
     DiscSpec,
@@ -65,7 +65,9 @@ ALPHA = 1.0
 QUICK_SCENES, FULL_SCENES = 16, 1024
 SEED = 2004
 PAPER_EXAMPLES = ("paper-7.1", "paper-7.2", "paper-7.3")
-STATUSES = ("converged", "collision", "trapped", "timeout", "diverged")
+#: The statuses in this study's row and bar order: those of
+#: :data:`tsm_analysis.results.STATUSES`, a divergence last.
+STATUS_ORDER = (*(s for s in STATUSES if s != "diverged"), "diverged")
 #: Metrics averaged per surface (over the robots that converged, for the times).
 METRICS = ("convergence_time", "reaching_time", "peak_u_r", "peak_u_theta", "peak_accel", "control_effort", "band")
 #: Capture radius of the slide cases: the sampled band 2 K h stays a tenth of
@@ -368,7 +370,7 @@ def summary(table: pd.DataFrame, kind: str = "random") -> pd.DataFrame:
         n = len(sub)
         if not n:
             continue
-        for status in STATUSES:
+        for status in STATUS_ORDER:
             k = int((sub["status"] == status).sum())
             lo, hi = wilson_interval(k, n)
             out.append((surface, f"rate {status}", k / n, float(lo), float(hi), n))
@@ -488,7 +490,7 @@ def figure(table: pd.DataFrame):
     summ = summary(table)
     x = np.arange(len(SURFACES))
     ax = axes[1]
-    for j, status in enumerate(STATUSES):
+    for j, status in enumerate(STATUS_ORDER):
         rows = summ[summ["item"] == f"rate {status}"].set_index("surface").reindex(SURFACES)
         err = np.vstack([rows["value"] - rows["low"], rows["high"] - rows["value"]])
         ax.bar(x + (j - 2) * 0.16, rows["value"], 0.16, yerr=err, capsize=2, label=status)

@@ -21,9 +21,9 @@ from tsm_analysis import theory
 from tsm_analysis.core.polar import polar_state
 from tsm_analysis.core.surfaces import SURFACES, surface_state
 from tsm_analysis.engines.control import simulate
-from tsm_analysis.paper.checks import TOLERANCES, Check
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.verification.checks import TOLERANCES, Check
 
 #: The fast TSM's linear gain in the checks.
 ALPHA = 0.5

@@ -36,7 +36,7 @@ from tsm_analysis.paper.claims import EXAMPLES, POTENTIAL_KINDS, example_claims
 from tsm_analysis.paper.reproduce import Mode, example_scenario
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.scenario.edit import with_settings
+from tsm_analysis.scenario.edit import vary
 from tsm_analysis.studies.study import Study
 
 #: Parameter -> values tried (full mode). The defaults are the scenarios' own.
@@ -63,15 +63,20 @@ QUICK_MODE = Mode("quick", 4e-3, 8.0, (), (), 0.0, ())
 FULL_MODE = Mode("full", None, None, (), (), 0.0, ())
 
 
-def vary(scenario: Scenario, parameter: str, value: Any) -> Scenario:
+def vary_unstated(scenario: Scenario, parameter: str, value: Any) -> Scenario:
     """The scenario with one unstated parameter set to `value`.
+
+    ``target_speed`` sets each target's speed on its own circle (its angular
+    speed is the speed over its radius, in its own direction); every other
+    parameter is :func:`tsm_analysis.scenario.edit.vary`'s.
 
     Parameters
     ----------
     scenario : Scenario
         A ``paper-7.x`` scene.
     parameter : str
-        A key of :data:`RANGES` other than ``capture_radius``.
+        A key of :data:`RANGES` other than ``capture_radius`` (which
+        :func:`remeasure` applies to a run, not to the scene).
     value : float or str
         The new value.
 
@@ -80,11 +85,8 @@ def vary(scenario: Scenario, parameter: str, value: Any) -> Scenario:
     Scenario
         The changed scene (validated).
     """
-    if parameter == "target_radius":
-        robots = tuple(
-            dataclasses.replace(r, target=dataclasses.replace(r.target, radius=float(value))) for r in scenario.robots
-        )
-        return scenario.replace(robots=robots)
+    if parameter not in set(RANGES) - {"capture_radius"}:
+        raise ValueError(f"parameter: expected one of {sorted(set(RANGES) - {'capture_radius'})}, got {parameter!r}")
     if parameter == "target_speed":
         robots = tuple(
             dataclasses.replace(
@@ -96,16 +98,7 @@ def vary(scenario: Scenario, parameter: str, value: Any) -> Scenario:
             for r in scenario.robots
         )
         return scenario.replace(robots=robots)
-    if parameter == "disc_radius":
-        discs = (dataclasses.replace(scenario.discs[0], radius=float(value)), *scenario.discs[1:])
-        return scenario.replace(discs=discs)
-    if parameter == "robot_radius":
-        return scenario.replace(robots=tuple(dataclasses.replace(r, radius=float(value)) for r in scenario.robots))
-    if parameter == "h":
-        return with_settings(scenario, h=float(value))
-    if parameter == "wall_distance":
-        return with_settings(scenario, wall_distance=str(value))
-    raise ValueError(f"parameter: expected one of {sorted(set(RANGES) - {'capture_radius'})}, got {parameter!r}")
+    return vary(scenario, parameter, value)
 
 
 def remeasure(result: SimulationResult, capture_radius: float) -> SimulationResult:
@@ -206,7 +199,7 @@ def evaluate_cases(chunk: list, engine: str) -> list[dict]:
     sims, keys = [], []
     for ex, pot, par, value, quick in chunk:
         base = example_scenario(ex, pot, QUICK_MODE if quick else FULL_MODE)
-        sims.append(base if par == "capture_radius" else vary(base, par, value))
+        sims.append(base if par == "capture_radius" else vary_unstated(base, par, value))
         keys.append((ex, pot, par, value))
     results = run_scenarios(sims, engine)
     rows: list[dict] = []
@@ -334,7 +327,7 @@ __all__ = [
     "sensitivity_cases",
     "sensitivity_figure",
     "sensitivity_table",
-    "vary",
+    "vary_unstated",
 ]
 
 

@@ -1,9 +1,9 @@
 """The search's optimisations: per claim its best margin, per example B, by differential evolution.
 
 For every example and potential, one *target* per claim (maximise its
-relative margin, :func:`~tsm_analysis.paper.scoring.claim_objective`) and
+relative margin, :func:`~tsm_analysis.paper.search.scoring.claim_objective`) and
 one for B (the most claims holding, then their smallest relative margin,
-:func:`~tsm_analysis.paper.scoring.b_objective`), each subject to the
+:func:`~tsm_analysis.paper.search.scoring.b_objective`), each subject to the
 example's scenes (a setting that is not the example scores a penalty and its
 violation). Each target is optimised ``restarts`` times over the whole unit
 cube (every dimension, the choices included: a choice is the cell of its
@@ -28,9 +28,9 @@ import numpy as np
 import pandas as pd
 
 from tsm_analysis.paper.claims import EXAMPLES, POTENTIAL_KINDS, sentences
-from tsm_analysis.paper.scoring import b_objective, claim_objective
-from tsm_analysis.paper.search_cases import SearchCase, SearchConfig, evaluate, search_seed
-from tsm_analysis.paper.space import load_space
+from tsm_analysis.paper.search.cases import SearchCase, SearchConfig, evaluate, search_seed
+from tsm_analysis.paper.search.scoring import b_objective, claim_objective
+from tsm_analysis.paper.search.space import load_space
 
 #: The target of B's optimisation (the others are claim keys).
 B_TARGET = "B"
@@ -88,8 +88,8 @@ def objective_of(row: dict, example: str, target: str) -> float:
     Returns
     -------
     float
-        :func:`~tsm_analysis.paper.scoring.b_objective` or
-        :func:`~tsm_analysis.paper.scoring.claim_objective`.
+        :func:`~tsm_analysis.paper.search.scoring.b_objective` or
+        :func:`~tsm_analysis.paper.search.scoring.claim_objective`.
     """
     return b_objective(row, example) if target == B_TARGET else claim_objective(row, example, target)
 
@@ -171,7 +171,7 @@ class Lockstep:
     engine : str
         Simulation engine.
     evaluate_chunk : callable
-        ``evaluate_chunk(cases, engine) -> rows`` (default :func:`~tsm_analysis.paper.search_cases.evaluate`).
+        ``evaluate_chunk(cases, engine) -> rows`` (default :func:`~tsm_analysis.paper.search.cases.evaluate`).
     """
 
     def __init__(self, runs: int, engine: str, evaluate_chunk: Callable | None = None) -> None:
@@ -207,7 +207,12 @@ class Lockstep:
         return got
 
     def leave(self) -> None:
-        """A run has ended."""
+        """A run has ended: the others no longer wait for it.
+
+        Returns
+        -------
+        None
+        """
         with self.cond:
             self.live -= 1
             self._maybe_run()
@@ -264,7 +269,7 @@ def evolve(chunk: list[EvolveJob], engine: str = "batch") -> list[dict]:
     Returns
     -------
     list of dict
-        Rows as :func:`~tsm_analysis.paper.search_cases.evaluate` gives,
+        Rows as :func:`~tsm_analysis.paper.search.cases.evaluate` gives,
         stage ``evolve``, ``job`` the run's name, run by run in chunk order,
         each in evaluation order.
     """

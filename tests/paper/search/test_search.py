@@ -7,8 +7,7 @@ import pandas as pd
 import pytest
 
 from tsm_analysis.paper.claims import sentences
-from tsm_analysis.paper.search import FULL, QUICK, check_samples, design_matrices, design_points, run_stages
-from tsm_analysis.paper.search_analysis import (
+from tsm_analysis.paper.search.analysis import (
     b_row,
     best_table,
     claim_table,
@@ -16,7 +15,8 @@ from tsm_analysis.paper.search_analysis import (
     share_table,
     sobol_table,
 )
-from tsm_analysis.paper.space import load_space, setting_scenario, violations
+from tsm_analysis.paper.search.run import FULL, QUICK, check_samples, design_matrices, design_points, run_stages
+from tsm_analysis.paper.search.space import load_space, setting_scenario, violations
 
 SPACE = load_space()
 
@@ -35,7 +35,7 @@ def test_design_is_saltelli_a_b_and_the_radial_matrices():
 
 
 def test_full_design_is_the_smallest_power_of_two_reaching_the_minimum():
-    from tsm_analysis.paper.search_cases import MIN_DESIGN
+    from tsm_analysis.paper.search.cases import MIN_DESIGN
 
     for ex in ("7.1", "7.2", "7.3"):
         d = len(SPACE.of(ex))
@@ -45,7 +45,7 @@ def test_full_design_is_the_smallest_power_of_two_reaching_the_minimum():
 
 def test_shape_chunks_are_each_one_potential_and_feedforward_cut_evenly():
     """A chunk never mixes batch shapes (its steps aside: every case runs at every step)."""
-    from tsm_analysis.paper.search_cases import design_cases, shape_chunks
+    from tsm_analysis.paper.search.cases import design_cases, shape_chunks
 
     cases = design_cases(QUICK)
     chunks = shape_chunks(cases, 3)
@@ -66,7 +66,7 @@ def test_shape_chunks_are_each_one_potential_and_feedforward_cut_evenly():
 
 
 def test_a_case_runs_at_every_step_of_the_space_and_nothing_else_differs():
-    from tsm_analysis.paper.search_cases import SearchCase, case_scenarios
+    from tsm_analysis.paper.search.cases import SearchCase, case_scenarios
 
     unit = tuple(float(u) for u in SPACE.to_unit("7.2", SPACE.assumption_a("7.2")))
     _, scenes, broken = case_scenarios(SearchCase("7.2", "paper", "A", 0, unit), SPACE)
@@ -86,7 +86,7 @@ def test_samples_must_be_a_power_of_two(bad):
 
 def test_differential_evolution_finds_the_optimum_of_a_stand_in():
     """A shifted bowl on the unit cube, with a plateau coordinate (a choice): the minimum is found."""
-    from tsm_analysis.paper.search_optimise import minimise
+    from tsm_analysis.paper.search.optimise import minimise
 
     target = np.array([0.21, 0.73, 0.4, 0.88, 0.1])
     calls = []
@@ -130,11 +130,11 @@ def _fake_rows(cases, engine="batch"):
 
 
 def _jobs(config):
-    from tsm_analysis.paper.search_optimise import evolve_jobs
+    from tsm_analysis.paper.search.optimise import evolve_jobs
 
     d = len(SPACE.of("7.2"))
     pts = np.random.default_rng(0).random((20, d))
-    from tsm_analysis.paper.search_cases import SearchCase
+    from tsm_analysis.paper.search.cases import SearchCase
 
     design = pd.DataFrame(_fake_rows([SearchCase("7.2", "paper", "design", i, tuple(u)) for i, u in enumerate(pts)]))
     return [j for j in evolve_jobs(design, config) if j.example == "7.2"], design
@@ -143,7 +143,7 @@ def _jobs(config):
 def test_restart_zero_starts_from_the_designs_best_for_its_target():
     import dataclasses
 
-    from tsm_analysis.paper.search_optimise import B_TARGET, objective_of
+    from tsm_analysis.paper.search.optimise import B_TARGET, objective_of
 
     config = dataclasses.replace(QUICK, population=5, generations=1, restarts=2)
     jobs, design = _jobs(config)
@@ -158,7 +158,7 @@ def test_restart_zero_starts_from_the_designs_best_for_its_target():
 def test_runs_in_lockstep_give_what_each_gives_alone(monkeypatch):
     import dataclasses
 
-    import tsm_analysis.paper.search_optimise as opt
+    import tsm_analysis.paper.search.optimise as opt
 
     config = dataclasses.replace(QUICK, population=5, generations=2, restarts=1)
     jobs, _ = _jobs(config)
@@ -179,7 +179,7 @@ def test_runs_in_lockstep_give_what_each_gives_alone(monkeypatch):
 def test_a_failing_evaluation_reaches_every_run(monkeypatch):
     import dataclasses
 
-    import tsm_analysis.paper.search_optimise as opt
+    import tsm_analysis.paper.search.optimise as opt
 
     jobs, _ = _jobs(dataclasses.replace(QUICK, population=5, generations=1, restarts=1))
 
@@ -210,7 +210,7 @@ def _row72(stage, index, peak, conv, drop, div, job="", unit=None, after="track"
         "drop: margin": drop,
         "diversion: margin": div,
     }
-    from tsm_analysis.paper.scoring import held, scene_ok, smallest_held
+    from tsm_analysis.paper.search.scoring import held, scene_ok, smallest_held
 
     for k in ("peak", "convergence", "drop", "diversion"):
         r[f"{k}: holds"] = "yes" if r[f"{k}: margin"] > 0.05 else "no"

@@ -12,17 +12,17 @@ import pytest
 
 from tsm_analysis.paper.claims import EXAMPLES, POTENTIAL_KINDS, example_claims, robust_rows, sentence, sentences
 from tsm_analysis.paper.examples import best_name
-from tsm_analysis.paper.search import FULL
-from tsm_analysis.paper.search_analysis import committed_table
-from tsm_analysis.paper.search_report import best_scenario, claim_scenario
-from tsm_analysis.paper.space import load_space, violations
+from tsm_analysis.paper.search.analysis import committed_table
+from tsm_analysis.paper.search.report import best_scenario, claim_scenario
+from tsm_analysis.paper.search.run import FULL
+from tsm_analysis.paper.search.space import load_space, violations
 from tsm_analysis.scenario import load_scenario
 from tsm_analysis.scenario.edit import with_settings
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 BEST = committed_table("best")
 CLAIMS = committed_table("claims")
-SEARCHED = resources.files("tsm_analysis.paper") / "searched"
+SEARCHED = resources.files("tsm_analysis.paper.search") / "searched"
 INFO = json.loads((SEARCHED / "paper-search.json").read_text())
 
 
@@ -144,7 +144,7 @@ def test_best_71_through_python_control_gives_what_the_search_recorded():
 
 
 def test_search_cost_text_reads_every_field_of_the_record():
-    from tsm_analysis.paper.search_report import cost_text
+    from tsm_analysis.paper.search.report import cost_text
 
     info = {
         "evaluated": 1234,

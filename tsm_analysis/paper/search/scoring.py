@@ -1,6 +1,6 @@
 """How well one setting reproduces an example: which sentences hold robustly, and by how much.
 
-The joint search (:mod:`tsm_analysis.paper.search`) judges a setting by the
+The joint search (:mod:`tsm_analysis.paper.search.run`) judges a setting by the
 robust margins of :mod:`tsm_analysis.paper.claims` (each sentence's smallest
 margin over the runs of the setting at every step of the space): a search
 row holds them as ``KEY: margin`` columns, one per sentence of the example.

@@ -1,6 +1,6 @@
 """The plausible space of the paper's unstated values, as data, and the settings drawn from it.
 
-The space is a TOML file (``tsm_analysis/paper/space.toml``, documented in
+The space is a TOML file (``tsm_analysis/paper/search/space.toml``, documented in
 place): per example of section 7, every value the paper leaves open with its
 range, the value assumption set A gives it, whether the paper states, implies
 or leaves it open (``status``), the paper's words it rests on and why its
@@ -607,7 +607,7 @@ def load_space(path: str | Path | None = None) -> PlausibleSpace:
 
 @functools.cache
 def _builtin_space() -> PlausibleSpace:
-    return space_from_dict(tomllib.loads((resources.files("tsm_analysis.paper") / "space.toml").read_text()))
+    return space_from_dict(tomllib.loads((resources.files("tsm_analysis.paper.search") / "space.toml").read_text()))
 
 
 @functools.cache

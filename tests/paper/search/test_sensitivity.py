@@ -3,7 +3,7 @@ import pytest
 
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.paper.examples import Mode, example_scenario
-from tsm_analysis.paper.sensitivity import (
+from tsm_analysis.paper.search.sensitivity import (
     DEFAULTS,
     RANGES,
     claim_spread,
@@ -12,7 +12,7 @@ from tsm_analysis.paper.sensitivity import (
     sensitivity_cases,
     sensitivity_figure,
     sensitivity_table,
-    vary,
+    vary_unstated,
 )
 from tsm_analysis.studies import get_study
 
@@ -30,18 +30,18 @@ def test_the_study_is_registered_and_covers_every_unstated_parameter():
     assert len(full) == 3 * 2 * sum(len(v) for v in RANGES.values())
 
 
-def test_vary_changes_only_its_parameter():
+def test_vary_unstated_changes_only_its_parameter():
     base = example_scenario("7.2", "paper")
-    assert vary(base, "target_radius", 3.0).robots[1].target.radius == 3.0
+    assert vary_unstated(base, "target_radius", 3.0).robots[1].target.radius == 3.0
     # 0.8 units/s on A's circle of radius 2, anticlockwise: 0.4 rad/s.
-    assert vary(base, "target_speed", 0.8).robots[0].target.omega == pytest.approx(0.4)
-    assert vary(base, "disc_radius", 1.0).discs[0].radius == 1.0
-    assert {r.radius for r in vary(base, "robot_radius", 0.1).robots} == {0.1}
-    assert vary(base, "h", 2e-3).simulation.h == 2e-3
-    sq = vary(base, "wall_distance", "square")
+    assert vary_unstated(base, "target_speed", 0.8).robots[0].target.omega == pytest.approx(0.4)
+    assert vary_unstated(base, "disc_radius", 1.0).discs[0].radius == 1.0
+    assert {r.radius for r in vary_unstated(base, "robot_radius", 0.1).robots} == {0.1}
+    assert vary_unstated(base, "h", 2e-3).simulation.h == 2e-3
+    sq = vary_unstated(base, "wall_distance", "square")
     assert sq.field.wall_distance == "square" and sq.robots == base.robots
     with pytest.raises(ValueError, match="parameter"):
-        vary(base, "capture_radius", 0.1)
+        vary_unstated(base, "capture_radius", 0.1)
 
 
 def test_remeasure_keeps_the_motion_and_moves_convergence():

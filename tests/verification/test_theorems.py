@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 
 from tsm_analysis.cli import main
-from tsm_analysis.paper.verification import Check, run_checks
+from tsm_analysis.verification.theorems import Check, run_checks
 
 
 @pytest.mark.slow

@@ -1,7 +1,7 @@
 """The joint search of the paper's open values: a design, per-claim optimisations, B, the alternatives.
 
 For every example of section 7 and each potential, the plausible space
-(:mod:`tsm_analysis.paper.space`) is searched jointly, on the batch engine.
+(:mod:`tsm_analysis.paper.search.space`) is searched jointly, on the batch engine.
 Every setting is run at every step of the space's robustness axis and every
 sentence of its example measured robustly (the smallest margin over the
 steps, :mod:`tsm_analysis.paper.claims`).
@@ -12,7 +12,7 @@ steps, :mod:`tsm_analysis.paper.claims`).
    ``AB_i`` (``A`` with column ``i`` from ``B``): ``n (d + 2)`` settings.
    ``n`` is the smallest power of two giving at least :data:`MIN_DESIGN`
    settings (``--samples`` sets it). Assumption set A is evaluated beside it.
-2. **Optimisations** (:mod:`tsm_analysis.paper.search_optimise`): for each
+2. **Optimisations** (:mod:`tsm_analysis.paper.search.optimise`): for each
    claim, differential evolution of its relative margin over the whole
    space, subject to the example's scenes; and for B, of the claims held
    and then their smallest relative margin. ``restarts`` runs per target,
@@ -22,7 +22,7 @@ steps, :mod:`tsm_analysis.paper.claims`).
 3. **Alternatives.** B and every claim's best setting again with each
    alternative reading of the space (a robot that stops at capture).
 
-From the rows (:mod:`tsm_analysis.paper.search_analysis`): **B** per example
+From the rows (:mod:`tsm_analysis.paper.search.analysis`): **B** per example
 and potential (among the settings that are the example, the most claims
 holding robustly, then the largest smallest relative margin), each claim's
 **best margin** and where, the **conflicts** (pairs of claims no setting
@@ -48,7 +48,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from tsm_analysis.paper.search_analysis import (
+from tsm_analysis.paper.search.analysis import (
     STAGES,
     alternative_cases,
     alternative_table,
@@ -59,7 +59,7 @@ from tsm_analysis.paper.search_analysis import (
     sobol_table,
     stage_order,
 )
-from tsm_analysis.paper.search_cases import (
+from tsm_analysis.paper.search.cases import (
     FULL,
     MIN_DESIGN,
     QUICK,
@@ -74,8 +74,8 @@ from tsm_analysis.paper.search_cases import (
     evaluate,
     shape_chunks,
 )
-from tsm_analysis.paper.search_optimise import EvolveJob, evolve, evolve_chunks, evolve_jobs
-from tsm_analysis.paper.search_report import write_outcome
+from tsm_analysis.paper.search.optimise import EvolveJob, evolve, evolve_chunks, evolve_jobs
+from tsm_analysis.paper.search.report import write_outcome
 from tsm_analysis.studies.runner import run_chunks
 from tsm_analysis.studies.study import Study
 
@@ -156,7 +156,7 @@ def run_search(
     chunk_size : int
         Most cases per chunk of the design and the alternatives (default
         :data:`SEARCH_CHUNK_SIZE`); chunks follow the batch shapes
-        (:func:`~tsm_analysis.paper.search_cases.shape_chunks`).
+        (:func:`~tsm_analysis.paper.search.cases.shape_chunks`).
     executor : concurrent.futures.Executor, optional
         Where chunks run.
     out : Path, optional

@@ -7,7 +7,7 @@ import math
 import pytest
 
 from tsm_analysis.paper.claims import sentence, sentences
-from tsm_analysis.paper.scoring import (
+from tsm_analysis.paper.search.scoring import (
     FLOOR,
     PENALTY,
     b_key,

@@ -11,11 +11,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tsm_analysis.paper.space import load_space, setting_scenario, space_from_dict, start_behind_disc, violations
+from tsm_analysis.paper.search.space import load_space, setting_scenario, space_from_dict, start_behind_disc, violations
 from tsm_analysis.scenario import load_scenario
 
 SPACE = load_space()
-DOC = tomllib.loads((resources.files("tsm_analysis.paper") / "space.toml").read_text())
+DOC = tomllib.loads((resources.files("tsm_analysis.paper.search") / "space.toml").read_text())
 
 
 def _distance_to_segment(p, a, b) -> float:
@@ -121,7 +121,7 @@ def test_a_missing_space_file_is_file_not_found(tmp_path):
 
 
 def test_start_on_line_starts_beyond_the_disc_inside_the_window():
-    from tsm_analysis.paper.space import start_on_line
+    from tsm_analysis.paper.search.space import start_on_line
 
     target = np.array([0.0, 2.0])
     near = start_on_line(target, 0.1, 0.0, 0.75, 5.65)

@@ -1,12 +1,12 @@
 """What the joint search evaluates: its size, its cases, the scenes they describe, the rows they give.
 
 A :class:`SearchCase` is one setting (a point of an example's unit cube,
-:mod:`tsm_analysis.paper.space`); :func:`evaluate` runs a chunk of them on
+:mod:`tsm_analysis.paper.search.space`); :func:`evaluate` runs a chunk of them on
 the batch engine, each at every step of the space's robustness axis, and
 measures every sentence of its example robustly
 (:func:`~tsm_analysis.paper.claims.robust_rows`: the smallest margin over
 the steps). :func:`design_cases` is Saltelli's design with assumption set A
-beside it. The stages are put together in :mod:`tsm_analysis.paper.search`.
+beside it. The stages are put together in :mod:`tsm_analysis.paper.search.run`.
 """
 
 from __future__ import annotations
@@ -22,8 +22,8 @@ import numpy as np
 
 from tsm_analysis.engines import run_scenarios, simulate_batch
 from tsm_analysis.paper.claims import EXAMPLES, POTENTIAL_KINDS, example_claims, robust_rows, sentences
-from tsm_analysis.paper.scoring import held, margin_column, scene_ok, smallest_held
-from tsm_analysis.paper.space import PlausibleSpace, load_space, setting_scenario, violations
+from tsm_analysis.paper.search.scoring import held, margin_column, scene_ok, smallest_held
+from tsm_analysis.paper.search.space import PlausibleSpace, load_space, setting_scenario, violations
 from tsm_analysis.scenario import Scenario
 
 #: The search's seed (design scrambling, evolution, bootstrap).

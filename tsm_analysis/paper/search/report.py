@@ -21,8 +21,8 @@ from typing import Any
 import pandas as pd
 
 from tsm_analysis.paper.claims import margin_text, sentence, sentences, table_cell
-from tsm_analysis.paper.search_analysis import claim_table
-from tsm_analysis.paper.space import load_space, setting_scenario
+from tsm_analysis.paper.search.analysis import claim_table
+from tsm_analysis.paper.search.space import load_space, setting_scenario
 from tsm_analysis.scenario import Scenario, write_scenario
 
 #: Fraction of a range within which a value is said to sit at its edge.
@@ -47,7 +47,7 @@ def best_scenario(row: pd.Series, horizon: float | None = None) -> Scenario:
     Parameters
     ----------
     row : pandas.Series
-        A row of :func:`~tsm_analysis.paper.search_analysis.best_table`.
+        A row of :func:`~tsm_analysis.paper.search.analysis.best_table`.
     horizon : float, optional
         The search's horizon (None: the scenarios' own).
 
@@ -75,7 +75,7 @@ def claim_scenario(row: pd.Series, horizon: float | None = None) -> Scenario:
     Parameters
     ----------
     row : pandas.Series
-        A claim row of :func:`~tsm_analysis.paper.search_analysis.claim_table`.
+        A claim row of :func:`~tsm_analysis.paper.search.analysis.claim_table`.
     horizon : float, optional
         The search's horizon.
 

@@ -1,12 +1,12 @@
 """The joint search's tables: B, each claim's best margin, the conflicts, the shares, Sobol' indices.
 
 Pure functions of the search's rows (a DataFrame with one row per evaluated
-setting, as :func:`tsm_analysis.paper.search_cases.evaluate` gives), so a
+setting, as :func:`tsm_analysis.paper.search.cases.evaluate` gives), so a
 written ``paper-search.csv`` can be analysed again without simulating.
 
 * :func:`best_table`: assumption set B per example and potential (among the
   settings that are the example, the most claims held, then the largest
-  smallest relative margin: :func:`~tsm_analysis.paper.scoring.b_key`),
+  smallest relative margin: :func:`~tsm_analysis.paper.search.scoring.b_key`),
   beside A;
 * :func:`claim_table`: per sentence, the largest margin found where the
   setting is the example (and anywhere in the space), its verdict, how many
@@ -31,9 +31,9 @@ import numpy as np
 import pandas as pd
 
 from tsm_analysis.paper.claims import holds_robustly, margin_text, sentences
-from tsm_analysis.paper.scoring import FLOOR, b_key, margin_column, relative_margin
-from tsm_analysis.paper.search_cases import SEARCH_SEED
-from tsm_analysis.paper.space import load_space
+from tsm_analysis.paper.search.cases import SEARCH_SEED
+from tsm_analysis.paper.search.scoring import FLOOR, b_key, margin_column, relative_margin
+from tsm_analysis.paper.search.space import load_space
 from tsm_analysis.studies.stats import wilson_interval
 
 #: Where a setting comes from, in the order ties are broken.
@@ -110,7 +110,7 @@ def _pairs(table: pd.DataFrame) -> list[tuple[str, str]]:
 
 
 def b_row(table: pd.DataFrame, example: str, potential: str) -> pd.Series | None:
-    """Assumption set B of one search: the row with the largest :func:`~tsm_analysis.paper.scoring.b_key`.
+    """Assumption set B of one search: the row with the largest :func:`~tsm_analysis.paper.search.scoring.b_key`.
 
     Parameters
     ----------
@@ -193,7 +193,7 @@ def best_table(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def claim_file(example: str, potential: str, key: str) -> str:
-    """The scene file of a sentence's best setting (``tsm_analysis/paper/searched/scenes/``).
+    """The scene file of a sentence's best setting (``tsm_analysis/paper/search/searched/scenes/``).
 
     Parameters
     ----------
@@ -492,7 +492,7 @@ def alternative_cases(table: pd.DataFrame, config) -> list:
         Stage ``alternative``; ``job`` names what the setting is (``B`` or a
         claim's key), ``after_capture`` the alternative.
     """
-    from tsm_analysis.paper.search_cases import SearchCase
+    from tsm_analysis.paper.search.cases import SearchCase
 
     space = load_space()
     claims = claim_table(table)
@@ -575,7 +575,7 @@ def committed_table(name: str) -> pd.DataFrame:
     Parameters
     ----------
     name : {'best', 'claims', 'conflicts', 'shares', 'sobol', 'alternatives'}
-        Which table (``tsm_analysis/paper/searched/paper-search-NAME.csv``).
+        Which table (``tsm_analysis/paper/search/searched/paper-search-NAME.csv``).
 
     Returns
     -------
@@ -586,7 +586,7 @@ def committed_table(name: str) -> pd.DataFrame:
 
     if name not in COMMITTED:
         raise ValueError(f"name: expected one of {COMMITTED}, got {name!r}")
-    with (resources.files("tsm_analysis.paper") / "searched" / f"paper-search-{name}.csv").open() as f:
+    with (resources.files("tsm_analysis.paper.search") / "searched" / f"paper-search-{name}.csv").open() as f:
         return pd.read_csv(f, keep_default_na=True)
 
 

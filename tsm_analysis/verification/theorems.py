@@ -16,10 +16,10 @@ from tsm_analysis import theory
 from tsm_analysis.core.sliding import sliding_state
 from tsm_analysis.core.targets import LineTarget
 from tsm_analysis.engines.control import simulate
-from tsm_analysis.paper.checks import TOLERANCES, Check
-from tsm_analysis.paper.surface_checks import surface_checks
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.verification.checks import TOLERANCES, Check
+from tsm_analysis.verification.surface_checks import surface_checks
 
 
 def _conv_time(sc: Scenario) -> float:
@@ -376,7 +376,7 @@ def default_checks() -> list[Check | Callable[[], list[Check]]]:
     -------
     list
         :func:`theory_checks` in both modes, the surface family's
-        :func:`~tsm_analysis.paper.surface_checks.surface_checks` in both
+        :func:`~tsm_analysis.verification.surface_checks.surface_checks` in both
         modes and :func:`disturbance_checks`, then one builder per study of
         :data:`STUDY_CHECKS` (called by :func:`run_checks`, which runs its study).
     """
