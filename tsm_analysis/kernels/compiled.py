@@ -16,7 +16,7 @@ Everything numba compiles lives in this one module: numba's on-disk cache
 checks only the source file of the function it compiled, so a kernel split
 over several files could load a stale copy of its callees.
 
-Layouts (:mod:`tsm_analysis.kernels.pack` builds them):
+Layouts (:mod:`tsm_analysis.kernels.law` builds them):
 
 * a robot's float parameters, a row of :data:`PARAMETERS`;
 * the run's options, an integer row of :data:`OPTIONS` (codes of

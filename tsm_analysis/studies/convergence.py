@@ -1,7 +1,7 @@
 """Study 1, convergence: measured times against the closed forms of ``theory``.
 
 Three kinds of case, each one directionless single-robot simulation
-(:func:`~tsm_analysis.verification.sliding_scenario`):
+(:func:`~tsm_analysis.scenario.library.sliding_scenario`):
 
 ``t_f``
     Start on the sliding surface at range ``r0``; the time to the capture

@@ -3,7 +3,7 @@
 ``runner-demo``: directionless tracking from a ring of start points, each
 case one short simulation. Importing this module registers it, so
 ``python -c "import tsm_analysis.studies.demo; ..."`` or a test can run it
-through :mod:`tsm_analysis.runner` and the ``sweep`` command without
+through :mod:`tsm_analysis.studies.runner` and the ``sweep`` command without
 depending on the analysis studies.
 """
 

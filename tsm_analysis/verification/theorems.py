@@ -338,9 +338,10 @@ STUDY_CHECKS: dict[str, Callable[[str], list[Check]]] = {
 def study_checks(engine: str = "batch") -> list[Check]:
     """Checks from the quick form of the analysis studies 1-3.
 
-    Runs :mod:`tsm_analysis.analysis` ``convergence``, ``singularity`` and
-    ``lyapunov`` at their quick sizes (this takes a few seconds) and states
-    each comparison with its tolerance:
+    Runs the studies :mod:`~tsm_analysis.studies.convergence`,
+    :mod:`~tsm_analysis.studies.singularity` and :mod:`~tsm_analysis.studies.lyapunov`
+    at their quick sizes (this takes a few seconds) and states each comparison
+    with its tolerance:
 
     * convergence: every ``t_f`` within 1 % of theory at ``h <= 1e-3``; every
       reaching time within 1 % of ``max |S_i(0)| / K`` and at most the

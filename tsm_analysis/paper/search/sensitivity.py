@@ -2,7 +2,7 @@
 
 Every parameter the paper leaves unstated (docs/method.md, section 7) is varied one at a time
 about the assumption set of the built-in ``paper-7.x`` scenarios, for every
-example and both potentials, and every claim of :mod:`tsm_analysis.claims`
+example and both potentials, and every claim of :mod:`tsm_analysis.paper.claims`
 is measured again. ``tsm-analysis sweep paper-sensitivity`` runs it.
 
 Parameters varied (full range; quick mode takes the two ends):
