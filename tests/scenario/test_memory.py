@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
-import time
+import tracemalloc
 
 import pytest
 
@@ -20,10 +20,14 @@ def robot(**changes) -> ta.Scenario:
 
 
 def refused(scene: ta.Scenario) -> str:
-    start = time.perf_counter()
-    with pytest.raises(ValueError) as caught:
-        check_memory(scene)
-    assert time.perf_counter() - start < 0.05  # an estimate, not an allocation
+    tracemalloc.start()
+    try:
+        with pytest.raises(ValueError) as caught:
+            check_memory(scene)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 2**20  # an estimate, not an allocation of the buffers it refuses
     return str(caught.value)
 
 

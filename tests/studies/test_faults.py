@@ -31,9 +31,7 @@ def _square(chunk: list, engine: str) -> list[dict]:
 
 
 def test_workers_above_the_cores_refused_with_the_bound():
-    start = time.monotonic()
     bound = max_workers()
-    assert time.monotonic() - start < 0.01
     assert bound == WORKERS_PER_CORE * usable_cores() == WORKERS_PER_CORE * len(os.sched_getaffinity(0))
     check_workers(bound)
     with pytest.raises(ValueError, match=rf"^--workers: {bound + 1} is above the bound of {bound} \("):

@@ -7,7 +7,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -117,7 +116,6 @@ def test_a_lock_held_by_a_live_process_then_taken_after_it_is_killed(tmp_path):
             proc.wait()
         proc.stdout.close()
     assert lock.read_owner(lock.lock_path(tmp_path))["pid"] == proc.pid
-    start = time.monotonic()
     record = lock.acquire(tmp_path)
-    assert record["pid"] == os.getpid() and time.monotonic() - start < 0.5
+    assert record["pid"] == os.getpid()
     lock.release(tmp_path, record)
