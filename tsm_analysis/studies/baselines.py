@@ -70,7 +70,7 @@ from tsm_analysis.scenario import (
 from tsm_analysis.scenario.edit import with_method
 from tsm_analysis.scenario.library import window_walls
 from tsm_analysis.studies.runner import quick_runner
-from tsm_analysis.studies.stats import mean_interval, wilson_interval
+from tsm_analysis.studies.stats import interval_text, mean_interval, wilson_interval
 from tsm_analysis.studies.study import Study
 from tsm_analysis.studies.surfaces import HORIZON, RANDOM_CAPTURE, draw_scene
 
@@ -410,15 +410,6 @@ def trap_outcomes(table: pd.DataFrame) -> pd.DataFrame:
     return traps.pivot(index="trap", columns="variant", values="status").reindex(columns=present)
 
 
-def _cell(value: float, low: float, high: float, percent: bool = False) -> str:
-    if not np.isfinite(value):
-        return "-"
-    scale, unit = (100.0, " %") if percent else (1.0, "")
-    if not (np.isfinite(low) and np.isfinite(high)):
-        return f"{scale * value:.3g}{unit}"
-    return f"{scale * value:.3g}{unit} ({scale * low:.3g}-{scale * high:.3g})"
-
-
 def baselines_markdown(summary_table: pd.DataFrame, traps: pd.DataFrame) -> str:
     """The report's tables: every variant on the random scenes (all, and MPC's subset), and the traps.
 
@@ -449,7 +440,7 @@ def baselines_markdown(summary_table: pd.DataFrame, traps: pd.DataFrame) -> str:
             cells = []
             for variant in present:
                 row = part[(part["variant"] == variant) & (part["item"] == item)].iloc[0]
-                cells.append(_cell(row["value"], row["low"], row["high"], percent=item.startswith("rate")))
+                cells.append(interval_text(row["value"], row["low"], row["high"], percent=item.startswith("rate")))
             lines.append(f"| {item} | " + " | ".join(cells) + " |")
         lines.append("")
     lines += ["| trap | " + " | ".join(traps.columns) + " |", "|---|" + "---|" * len(traps.columns)]

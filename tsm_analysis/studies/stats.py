@@ -124,3 +124,26 @@ def mean_interval(values: np.ndarray, confidence: float = 0.95, seed: int = 2004
         (x,), np.mean, confidence_level=confidence, n_resamples=2000, method="percentile", random_state=seed
     )
     return float(x.mean()), float(boot.confidence_interval.low), float(boot.confidence_interval.high)
+
+
+def interval_text(value: float, low: float, high: float, percent: bool = False) -> str:
+    """A value and its interval as a report's table cell: ``0.6 (0.231-0.882)``, ``60 % (23.1-88.2)``.
+
+    Parameters
+    ----------
+    value, low, high : float
+        The estimate and its interval's bounds (NaN bounds: the value alone; a NaN value: ``-``).
+    percent : bool
+        Whether to show shares as percentages.
+
+    Returns
+    -------
+    str
+        Three significant digits each.
+    """
+    if not np.isfinite(value):
+        return "-"
+    scale, unit = (100.0, " %") if percent else (1.0, "")
+    if not (np.isfinite(low) and np.isfinite(high)):
+        return f"{scale * value:.3g}{unit}"
+    return f"{scale * value:.3g}{unit} ({scale * low:.3g}-{scale * high:.3g})"

@@ -54,7 +54,7 @@ from tsm_analysis.scenario import (
 )
 from tsm_analysis.scenario.library import sliding_scenario, window_walls
 from tsm_analysis.studies.runner import quick_runner
-from tsm_analysis.studies.stats import mean_interval, seeded_rng, wilson_interval
+from tsm_analysis.studies.stats import interval_text, mean_interval, seeded_rng, wilson_interval
 from tsm_analysis.studies.study import Study
 
 #: Ranges of the ``slide`` cases.
@@ -407,15 +407,6 @@ def cartesian_ratio(table: pd.DataFrame) -> pd.DataFrame:
     return joined.reset_index()
 
 
-def _cell(value: float, low: float, high: float, percent: bool = False) -> str:
-    if not np.isfinite(value):
-        return "-"
-    scale, unit = (100.0, " %") if percent else (1.0, "")
-    if not (np.isfinite(low) and np.isfinite(high)):
-        return f"{scale * value:.3g}{unit}"
-    return f"{scale * value:.3g}{unit} ({scale * low:.3g}-{scale * high:.3g})"
-
-
 def surfaces_markdown(summary_table: pd.DataFrame, ratio: pd.DataFrame) -> str:
     """The report's tables: each surface on the random scenes, and claim 7.4's ratios.
 
@@ -443,7 +434,7 @@ def surfaces_markdown(summary_table: pd.DataFrame, ratio: pd.DataFrame) -> str:
         cells = []
         for surface in present:
             row = summary_table[(summary_table["surface"] == surface) & (summary_table["item"] == item)].iloc[0]
-            cells.append(_cell(row["value"], row["low"], row["high"], percent=item.startswith("rate")))
+            cells.append(interval_text(row["value"], row["low"], row["high"], percent=item.startswith("rate")))
         lines.append(f"| {item} | " + " | ".join(cells) + " |")
     lines += ["", "| scene | robot | t_f tsm (s) | t_f cartesian-tsm (s) | ratio |", "|---|---|---|---|---|"]
     for _, r in ratio.iterrows():
