@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 import tsm_analysis as ta
 from tsm_analysis.core.obstacles import CLEARANCE_FAR
 from tsm_analysis.core.tsm import CAPTURED
-from tsm_analysis.results.metrics import held, robot_metrics
+from tsm_analysis.results.metrics import MetricSignals, held, robot_metrics
 from tsm_analysis.scenario import DWELL_FRACTION
 from tsm_analysis.scenario.edit import with_settings
 
@@ -22,10 +22,10 @@ def run(r, dwell, grad=None, halt=None, trap=0.05):
     n = len(T)
     z = np.zeros(n)
     grad = np.ones(n) if grad is None else np.asarray(grad, float)
-    return robot_metrics(
-        T, np.asarray(r, float), z, z, z, z, np.zeros((n, 2)), np.full(n, CLEARANCE_FAR), grad,
-        0.1, 0.02, trap, True, halt, dwell=dwell,
-    )  # fmt: skip
+    signals = MetricSignals(
+        T, np.asarray(r, float), z, z, z, z, np.zeros((n, 2)), np.full(n, CLEARANCE_FAR), grad, halt
+    )
+    return robot_metrics(signals, 0.1, 0.02, trap, True, dwell=dwell)
 
 
 @given(st.floats(0.05, 1.95), st.floats(0.0, 2.0))

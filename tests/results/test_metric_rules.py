@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from tsm_analysis.core.obstacles import CLEARANCE_FAR
 from tsm_analysis.core.tsm import CAPTURED
-from tsm_analysis.results.metrics import robot_metrics, sliding_band
+from tsm_analysis.results.metrics import MetricSignals, robot_metrics, sliding_band
 
 H = 0.01
 T = np.arange(0.0, 2.0 + H / 2, H)
@@ -21,22 +21,8 @@ def run(r, S=None, acc=None, clearance=None, grad=None, halt=None, capture=0.1, 
     acc = np.zeros((n, 2)) if acc is None else np.asarray(acc, float)
     clearance = np.full(n, CLEARANCE_FAR) if clearance is None else np.asarray(clearance, float)
     grad = np.ones(n) if grad is None else np.asarray(grad, float)
-    return robot_metrics(
-        T,
-        np.asarray(r, float),
-        S,
-        S,
-        np.zeros(n),
-        np.zeros(n),
-        acc,
-        clearance,
-        grad,
-        capture,
-        band,
-        trap,
-        sampled,
-        halt,
-    )
+    signals = MetricSignals(T, np.asarray(r, float), S, S, np.zeros(n), np.zeros(n), acc, clearance, grad, halt)
+    return robot_metrics(signals, capture, band, trap, sampled)
 
 
 def test_capture_time_is_interpolated_between_the_straddling_samples():
@@ -144,7 +130,7 @@ def test_non_finite_signals_are_a_divergence_never_a_nan_metric():
 def full(time, r, u_r=None, u_theta=None, acc=None, clearance=None, grad=None, halt=None, sampled=True, S=None):
     n = len(time)
     zero = np.zeros(n)
-    return robot_metrics(
+    signals = MetricSignals(
         np.asarray(time, float),
         np.asarray(r, float),
         zero + 1.0 if S is None else np.asarray(S, float),
@@ -154,12 +140,9 @@ def full(time, r, u_r=None, u_theta=None, acc=None, clearance=None, grad=None, h
         np.zeros((n, 2)) if acc is None else np.asarray(acc, float),
         np.full(n, CLEARANCE_FAR) if clearance is None else np.asarray(clearance, float),
         np.ones(n) if grad is None else np.asarray(grad, float),
-        0.1,
-        0.02,
-        0.05,
-        sampled,
         None if halt is None else np.asarray(halt, float),
     )
+    return robot_metrics(signals, 0.1, 0.02, 0.05, sampled)
 
 
 def test_the_sign_and_super_twisting_bands_are_2_k_h():

@@ -53,6 +53,7 @@ None in a scene without obstacles (walls, discs or other robots).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -188,24 +189,12 @@ def is_trapped(time: np.ndarray, r: np.ndarray, grad_L: np.ndarray, trap_toleran
     return bool(np.median(grad_L[tail] / np.maximum(r[tail], R_FLOOR)) <= trap_tolerance)
 
 
-def robot_metrics(
-    time: np.ndarray,
-    r: np.ndarray,
-    S1: np.ndarray,
-    S2: np.ndarray,
-    u_r: np.ndarray,
-    u_theta: np.ndarray,
-    acceleration: np.ndarray,
-    clearance: np.ndarray,
-    grad_L: np.ndarray,
-    capture_radius: float,
-    band: float,
-    trap_tolerance: float,
-    sampled: bool,
-    halt_at: np.ndarray | None = None,
-    dwell: float = 0.0,
-) -> dict[str, Any]:
-    """Outcome metrics of one robot's run.
+@dataclass(frozen=True)
+class MetricSignals:
+    """The signals of one robot's run that its metrics read.
+
+    A :class:`~tsm_analysis.results.RobotTrace` has every one of these
+    attributes, so :func:`robot_metrics` reads a trace as it is.
 
     Parameters
     ----------
@@ -217,6 +206,38 @@ def robot_metrics(
         Commanded acceleration, ``(T, 2)``.
     clearance, grad_L : ndarray
         Clearance and ``|grad L|``, ``(T,)``.
+    halt_at : ndarray, optional
+        The controller's ``halt_at``, ``(T,)``; default: halts only where the
+        clearance is ``<= 0``.
+    """
+
+    time: np.ndarray
+    r: np.ndarray
+    S1: np.ndarray
+    S2: np.ndarray
+    u_r: np.ndarray
+    u_theta: np.ndarray
+    acceleration: np.ndarray
+    clearance: np.ndarray
+    grad_L: np.ndarray
+    halt_at: np.ndarray | None = None
+
+
+def robot_metrics(
+    signals: MetricSignals,
+    capture_radius: float,
+    band: float,
+    trap_tolerance: float,
+    sampled: bool,
+    dwell: float = 0.0,
+) -> dict[str, Any]:
+    """Outcome metrics of one robot's run.
+
+    Parameters
+    ----------
+    signals : MetricSignals
+        The robot's signals; a :class:`~tsm_analysis.results.RobotTrace` (the
+        same attributes) serves as it is.
     capture_radius : float
         Range that counts as converged.
     band : float
@@ -226,9 +247,6 @@ def robot_metrics(
     sampled : bool
         Whether the command is held over each step (effort is then the exact
         zero-order-hold integral ``sum h |a_k|^2``) or continuous (trapezoid).
-    halt_at : ndarray, optional
-        The controller's ``halt_at``, ``(T,)``; default: halts only where the
-        clearance is ``<= 0``.
     dwell : float
         How long the last capture must have lasted at the end for
         ``converged`` (:func:`held`), >= 0 (the scene's
@@ -239,6 +257,9 @@ def robot_metrics(
     dict
         Keys of :data:`METRIC_KEYS`; times are None when the event never occurs.
     """
+    time, r, S1, S2 = signals.time, signals.r, signals.S1, signals.S2
+    u_r, u_theta, acceleration = signals.u_r, signals.u_theta, signals.acceleration
+    clearance, grad_L, halt_at = signals.clearance, signals.grad_L, signals.halt_at
     n = len(time)
     halt = np.where(clearance <= 0.0, 0.0, 2.0) if halt_at is None else np.asarray(halt_at, dtype=float)
     finite = np.isfinite(r) & np.isfinite(S1) & np.isfinite(S2) & np.isfinite(u_r) & np.isfinite(u_theta)

@@ -267,21 +267,12 @@ class SimulationResult:
         c, sim = self.scenario.controller, self.scenario.simulation
         sampled = sim.mode == "sampled"
         metrics = robot_metrics(
-            tr.time,
-            tr.r,
-            tr.S1,
-            tr.S2,
-            tr.u_r,
-            tr.u_theta,
-            tr.acceleration,
-            tr.clearance,
-            tr.grad_L,
+            tr,
             capture_radius=sim.capture_radius,
             band=sliding_band(c.K, sim.h, c.switching, c.phi),
             # Without a potential there is no critical point to be trapped at.
             trap_tolerance=-1.0 if self.scenario.field.kind == "directionless" else sim.trap_tolerance,
             sampled=sampled,
-            halt_at=tr.halt_at,
             dwell=self.scenario.dwell,
         )
         located = self.events.get(name)
