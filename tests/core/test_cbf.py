@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from tsm_analysis.core.baselines import PDGains, pd_controller
 from tsm_analysis.core.cbf import (
     CBFGains,
+    FilterSettings,
     barrier_constraints,
     clarabel_safe_command,
     filter_output,
@@ -106,7 +107,7 @@ def _run(cbf: CBFGains, steps: int = 6000) -> np.ndarray:
     gaps = []
     for _ in range(steps):
         out = pd_controller(p, v, [3.0, 0.0], [0.0, 0.0], [0.0, 0.0], NONE, NONE, ob, PDGains(kp=1.0, kd=1.5), gains)
-        filt = filter_output(out, p, v, NONE, NONE, NONE, ob, cbf, 1e-3)
+        filt = filter_output(out, p, v, NONE, NONE, NONE, ob, FilterSettings(cbf), 1e-3)
         gaps.append(float(out.clearance))
         p, v, _ = halting_step(p, v, filt.out.acceleration, 1e-3, filt.out.halt_at)
     return np.array(gaps)

@@ -24,7 +24,7 @@ import numpy as np
 
 from tsm_analysis.blocks.controller import CONTROLLER_OUTPUTS, controller_inputs
 from tsm_analysis.core.baselines import KhatibGains, PDGains, command_output, khatib_controller, pd_controller
-from tsm_analysis.core.cbf import CBFGains, clarabel_safe_command, filter_output
+from tsm_analysis.core.cbf import CBFGains, FilterSettings, clarabel_safe_command, filter_output
 from tsm_analysis.core.mpc import MPCPlanner, MPCSettings
 from tsm_analysis.core.obstacles import Obstacles, nearest_clearance
 from tsm_analysis.core.signals import CONTROLLER, FILTER, expand
@@ -290,8 +290,8 @@ def cbf_filter_block(
             zero = np.zeros(1)
             nominal = ControlOutput(u[None, 0:2], *(zero for _ in range(10)), u[None, 6], None)
             res = filter_output(
-                nominal, u[None, 2:4], u[None, 4:6], obs[:, :, 0], obs[:, :, 1], obs[:, :, 2], obstacles, cbf,
-                gains.sample_time, u_max, bound, solver=solvers[solver],
+                nominal, u[None, 2:4], u[None, 4:6], obs[:, :, 0], obs[:, :, 1], obs[:, :, 2], obstacles,
+                FilterSettings(cbf, u_max, bound, solvers[solver]), gains.sample_time,
             )  # fmt: skip
             hit = np.array([*res.out.acceleration[0], float(res.out.halt_at[0]), *u[0:2], float(res.slack[0]),
                             float(res.infeasible[0])])  # fmt: skip

@@ -42,6 +42,7 @@ agree to 1e-8 (a test holds them).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -549,6 +550,29 @@ def filter_commands(
     )
 
 
+@dataclass(frozen=True)
+class FilterSettings:
+    """How the safety filter solves: its gains, the actuator bound it respects and its programme's solver.
+
+    Parameters
+    ----------
+    cbf : CBFGains
+        The filter's gains.
+    u_max : float, optional
+        The actuator bound.
+    bound : {'norm', 'axis'}
+        Its shape.
+    solver : callable, optional
+        One robot's programme, as for :func:`filter_commands`; default
+        :func:`safe_command` on the whole stack.
+    """
+
+    cbf: CBFGains
+    u_max: float | None = None
+    bound: str = "norm"
+    solver: Callable | None = None
+
+
 def filter_output(
     out,
     position: ArrayLike,
@@ -557,11 +581,8 @@ def filter_output(
     mobile_velocities: ArrayLike,
     mobile_accelerations: ArrayLike,
     obstacles: Obstacles,
-    cbf: CBFGains,
+    settings: FilterSettings,
     sample_time: float,
-    u_max: float | None = None,
-    bound: str = "norm",
-    solver=None,
     outcome: FilterOutcome | None = None,
 ) -> FilteredOutput:
     """Filter a law's command, then redo the contact test of the coming step with it.
@@ -582,16 +603,10 @@ def filter_output(
         The other robots, ``(..., nm, 2)``.
     obstacles : Obstacles
         What the robot sees.
-    cbf : CBFGains
-        The filter's gains.
+    settings : FilterSettings
+        The filter's gains, actuator bound and solver.
     sample_time : float
         ``h`` (0: continuous time, no step to test).
-    u_max : float, optional
-        The actuator bound.
-    bound : {'norm', 'axis'}
-        Its shape.
-    solver : callable, optional
-        As for :func:`filter_commands`.
     outcome : FilterOutcome, optional
         :func:`filter_commands`' result when already known (the batch engine
         filters every robot first, for the others' steps).
@@ -607,7 +622,8 @@ def filter_output(
     v = np.asarray(velocity, dtype=float)
     if outcome is None:
         outcome = filter_commands(
-            out, p, v, mobile_centres, mobile_velocities, obstacles, cbf, u_max, bound, solver
+            out, p, v, mobile_centres, mobile_velocities, obstacles,
+            settings.cbf, settings.u_max, settings.bound, settings.solver,
         )  # fmt: skip
     moving = np.asarray(out.halt_at) > 0.0
     halt_at = np.asarray(out.halt_at, dtype=float)
@@ -629,6 +645,7 @@ __all__ = [
     "BOUND_KINDS",
     "CBFGains",
     "FilterOutcome",
+    "FilterSettings",
     "FilteredOutput",
     "barrier_constraints",
     "clarabel_safe_command",

@@ -16,7 +16,7 @@ import numpy as np
 
 from tsm_analysis.core.actuator import delay_shift, lag_step, rate_limit, saturate
 from tsm_analysis.core.baselines import khatib_controller, pd_controller
-from tsm_analysis.core.cbf import FilterOutcome, filter_commands, filter_output
+from tsm_analysis.core.cbf import FilterOutcome, FilterSettings, filter_commands, filter_output
 from tsm_analysis.core.plant import halting_step
 from tsm_analysis.core.signals import RECORDED
 from tsm_analysis.core.tsm import ControlOutput, tsm_controller, with_others_steps
@@ -104,8 +104,8 @@ def _safety_filter(loop: BatchLoop, out: ControlOutput, p, v, centres, centre_ve
         outcome = FilterOutcome(*fields)
     safe = np.take(outcome.command, loop.others, axis=1)
     filtered = filter_output(
-        out, p, v, centres, centre_velocities, safe, loop.obstacles, cbf, loop.h, bound, loop.filter_shapes[0],
-        outcome=outcome,
+        out, p, v, centres, centre_velocities, safe, loop.obstacles, FilterSettings(cbf, bound, loop.filter_shapes[0]),
+        loop.h, outcome=outcome,
     )  # fmt: skip
     return filtered.out, filtered.slack, filtered.infeasible
 
