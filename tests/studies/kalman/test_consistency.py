@@ -4,7 +4,7 @@ import pytest
 from tsm_analysis.core.kalman import (
     KF_MODELS,
 )
-from tsm_analysis.studies.kalman.consistency import chi2_interval, filter_monte_carlo
+from tsm_analysis.studies.kalman.consistency import MonteCarlo, chi2_interval, filter_monte_carlo
 
 
 @pytest.mark.parametrize("kind", KF_MODELS)
@@ -18,7 +18,7 @@ def test_filter_is_consistent_on_its_own_model(kind):
     A drop-out window makes the filter coast for 1 s of the 10 s.
     """
     n_runs = 100
-    run = filter_monte_carlo(kind, 0.05, 0.5, 0.1, n_runs=n_runs, n_steps=200, seed=11, windows=((4.0, 5.0),))
+    run = filter_monte_carlo(kind, 0.05, 0.5, 0.1, MonteCarlo(n_runs, n_steps=200, seed=11), windows=((4.0, 5.0),))
     lo, hi = chi2_interval(run.n, n_runs)
     anees = run.nees.mean(axis=1)
     assert lo < anees.mean() < hi
@@ -33,6 +33,6 @@ def test_filter_is_consistent_on_its_own_model(kind):
 @pytest.mark.parametrize("scale", [(0.25, 1.0), (4.0, 1.0), (1.0, 0.25)])
 def test_mismatched_filter_fails_the_consistency_check(scale):
     n_runs = 100
-    run = filter_monte_carlo("kf-cv", 0.05, 0.5, 0.1, n_runs=n_runs, n_steps=200, seed=11, filter_scale=scale)
+    run = filter_monte_carlo("kf-cv", 0.05, 0.5, 0.1, MonteCarlo(n_runs, n_steps=200, seed=11), filter_scale=scale)
     lo, hi = chi2_interval(run.n, n_runs)
     assert not lo < run.nees.mean() < hi

@@ -45,20 +45,36 @@ class ConsistencyRun(NamedTuple):
     n: int
 
 
+class MonteCarlo(NamedTuple):
+    """The size and seed of a Monte Carlo run.
+
+    Attributes
+    ----------
+    n_runs : int
+        Runs, each an independent target and filter.
+    n_steps : int
+        Steps per run.
+    seed : int
+        Seed of all random draws.
+    """
+
+    n_runs: int = 100
+    n_steps: int = 200
+    seed: int = 0
+
+
 def filter_monte_carlo(
     kind: str,
     h: float,
     process_noise: float,
     measurement_std: float,
-    n_runs: int = 100,
-    n_steps: int = 200,
-    seed: int = 0,
+    runs: MonteCarlo | None = None,
     windows: tuple = (),
     velocity_std: float = 1.0,
     acceleration_std: float = 1.0,
     filter_scale: tuple[float, float] = (1.0, 1.0),
 ) -> ConsistencyRun:
-    """Run `n_runs` filters on targets that move as the model assumes.
+    """Run many filters (`runs`) on targets that move as the model assumes.
 
     Truth: ``x_0`` with position arbitrary (0), velocity and acceleration
     drawn from the initialisation prior, then ``x_{k+1} = F x_k + w_k``,
@@ -72,10 +88,9 @@ def filter_monte_carlo(
         Model (of both the truth and the filter).
     h, process_noise, measurement_std : float
         Sample time, intensity ``q``, ``sigma_z``.
-    n_runs, n_steps : int
-        Monte Carlo runs and steps per run.
-    seed : int
-        Seed of all random draws.
+    runs : MonteCarlo, optional
+        Monte Carlo runs, steps per run and the seed of all random draws;
+        default ``MonteCarlo()``, 100 runs of 200 steps with seed 0.
     windows : tuple of (start, stop)
         Drop-out windows.
     velocity_std, acceleration_std : float
@@ -89,6 +104,7 @@ def filter_monte_carlo(
     ConsistencyRun
         NEES and NIS arrays.
     """
+    n_runs, n_steps, seed = MonteCarlo() if runs is None else runs
     truth = motion_model(kind, h, process_noise, measurement_std)
     model = motion_model(kind, h, process_noise * filter_scale[0], measurement_std * float(np.sqrt(filter_scale[1])))
     n = truth.F.shape[0]
@@ -140,4 +156,4 @@ def chi2_interval(dof: int, n_runs: int, level: float = 0.95) -> tuple[float, fl
     return float(lo), float(hi)
 
 
-__all__ = ["ConsistencyRun", "chi2_interval", "filter_monte_carlo"]
+__all__ = ["ConsistencyRun", "MonteCarlo", "chi2_interval", "filter_monte_carlo"]
