@@ -428,7 +428,7 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
     None
         The parser is added to `sub`.
     """
-    from tsm_analysis.engines import ENGINES
+    from tsm_analysis.engines import engine_names
     from tsm_analysis.studies import study_names
 
     names = ", ".join(study_names())
@@ -441,7 +441,7 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
     p.add_argument("study", metavar="STUDY", help="study name")
     p.add_argument("--quick", action="store_true", help="the small size the tests use")
     p.add_argument("--out", default="out/sweeps", metavar="DIR", help="output folder (default out/sweeps)")
-    p.add_argument("--engine", choices=tuple(ENGINES), default="batch", help="simulation engine (default batch)")
+    p.add_argument("--engine", choices=engine_names(), default="batch", help="simulation engine (default batch)")
     p.add_argument(
         "--samples",
         type=int,
@@ -542,7 +542,7 @@ def add_reproduce(sub: argparse._SubParsersAction) -> None:
     None
         The parser is added to `sub`.
     """
-    from tsm_analysis.engines import ENGINES
+    from tsm_analysis.engines import engine_names
 
     p = sub.add_parser(
         "reproduce",
@@ -555,7 +555,7 @@ def add_reproduce(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default="out", metavar="DIR", help="output folder (default out)")
     p.add_argument("--quick", action="store_true", help="h = 2e-3, 8 s horizon, fewer flaw runs (under a minute)")
     p.add_argument("--animate", action="store_true", help="also write the 7.3 animation (GIF)")
-    p.add_argument("--engine", choices=tuple(ENGINES), default="batch", help="simulation engine (default batch)")
+    p.add_argument("--engine", choices=engine_names(), default="batch", help="simulation engine (default batch)")
     p.set_defaults(func=_cmd_reproduce)
 
 

@@ -4,6 +4,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from tsm_analysis.core.sliding import sliding_lyapunov, sliding_surface, switching_function, tsm_control
+from tsm_analysis.core.surfaces import SlidingParameters
+from tsm_analysis.core.tsm import TSMGains
 
 
 def test_switching_functions():
@@ -28,7 +30,8 @@ def test_law_gives_s1_dot_equal_minus_k_sign(r, r_dot, th_dot, beta_r, beta_r_do
     """Along r'' = u_r with beta_r(t) = beta_r + beta_r' t, S1' = -K sgn(S1)."""
     m, n = 3, 5
     s1, s2 = sliding_surface(r, r_dot, th_dot, beta_r, 0.0, m, n)
-    u_r, u_th = tsm_control(r, r_dot, s1, s2, beta_r, beta_r_dot, beta_th_dot, K, m, n)
+    beta = SlidingParameters(beta_r, 0.0, beta_r_dot, beta_th_dot)
+    u_r, u_th = tsm_control(r, r_dot, s1, s2, beta, TSMGains(K=K, m=m, n=n, switching="sign"))
     # Analytic S1' from the chain rule, with r'' = u_r:
     s1_dot = u_r + beta_r_dot * r ** (m / n) + beta_r * (m / n) * r ** ((m - n) / n) * r_dot
     assert s1_dot == pytest.approx(-K * np.sign(s1), abs=1e-9 * (1 + abs(u_r)))
@@ -42,5 +45,5 @@ def test_lyapunov_is_half_sum_of_squares():
 
 def test_law_is_finite_at_r_zero():
     with np.errstate(all="raise"):
-        u_r, u_th = tsm_control(0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0)
+        u_r, u_th = tsm_control(0.0, 0.0, 0.0, 0.0, SlidingParameters(1.0), TSMGains())
     assert np.isfinite(u_r) and np.isfinite(u_th)

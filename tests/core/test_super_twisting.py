@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from plain_laws import cartesian_law, polar_law
 
 from tsm_analysis import theory
 from tsm_analysis.core.sliding import super_twisting_rate, super_twisting_switch
-from tsm_analysis.core.surfaces import cartesian_surface_control, polar_surface_control
 from tsm_analysis.engines import simulate_batch
 from tsm_analysis.scenario import load_scenario
 from tsm_analysis.scenario.edit import with_settings
@@ -33,7 +33,7 @@ def test_the_switching_term_is_levants(s, z, K, gain):
 )
 def test_the_polar_law_gives_s_dot_equal_to_the_twisting_term(r, r_dot, th_dot, beta_r, beta_r_dot, z, gain):
     """S1' along r'' = u_r is -gain |S1|^(1/2) sgn(S1) + z (the chain rule written out)."""
-    s1, s2, u_r, u_th = polar_surface_control(
+    s1, s2, u_r, u_th = polar_law(
         "tsm",
         r,
         r_dot,
@@ -56,15 +56,15 @@ def test_the_polar_law_gives_s_dot_equal_to_the_twisting_term(r, r_dot, th_dot, 
 
 def test_the_cartesian_law_takes_it_per_axis_and_the_ntsm_refuses_it():
     d, w = np.array([1.0, 2.0]), np.array([0.3, -0.2])
-    sx, sy, a = cartesian_surface_control(d, w, 1.0, 0.0, 0.0, 0.0, 1.0, M, N, "super-twisting", twisting=(0.1, 0.2))
-    _, _, a0 = cartesian_surface_control(d, w, 1.0, 0.0, 0.0, 0.0, 1.0, M, N, switch=(0.0, 0.0))
+    sx, sy, a = cartesian_law(d, w, 1.0, 0.0, 0.0, 0.0, 1.0, M, N, "super-twisting", twisting=(0.1, 0.2))
+    _, _, a0 = cartesian_law(d, w, 1.0, 0.0, 0.0, 0.0, 1.0, M, N, switch=(0.0, 0.0))
     np.testing.assert_allclose(
         a - a0, [-1.5 * np.sqrt(abs(sx)) * np.sign(sx) + 0.1, -1.5 * np.sqrt(abs(sy)) * np.sign(sy) + 0.2]
     )
     with pytest.raises(ValueError, match="NTSM"):
-        polar_surface_control("ntsm", 1, 0, 0, 1, 0, 0, 0, law="super-twisting", twisting=(0, 0))
+        polar_law("ntsm", 1, 0, 0, 1, 0, 0, 0, law="super-twisting", twisting=(0, 0))
     with pytest.raises(ValueError, match="twisting"):
-        polar_surface_control("tsm", 1, 0, 0, 1, 0, 0, 0, law="super-twisting")
+        polar_law("tsm", 1, 0, 0, 1, 0, 0, 0, law="super-twisting")
 
 
 def test_levants_condition():

@@ -4,18 +4,11 @@ import numpy as np
 import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
+from plain_laws import cartesian_law, polar_law
 
 from tsm_analysis.core.polar import R_FLOOR
-from tsm_analysis.core.surfaces import (
-    NTSM_BETA_FLOOR,
-    SURFACES,
-    cartesian_surface_control,
-    check_surface,
-    ntsm_radial_control,
-    polar_surface_control,
-    signed_power,
-    surface_exponent,
-)
+from tsm_analysis.core.surfaces import NTSM_BETA_FLOOR, ntsm_radial_control, signed_power
+from tsm_analysis.theory.family import SURFACES, check_surface, surface_exponent
 
 M, N = 3, 5
 DT = 1e-5
@@ -56,7 +49,7 @@ states = dict(
 def test_polar_law_gives_minus_k_sign_by_finite_differences(
     surface, r, r_dot, th_dot, beta_r, beta_r_dot, beta_th, beta_th_dot, K, alpha
 ):
-    s1, s2, u_r, u_th = polar_surface_control(
+    s1, s2, u_r, u_th = polar_law(
         surface, r, r_dot, th_dot, beta_r, beta_th, beta_r_dot, beta_th_dot, K, M, N, alpha=alpha
     )
     assert s1 == pytest.approx(polar_s1(surface, r, r_dot, beta_r, alpha), rel=1e-12, abs=1e-12)
@@ -97,7 +90,7 @@ def test_ntsm_law_has_no_negative_power_of_r():
     """Off the surface the TSM's u_r grows like r^((m-n)/n) as r -> 0; the NTSM's stays below K + its finite terms."""
     r = np.logspace(-8, -1, 8)  # above R_FLOOR, where the TSM term is floored
     _, _, u_ntsm = ntsm_radial_control(r, -0.5, 1.0, 0.0, 1.0, M, N)
-    _, _, u_tsm, _ = polar_surface_control("tsm", r, -0.5, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, M, N)
+    _, _, u_tsm, _ = polar_law("tsm", r, -0.5, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, M, N)
     bound = 1.0 + (1.0 / (N / M)) * 0.5 ** (2 - N / M)
     assert np.all(np.abs(u_ntsm) <= bound + 1e-12)
     slope = np.polyfit(np.log(r[:-4]), np.log(np.abs(u_tsm[:-4])), 1)[0]
@@ -130,7 +123,7 @@ def cart_s(d, w, beta_r, beta_th):
 )
 def test_cartesian_law_gives_minus_k_sign_per_axis(dx, dy, wx, wy, beta_r, beta_r_dot, beta_th, beta_th_dot, K):
     d, w = np.array([dx, dy]), np.array([wx, wy])
-    sx, sy, a = cartesian_surface_control(d, w, beta_r, beta_th, beta_r_dot, beta_th_dot, K, M, N)
+    sx, sy, a = cartesian_law(d, w, beta_r, beta_th, beta_r_dot, beta_th_dot, K, M, N)
     np.testing.assert_allclose([sx, sy], cart_s(d, w, beta_r, beta_th), rtol=1e-12, atol=1e-12)
 
     def at(t):
@@ -145,15 +138,15 @@ def test_cartesian_law_gives_minus_k_sign_per_axis(dx, dy, wx, wy, beta_r, beta_
 
 def test_cartesian_law_is_singular_on_the_targets_axes():
     """The reconstruction's discontinuity: starting on an axis of the target (d_x = 0, w_x != 0) the command is huge."""
-    on_axis = cartesian_surface_control([0.0, 3.0], [0.5, 0.0], 1.0, 0.0, 0.0, 0.0, 1.0, M, N)[2]
-    near_axis = cartesian_surface_control([1e-6, 3.0], [0.5, 0.0], 1.0, 0.0, 0.0, 0.0, 1.0, M, N)[2]
-    off_axis = cartesian_surface_control([2.0, 3.0], [0.5, 0.0], 1.0, 0.0, 0.0, 0.0, 1.0, M, N)[2]
+    on_axis = cartesian_law([0.0, 3.0], [0.5, 0.0], 1.0, 0.0, 0.0, 0.0, 1.0, M, N)[2]
+    near_axis = cartesian_law([1e-6, 3.0], [0.5, 0.0], 1.0, 0.0, 0.0, 0.0, 1.0, M, N)[2]
+    off_axis = cartesian_law([2.0, 3.0], [0.5, 0.0], 1.0, 0.0, 0.0, 0.0, 1.0, M, N)[2]
     q = M / N
     assert abs(on_axis[0]) == pytest.approx(1.0 + q * 0.5 * R_FLOOR ** (q - 1), rel=1e-9)
     assert abs(near_axis[0]) > 50 and abs(off_axis[0]) < 2.0
     # The polar TSM at the same state is finite: the singularity is the Cartesian frame's.
     r, r_dot = 3.0, 0.0
-    assert abs(polar_surface_control("tsm", r, r_dot, 0.5 / 3, 1.0, 0.0, 0.0, 0.0)[2]) < 2.0
+    assert abs(polar_law("tsm", r, r_dot, 0.5 / 3, 1.0, 0.0, 0.0, 0.0)[2]) < 2.0
 
 
 def test_names_and_exponents():
@@ -162,5 +155,5 @@ def test_names_and_exponents():
     with pytest.raises(ValueError, match="surface: expected one of"):
         check_surface("sliding")
     with pytest.raises(ValueError, match="surface: expected one of"):
-        polar_surface_control("cartesian-tsm", 1, 0, 0, 1, 0, 0, 0)
+        polar_law("cartesian-tsm", 1, 0, 0, 1, 0, 0, 0)
     np.testing.assert_array_equal(signed_power([-8.0, 0.0, 8.0], 1 / 3), np.cbrt([-8.0, 0.0, 8.0]))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tsm_analysis.core.surfaces import surface_state
+from tsm_analysis.theory.family import surface_state
 
 
 @pytest.mark.parametrize("surface", ["tsm", "fast-tsm"])

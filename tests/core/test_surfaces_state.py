@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from tsm_analysis.core.sliding import sliding_state
-from tsm_analysis.core.surfaces import curve_rate, surface_state
+from tsm_analysis.theory.family import curve_rate, surface_state
 
 # The target sits at (1, 1) moving at (1, 0); the robot is 5 away at (4, 5), so e_r = (0.6, 0.8) and
 # e_theta = (-0.8, 0.6). Its relative velocity is -2 e_r + 1.5 e_theta: r' = -2, theta' = 1.5 / 5 = 0.3.

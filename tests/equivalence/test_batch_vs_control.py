@@ -183,7 +183,7 @@ def test_filtered_random_scenes_agree_to_the_stated_rounding():
 
 def test_every_surface_agrees_with_python_control():
     """Each sliding surface on a two-robot paper scene and near capture, alpha varying inside one batch."""
-    from tsm_analysis.core.surfaces import SURFACES
+    from tsm_analysis.theory.family import SURFACES
 
     paper = _short(load_scenario("paper-7.2"), 0.5)
     near = load_scenario("directionless")

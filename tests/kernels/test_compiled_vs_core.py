@@ -17,7 +17,7 @@ import numpy as np
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from tsm_analysis.core.surfaces import SURFACES
+from tsm_analysis.theory.family import SURFACES
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget
 from tsm_analysis.core.tsm import tsm_controller, with_others_steps
 from tsm_analysis.engines.batch import advance, group_by_shape, prepare

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tsm_analysis.core.surfaces import SURFACES
+from tsm_analysis.theory.family import SURFACES
 from tsm_analysis.studies import surfaces
 from tsm_analysis.studies.registry import get_study
 from tsm_analysis.studies.surfaces import SurfaceCase

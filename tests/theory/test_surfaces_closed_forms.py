@@ -131,7 +131,7 @@ def test_reaching_time_of_the_surfaces_with_a_sign_law():
     """max(|S1|, |S2|) / K for every surface but the NTSM, which raises naming the surface."""
     for surface in ("tsm", "fast-tsm", "linear", "cartesian-tsm"):
         assert theory.surface_reaching_time(surface, 3.0, -4.0, 2.0) == pytest.approx(2.0)
-    with pytest.raises(ValueError, match="^surface: the NTSM"):
+    with pytest.raises(ValueError, match="^surface: the reaching speed of 'ntsm' depends on r'"):
         theory.surface_reaching_time("ntsm", 3.0, -4.0, 2.0)
 
 

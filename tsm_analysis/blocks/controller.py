@@ -13,6 +13,7 @@ import numpy as np
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.signals import CONTROLLER, expand
+from tsm_analysis.core.sliding import has_integrator
 from tsm_analysis.core.tsm import ControlOutput, TSMGains, tsm_controller, with_others_steps
 from tsm_analysis.kernels import pack_law
 from tsm_analysis.kernels.compiled import MOBILE_STATE, WIDTH, block_law
@@ -89,7 +90,7 @@ def tsm_controller_block(
     over the two most recent evaluations.
     """
     n_others = obstacles.n_mobile
-    twisting = gains.switching == "super-twisting"
+    twisting = has_integrator(gains.switching)
     if twisting and not dt:
         raise ValueError("dt: the super-twisting controller is a sampled-data block; expected dt > 0")
     common = {"inputs": controller_inputs(n_others), "outputs": CONTROLLER_OUTPUTS, "dt": dt, "name": name}
@@ -127,7 +128,7 @@ def _reference_block(
     # The block on the numpy reference, for a field the compiled kernel does not know (one of the user's).
     n_others = obstacles.n_mobile
     memo: dict[bytes, ControlOutput] = {}
-    twisting = gains.switching == "super-twisting"
+    twisting = has_integrator(gains.switching)
     dt = common["dt"]
 
     def law(u: np.ndarray, z: np.ndarray) -> ControlOutput:

@@ -16,7 +16,8 @@ beta_theta'`` shows the term is ``+ beta_theta'`` (docs/method.md section 9).
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Literal
+from dataclasses import dataclass
+from typing import Literal, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -38,13 +39,69 @@ def _tanh(s: NDArray, phi: ArrayLike) -> NDArray:
     return np.tanh(s / phi)
 
 
-#: The switching laws by name: ``law(s, phi)`` with values in ``[-1, 1]``.
-SWITCHING_LAWS: dict[str, Callable[[NDArray, ArrayLike], NDArray]] = {"sign": _sign, "sat": _sat, "tanh": _tanh}
+@dataclass(frozen=True)
+class Switching:
+    """One switching law: what replaces ``sgn(S)`` in the reaching term, and what it needs.
+
+    Parameters
+    ----------
+    name : str
+        The name a scene gives as ``controller.switching``.
+    function : callable or None
+        ``function(s, phi)`` with values in ``[-1, 1]``; None for a law with a
+        state of its own (super-twisting: :func:`super_twisting_switch`).
+    boundary_layer : bool
+        It reads the boundary-layer width ``phi`` and is continuous in ``S``
+        (the continuous mode needs one; a sampled loop's band is at least ``phi``).
+    integrator : bool
+        The controller carries its integrator ``z`` (one per component).
+    code : int
+        The compiled step's branch for it (``tsm_analysis.kernels``).
+    """
+
+    name: str
+    function: Callable[[NDArray, ArrayLike], NDArray] | None
+    boundary_layer: bool
+    integrator: bool
+    code: int
 
 
-#: Every ``controller.switching``: the static laws, and Levant's super-twisting
-#: (second-order sliding mode), whose controller carries an integrator state.
-SWITCHING_CHOICES = (*SWITCHING_LAWS, "super-twisting")
+#: Every ``controller.switching`` by name: the static laws, and Levant's
+#: super-twisting (second-order sliding mode), whose controller carries an integrator state.
+SWITCHING: dict[str, Switching] = {
+    e.name: e
+    for e in (
+        Switching("sign", _sign, boundary_layer=False, integrator=False, code=0),
+        Switching("sat", _sat, boundary_layer=True, integrator=False, code=1),
+        Switching("tanh", _tanh, boundary_layer=True, integrator=False, code=2),
+        Switching("super-twisting", None, boundary_layer=False, integrator=True, code=3),
+    )
+}
+
+#: The static switching laws by name: ``law(s, phi)`` with values in ``[-1, 1]``.
+SWITCHING_LAWS: dict[str, Callable[[NDArray, ArrayLike], NDArray]] = {
+    name: e.function for name, e in SWITCHING.items() if e.function is not None
+}
+
+#: Every ``controller.switching`` name.
+SWITCHING_CHOICES = tuple(SWITCHING)
+
+
+def has_integrator(switching: str) -> bool:
+    """Whether a switching law carries an integrator state in the controller.
+
+    Parameters
+    ----------
+    switching : str
+        A name of :data:`SWITCHING` (another name has none).
+
+    Returns
+    -------
+    bool
+        True for super-twisting.
+    """
+    entry = SWITCHING.get(switching)
+    return entry is not None and entry.integrator
 
 
 def super_twisting_switch(s: ArrayLike, integral: ArrayLike, K: ArrayLike, gain: ArrayLike) -> NDArray:
@@ -210,20 +267,33 @@ def sliding_lyapunov(s1: ArrayLike, s2: ArrayLike) -> NDArray:
     return 0.5 * (s1**2 + s2**2)
 
 
+class SlidingRates(Protocol):
+    """What :func:`tsm_control` reads of the direction field's output."""
+
+    beta_r: ArrayLike
+    beta_r_dot: ArrayLike
+    beta_theta_dot: ArrayLike
+
+
+class LawGains(Protocol):
+    """What :func:`tsm_control` reads of the gains (``core.tsm.TSMGains`` has it all)."""
+
+    K: float
+    m: int
+    n: int
+    switching: str
+    phi: float
+
+
 def tsm_control(
     r: ArrayLike,
     r_dot: ArrayLike,
     s1: ArrayLike,
     s2: ArrayLike,
-    beta_r: ArrayLike,
-    beta_r_dot: ArrayLike,
-    beta_theta_dot: ArrayLike,
-    K: float = 1.0,
-    m: int = 3,
-    n: int = 5,
-    law: SwitchingLaw = "sign",
-    phi: float = 0.0,
+    beta: SlidingRates,
+    gains: LawGains,
     *,
+    exponent: tuple[int, int] | None = None,
     r_power: ArrayLike | None = None,
     switch: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> tuple[NDArray, NDArray]:
@@ -235,18 +305,14 @@ def tsm_control(
         Range and range rate to the target.
     s1, s2 : array_like
         Sliding components.
-    beta_r, beta_r_dot : array_like
-        Terminal sliding parameter and its time derivative.
-    beta_theta_dot : array_like
-        Time derivative of the angular tracking parameter.
-    K : float
-        Reaching gain, ``K > 0``.
-    m, n : int
-        Terminal exponent ``m/n``.
-    law : {'sign', 'sat', 'tanh'}
-        Switching function, see :func:`switching_function`.
-    phi : float
-        Boundary-layer width for ``sat`` and ``tanh``.
+    beta : SlidingRates
+        ``beta_r`` and the rates ``beta_r_dot``, ``beta_theta_dot`` (a
+        ``core.direction.Direction`` or ``core.surfaces.SlidingParameters``).
+    gains : LawGains
+        ``K > 0``, the terminal exponent ``m/n``, the switching function
+        ``switching`` (:func:`switching_function`) and its boundary layer ``phi``.
+    exponent : tuple of int, optional
+        ``(m, n)`` in place of the gains' (linear sliding uses ``(1, 1)``).
     r_power : array_like, optional
         ``r^(m/n)``, when the caller has computed it already.
     switch : tuple of array_like, optional
@@ -257,7 +323,7 @@ def tsm_control(
     Returns
     -------
     u_r, u_theta : ndarray
-        Radial and angular relative accelerations. With ``law='sign'``,
+        Radial and angular relative accelerations. With ``switching='sign'``,
         ``S1' = -K sgn(S1)`` and ``S2' = -K sgn(S2)``.
 
     Notes
@@ -268,8 +334,11 @@ def tsm_control(
     ``2m >= n``); off the surface it grows like ``r^((m-n)/n)`` whatever
     ``m, n`` (docs/method.md section 3).
     """
+    m, n = (gains.m, gains.n) if exponent is None else exponent
+    K, law, phi = gains.K, gains.switching, gains.phi
+    beta_r_dot, beta_theta_dot = beta.beta_r_dot, beta.beta_theta_dot
     r = np.asarray(r, dtype=float)
-    beta_r = np.asarray(beta_r, dtype=float)
+    beta_r = np.asarray(beta.beta_r, dtype=float)
     r_safe = np.maximum(r, R_FLOOR)
     rp = r ** (m / n) if r_power is None else np.asarray(r_power, dtype=float)
     sw1, sw2 = (switching_function(s1, law, phi), switching_function(s2, law, phi)) if switch is None else switch

@@ -29,148 +29,24 @@ reconstruction of the authors' earlier method is
 
 from __future__ import annotations
 
+from typing import NamedTuple, Protocol
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tsm_analysis.core.polar import R_FLOOR, polar_state
+from tsm_analysis.core.polar import R_FLOOR, PolarState, polar_acceleration
 from tsm_analysis.core.sliding import (
     SwitchingLaw,
+    has_integrator,
     sliding_surface,
     super_twisting_switch,
     switching_function,
     tsm_control,
 )
 
-#: Surface names, the paper's first.
-SURFACES = ("tsm", "ntsm", "fast-tsm", "linear", "cartesian-tsm")
-#: Surfaces whose components are the polar ``S1``, ``S2``.
-POLAR_SURFACES = ("tsm", "ntsm", "fast-tsm", "linear")
-#: Surfaces whose law needs ``2m > n`` to stay finite (``ntsm``: at ``r' = 0``;
-#: the others: on the surface as ``r -> 0``).
-NEEDS_2M_GT_N = ("tsm", "ntsm", "fast-tsm", "cartesian-tsm")
 #: ``beta_r`` at or below which the NTSM has no direction towards the target
 #: (its gain ``beta_r^(n/m)`` divides): the law is then the directionless one.
 NTSM_BETA_FLOOR = 1e-6
-
-
-def surface_exponent(surface: str, m: int, n: int) -> float:
-    """The exponent ``q`` of the range in a surface's curve ``r' = -beta_r r^q``.
-
-    Parameters
-    ----------
-    surface : str
-        A name of :data:`SURFACES`.
-    m, n : int
-        Terminal exponent of the terminal surfaces.
-
-    Returns
-    -------
-    float
-        1 for ``linear``, ``m / n`` otherwise.
-    """
-    check_surface(surface)
-    return 1.0 if surface == "linear" else m / n
-
-
-def check_surface(surface: object) -> str:
-    """Return `surface` if it names a surface of :data:`SURFACES`.
-
-    Parameters
-    ----------
-    surface : object
-        The name to check.
-
-    Returns
-    -------
-    str
-        `surface`.
-
-    Raises
-    ------
-    ValueError
-        Naming the argument and the choices.
-    """
-    if surface not in SURFACES:
-        raise ValueError(f"surface: expected one of {SURFACES}, got {surface!r}")
-    return surface  # type: ignore[return-value]
-
-
-def curve_rate(
-    surface: str, r: ArrayLike, beta_r: ArrayLike, m: int, n: int, alpha: ArrayLike = 1.0
-) -> NDArray | float:
-    """The range rate ``r'_s(r)`` on a polar surface's curve (``S1 = 0``), constant ``beta_r``.
-
-    Parameters
-    ----------
-    surface : str
-        A name of :data:`POLAR_SURFACES`.
-    r : array_like
-        Range.
-    beta_r : array_like
-        Terminal sliding parameter.
-    m, n : int
-        Terminal exponent.
-    alpha : array_like
-        Linear gain of ``fast-tsm``.
-
-    Returns
-    -------
-    ndarray or float
-        ``-beta_r r^q`` (``q`` of :func:`surface_exponent`), minus ``alpha r``
-        for ``fast-tsm``.
-    """
-    # No asarray: a Python float's power can differ in the last bit from a numpy 0-d one.
-    speed = beta_r * r ** surface_exponent(surface, m, n)
-    if surface == "fast-tsm":
-        speed = speed + alpha * r
-    return -speed
-
-
-def surface_state(
-    surface: str,
-    position: ArrayLike,
-    velocity: ArrayLike,
-    target_position: ArrayLike,
-    target_velocity: ArrayLike,
-    beta_r: ArrayLike,
-    beta_theta: ArrayLike = 0.0,
-    m: int = 3,
-    n: int = 5,
-    alpha: ArrayLike = 1.0,
-) -> tuple[NDArray, NDArray]:
-    """A surface's two components at a robot's Cartesian state, e.g. at ``t = 0``.
-
-    The family's form of :func:`~tsm_analysis.core.sliding.sliding_state`:
-    ``S1, S2`` of a polar surface, or ``S_x, S_y`` of ``cartesian-tsm``.
-
-    Parameters
-    ----------
-    surface : str
-        A name of :data:`SURFACES`.
-    position, velocity, target_position, target_velocity : array_like
-        Robot and target, ``(..., 2)``.
-    beta_r, beta_theta : array_like
-        Sliding parameters at that state.
-    m, n : int
-        Terminal exponent.
-    alpha : array_like
-        Linear gain of ``fast-tsm``.
-
-    Returns
-    -------
-    S1, S2 : ndarray
-        The components.
-    """
-    if check_surface(surface) == "cartesian-tsm":
-        d = np.asarray(position, dtype=float) - np.asarray(target_position, dtype=float)
-        w = np.asarray(velocity, dtype=float) - np.asarray(target_velocity, dtype=float)
-        sx, sy, _ = cartesian_surface_control(d, w, beta_r, beta_theta, 0.0, 0.0, 1.0, m, n)
-        return sx, sy
-    polar = polar_state(position, velocity, target_position, target_velocity)
-    s1, s2, _, _ = polar_surface_control(
-        surface, polar.r, polar.r_dot, polar.theta_dot, beta_r, beta_theta, 0.0, 0.0, 1.0, m, n, alpha=alpha
-    )
-    return s1, s2
 
 
 def _switch_values(
@@ -186,7 +62,7 @@ def _switch_values(
     # sw of both components: given, super-twisting's, or the static law's.
     if switch is not None:
         return np.asarray(switch[0], dtype=float), np.asarray(switch[1], dtype=float)
-    if law == "super-twisting":
+    if has_integrator(law):
         if twisting is None:
             raise ValueError("twisting: the super-twisting law needs its integrator states (z1, z2)")
         z1, z2 = twisting
@@ -294,107 +170,231 @@ def ntsm_radial_control(
     return s1, s, u_r
 
 
-def polar_surface_control(
-    surface: str,
-    r: ArrayLike,
-    r_dot: ArrayLike,
-    theta_dot: ArrayLike,
-    beta_r: ArrayLike,
-    beta_theta: ArrayLike,
-    beta_r_dot: ArrayLike,
-    beta_theta_dot: ArrayLike,
-    K: ArrayLike = 1.0,
-    m: int = 3,
-    n: int = 5,
-    law: SwitchingLaw = "sign",
-    phi: ArrayLike = 0.0,
-    alpha: ArrayLike = 1.0,
+class SlidingParameters(NamedTuple):
+    """The direction field's sliding parameters at a state, as a law reads them.
+
+    :class:`~tsm_analysis.core.direction.Direction` has the same fields, so a
+    field's output can be passed where this is asked for.
+
+    Attributes
+    ----------
+    beta_r, beta_theta : array_like
+        Terminal sliding and angular tracking parameters.
+    beta_r_dot, beta_theta_dot : array_like
+        Their time derivatives.
+    """
+
+    beta_r: ArrayLike
+    beta_theta: ArrayLike = 0.0
+    beta_r_dot: ArrayLike = 0.0
+    beta_theta_dot: ArrayLike = 0.0
+
+
+class SurfaceGains(Protocol):
+    """What a surface's law reads of the gains (:class:`~tsm_analysis.core.tsm.TSMGains` has it all)."""
+
+    K: float
+    m: int
+    n: int
+    switching: str
+    phi: float
+    alpha: float
+    twisting_gain: float
+
+
+class SurfaceControl(NamedTuple):
+    """One evaluation of a surface's law.
+
+    Attributes
+    ----------
+    S1, S2 : ndarray
+        The surface's two components (polar ``S1, S2``, or ``S_x, S_y`` of ``cartesian-tsm``).
+    u_r, u_theta : ndarray
+        The polar controls ``(r'', theta'')`` the law asks for.
+    relative_acceleration : ndarray or None
+        ``d''``, ``(..., 2)``, for a law written in Cartesian axes (the command is
+        then ``d'' + t''``, held as it is); None for a polar law, whose command is
+        :func:`~tsm_analysis.core.polar.cartesian_acceleration` of ``u_r, u_theta``.
+    """
+
+    S1: NDArray
+    S2: NDArray
+    u_r: NDArray
+    u_theta: NDArray
+    relative_acceleration: NDArray | None = None
+
+
+def _terminal_polar_law(
+    gains: SurfaceGains,
+    polar: PolarState,
+    beta: SlidingParameters,
+    exponent: tuple[int, int],
+    r_power: ArrayLike | None,
+    alpha: ArrayLike | None,
+    switch: tuple[ArrayLike, ArrayLike] | None,
+    twisting: tuple[ArrayLike, ArrayLike] | None,
+) -> SurfaceControl:
+    # tsm, linear (exponent 1) and fast-tsm (plus alpha r): one derivation, paper eq. 4.
+    r = np.asarray(polar.r, dtype=float)
+    r_dot = np.asarray(polar.r_dot, dtype=float)
+    s1, s2 = sliding_surface(r, r_dot, polar.theta_dot, beta.beta_r, beta.beta_theta, *exponent, r_power=r_power)
+    if alpha is not None:
+        s1 = s1 + np.asarray(alpha, dtype=float) * r
+    if alpha is not None or has_integrator(gains.switching):
+        switch = _switch_values(s1, s2, gains.switching, gains.phi, gains.K, switch, twisting, gains.twisting_gain)
+    u_r, u_theta = tsm_control(r, r_dot, s1, s2, beta, gains, exponent=exponent, r_power=r_power, switch=switch)
+    if alpha is not None:
+        u_r = u_r - np.asarray(alpha, dtype=float) * r_dot
+    return SurfaceControl(s1, s2, u_r, u_theta)
+
+
+def tsm_surface_law(
+    gains: SurfaceGains,
+    polar: PolarState,
+    beta: SlidingParameters,
     *,
-    r_power: ArrayLike | None = None,
+    offset: tuple[ArrayLike, ArrayLike] | None = None,
     switch: tuple[ArrayLike, ArrayLike] | None = None,
     twisting: tuple[ArrayLike, ArrayLike] | None = None,
-    twisting_gain: ArrayLike = 1.5,
-) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """Sliding components and polar controls of a polar surface.
+) -> SurfaceControl:
+    """The paper's TSM (eqs. 1, 4): ``S1 = r' + beta_r r^(m/n)``, ``S2 = theta' - beta_theta``.
 
     Parameters
     ----------
-    surface : {'tsm', 'ntsm', 'fast-tsm', 'linear'}
-        A name of :data:`POLAR_SURFACES` (see the module docstring).
-    r, r_dot, theta_dot : array_like
-        Relative polar state.
-    beta_r, beta_theta, beta_r_dot, beta_theta_dot : array_like
-        Sliding parameters and their rates.
-    K : float or array_like
-        Reaching gain.
-    m, n : int
-        Terminal exponent.
-    law : {'sign', 'sat', 'tanh', 'super-twisting'}
-        Switching function (super-twisting: not with ``ntsm``).
-    phi : float or array_like
-        Boundary-layer width.
-    alpha : float or array_like
-        Linear gain of ``fast-tsm``, > 0 (unused by the others).
-    r_power : array_like, optional
-        ``r^(m/n)`` when the caller has it (``tsm``, ``fast-tsm``).
+    gains : SurfaceGains
+        ``K``, ``m``, ``n``, ``switching`` (sign, sat, tanh, super-twisting), ``phi``, ``twisting_gain``.
+    polar : PolarState
+        The relative polar state (``r``, ``r_dot``, ``theta_dot`` are read; and
+        ``e_r``, ``e_theta`` by the Cartesian law).
+    beta : SlidingParameters
+        The sliding parameters and their rates (a ``Direction`` will do).
+    offset : tuple of array_like, optional
+        ``d = p - t``, ``w = v - t'``: read by the Cartesian law only, so that every law is called alike.
     switch : tuple of array_like, optional
-        ``sw(S1)``, ``sw(S2)`` given instead of evaluated.
+        ``sw(S1)``, ``sw(S2)`` given instead of evaluated (the ideal engine's equivalent values).
     twisting : tuple of array_like, optional
-        The super-twisting integrators ``z1, z2`` (``core.sliding.super_twisting_switch``).
-    twisting_gain : float or array_like
-        Gain of super-twisting's square-root term.
+        The super-twisting integrators ``z1, z2`` (:func:`~tsm_analysis.core.sliding.super_twisting_switch`).
 
     Returns
     -------
-    S1, S2, u_r, u_theta : ndarray
-        With ``law='sign'``: ``S1' = -K sgn(S1)`` for ``tsm``, ``fast-tsm`` and
-        ``linear``; ``S2' = -K sgn(S2)`` for all.
+    SurfaceControl
+        With ``switching='sign'``: ``S1' = -K sgn(S1)``, ``S2' = -K sgn(S2)``.
     """
-    if surface not in POLAR_SURFACES:
-        raise ValueError(f"surface: expected one of {POLAR_SURFACES}, got {surface!r}")
-    r = np.asarray(r, dtype=float)
-    r_dot = np.asarray(r_dot, dtype=float)
-    if surface == "ntsm":
-        if law == "super-twisting":
-            raise ValueError("law: super-twisting needs S' = u + ..., and the NTSM's s' is scaled by |r'|^(n/m - 1)")
-        sw1 = None if switch is None else switch[0]
-        s1, _, u_r = ntsm_radial_control(r, r_dot, beta_r, beta_r_dot, K, m, n, law, phi, switch=sw1)
-        s2 = np.asarray(theta_dot, dtype=float) - np.asarray(beta_theta, dtype=float)
-        sw2 = switching_function(s2, law, phi) if switch is None else np.asarray(switch[1], dtype=float)
-        u_theta = -np.asarray(K, dtype=float) * sw2 + np.asarray(beta_theta_dot, dtype=float)
-        return s1, s2, u_r, u_theta
-    mm, nn = (1, 1) if surface == "linear" else (m, n)
-    rp = r_power if surface != "linear" else r
-    s1, s2 = sliding_surface(r, r_dot, theta_dot, beta_r, beta_theta, mm, nn, r_power=rp)
-    if surface == "fast-tsm":
-        s1 = s1 + np.asarray(alpha, dtype=float) * r
-    if surface == "fast-tsm" or law == "super-twisting":
-        switch = _switch_values(s1, s2, law, phi, K, switch, twisting, twisting_gain)
-        law = "sign"  # unused: the switch values are given
-    u_r, u_theta = tsm_control(
-        r, r_dot, s1, s2, beta_r, beta_r_dot, beta_theta_dot, K, mm, nn, law, phi, r_power=rp, switch=switch
+    r_power = np.asarray(polar.r, dtype=float) ** (gains.m / gains.n)
+    return _terminal_polar_law(gains, polar, beta, (gains.m, gains.n), r_power, None, switch, twisting)
+
+
+def fast_tsm_surface_law(
+    gains: SurfaceGains,
+    polar: PolarState,
+    beta: SlidingParameters,
+    *,
+    offset: tuple[ArrayLike, ArrayLike] | None = None,
+    switch: tuple[ArrayLike, ArrayLike] | None = None,
+    twisting: tuple[ArrayLike, ArrayLike] | None = None,
+) -> SurfaceControl:
+    """The fast TSM (Yu and Man 2002): ``S1 = r' + alpha r + beta_r r^(m/n)``; ``u_r`` of the TSM minus ``alpha r'``.
+
+    Parameters
+    ----------
+    gains : SurfaceGains
+        As :func:`tsm_surface_law`, and ``alpha > 0``.
+    polar : PolarState
+        The relative polar state.
+    beta : SlidingParameters
+        The sliding parameters and their rates.
+    offset, switch, twisting : tuple of array_like, optional
+        As :func:`tsm_surface_law`.
+
+    Returns
+    -------
+    SurfaceControl
+        With ``switching='sign'``: ``S1' = -K sgn(S1)``, ``S2' = -K sgn(S2)``.
+    """
+    r_power = np.asarray(polar.r, dtype=float) ** (gains.m / gains.n)
+    return _terminal_polar_law(gains, polar, beta, (gains.m, gains.n), r_power, gains.alpha, switch, twisting)
+
+
+def linear_surface_law(
+    gains: SurfaceGains,
+    polar: PolarState,
+    beta: SlidingParameters,
+    *,
+    offset: tuple[ArrayLike, ArrayLike] | None = None,
+    switch: tuple[ArrayLike, ArrayLike] | None = None,
+    twisting: tuple[ArrayLike, ArrayLike] | None = None,
+) -> SurfaceControl:
+    """Linear (asymptotic) sliding: ``S1 = r' + beta_r r``, the TSM with exponent 1.
+
+    Parameters
+    ----------
+    gains : SurfaceGains
+        As :func:`tsm_surface_law` (``m``, ``n`` unused).
+    polar : PolarState
+        The relative polar state.
+    beta : SlidingParameters
+        The sliding parameters and their rates.
+    offset, switch, twisting : tuple of array_like, optional
+        As :func:`tsm_surface_law`.
+
+    Returns
+    -------
+    SurfaceControl
+        With ``switching='sign'``: ``S1' = -K sgn(S1)``, ``S2' = -K sgn(S2)``.
+    """
+    return _terminal_polar_law(gains, polar, beta, (1, 1), polar.r, None, switch, twisting)
+
+
+def ntsm_surface_law(
+    gains: SurfaceGains,
+    polar: PolarState,
+    beta: SlidingParameters,
+    *,
+    offset: tuple[ArrayLike, ArrayLike] | None = None,
+    switch: tuple[ArrayLike, ArrayLike] | None = None,
+    twisting: tuple[ArrayLike, ArrayLike] | None = None,
+) -> SurfaceControl:
+    """The non-singular TSM: :func:`ntsm_radial_control` and the paper's angular component.
+
+    Parameters
+    ----------
+    gains : SurfaceGains
+        As :func:`tsm_surface_law`; ``switching`` not super-twisting.
+    polar : PolarState
+        The relative polar state.
+    beta : SlidingParameters
+        The sliding parameters and their rates.
+    offset, switch : tuple of array_like, optional
+        As :func:`tsm_surface_law`.
+    twisting : None
+        Not used: the NTSM has no super-twisting form.
+
+    Returns
+    -------
+    SurfaceControl
+        ``S2' = -K sgn(S2)``; the radial reaching speed depends on ``r'``.
+    """
+    law, phi = gains.switching, gains.phi
+    if has_integrator(law):
+        raise ValueError("law: super-twisting needs S' = u + ..., and the NTSM's s' is scaled by |r'|^(n/m - 1)")
+    sw1 = None if switch is None else switch[0]
+    s1, _, u_r = ntsm_radial_control(
+        polar.r, polar.r_dot, beta.beta_r, beta.beta_r_dot, gains.K, gains.m, gains.n, law, phi, switch=sw1
     )
-    if surface == "fast-tsm":
-        u_r = u_r - np.asarray(alpha, dtype=float) * r_dot
-    return s1, s2, u_r, u_theta
+    s2 = np.asarray(polar.theta_dot, dtype=float) - np.asarray(beta.beta_theta, dtype=float)
+    sw2 = switching_function(s2, law, phi) if switch is None else np.asarray(switch[1], dtype=float)
+    u_theta = -np.asarray(gains.K, dtype=float) * sw2 + np.asarray(beta.beta_theta_dot, dtype=float)
+    return SurfaceControl(s1, s2, u_r, u_theta)
 
 
 def cartesian_surface_control(
+    gains: SurfaceGains,
     relative_position: ArrayLike,
     relative_velocity: ArrayLike,
-    beta_r: ArrayLike,
-    beta_theta: ArrayLike,
-    beta_r_dot: ArrayLike,
-    beta_theta_dot: ArrayLike,
-    K: ArrayLike = 1.0,
-    m: int = 3,
-    n: int = 5,
-    law: SwitchingLaw = "sign",
-    phi: ArrayLike = 0.0,
+    beta: SlidingParameters,
     *,
     switch: tuple[ArrayLike, ArrayLike] | None = None,
     twisting: tuple[ArrayLike, ArrayLike] | None = None,
-    twisting_gain: ArrayLike = 1.5,
 ) -> tuple[NDArray, NDArray, NDArray]:
     """One terminal sliding mode per Cartesian axis: a reconstruction of the authors' earlier method.
 
@@ -421,24 +421,16 @@ def cartesian_surface_control(
 
     Parameters
     ----------
+    gains : SurfaceGains
+        ``K``, ``m``, ``n``, ``switching`` (sign, sat, tanh, super-twisting), ``phi``, ``twisting_gain``.
     relative_position, relative_velocity : array_like
         ``d`` and ``w``, ``(..., 2)``.
-    beta_r, beta_theta, beta_r_dot, beta_theta_dot : array_like
-        Sliding parameters and rates, ``(...)``.
-    K : float or array_like
-        Reaching gain.
-    m, n : int
-        Terminal exponent.
-    law : {'sign', 'sat', 'tanh', 'super-twisting'}
-        Switching function.
-    phi : float or array_like
-        Boundary-layer width.
+    beta : SlidingParameters
+        Sliding parameters and rates, ``(...)`` each.
     switch : tuple of array_like, optional
         ``sw(S_x)``, ``sw(S_y)`` given instead of evaluated.
     twisting : tuple of array_like, optional
         The super-twisting integrators of the two axes.
-    twisting_gain : float or array_like
-        Gain of super-twisting's square-root term.
 
     Returns
     -------
@@ -447,17 +439,17 @@ def cartesian_surface_control(
     """
     d = np.asarray(relative_position, dtype=float)
     w = np.asarray(relative_velocity, dtype=float)
-    q = m / n
-    br = np.asarray(beta_r, dtype=float)
-    bt = np.asarray(beta_theta, dtype=float)
-    brd = np.asarray(beta_r_dot, dtype=float)
-    btd = np.asarray(beta_theta_dot, dtype=float)
-    K = np.asarray(K, dtype=float)
+    q = gains.m / gains.n
+    br = np.asarray(beta.beta_r, dtype=float)
+    bt = np.asarray(beta.beta_theta, dtype=float)
+    brd = np.asarray(beta.beta_r_dot, dtype=float)
+    btd = np.asarray(beta.beta_theta_dot, dtype=float)
+    K = np.asarray(gains.K, dtype=float)
     dx, dy, wx, wy = d[..., 0], d[..., 1], w[..., 0], w[..., 1]
     # J d = (-d_y, d_x), J w = (-w_y, w_x).
     sx = wx + br * signed_power(dx, q) + bt * dy
     sy = wy + br * signed_power(dy, q) - bt * dx
-    swx, swy = _switch_values(sx, sy, law, phi, K, switch, twisting, twisting_gain)
+    swx, swy = _switch_values(sx, sy, gains.switching, gains.phi, K, switch, twisting, gains.twisting_gain)
     gx = np.maximum(np.abs(dx), R_FLOOR) ** (q - 1.0)
     gy = np.maximum(np.abs(dy), R_FLOOR) ** (q - 1.0)
     ax = -K * swx - brd * signed_power(dx, q) - br * q * gx * wx - btd * dy - bt * wy
@@ -465,17 +457,51 @@ def cartesian_surface_control(
     return sx, sy, np.stack([ax, ay], axis=-1)
 
 
+def cartesian_surface_law(
+    gains: SurfaceGains,
+    polar: PolarState,
+    beta: SlidingParameters,
+    *,
+    offset: tuple[ArrayLike, ArrayLike],
+    switch: tuple[ArrayLike, ArrayLike] | None = None,
+    twisting: tuple[ArrayLike, ArrayLike] | None = None,
+) -> SurfaceControl:
+    """:func:`cartesian_surface_control` as a surface law: its command is held as it is.
+
+    Parameters
+    ----------
+    gains : SurfaceGains
+        As :func:`cartesian_surface_control`.
+    polar : PolarState
+        The relative polar state, in which ``u_r, u_theta`` report the command.
+    beta : SlidingParameters
+        Sliding parameters and rates.
+    offset : tuple of array_like
+        ``d = p - t`` and ``w = v - t'``, ``(..., 2)`` each.
+    switch, twisting : tuple of array_like, optional
+        As :func:`cartesian_surface_control`.
+
+    Returns
+    -------
+    SurfaceControl
+        ``S_x, S_y``, the ``(r'', theta'')`` the command asks for, and ``d''``.
+    """
+    sx, sy, rel = cartesian_surface_control(gains, offset[0], offset[1], beta, switch=switch, twisting=twisting)
+    u_r, u_theta = polar_acceleration(rel, polar)
+    return SurfaceControl(sx, sy, u_r, u_theta, rel)
+
+
 __all__ = [
-    "NEEDS_2M_GT_N",
     "NTSM_BETA_FLOOR",
-    "POLAR_SURFACES",
-    "SURFACES",
+    "SlidingParameters",
+    "SurfaceControl",
+    "SurfaceGains",
     "cartesian_surface_control",
-    "check_surface",
-    "curve_rate",
+    "cartesian_surface_law",
+    "fast_tsm_surface_law",
+    "linear_surface_law",
     "ntsm_radial_control",
-    "polar_surface_control",
+    "ntsm_surface_law",
     "signed_power",
-    "surface_exponent",
-    "surface_state",
+    "tsm_surface_law",
 ]

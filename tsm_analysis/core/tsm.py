@@ -14,12 +14,13 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+# A module, not its names: the registry imports core.surfaces, which core/__init__ reaches through this module.
+import tsm_analysis.theory.family as family
 from tsm_analysis.core.contact import NO_CONTACT, closest_approach, step_contact
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import CLEARANCE_FAR, Obstacles, nearest_clearance
-from tsm_analysis.core.polar import cartesian_acceleration, norm2, polar_acceleration, polar_state, vec2
-from tsm_analysis.core.sliding import super_twisting_rate, switching_function
-from tsm_analysis.core.surfaces import cartesian_surface_control, polar_surface_control, surface_exponent
+from tsm_analysis.core.polar import cartesian_acceleration, norm2, polar_state, vec2
+from tsm_analysis.core.sliding import has_integrator, super_twisting_rate, switching_function
 
 
 @dataclass(frozen=True)
@@ -85,7 +86,7 @@ class TSMGains:
     @property
     def exponent(self) -> float:
         """The exponent ``q`` of the surface's curve ``r' = -beta_r r^q`` (1 for ``linear``)."""
-        return surface_exponent(self.surface, self.m, self.n)
+        return family.surface_entry(self.surface).exponent(self.m, self.n)
 
 
 #: ``halt_at`` of a robot that diverged: it stops where it is.
@@ -180,7 +181,7 @@ def hold_acceleration(
     K = np.asarray(gains.K, dtype=float)
     phi = np.asarray(gains.phi, dtype=float)
     # The hold law is static: super-twisting's integrators rest while it acts.
-    law = "sign" if gains.switching == "super-twisting" else gains.switching
+    law = "sign" if has_integrator(gains.switching) else gains.switching
     ax = -c * wx - K * switching_function(wx + c * dx, law, phi)
     ay = -c * wy - K * switching_function(wy + c * dy, law, phi)
     return vec2(ax, ay)
@@ -302,49 +303,15 @@ def _tsm_controller(
     h = gains.sample_time
     ff = np.asarray(target_acceleration, dtype=float) if gains.feedforward else 0.0
     d, w = p - tp, v - tv
-    if gains.surface == "cartesian-tsm":
-        s1, s2, rel = cartesian_surface_control(
-            d,
-            w,
-            direction.beta_r,
-            direction.beta_theta,
-            direction.beta_r_dot,
-            direction.beta_theta_dot,
-            gains.K,
-            gains.m,
-            gains.n,
-            gains.switching,
-            gains.phi,
-            switch=switch,
-            twisting=twisting,
-            twisting_gain=gains.twisting_gain,
-        )
-        # A Cartesian command is held as it is; u_r, u_theta report the (r'', theta'') it asks for.
-        polar_accel = rel + ff
-        u_r, u_theta = polar_acceleration(rel, polar)
-    else:
-        r_power = polar.r ** (gains.m / gains.n) if gains.surface in ("tsm", "fast-tsm") else None
-        s1, s2, u_r, u_theta = polar_surface_control(
-            gains.surface,
-            polar.r,
-            polar.r_dot,
-            polar.theta_dot,
-            direction.beta_r,
-            direction.beta_theta,
-            direction.beta_r_dot,
-            direction.beta_theta_dot,
-            gains.K,
-            gains.m,
-            gains.n,
-            gains.switching,
-            gains.phi,
-            gains.alpha,
-            r_power=r_power,
-            switch=switch,
-            twisting=twisting,
-            twisting_gain=gains.twisting_gain,
-        )
+    law = family.surface_entry(gains.surface).law(
+        gains, polar, direction, offset=(d, w), switch=switch, twisting=twisting
+    )
+    s1, s2, u_r, u_theta = law.S1, law.S2, law.u_r, law.u_theta
+    if law.relative_acceleration is None:
         polar_accel = cartesian_acceleration(u_r, u_theta, polar, ff, h)
+    else:
+        # A Cartesian command is held as it is; u_r, u_theta report the (r'', theta'') it asks for.
+        polar_accel = law.relative_acceleration + ff
     held = polar.r < gains.hold_radius
     if h:
         # The polar frame is singular at the target: hold where this step passes through it.
@@ -363,7 +330,7 @@ def _tsm_controller(
         lx, ly, diagnostics, gap, p, v, w, centres, cvel, obstacles, halted, gains, defer_contact
     )
     rate = None
-    if gains.switching == "super-twisting":
+    if has_integrator(gains.switching):
         resting = held | stopped
         K = np.asarray(gains.K, dtype=float)
         rate = vec2(

@@ -8,6 +8,7 @@ from collections.abc import Mapping
 import control as ct
 
 from tsm_analysis.core.direction import DirectionField
+from tsm_analysis.engines import ENGINES, mode_engine
 from tsm_analysis.engines import progress as bars
 from tsm_analysis.engines.interconnect import (
     closed_loop,
@@ -78,17 +79,22 @@ def simulate(
     no events), runs on :func:`tsm_analysis.engines.ideal.simulate_ideal`.
     """
     scenario = as_scenario(scenario)
-    if disturbance is not None and scenario.simulation.mode == "ideal":
-        raise ValueError("disturbance: the ideal engine has no disturbance input; use mode 'sampled' or 'continuous'")
-    if scenario.simulation.mode == "ideal":
-        from tsm_analysis.engines.ideal import IdealLoop, simulate_ideal
-
+    mode = scenario.simulation.mode
+    if mode not in ENGINES["control"].modes:
+        # A mode python-control cannot integrate (it has no events) goes to the engine of that mode.
+        engine = mode_engine(mode)
+        if disturbance is not None:
+            raise ValueError(
+                f"disturbance: the {engine.name} engine has no disturbance input; use mode 'sampled' or 'continuous'"
+            )
         if not progress:
-            return simulate_ideal(scenario)
-        bar = TimeBar(scenario.simulation.horizon, f"simulate {scenario.name} (ideal)")
+            return engine([scenario])[0]
+        from tsm_analysis.engines.ideal import IdealLoop
+
+        bar = TimeBar(scenario.simulation.horizon, f"simulate {scenario.name} ({engine.name})")
         with following(IdealLoop, "rhs", bar, time_argument=1):
             try:
-                return simulate_ideal(scenario)
+                return engine([scenario])[0]
             finally:
                 bar.close()
     check_memory(scenario)

@@ -49,6 +49,7 @@ from scipy.integrate import solve_ivp
 from tsm_analysis.core.contact import NO_CONTACT
 from tsm_analysis.core.polar import polar_acceleration, polar_state
 from tsm_analysis.core.signals import robot_signal_labels
+from tsm_analysis.core.sliding import SWITCHING
 from tsm_analysis.core.targets import WaypointTarget
 from tsm_analysis.core.tsm import CAPTURED, ControlOutput, tsm_controller
 from tsm_analysis.engines.stacking import stack_obstacles, stacked_field, stacked_gains
@@ -156,7 +157,8 @@ class IdealLoop:
         gains = stacked_gains([plan])
         self.gains = dataclasses.replace(gains, hold_radius=np.asarray(gains.hold_radius) / 2)
         self.others = np.array([rob.others for rob in plan.robots], dtype=int).reshape(self.R, self.R - 1)
-        self.sign_law = scenario.controller.switching == "sign"
+        # A law without a boundary layer slides exactly here (the sign law: super-twisting is sampled only).
+        self.sign_law = not SWITCHING[scenario.controller.switching].boundary_layer
         inner = getattr(self.field, "field", self.field)
         self.descent = inner if hasattr(inner, "grad_tolerance") else None
         self.base_tolerance = None if self.descent is None else np.asarray(self.descent.grad_tolerance).copy()

@@ -60,6 +60,7 @@ from tsm_analysis.blocks.plant import point_mass
 from tsm_analysis.blocks.targets import target_generator
 from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.signals import robot_signal_labels, robot_signals
+from tsm_analysis.core.sliding import has_integrator
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.plan import Plan, build_plan, disturbance_plan, time_grid
 
@@ -519,7 +520,7 @@ def initial_state(scenario: Scenario, system: ct.InterconnectedSystem | None = N
         ctrl = block_names(plan, i)["controller"]
         if plan.method.name == "mpc":
             values.update({f"{ctrl}_u[{k}]": 0.0 for k in (0, 1)})  # the held command, solved at t = 0
-        elif plan.gains.switching == "super-twisting":
+        elif has_integrator(plan.gains.switching):
             values.update({f"{ctrl}_{z}": 0.0 for z in TWISTING_STATES})  # the integrators start at rest
         for _stage, block in actuator_stage_names(rob.name, rob.actuator):
             values.update({label: 0.0 for label in system.state_labels if label.startswith(f"{block}_")})

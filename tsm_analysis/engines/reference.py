@@ -19,6 +19,7 @@ from tsm_analysis.core.baselines import khatib_controller, pd_controller
 from tsm_analysis.core.cbf import FilterOutcome, FilterSettings, filter_commands, filter_output
 from tsm_analysis.core.plant import halting_step
 from tsm_analysis.core.signals import RECORDED
+from tsm_analysis.core.sliding import has_integrator
 from tsm_analysis.core.tsm import ControlOutput, tsm_controller, with_others_steps
 from tsm_analysis.engines.batch_filters import filter_sample, initial_filter_state, measurement
 from tsm_analysis.engines.batch_loop import FILTER_SIGNALS, RECORDED_PER_ROBOT, ActuatorBank, BatchLoop, record_width
@@ -155,7 +156,7 @@ def reference_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     stage = np.empty((RECORDED_PER_ROBOT, N, R))
     states = [initial_filter_state(bank) for bank in loop.filters]
     # The super-twisting controllers' integrators, as the controller block's states.
-    twist = np.zeros((N, R, 2)) if loop.gains.switching == "super-twisting" else None
+    twist = np.zeros((N, R, 2)) if has_integrator(loop.gains.switching) else None
     stage_states = _actuator_states(loop.actuators, N)
     # with_others_steps redoes the contact test along the others' true steps, so the first is skipped.
     tsm, has_others = loop.method.name == "tsm", R > 1 and bool(loop.obstacles.n_mobile)

@@ -20,7 +20,7 @@ Layouts (:mod:`tsm_analysis.kernels.law` builds them):
 
 * a robot's float parameters, a row of :data:`PARAMETERS`;
 * the run's options, an integer row of :data:`OPTIONS` (codes of
-  :data:`SURFACE_CODES`, :data:`LAW_CODES`, :data:`FIELD_CODES`);
+  the ``code`` of each surface's and switching law's registry entry, :data:`FIELD_CODES`);
 * a robot's obstacles, one row of floats: every wall's :data:`WALL` record,
   then every disc's :data:`DISC` record, then every mobile disc's
   :data:`MOBILE` record (their counts are options);
@@ -97,8 +97,6 @@ OUTPUT = (
     "twisting_rate0",
     "twisting_rate1",
 )
-SURFACE_CODES = {"tsm": 0, "ntsm": 1, "fast-tsm": 2, "linear": 3, "cartesian-tsm": 4}
-LAW_CODES = {"sign": 0, "sat": 1, "tanh": 2, "super-twisting": 3}
 FIELD_CODES = {"directionless": 0, "paper": 1, "corrected": 2}
 #: Actuator stage codes, in :data:`tsm_analysis.core.actuator.ACTUATOR_STAGES` order.
 STAGE_CODES = {"delay": 0, "lag": 1, "rate_max": 2, "u_max": 3}
@@ -109,6 +107,7 @@ _SURF, _LAW, _FIELD, _SCALING, _FF, _M, _N, _DEFER, _SWITCH, _NW, _ND, _NM = ran
 _HALT = OUTPUT.index("halt_at")
 WIDTH = len(OUTPUT)
 
+# The step's branch per surface law and switching law; each registry entry's ``code`` is one of them.
 _TSM, _NTSM, _FAST, _LINEAR, _CART = 0, 1, 2, 3, 4
 _SIGN, _SAT, _TANH, _SUPER = 0, 1, 2, 3
 

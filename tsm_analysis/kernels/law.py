@@ -23,18 +23,18 @@ from tsm_analysis.core.direction import DirectionField, Directionless, SteepestD
 from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.potential import CorrectedPotential, PaperPotential
 from tsm_analysis.core.scaling import ClearanceScaling
+from tsm_analysis.core.sliding import SWITCHING, has_integrator
 from tsm_analysis.core.tsm import ControlOutput, TSMGains
 from tsm_analysis.kernels.compiled import (
     FIELD_CODES,
-    LAW_CODES,
     MOBILE_STATE,
     OPTIONS,
     OUTPUT,
     PARAMETERS,
-    SURFACE_CODES,
     WIDTH,
     law_rows,
 )
+from tsm_analysis.theory.family import SURFACE_FAMILY
 
 _POTENTIAL_CODES = {PaperPotential: FIELD_CODES["paper"], CorrectedPotential: FIELD_CODES["corrected"]}
 #: Obstacle arrays in the kernel's order, each with its per-term tail.
@@ -159,12 +159,13 @@ def pack_law(
     if values is None:
         return None
     code, scaling, beta_r, grad_tolerance, distance = values
-    if gains.surface not in SURFACE_CODES:
-        raise ValueError(f"gains.surface: expected one of {tuple(SURFACE_CODES)}, got {gains.surface!r}")
-    if gains.switching not in LAW_CODES:
-        raise ValueError(f"gains.switching: expected one of {tuple(LAW_CODES)}, got {gains.switching!r}")
-    if gains.surface == "ntsm" and gains.switching == "super-twisting":
-        raise ValueError("law: super-twisting needs S' = u + ..., and the NTSM's s' is scaled by |r'|^(n/m - 1)")
+    if gains.surface not in SURFACE_FAMILY:
+        raise ValueError(f"gains.surface: expected one of {tuple(SURFACE_FAMILY)}, got {gains.surface!r}")
+    if gains.switching not in SWITCHING:
+        raise ValueError(f"gains.switching: expected one of {tuple(SWITCHING)}, got {gains.switching!r}")
+    refusal = SURFACE_FAMILY[gains.surface].no_super_twisting
+    if refusal and has_integrator(gains.switching):
+        raise ValueError(f"law: {refusal}")
     arrays = [np.asarray(getattr(obstacles, name), dtype=float) for name, _ in _OBSTACLE_TAILS]
     per_robot = {
         "K": gains.K,
@@ -200,8 +201,8 @@ def pack_law(
     )
     parameters = np.stack([flat(np.asarray(per_robot[name], dtype=float), ()) for name in PARAMETERS], axis=-1)
     options = {
-        "surface": SURFACE_CODES[gains.surface],
-        "law": LAW_CODES[gains.switching],
+        "surface": SURFACE_FAMILY[gains.surface].code,
+        "law": SWITCHING[gains.switching].code,
         "field": code,
         "scaling": scaling,
         "feedforward": int(bool(gains.feedforward)),
@@ -220,7 +221,7 @@ def pack_law(
         h=float(gains.sample_time),
         divergence_limit=float(gains.divergence_limit),
         lead=tuple(lead),
-        twisting=gains.switching == "super-twisting",
+        twisting=has_integrator(gains.switching),
     )
 
 

@@ -87,8 +87,12 @@ def run_examples(
     """
     keys = [(ex, pot) for ex in EXAMPLES for pot in POTENTIAL_KINDS]
     scenes = [example_scenario(ex, pot, mode, simulation, setting) for ex, pot in keys]
-    if surface != "tsm":
-        scenes = [sc.replace(controller=dataclasses.replace(sc.controller, surface=surface)) for sc in scenes]
+
+    # The examples are the paper's surface; another replaces it.
+    def on_surface(sc: Scenario) -> Scenario:
+        return sc.replace(controller=dataclasses.replace(sc.controller, surface=surface))
+
+    scenes = [sc if sc.controller.surface == surface else on_surface(sc) for sc in scenes]
     results = _run(scenes, engine)
     return dict(zip(keys, results, strict=True))
 

@@ -60,6 +60,7 @@ import numpy as np
 
 from tsm_analysis.core.obstacles import CLEARANCE_FAR
 from tsm_analysis.core.polar import R_FLOOR
+from tsm_analysis.core.sliding import SWITCHING
 from tsm_analysis.core.tsm import CAPTURED
 
 #: How a robot's run ends: every status a metric can report.
@@ -127,7 +128,8 @@ def sliding_band(K: float, h: float, switching: str, phi: float) -> float:
         ``O(h^2)``, inside it), ``max(2 K h, phi)`` for the boundary layers.
     """
     band = 2.0 * K * h
-    return band if switching in ("sign", "super-twisting") else max(band, phi)
+    law = SWITCHING.get(switching)
+    return max(band, phi) if law is None or law.boundary_layer else band
 
 
 def _first_index(mask: np.ndarray) -> int | None:

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from tsm_analysis import theory
-from tsm_analysis.core.surfaces import curve_rate, signed_power, surface_state
 from tsm_analysis.core.targets import StationaryTarget, Target
 from tsm_analysis.scenario.spec import ControllerSpec, FieldSpec, RobotSpec, Scenario, SimulationSpec, WallSpec
+from tsm_analysis.theory.family import surface_entry, surface_on_curve_velocity, surface_state
 
 
 def sliding_scenario(
@@ -66,18 +66,16 @@ def sliding_scenario(
     e_r = np.array([np.cos(bearing), np.sin(bearing)])
     position = state.position + r0 * e_r
     if on_surface:
-        if surface == "cartesian-tsm":
-            velocity = state.velocity - beta_r * signed_power(position - state.position, m / n)
-        else:
-            velocity = state.velocity + curve_rate(surface, r0, beta_r, m, n, alpha) * e_r
+        offset = position - state.position
+        velocity = state.velocity + surface_on_curve_velocity(surface, offset, r0, e_r, beta_r, m, n, alpha)
         reach = 0.0
     else:
         velocity = np.zeros(2)
         s1, s2 = surface_state(surface, position, velocity, state.position, state.velocity, beta_r, 0.0, m, n, alpha)
-        # The NTSM reaches no faster than the TSM's own S1(0) / K.
-        reach = (1.0 if surface != "ntsm" else 2.0) * theory.reaching_time(s1, s2, K)
+        # A surface without the exact reaching time (the NTSM) reaches no faster than S1(0) / K.
+        reach = (1.0 if surface_entry(surface).exact_reaching else 2.0) * theory.reaching_time(s1, s2, K)
     if horizon is None:
-        eps = capture_radius if surface == "linear" else 0.0
+        eps = 0.0 if surface_entry(surface).finite_time else capture_radius
         slide = theory.surface_slide_time(surface, r0, bearing, beta_r, m, n, eps=eps, alpha=alpha)
         horizon = 1.1 * (reach + slide) + 0.2
     return Scenario(

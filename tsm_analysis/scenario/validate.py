@@ -24,8 +24,7 @@ from tsm_analysis.core.field import FIELD_KINDS
 from tsm_analysis.core.kalman import state_dim
 from tsm_analysis.core.scaling import SCALING_RULES
 from tsm_analysis.core.sensor import line_of_sight_blocked
-from tsm_analysis.core.sliding import SWITCHING_CHOICES
-from tsm_analysis.core.surfaces import NEEDS_2M_GT_N, SURFACES
+from tsm_analysis.core.sliding import SWITCHING
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
 from tsm_analysis.scenario.errors import ScenarioError
 from tsm_analysis.scenario.plan import initial_clearance
@@ -46,6 +45,7 @@ from tsm_analysis.scenario.spec import (
     SingularExponentWarning,
 )
 from tsm_analysis.scenario.values import is_number, is_pair
+from tsm_analysis.theory.family import SURFACE_FAMILY
 from tsm_analysis.theory.surfaces import levant_gain_floor, super_twisting_gains_suffice
 
 
@@ -441,11 +441,9 @@ def super_twisting_rules(sc: Scenario) -> None:
         raise ScenarioError(
             "simulation.mode: super-twisting carries an integrator in the controller and runs in 'sampled' mode"
         )
-    if c.surface == "ntsm":
-        raise ScenarioError(
-            "controller.switching: super-twisting needs S' = u + ..., and the NTSM's s' is scaled by |r'|^(n/m - 1); "
-            "use it with tsm, fast-tsm, linear or cartesian-tsm"
-        )
+    refusal = SURFACE_FAMILY[c.surface].no_super_twisting
+    if refusal:
+        raise ScenarioError(f"controller.switching: {refusal}")
     positive("controller.twisting_gain", c.twisting_gain)
     positive("controller.twisting_bound", c.twisting_bound, allow_zero=True)
     C = c.twisting_bound
@@ -520,22 +518,25 @@ def law_rules(sc: Scenario) -> None:
         trap events and no sliding mode.
     """
     c, default = sc.controller, ControllerSpec()
-    if c.surface != "fast-tsm" and c.alpha != default.alpha:
+    if not SURFACE_FAMILY[c.surface].uses_alpha and c.alpha != default.alpha:
+        readers = " or ".join(repr(s.name) for s in SURFACE_FAMILY.values() if s.uses_alpha)
         raise ScenarioError(
-            f"controller.alpha: the linear gain of surface 'fast-tsm', which surface {c.surface!r} does not read; "
-            "remove it or set controller.surface = 'fast-tsm'"
+            f"controller.alpha: the linear gain of surface {readers}, which surface {c.surface!r} does not read; "
+            f"remove it or set controller.surface = {readers}"
         )
-    if c.switching != "super-twisting":
+    if not SWITCHING[c.switching].integrator:
         for name in ("twisting_gain", "twisting_bound"):
             if getattr(c, name) != getattr(default, name):
                 raise ScenarioError(
                     f"controller.{name}: a setting of switching 'super-twisting', which switching {c.switching!r} "
                     "does not read; remove it or set controller.switching = 'super-twisting'"
                 )
-    if c.switching == "sign" and c.phi != default.phi:
+    law = SWITCHING[c.switching]
+    if not (law.boundary_layer or law.integrator) and c.phi != default.phi:
+        layers = [repr(e.name) for e in SWITCHING.values() if e.boundary_layer]
         raise ScenarioError(
-            "controller.phi: the boundary layer of switching 'sat' and 'tanh', which the sign law does not read; "
-            "remove it or set controller.switching = 'sat' or 'tanh'"
+            f"controller.phi: the boundary layer of switching {' and '.join(layers)}, which the {c.switching} law "
+            f"does not read; remove it or set controller.switching = {' or '.join(layers)}"
         )
 
 
@@ -667,11 +668,12 @@ def validate_scenario(sc: Scenario) -> None:
         raise ScenarioError(f"controller.m: expected an integer >= 1, got {c.m}")
     if c.n <= c.m:
         raise ScenarioError(f"controller.n: expected an integer greater than m={c.m}, got {c.n}")
-    if c.surface not in SURFACES:
-        raise ScenarioError(f"controller.surface: expected one of {SURFACES}, got {c.surface!r}")
-    if 2 * c.m <= c.n and c.surface in NEEDS_2M_GT_N:
+    if c.surface not in SURFACE_FAMILY:
+        raise ScenarioError(f"controller.surface: expected one of {tuple(SURFACE_FAMILY)}, got {c.surface!r}")
+    surface = SURFACE_FAMILY[c.surface]
+    if 2 * c.m <= c.n and surface.singular_reason:
         if not c.allow_singular:
-            why = "a finite law at r' = 0 (n/m < 2)" if c.surface == "ntsm" else "a non-singular u_r"
+            why = surface.singular_reason
             raise ScenarioError(
                 f"controller.m: 2m > n is needed for {why} with surface {c.surface!r} (got m={c.m}, n={c.n}); "
                 "set controller.allow_singular = true to study the singular case"
@@ -682,19 +684,16 @@ def validate_scenario(sc: Scenario) -> None:
             stacklevel=user_stacklevel(),
         )
     positive("controller.K", c.K)
-    if c.switching not in SWITCHING_CHOICES:
-        raise ScenarioError(f"controller.switching: expected one of {SWITCHING_CHOICES}, got {c.switching!r}")
-    if c.switching == "super-twisting":
+    if c.switching not in SWITCHING:
+        raise ScenarioError(f"controller.switching: expected one of {tuple(SWITCHING)}, got {c.switching!r}")
+    if SWITCHING[c.switching].integrator:
         super_twisting_rules(sc)
     positive("controller.phi", c.phi)
     positive("controller.alpha", c.alpha)
     if c.method == "tsm":
         law_rules(sc)
-    if c.surface == "cartesian-tsm" and sc.simulation.mode == "ideal":
-        raise ScenarioError(
-            "simulation.mode: the ideal engine slides on polar components; surface 'cartesian-tsm' "
-            "runs in 'sampled' or 'continuous' mode"
-        )
+    if surface.no_ideal and sc.simulation.mode == "ideal":
+        raise ScenarioError(f"simulation.mode: {surface.no_ideal}")
     if c.after_capture not in AFTER_CAPTURE:
         raise ScenarioError(f"controller.after_capture: expected one of {AFTER_CAPTURE}, got {c.after_capture!r}")
     method_rules(sc)
@@ -712,10 +711,12 @@ def validate_scenario(sc: Scenario) -> None:
         raise ScenarioError(f"simulation.mode: expected one of {MODES}, got {s.mode!r}")
     if s.solver not in SOLVERS:
         raise ScenarioError(f"simulation.solver: expected one of {SOLVERS} (explicit Runge-Kutta), got {s.solver!r}")
-    if s.mode == "continuous" and c.switching == "sign":
+    law = SWITCHING[c.switching]
+    if s.mode == "continuous" and not (law.boundary_layer or law.integrator):
+        layers = " or ".join(repr(e.name) for e in SWITCHING.values() if e.boundary_layer)
         raise ScenarioError(
-            "controller.switching: continuous mode needs a boundary-layer law ('sat' or 'tanh'); "
-            "with 'sign' the solver stalls on the discontinuity. Use simulation.mode = 'sampled', "
+            f"controller.switching: continuous mode needs a boundary-layer law ({layers}); "
+            f"with {c.switching!r} the solver stalls on the discontinuity. Use simulation.mode = 'sampled', "
             "or 'ideal' for exact sliding located by events."
         )
     positive("simulation.h", s.h)

@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 
 from tsm_analysis import theory
+from tsm_analysis.core.sliding import SWITCHING
 from tsm_analysis.core.targets import CircleTarget
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.results import SimulationResult
@@ -168,7 +169,7 @@ def chatter_row(case: ChatterCase, result: SimulationResult) -> dict:
     return {
         "switching": case.switching,
         "h": case.h,
-        "phi": case.phi if case.switching != "sign" else np.nan,
+        "phi": case.phi if SWITCHING[case.switching].boundary_layer else np.nan,
         "K": case.K,
         "feedforward": case.feedforward,
         "band_S1": float(np.max(np.abs(tr.S1[window]))),

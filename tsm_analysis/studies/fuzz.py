@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from tsm_analysis.core.sliding import SWITCHING_LAWS
+from tsm_analysis.core.sliding import SWITCHING, SWITCHING_LAWS
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, WaypointTarget
 from tsm_analysis.engines import run_scenarios, simulate_batch
 from tsm_analysis.results import SimulationResult
@@ -179,7 +179,7 @@ def draw_scene(case: FuzzCase) -> Scenario:
         m=shape.m,
         n=shape.n,
         switching=shape.switching,
-        phi=phi if shape.switching in ("sat", "tanh") else ControllerSpec.phi,  # a boundary layer only where read
+        phi=phi if SWITCHING[shape.switching].boundary_layer else ControllerSpec.phi,  # a layer only where read
         feedforward=shape.feedforward,
     )
     field = FieldSpec(

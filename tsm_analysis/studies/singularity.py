@@ -45,14 +45,17 @@ import numpy as np
 import pandas as pd
 
 from tsm_analysis import theory
+from tsm_analysis.core.polar import PolarState
 from tsm_analysis.core.sliding import switching_function
-from tsm_analysis.core.surfaces import SURFACES, cartesian_surface_control, curve_rate, polar_surface_control
+from tsm_analysis.core.surfaces import SlidingParameters, cartesian_surface_control
+from tsm_analysis.core.tsm import TSMGains
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.scenario import RobotSpec, Scenario, SingularExponentWarning
 from tsm_analysis.scenario.library import sliding_scenario
 from tsm_analysis.studies.runner import quick_runner
 from tsm_analysis.studies.stats import loglog_fit
 from tsm_analysis.studies.study import Study
+from tsm_analysis.theory.family import SURFACE_FAMILY, SURFACES, surface_entry
 
 #: Every ``1 <= m < n <= 9``.
 EXPONENTS = tuple((m, n) for n in range(2, 10) for m in range(1, n))
@@ -167,27 +170,27 @@ def range_term_ideal(
     -------
     ndarray
         ``|u_r + K sgn(S1)|`` from the surface's law
-        (:func:`~tsm_analysis.core.surfaces.polar_surface_control`); for
+        (its entry's law in :data:`~tsm_analysis.theory.family.SURFACE_FAMILY`); for
         ``cartesian-tsm``, the x-axis command plus its switching term on the
         diagonal approach.
     """
-    if surface not in SURFACES:
-        raise ValueError(f"surface: expected one of {SURFACES}, got {surface!r}")
+    entry = surface_entry(surface)
     r = np.asarray(r, dtype=float)
     s1 = np.zeros_like(r) if on_surface else np.full_like(r, -S_OFF)
     zero = np.zeros_like(r)
-    if surface == "cartesian-tsm":
+    gains = TSMGains(K=K, m=m, n=n, surface=surface, alpha=alpha)
+    beta = SlidingParameters(BETA_R + zero, zero, zero, zero)
+    if entry.cartesian:
         # Both axes at |d_j| = r / sqrt 2, each on (or S_OFF off) its own surface.
         dj = r / np.sqrt(2.0)
         wj = s1 - BETA_R * dj ** (m / n)
         d, w = np.stack([dj, dj], axis=-1), np.stack([wj, wj], axis=-1)
-        _, _, a = cartesian_surface_control(d, w, BETA_R + zero, zero, zero, zero, K, m, n, "sign", switch=(zero, zero))
+        _, _, a = cartesian_surface_control(gains, d, w, beta, switch=(zero, zero))
         return np.abs(a[..., 0])
-    r_dot = s1 + curve_rate(surface, r, BETA_R, m, n, alpha)
-    _, _, u_r, _ = polar_surface_control(
-        surface, r, r_dot, zero, BETA_R + zero, zero, zero, zero, K, m, n, "sign", alpha=alpha, switch=(zero, zero)
-    )
-    return np.abs(u_r)
+    r_dot = s1 + entry.curve_rate(r, BETA_R, m, n, alpha)
+    # The polar laws read r, r' and theta' only.
+    polar = PolarState(r, zero, r_dot, zero, None, None)
+    return np.abs(entry.law(gains, polar, beta, switch=(zero, zero)).u_r)
 
 
 def _ideal_law(r: np.ndarray, m: int, n: int, on_surface: bool, surface: str) -> tuple[np.ndarray, np.ndarray]:
@@ -208,7 +211,7 @@ def _scenario(case: SingularityCase) -> Scenario:
         rob = sc.robots[0]
         e_r = np.asarray(rob.position) / R0
         # Closing S_OFF faster than the surface's curve: S1(0) = -S_OFF.
-        v = (curve_rate(case.surface, R0, BETA_R, case.m, case.n, sc.controller.alpha) - S_OFF) * e_r
+        v = (surface_entry(case.surface).curve_rate(R0, BETA_R, case.m, case.n, sc.controller.alpha) - S_OFF) * e_r
         sc = sc.replace(robots=(RobotSpec(rob.name, rob.position, tuple(v), rob.target),))
     return sc
 
@@ -291,10 +294,11 @@ def evaluate(chunk: list[SingularityCase], engine: str = "batch") -> list[dict]:
             rows.append(_row(case, *_trace(case, results[case])))
             continue
         r = np.geomspace(1.0, 1e-9, 500)
-        if case.kind == "ideal_sliding" and case.surface in ("tsm", "ntsm"):
+        ideal_range = SURFACE_FAMILY[case.surface].ideal_range
+        if case.kind == "ideal_sliding" and ideal_range is not None:
             # Sample the ideal trajectory in time: r(t) from theory.
             t = np.linspace(0.0, theory.convergence_time(R0, BETA_R, case.m, case.n), 4001)[:-1]
-            r = theory.ideal_sliding_range(t, R0, BETA_R, case.m, case.n)
+            r = ideal_range(t, R0, BETA_R, case.m, case.n)
             r = r[r > 0]
         on = case.kind == "ideal_sliding"
         rows.append(_row(case, r, *_ideal_law(r, case.m, case.n, on_surface=on, surface=case.surface)))
@@ -322,7 +326,7 @@ def cases(quick: bool) -> list[SingularityCase]:
         for s in SURFACES
         for m, n in EXPONENTS
         for k in pure
-        if s != "ntsm" or 2 * m > n
+        if not SURFACE_FAMILY[s].law_needs_2m_gt_n or 2 * m > n
     ]
     others = [SingularityCase("simulated_off_surface", 3, 5, H_OFF, s) for s in ("ntsm", "linear")]
     if quick:

@@ -38,7 +38,6 @@ import numpy as np
 import pandas as pd
 
 from tsm_analysis import theory
-from tsm_analysis.core.surfaces import SURFACES
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.results import STATUSES, SimulationResult
@@ -56,6 +55,7 @@ from tsm_analysis.scenario.library import sliding_scenario, window_walls
 from tsm_analysis.studies.runner import quick_runner
 from tsm_analysis.studies.stats import interval_text, mean_interval, seeded_rng, wilson_interval
 from tsm_analysis.studies.study import Study
+from tsm_analysis.theory.family import SURFACE_FAMILY, SURFACES
 
 #: Ranges of the ``slide`` cases.
 SLIDE_RANGES = (0.1, 0.3, 1.0, 3.0, 10.0, 30.0)
@@ -465,7 +465,7 @@ def figure(table: pd.DataFrame):
     grid = np.geomspace(SLIDE_RANGES[0], SLIDE_RANGES[-1], 60)
     for i, surface in enumerate(SURFACES):
         sub = table[(table["surface"] == surface) & (table["kind"] == "slide")]
-        if surface == "cartesian-tsm":
+        if SURFACE_FAMILY[surface].cartesian:
             line = [
                 theory.cartesian_convergence_time(r * np.array([np.cos(0.6), np.sin(0.6)]), eps=CAPTURE) for r in grid
             ]

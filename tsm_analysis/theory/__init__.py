@@ -6,17 +6,22 @@
 * :mod:`~tsm_analysis.theory.surfaces`: the same results for the surfaces of
   ``core.surfaces`` (NTSM, fast TSM, linear sliding, the Cartesian
   reconstruction).
+* :mod:`~tsm_analysis.theory.family`: the registry of the surfaces, each
+  entry its law, closed forms, rules and capabilities, and the closed forms
+  looked up by a surface's name.
 """
 
+from tsm_analysis.theory.family import (
+    surface_convergence_time,
+    surface_reaching_time,
+    surface_singularity_exponent,
+    surface_slide_time,
+)
 from tsm_analysis.theory.surfaces import (
     cartesian_convergence_time,
     levant_gain_floor,
     ntsm_reaching_time_bound,
     super_twisting_gains_suffice,
-    surface_convergence_time,
-    surface_reaching_time,
-    surface_singularity_exponent,
-    surface_slide_time,
 )
 from tsm_analysis.theory.terminal import (
     angular_sliding_range,

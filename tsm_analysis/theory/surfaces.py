@@ -1,15 +1,17 @@
-"""Closed forms of the sliding-surface family (``tsm_analysis.core.surfaces``).
+"""Closed forms of the sliding surfaces of ``tsm_analysis.core.surfaces``, one function per result.
 
-* :func:`surface_convergence_time`: time to slide from ``r0`` to a capture
-  radius on each polar surface's curve, with ``beta_r`` constant.
-* :func:`cartesian_convergence_time`: the same for the Cartesian
-  reconstruction, whose axes converge one by one;
-  :func:`surface_slide_time` either, from the robot's range and bearing.
-* :func:`surface_reaching_time`: the exact reaching time where the law gives
-  ``S_j' = -K sgn(S_j)``; :func:`ntsm_reaching_time_bound` for the NTSM,
-  whose reaching speed depends on ``r'``.
-* :func:`surface_singularity_exponent`: how ``sup |u_r|`` scales with ``r``
-  as ``r -> 0``, on the surface and off it.
+Each surface's entry in :data:`tsm_analysis.theory.family.SURFACE_FAMILY`
+names the forms that hold for it; the functions keyed by a surface's name
+(``surface_convergence_time`` and the rest) are there.
+
+* :func:`fast_tsm_convergence_time`, :func:`linear_convergence_time`,
+  :func:`cartesian_convergence_time`: time to slide to a capture radius with
+  ``beta_r`` constant (the TSM's and the NTSM's: ``theory.terminal.convergence_time``).
+* :func:`ntsm_reaching_time_bound`: the NTSM's reaching time while ``|r'|`` is
+  bounded below (its reaching speed depends on ``r'``).
+* :func:`terminal_singularity_exponent`, :func:`ntsm_singularity_exponent`,
+  :func:`linear_singularity_exponent`: how ``sup |u_r|`` scales with ``r`` as
+  ``r -> 0``, on the surface and off it.
 * :func:`super_twisting_gains_suffice`: Levant's sufficient condition on the
   super-twisting gains.
 """
@@ -20,53 +22,60 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
-from tsm_analysis.core.surfaces import check_surface
 from tsm_analysis.theory.terminal import (
     _check_exponents,
     _check_positive,
     _scalar_or_array,
-    convergence_time,
-    reaching_time,
 )
 
 
-def surface_convergence_time(
-    surface: str,
-    r0: ArrayLike,
-    beta_r: ArrayLike = 1.0,
-    m: int = 3,
-    n: int = 5,
-    eps: ArrayLike = 0.0,
-    alpha: ArrayLike = 1.0,
+def fast_tsm_convergence_time(
+    r0: ArrayLike, beta_r: ArrayLike = 1.0, m: int = 3, n: int = 5, eps: ArrayLike = 0.0, alpha: ArrayLike = 1.0
 ) -> float | np.ndarray:
-    """Time to slide from range `r0` to `eps` on a polar surface's curve.
+    """Time to slide from `r0` to `eps` on the fast TSM's curve ``r' = -alpha r - beta_r r^(m/n)``.
 
-    With ``k = (n - m) / n``:
-
-    * ``tsm``, ``ntsm`` (one curve, ``r' = -beta_r r^(m/n)``):
-      ``n / (n - m) (r0^k - eps^k) / beta_r`` (paper eqs. 8-9);
-    * ``fast-tsm`` (``r' = -alpha r - beta_r r^(m/n)``; ``y = r^k`` obeys
-      ``y' = -k (alpha y + beta_r)``):
-      ``n / (alpha (n - m)) ln((alpha r0^k + beta_r) / (alpha eps^k + beta_r))``,
-      which tends to the TSM's time as ``alpha -> 0`` and grows only like
-      ``ln r0`` far from the target;
-    * ``linear`` (``r' = -beta_r r``): ``ln(r0 / eps) / beta_r``, infinite
-      for ``eps = 0``: the convergence is only asymptotic.
+    With ``k = (n - m) / n``, ``y = r^k`` obeys ``y' = -k (alpha y + beta_r)``, so the time is
+    ``n / (alpha (n - m)) ln((alpha r0^k + beta_r) / (alpha eps^k + beta_r))``: it tends to the
+    TSM's as ``alpha -> 0`` and grows only like ``ln r0`` far from the target.
 
     Parameters
     ----------
-    surface : {'tsm', 'ntsm', 'fast-tsm', 'linear'}
-        The surface (``cartesian-tsm``: :func:`cartesian_convergence_time`).
     r0 : array_like
         Range at the start of sliding, > 0.
     beta_r : array_like
         Constant terminal sliding parameter, > 0.
     m, n : int
-        Terminal exponent, ``n > m >= 1`` (unused by ``linear``).
+        Terminal exponent, ``n > m >= 1``.
     eps : array_like
-        Capture radius, ``0 <= eps < r0`` (> 0 for ``linear``).
+        Capture radius, ``0 <= eps < r0``.
     alpha : array_like
-        Linear gain of ``fast-tsm``, > 0.
+        Linear gain, > 0.
+
+    Returns
+    -------
+    float or ndarray
+        Time (s).
+    """
+    r0_, beta, eps_ = _check_slide("r0", r0, beta_r, eps, allow_zero=True)
+    m, n = _check_exponents(m, n)
+    a = _check_positive("alpha", alpha)
+    k = (n - m) / n
+    return _scalar_or_array(np.log((a * r0_**k + beta) / (a * eps_**k + beta)) / (a * k))
+
+
+def linear_convergence_time(r0: ArrayLike, beta_r: ArrayLike = 1.0, eps: ArrayLike = 0.05) -> float | np.ndarray:
+    """Time ``ln(r0 / eps) / beta_r`` to slide from `r0` to `eps` on the linear curve ``r' = -beta_r r``.
+
+    Infinite for ``eps = 0``: the convergence is only asymptotic, so `eps` must be > 0.
+
+    Parameters
+    ----------
+    r0 : array_like
+        Range at the start of sliding, > 0.
+    beta_r : array_like
+        Constant sliding parameter, > 0.
+    eps : array_like
+        Capture radius, ``0 < eps < r0``.
 
     Returns
     -------
@@ -75,25 +84,90 @@ def surface_convergence_time(
 
     Examples
     --------
-    >>> round(surface_convergence_time("linear", 5.0, eps=0.05), 3)
+    >>> round(linear_convergence_time(5.0, eps=0.05), 3)
     4.605
     """
-    surface = check_surface(surface)
-    if surface == "cartesian-tsm":
-        raise ValueError("surface: the Cartesian reconstruction's time needs both offsets: cartesian_convergence_time")
-    if surface in ("tsm", "ntsm"):
-        return convergence_time(r0, beta_r, m, n, eps)
-    r0_ = _check_positive("r0", r0)
+    r0_, beta, eps_ = _check_slide("r0", r0, beta_r, eps, allow_zero=False)
+    return _scalar_or_array(np.log(r0_ / eps_) / beta)
+
+
+def _check_slide(
+    name: str, r0: ArrayLike, beta_r: ArrayLike, eps: ArrayLike, allow_zero: bool
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # The checks every slide time makes, in the order they name their argument.
+    r0_ = _check_positive(name, r0)
     beta = _check_positive("beta_r", beta_r)
-    eps_ = _check_positive("eps", eps, allow_zero=surface != "linear")
+    eps_ = _check_positive("eps", eps, allow_zero=allow_zero)
     if np.any(eps_ >= r0_):
         raise ValueError(f"eps: expected a capture radius below r0={r0!r}, got {eps!r}")
-    if surface == "linear":
-        return _scalar_or_array(np.log(r0_ / eps_) / beta)
+    return r0_, beta, eps_
+
+
+def terminal_singularity_exponent(m: int = 3, n: int = 5, on_surface: bool = True) -> float:
+    """Exponent ``e`` of ``sup |u_r| ~ r^e`` as ``r -> 0`` for ``tsm``, ``fast-tsm`` and ``cartesian-tsm``.
+
+    Off the surface the term ``beta_r (m/n) r^((m-n)/n) r'`` gives ``(m - n) / n``
+    whatever ``m, n``; on it ``r' = -beta_r r^(m/n)`` gives ``(2m - n) / n`` (paper
+    eq. 7). For ``cartesian-tsm`` read ``|d_j|`` for ``r``: off the surface the law
+    is singular on the target's axes at any range.
+
+    Parameters
+    ----------
+    m, n : int
+        Terminal exponent.
+    on_surface : bool
+        On the sliding surface (True) or off it with ``r' != 0``.
+
+    Returns
+    -------
+    float
+        The exponent (< 0: unbounded; 0: bounded; > 0: vanishing).
+    """
     m, n = _check_exponents(m, n)
-    a = _check_positive("alpha", alpha)
-    k = (n - m) / n
-    return _scalar_or_array(np.log((a * r0_**k + beta) / (a * eps_**k + beta)) / (a * k))
+    return (2 * m - n) / n if on_surface else (m - n) / n
+
+
+def ntsm_singularity_exponent(m: int = 3, n: int = 5, on_surface: bool = True) -> float:
+    """Exponent ``e`` of ``sup |u_r| ~ r^e`` as ``r -> 0`` for the NTSM.
+
+    No negative power of ``r``: 0 off the surface (the ``-K sw`` term),
+    ``(2m - n) / n`` on it (``sig(r')^(2 - n/m)`` along the TSM's curve).
+
+    Parameters
+    ----------
+    m, n : int
+        Terminal exponent.
+    on_surface : bool
+        On the sliding surface (True) or off it with ``r' != 0``.
+
+    Returns
+    -------
+    float
+        The exponent.
+    """
+    m, n = _check_exponents(m, n)
+    return (2 * m - n) / n if on_surface else 0.0
+
+
+def linear_singularity_exponent(m: int = 3, n: int = 5, on_surface: bool = True) -> float:
+    """Exponent ``e`` of ``sup |u_r| ~ r^e`` as ``r -> 0`` for linear sliding: 1 on the surface, 0 off it.
+
+    On the surface ``u_r = beta_r^2 r``; off it the ``-K sw`` term stays.
+
+    Parameters
+    ----------
+    m, n : int
+        Terminal exponent (checked, unused).
+    on_surface : bool
+        On the sliding surface (True) or off it.
+
+    Returns
+    -------
+    float
+        The exponent.
+    """
+    _check_exponents(m, n)
+    return 1.0 if on_surface else 0.0
 
 
 def cartesian_convergence_time(
@@ -145,77 +219,6 @@ def cartesian_convergence_time(
     return float(brentq(gap, 0.0, t_end, xtol=1e-13, rtol=1e-13))
 
 
-def surface_slide_time(
-    surface: str,
-    r0: float,
-    bearing: float = 0.0,
-    beta_r: float = 1.0,
-    m: int = 3,
-    n: int = 5,
-    eps: float = 0.0,
-    alpha: float = 1.0,
-) -> float:
-    """Time to slide from range `r0` at `bearing` from the target to range `eps`, on any surface.
-
-    :func:`surface_convergence_time` for the polar surfaces (the bearing does
-    not matter), :func:`cartesian_convergence_time` from the offset
-    ``r0 (cos bearing, sin bearing)`` for ``cartesian-tsm``, whose axes
-    converge one by one.
-
-    Parameters
-    ----------
-    surface : str
-        A name of ``core.surfaces.SURFACES``.
-    r0 : float
-        Initial range, > 0.
-    bearing : float
-        Angle of the robot seen from the target (rad).
-    beta_r : float
-        Terminal sliding parameter, > 0.
-    m, n : int
-        Terminal exponent.
-    eps : float
-        Capture radius (> 0 for ``linear``).
-    alpha : float
-        Linear gain of ``fast-tsm``.
-
-    Returns
-    -------
-    float
-        Time (s).
-    """
-    if check_surface(surface) == "cartesian-tsm":
-        offset = r0 * np.array([np.cos(bearing), np.sin(bearing)])
-        return cartesian_convergence_time(offset, beta_r, m, n, eps)
-    return surface_convergence_time(surface, r0, beta_r, m, n, eps=eps, alpha=alpha)
-
-
-def surface_reaching_time(surface: str, s1_0: ArrayLike, s2_0: ArrayLike, K: ArrayLike) -> float | np.ndarray:
-    """Exact reaching time ``max(|S1(0)|, |S2(0)|) / K`` of the surfaces whose law gives ``S_j' = -K sgn(S_j)``.
-
-    That is every surface but ``ntsm`` (``tsm``, ``fast-tsm`` and ``linear`` in
-    the polar components, ``cartesian-tsm`` in the Cartesian ones), with
-    ``beta`` constant and the target's acceleration fed forward.
-
-    Parameters
-    ----------
-    surface : str
-        A name of ``core.surfaces.SURFACES`` other than ``ntsm``.
-    s1_0, s2_0 : array_like
-        The surface's components at ``t = 0``.
-    K : array_like
-        Reaching gain, > 0.
-
-    Returns
-    -------
-    float or ndarray
-        Reaching time (s).
-    """
-    if check_surface(surface) == "ntsm":
-        raise ValueError("surface: the NTSM's reaching speed depends on r'; use ntsm_reaching_time_bound")
-    return reaching_time(s1_0, s2_0, K)
-
-
 def ntsm_reaching_time_bound(
     s0: ArrayLike, K: ArrayLike, beta_r: ArrayLike, m: int = 3, n: int = 5, speed_floor: ArrayLike = 1.0
 ) -> float | np.ndarray:
@@ -252,45 +255,6 @@ def ntsm_reaching_time_bound(
     g = n / m
     s = np.abs(np.asarray(s0, dtype=float))
     return _scalar_or_array(beta**g * s / (g * k * v ** (g - 1.0)))
-
-
-def surface_singularity_exponent(surface: str, m: int = 3, n: int = 5, on_surface: bool = True) -> float:
-    """Exponent ``e`` of ``sup |u_r| ~ r^e`` as ``r -> 0``.
-
-    ``e < 0``: the control grows without bound; ``e = 0``: bounded;
-    ``e > 0``: it vanishes.
-
-    * ``tsm``, ``fast-tsm``: off the surface the term
-      ``beta_r (m/n) r^((m-n)/n) r'`` gives ``(m - n) / n`` whatever ``m, n``;
-      on it ``r' = -beta_r r^(m/n)`` gives ``(2m - n) / n`` (paper eq. 7).
-    * ``ntsm``: no negative power of ``r``: 0 off the surface (the ``-K sw``
-      term), ``(2m - n) / n`` on it (``sig(r')^(2 - n/m)`` along the same curve).
-    * ``linear``: 0 off the surface, 1 on it (``u_r = beta_r^2 r``).
-    * ``cartesian-tsm``: as ``tsm``, in each axis offset ``|d_j|`` rather
-      than in ``r``: off the surface the law is singular on the target's axes
-      at any range.
-
-    Parameters
-    ----------
-    surface : str
-        A name of ``core.surfaces.SURFACES``.
-    m, n : int
-        Terminal exponent.
-    on_surface : bool
-        On the sliding surface (True) or off it with ``r' != 0``.
-
-    Returns
-    -------
-    float
-        The exponent.
-    """
-    surface = check_surface(surface)
-    m, n = _check_exponents(m, n)
-    if surface == "linear":
-        return 1.0 if on_surface else 0.0
-    if on_surface:
-        return (2 * m - n) / n
-    return 0.0 if surface == "ntsm" else (m - n) / n
 
 
 def super_twisting_gains_suffice(K: float, gain: float, bound: float = 0.0) -> bool:
@@ -347,11 +311,12 @@ def levant_gain_floor(K: float, bound: float) -> float:
 
 __all__ = [
     "cartesian_convergence_time",
+    "fast_tsm_convergence_time",
     "levant_gain_floor",
+    "linear_convergence_time",
+    "linear_singularity_exponent",
     "ntsm_reaching_time_bound",
-    "surface_convergence_time",
-    "surface_reaching_time",
-    "surface_slide_time",
+    "ntsm_singularity_exponent",
     "super_twisting_gains_suffice",
-    "surface_singularity_exponent",
+    "terminal_singularity_exponent",
 ]

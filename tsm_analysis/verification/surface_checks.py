@@ -19,10 +19,10 @@ import numpy as np
 
 from tsm_analysis import theory
 from tsm_analysis.core.polar import polar_state
-from tsm_analysis.core.surfaces import SURFACES, surface_state
 from tsm_analysis.engines.control import simulate
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.theory.family import SURFACE_FAMILY, SURFACES, surface_state
 from tsm_analysis.verification.checks import TOLERANCES, Check
 
 #: The fast TSM's linear gain in the checks.
@@ -79,12 +79,13 @@ def surface_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
     tol = TOLERANCES[mode]
     checks = []
     for surface in SURFACES:
-        if mode == "ideal" and surface == "cartesian-tsm":
+        entry = SURFACE_FAMILY[surface]
+        if mode == "ideal" and entry.no_ideal:
             continue
 
         def scene(on_surface: bool, surface: str = surface) -> Scenario:
-            # Only the fast TSM reads alpha; a scene refuses it on another surface.
-            gain = {"alpha": ALPHA} if surface == "fast-tsm" else {}
+            # A scene refuses alpha on a surface that does not read it.
+            gain = {"alpha": ALPHA} if SURFACE_FAMILY[surface].uses_alpha else {}
             sc = sliding_scenario(
                 R0, 1.0, h=h, capture_radius=EPS, on_surface=on_surface, bearing=BEARING, surface=surface, **gain
             )
@@ -100,7 +101,7 @@ def surface_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
             )
         )
         off = scene(False)
-        if surface == "ntsm":
+        if not entry.exact_reaching:
             # From r' = -0.5: a phase with |r'| > 0 throughout, so Feng's bound is finite.
             e_r = np.array([np.cos(BEARING), np.sin(BEARING)])
             off = off.replace(robots=(dataclasses.replace(off.robots[0], velocity=tuple(-0.5 * e_r)),))
