@@ -20,7 +20,7 @@ from tsm_analysis.core.targets import LineTarget, StationaryTarget
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.results.metrics import sliding_band
 from tsm_analysis.scenario import DiscSpec, FieldSpec, RobotSpec, Scenario, SimulationSpec
-from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.scenario.library import SlidingLaw, sliding_scenario
 from tsm_analysis.scenario.plan import robot_field
 from tsm_analysis.studies import convergence, lyapunov, singularity
 
@@ -52,7 +52,8 @@ def test_S_decreases_at_least_at_rate_K_sqrt_2S_while_reaching(r0, beta_r, K, tv
     the decrease of sqrt(2S) over a step must be at least 0.99 K h.
     """
     target = LineTarget((0.0, 0.0), tuple(tv))
-    sc = sliding_scenario(r0, beta_r, K=K, h=H, capture_radius=1e-3, target=target, on_surface=False, bearing=bearing)
+    law = SlidingLaw(beta_r, K=K)
+    sc = sliding_scenario(r0, law, h=H, capture_radius=1e-3, target=target, on_surface=False, bearing=bearing)
     s1_0 = float(-tv @ [np.cos(bearing), np.sin(bearing)] + beta_r * r0**0.6)
     reach = theory.reaching_time(s1_0, 0.0, K)
     sc = sc.replace(
@@ -90,7 +91,7 @@ def test_convergence_time_formula_against_simulation(r0, beta_r, mn, moving):
     m, n = mn
     assume(2 * 1.0 * H <= 0.25 * beta_r * 1e-3 ** (m / n))
     target = LineTarget((0.0, 0.0), (0.3, -0.4)) if moving else StationaryTarget((0.0, 0.0))
-    sc = sliding_scenario(r0, beta_r, m, n, h=H, capture_radius=1e-3, target=target)
+    sc = sliding_scenario(r0, SlidingLaw(beta_r, m, n), h=H, capture_radius=1e-3, target=target)
     measured = run_scenarios([sc], "batch")[0].metrics["robot1"]["convergence_time"]
     expected = theory.convergence_time(r0, beta_r, m, n, 1e-3)
     assert measured is not None
@@ -105,11 +106,13 @@ def test_where_the_band_is_coarse_the_sampled_error_is_still_first_order_and_the
     expected = theory.convergence_time(2.0, 1.25, 6, 7, 1e-3)
     errors = []
     for h in (1e-3, 5e-4, 2.5e-4):
-        sc = sliding_scenario(2.0, 1.25, 6, 7, h=h, capture_radius=1e-3, target=StationaryTarget((0.0, 0.0)))
+        sc = sliding_scenario(
+            2.0, SlidingLaw(1.25, 6, 7), h=h, capture_radius=1e-3, target=StationaryTarget((0.0, 0.0))
+        )
         errors.append(abs(run_scenarios([sc], "batch")[0].metrics["robot1"]["convergence_time"] - expected))
     assert errors[0] > 1e-2 * expected  # the case the 1 % test leaves out
     assert errors[0] / errors[1] == pytest.approx(2.0, rel=0.2) and errors[1] / errors[2] == pytest.approx(2.0, rel=0.2)
-    sc = sliding_scenario(2.0, 1.25, 6, 7, h=1e-3, capture_radius=1e-3, target=StationaryTarget((0.0, 0.0)))
+    sc = sliding_scenario(2.0, SlidingLaw(1.25, 6, 7), h=1e-3, capture_radius=1e-3, target=StationaryTarget((0.0, 0.0)))
     ideal = run_scenarios([with_settings(sc, mode="ideal")], "batch")[0].metrics["robot1"]["convergence_time"]
     assert ideal == pytest.approx(expected, rel=1e-9)
 

@@ -9,7 +9,7 @@ from scipy.optimize import minimize
 from tsm_analysis import closed_loop, load_scenario, simulate, theory
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget
 from tsm_analysis.scenario import ControllerSpec, FieldSpec, RobotSpec, Scenario, SimulationSpec, WallSpec
-from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.scenario.library import SlidingLaw, sliding_scenario
 from tsm_analysis.scenario.plan import robot_field, robot_obstacles
 
 EPS = 1e-3  # capture radius of the convergence-time tests
@@ -25,7 +25,7 @@ def disc_runs():
 
 
 def test_directionless_from_the_surface_converges_at_t_f():
-    sc = sliding_scenario(5.0, 1.0, 3, 5, h=1e-4, capture_radius=EPS)
+    sc = sliding_scenario(5.0, SlidingLaw(1.0, 3, 5), h=1e-4, capture_radius=EPS)
     measured = simulate(sc).metrics["robot1"]["convergence_time"]
     expected = theory.convergence_time(5.0, 1.0, 3, 5, eps=EPS)
     assert measured == pytest.approx(expected, rel=1e-3)
@@ -33,7 +33,7 @@ def test_directionless_from_the_surface_converges_at_t_f():
 
 def test_moving_target_converges_at_t_f():
     target = CircleTarget((0.0, 0.0), 2.0, 0.4, 0.0)
-    sc = sliding_scenario(4.0, 0.8, 3, 5, h=1e-4, capture_radius=EPS, target=target)
+    sc = sliding_scenario(4.0, SlidingLaw(0.8, 3, 5), h=1e-4, capture_radius=EPS, target=target)
     result = simulate(sc)
     expected = theory.convergence_time(4.0, 0.8, 3, 5, eps=EPS)
     assert result.metrics["robot1"]["convergence_time"] == pytest.approx(expected, rel=1e-3)
@@ -44,7 +44,7 @@ def test_moving_target_converges_at_t_f():
 
 def test_reaching_time_matches_exact_value_and_respects_bound():
     target = LineTarget((0.0, 0.0), (1.2, -0.9))
-    sc = sliding_scenario(4.0, 1.0, h=1e-4, capture_radius=EPS, target=target, on_surface=False, horizon=2.5)
+    sc = sliding_scenario(4.0, h=1e-4, capture_radius=EPS, target=target, on_surface=False, horizon=2.5)
     result = simulate(sc)
     tr = result.robot("robot1")
     s1_0, s2_0 = tr.S1[0], tr.S2[0]
@@ -146,7 +146,7 @@ def test_collision_is_reported_with_its_time():
 
 
 def test_continuous_mode_with_a_boundary_layer():
-    base = sliding_scenario(3.0, 1.0, h=1e-2, capture_radius=1e-2, horizon=4.0)
+    base = sliding_scenario(3.0, h=1e-2, capture_radius=1e-2, horizon=4.0)
     sc = base.replace(
         controller=ControllerSpec(switching="sat", phi=0.05),
         simulation=dataclasses.replace(base.simulation, mode="continuous", solver="RK45"),

@@ -11,7 +11,7 @@ from tsm_analysis import load_scenario, simulate, simulate_batch, theory
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget
 from tsm_analysis.engines.ideal import SLIDING_TOLERANCE, simulate_ideal
 from tsm_analysis.scenario import EstimatorSpec
-from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.scenario.library import SlidingLaw, sliding_scenario
 
 
 def _ideal(sc, **changes):
@@ -45,7 +45,7 @@ def test_each_component_reaches_at_exactly_its_S0_over_K_and_then_stays_on_its_s
         "line": LineTarget((0.0, 0.0), (0.6, -0.4)),
         "circle": CircleTarget((0.0, 0.0), 0.8, 0.5),
     }[target]
-    sc = sliding_scenario(r0, 1.0, *mn, K=K, target=motion, on_surface=False, bearing=bearing, h=1e-3)
+    sc = sliding_scenario(r0, SlidingLaw(1.0, *mn, K=K), target=motion, on_surface=False, bearing=bearing, h=1e-3)
     s1, s2 = _initial_sliding(sc)
     res = simulate(_ideal(sc))
     tr, ev = res.robot("robot1"), res.events["robot1"]
@@ -67,7 +67,7 @@ def test_each_component_reaches_at_exactly_its_S0_over_K_and_then_stays_on_its_s
 @pytest.mark.parametrize("target", ["stationary", "line"])
 def test_on_the_surface_the_range_follows_the_closed_form_and_converges_at_t_f(target):
     motion = StationaryTarget((0.0, 0.0)) if target == "stationary" else LineTarget((0.0, 0.0), (0.3, 0.2))
-    sc = _ideal(sliding_scenario(3.0, 1.0, 3, 5, target=motion, capture_radius=1e-3, h=1e-3))
+    sc = _ideal(sliding_scenario(3.0, SlidingLaw(1.0, 3, 5), target=motion, capture_radius=1e-3, h=1e-3))
     res = simulate(sc)
     tr = res.robot("robot1")
     ride = res.events["robot1"]["riding_time"]
@@ -96,7 +96,8 @@ def test_the_paper_scene_runs_without_chattering_and_matches_the_sampled_times()
 @settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(r0=st.floats(1.0, 3.0), bearing=st.floats(0.0, 6.28), vx=st.floats(-1.0, 1.0), vy=st.floats(-1.0, 1.0))
 def test_the_sampled_loop_approaches_the_ideal_one_at_least_like_h(r0, bearing, vx, vy):
-    base = sliding_scenario(r0, 1.0, 3, 5, target=CircleTarget((0.0, 0.0), 0.8, 0.4), on_surface=False, bearing=bearing)
+    law = SlidingLaw(1.0, 3, 5)
+    base = sliding_scenario(r0, law, target=CircleTarget((0.0, 0.0), 0.8, 0.4), on_surface=False, bearing=bearing)
     base = base.replace(robots=(dataclasses.replace(base.robots[0], velocity=(vx, vy)),))
     base = base.replace(simulation=dataclasses.replace(base.simulation, horizon=1.0, capture_radius=0.05))
     ideal = simulate_ideal(_ideal(base, h=1e-3))
@@ -139,7 +140,7 @@ def test_theory_helpers_agree_with_the_hand_formulas_used_here():
 def test_a_latching_event_a_few_ulps_behind_the_one_that_ended_the_segment_fires_with_it():
     from tsm_analysis.engines.ideal import EVENT_WINDOW, IdealLoop, _initial_modes, _simultaneous
 
-    sc = _ideal(sliding_scenario(3.0, 1.0, 3, 5, h=1e-3))
+    sc = _ideal(sliding_scenario(3.0, SlidingLaw(1.0, 3, 5), h=1e-3))
     loop = IdealLoop(sc)
     y = np.array([*sc.robots[0].position, *sc.robots[0].velocity], dtype=float)
     modes = _initial_modes(loop, y)

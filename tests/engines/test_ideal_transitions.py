@@ -49,7 +49,7 @@ from tsm_analysis.scenario import (
     SimulationSpec,
     WallSpec,
 )
-from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.scenario.library import SlidingLaw, sliding_scenario
 
 #: How close an event must land to its oracle (s).
 TOL = 1e-6
@@ -134,7 +134,8 @@ def test_each_component_reaches_its_surface_at_its_own_S0_over_K():
     """
     K, beta, r0, bearing, vt = 1.5, 1.0, 3.0, 0.6, np.array([0.6, -0.4])
     target = LineTarget((0.0, 0.0), tuple(vt))
-    sc = _ideal(sliding_scenario(r0, beta, M, N, K=K, target=target, on_surface=False, bearing=bearing, horizon=2.0))
+    law = SlidingLaw(beta, M, N, K=K)
+    sc = _ideal(sliding_scenario(r0, law, target=target, on_surface=False, bearing=bearing, horizon=2.0))
     e_r = np.array([np.cos(bearing), np.sin(bearing)])
     e_th = np.array([-e_r[1], e_r[0]])
     s1, s2 = -vt @ e_r + beta * r0 ** (M / N), -(vt @ e_th) / r0
@@ -159,7 +160,7 @@ def _circling(A: float, omega: float, K: float, beta: float, r0: float, horizon:
     ``a_t.e_theta = -A sin(lag + omega t)`` while the bearing is fixed.
     """
     target = CircleTarget((0.0, 0.0), A / omega**2, omega, phase=bearing + lag)
-    sc = sliding_scenario(r0, beta, M, N, K=K, target=target, bearing=bearing, horizon=horizon)
+    sc = sliding_scenario(r0, SlidingLaw(beta, M, N, K=K), target=target, bearing=bearing, horizon=horizon)
     return _ideal(sc, feedforward=False)
 
 
@@ -321,7 +322,9 @@ def test_the_capture_and_the_riding_hold_land_on_the_sliding_closed_form():
     deleted from the ride branch of ``_apply``).
     """
     beta, r0, bearing, eps = 1.0, 1.5, 0.6, 1e-3
-    sc = _ideal(sliding_scenario(r0, beta, M, N, target=LineTarget((0.0, 0.0), (0.3, 0.2)), bearing=bearing))
+    sc = _ideal(
+        sliding_scenario(r0, SlidingLaw(beta, M, N), target=LineTarget((0.0, 0.0), (0.3, 0.2)), bearing=bearing)
+    )
     hold = sc.hold_radius
     t_cap, t_ride = _slide_time(r0, eps, beta), _slide_time(r0, hold, beta)
     res, segments, log = _run(sc.replace(simulation=dataclasses.replace(sc.simulation, horizon=t_ride + 0.3)))
@@ -353,7 +356,7 @@ def test_stopping_at_capture_halts_the_robot_at_the_entry_for_good():
     ``r[0, i] - 1.01 * sim.capture_radius`` in the capture event of ``_events``.
     """
     beta, r0, bearing, eps, vt = 1.0, 1.5, 0.6, 1e-3, np.array([0.3, 0.2])
-    sc = _ideal(sliding_scenario(r0, beta, M, N, target=LineTarget((0.0, 0.0), tuple(vt)), bearing=bearing))
+    sc = _ideal(sliding_scenario(r0, SlidingLaw(beta, M, N), target=LineTarget((0.0, 0.0), tuple(vt)), bearing=bearing))
     t_cap = _slide_time(r0, eps, beta)
     sc = sc.replace(
         controller=dataclasses.replace(sc.controller, after_capture="stop"),
@@ -555,7 +558,8 @@ def test_a_waypoint_corner_knocks_both_components_off_and_each_reaches_again_at_
     dv, r_b = v2 - v1, float(_slide_range(t_b, r0, beta))
     jumps = np.array([-dv @ e_r, -(dv @ e_th) / r_b])
     again = t_b + np.abs(jumps) / K
-    sc = _ideal(sliding_scenario(r0, beta, M, N, K=K, target=target, bearing=bearing, horizon=float(again.max()) + 0.1))
+    law = SlidingLaw(beta, M, N, K=K)
+    sc = _ideal(sliding_scenario(r0, law, target=target, bearing=bearing, horizon=float(again.max()) + 0.1))
     res, segments, log = _run(sc)
     assert log.exits == [[t_b]] and log.equivalent_exits == 0
     assert res.events["robot1"]["surface_exits"] == 1

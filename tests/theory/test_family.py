@@ -79,7 +79,7 @@ def test_a_new_surface_is_one_entry(monkeypatch, engine):
     closed forms with nothing else changed, and gives the paper's surface's run bit for bit."""
     copy = dataclasses.replace(family.SURFACE_FAMILY["tsm"], name="tsm-copy")
     monkeypatch.setitem(family.SURFACE_FAMILY, "tsm-copy", copy)
-    paper = sliding_scenario(4.0, 1.0, on_surface=False, bearing=0.4)
+    paper = sliding_scenario(4.0, on_surface=False, bearing=0.4)
     new = with_settings(paper, surface="tsm-copy")
     a, b = run_scenarios([paper, new], engine)
     np.testing.assert_array_equal(a.outputs, b.outputs)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from tsm_analysis import theory
@@ -10,20 +12,41 @@ from tsm_analysis.scenario.spec import ControllerSpec, FieldSpec, RobotSpec, Sce
 from tsm_analysis.theory.family import surface_entry, surface_on_curve_velocity, surface_state
 
 
+class SlidingLaw(NamedTuple):
+    """The sliding-mode law of a :func:`sliding_scenario`: its surface and gains.
+
+    Attributes
+    ----------
+    beta_r : float
+        Constant terminal sliding parameter.
+    m, n : int
+        Terminal exponent.
+    K : float
+        Reaching gain.
+    surface : str
+        The controller's sliding surface (``theory.family.SURFACES``).
+    alpha : float
+        Linear gain of ``fast-tsm``.
+    """
+
+    beta_r: float = 1.0
+    m: int = 3
+    n: int = 5
+    K: float = 1.0
+    surface: str = "tsm"
+    alpha: float = 1.0
+
+
 def sliding_scenario(
     r0: float,
-    beta_r: float = 1.0,
-    m: int = 3,
-    n: int = 5,
-    K: float = 1.0,
+    law: SlidingLaw | None = None,
+    *,
     h: float = 1e-3,
     capture_radius: float = 1e-3,
     target: Target | None = None,
     on_surface: bool = True,
     bearing: float = 0.6,
     horizon: float | None = None,
-    surface: str = "tsm",
-    alpha: float = 1.0,
 ) -> Scenario:
     """A directionless scene that starts on (or at rest off) the sliding surface.
 
@@ -31,12 +54,9 @@ def sliding_scenario(
     ----------
     r0 : float
         Initial range to the target.
-    beta_r : float
-        Constant terminal sliding parameter.
-    m, n : int
-        Terminal exponent.
-    K : float
-        Reaching gain.
+    law : SlidingLaw, optional
+        The surface, its exponent and the gains (default ``SlidingLaw()``:
+        the TSM with ``beta_r = 1``, ``m/n = 3/5``, ``K = 1``).
     h : float
         Sample time.
     capture_radius : float
@@ -51,16 +71,13 @@ def sliding_scenario(
         Angle of the robot seen from the target at ``t = 0`` (rad).
     horizon : float, optional
         Simulated time; default the theory's reaching plus sliding time, plus 10 %.
-    surface : str
-        The controller's sliding surface (``core.surfaces.SURFACES``).
-    alpha : float
-        Linear gain of ``fast-tsm``.
 
     Returns
     -------
     Scenario
         A validated one-robot scenario.
     """
+    beta_r, m, n, K, surface, alpha = SlidingLaw() if law is None else law
     target = target or StationaryTarget((0.0, 0.0))
     state = target(0.0)
     e_r = np.array([np.cos(bearing), np.sin(bearing)])
@@ -112,4 +129,4 @@ def window_walls(half_width: float = 6.0, count: int = 4) -> tuple[WallSpec, ...
     return window[:count]
 
 
-__all__ = ["sliding_scenario", "window_walls"]
+__all__ = ["SlidingLaw", "sliding_scenario", "window_walls"]

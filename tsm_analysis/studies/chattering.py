@@ -34,7 +34,7 @@ from tsm_analysis.core.targets import CircleTarget
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.scenario.library import SlidingLaw, sliding_scenario
 from tsm_analysis.studies.runner import quick_runner
 from tsm_analysis.studies.stats import loglog_fit
 from tsm_analysis.studies.study import Study
@@ -87,9 +87,8 @@ def scenario_for(case: ChatterCase) -> Scenario:
         On the surface at ``r0 = R0`` behind the circling target.
     """
     horizon = theory.convergence_time(R0, 1.0, 3, 5) + AFTER
-    sc = sliding_scenario(
-        R0, 1.0, 3, 5, K=case.K, h=case.h, capture_radius=CAPTURE_RADIUS, target=TARGET, horizon=horizon
-    )
+    law = SlidingLaw(1.0, 3, 5, K=case.K)
+    sc = sliding_scenario(R0, law, h=case.h, capture_radius=CAPTURE_RADIUS, target=TARGET, horizon=horizon)
     ctrl = dataclasses.replace(sc.controller, switching=case.switching, phi=case.phi, feedforward=case.feedforward)
     return sc.replace(controller=ctrl)
 

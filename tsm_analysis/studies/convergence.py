@@ -32,7 +32,7 @@ from tsm_analysis.core.sliding import sliding_state
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget, Target
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.scenario.library import SlidingLaw, sliding_scenario
 from tsm_analysis.studies.runner import quick_runner
 from tsm_analysis.studies.stats import loglog_fit
 from tsm_analysis.studies.study import Study
@@ -143,10 +143,7 @@ def scenario_for(case: ConvergenceCase) -> Scenario:
     horizon = float(2.0 ** np.ceil(np.log2(needed)))
     return sliding_scenario(
         case.r0,
-        case.beta_r,
-        case.m,
-        case.n,
-        K=case.K,
+        SlidingLaw(case.beta_r, case.m, case.n, K=case.K),
         h=case.h,
         capture_radius=CAPTURE_RADIUS,
         target=make_target(case.target),

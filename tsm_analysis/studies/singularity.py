@@ -51,7 +51,7 @@ from tsm_analysis.core.surfaces import SlidingParameters, cartesian_surface_cont
 from tsm_analysis.core.tsm import TSMGains
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.scenario import RobotSpec, Scenario, SingularExponentWarning
-from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.scenario.library import SlidingLaw, sliding_scenario
 from tsm_analysis.studies.runner import quick_runner
 from tsm_analysis.studies.stats import loglog_fit
 from tsm_analysis.studies.study import Study
@@ -204,9 +204,8 @@ def _scenario(case: SingularityCase) -> Scenario:
     on_surface = case.kind == "simulated_sliding"
     K = 1.0 if on_surface else 0.2
     horizon = None if on_surface else 1.5 * R0 / S_OFF
-    sc = sliding_scenario(
-        R0, BETA_R, case.m, case.n, K=K, h=case.h, capture_radius=1e-4, horizon=horizon, surface=case.surface
-    )
+    law = SlidingLaw(BETA_R, case.m, case.n, K=K, surface=case.surface)
+    sc = sliding_scenario(R0, law, h=case.h, capture_radius=1e-4, horizon=horizon)
     if not on_surface:
         rob = sc.robots[0]
         e_r = np.asarray(rob.position) / R0

@@ -51,7 +51,7 @@ from tsm_analysis.scenario import (
     SingularExponentWarning,
     load_scenario,
 )
-from tsm_analysis.scenario.library import sliding_scenario, window_walls
+from tsm_analysis.scenario.library import SlidingLaw, sliding_scenario, window_walls
 from tsm_analysis.studies.runner import quick_runner
 from tsm_analysis.studies.stats import interval_text, mean_interval, seeded_rng, wilson_interval
 from tsm_analysis.studies.study import Study
@@ -164,7 +164,8 @@ def scene(case: SurfaceCase) -> Scenario:
     """
     if case.kind == "slide":
         r0 = SLIDE_RANGES[case.index]
-        return sliding_scenario(r0, 1.0, capture_radius=CAPTURE, bearing=BEARING, surface=case.surface, alpha=ALPHA)
+        law = SlidingLaw(surface=case.surface, alpha=ALPHA)
+        return sliding_scenario(r0, law, capture_radius=CAPTURE, bearing=BEARING)
     if case.kind == "paper":
         base = load_scenario(PAPER_EXAMPLES[case.index])
     elif case.kind == "random":

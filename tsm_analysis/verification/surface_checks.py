@@ -21,7 +21,7 @@ from tsm_analysis import theory
 from tsm_analysis.core.polar import polar_state
 from tsm_analysis.engines.control import simulate
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.scenario.library import SlidingLaw, sliding_scenario
 from tsm_analysis.theory.family import SURFACE_FAMILY, SURFACES, surface_state
 from tsm_analysis.verification.checks import TOLERANCES, Check
 
@@ -86,9 +86,8 @@ def surface_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
         def scene(on_surface: bool, surface: str = surface) -> Scenario:
             # A scene refuses alpha on a surface that does not read it.
             gain = {"alpha": ALPHA} if SURFACE_FAMILY[surface].uses_alpha else {}
-            sc = sliding_scenario(
-                R0, 1.0, h=h, capture_radius=EPS, on_surface=on_surface, bearing=BEARING, surface=surface, **gain
-            )
+            law = SlidingLaw(surface=surface, **gain)
+            sc = sliding_scenario(R0, law, h=h, capture_radius=EPS, on_surface=on_surface, bearing=BEARING)
             return sc.replace(simulation=dataclasses.replace(sc.simulation, mode=mode))
 
         on = scene(True)
@@ -126,7 +125,7 @@ def surface_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
             )
         )
     if mode == "sampled":
-        st = sliding_scenario(R0, 1.0, h=h, capture_radius=EPS, on_surface=False, bearing=BEARING, horizon=3.5)
+        st = sliding_scenario(R0, h=h, capture_radius=EPS, on_surface=False, bearing=BEARING, horizon=3.5)
         st = st.replace(controller=dataclasses.replace(st.controller, switching="super-twisting"))
         checks.append(
             Check(

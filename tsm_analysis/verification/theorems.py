@@ -17,7 +17,7 @@ from tsm_analysis.core.sliding import sliding_state
 from tsm_analysis.core.targets import LineTarget
 from tsm_analysis.engines.control import simulate
 from tsm_analysis.scenario import Scenario
-from tsm_analysis.scenario.library import sliding_scenario
+from tsm_analysis.scenario.library import SlidingLaw, sliding_scenario
 from tsm_analysis.verification.checks import TOLERANCES, Check
 from tsm_analysis.verification.surface_checks import surface_checks
 
@@ -69,7 +69,7 @@ def theory_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
     moving = LineTarget((0.0, 0.0), (0.3, 0.2))
     checks = []
     for r0, beta, m, n in ((5.0, 1.0, 3, 5), (2.0, 0.5, 3, 5), (3.0, 1.0, 2, 3)):
-        sc = _in_mode(sliding_scenario(r0, beta, m, n, h=h, capture_radius=eps), mode)
+        sc = _in_mode(sliding_scenario(r0, SlidingLaw(beta, m, n), h=h, capture_radius=eps), mode)
         checks.append(
             Check(
                 f"{mode}: t_f stationary r0={r0:g} beta_r={beta:g} m/n={m}/{n}",
@@ -78,7 +78,7 @@ def theory_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
                 tol,
             )
         )
-    sc = _in_mode(sliding_scenario(5.0, 1.0, h=h, capture_radius=eps, target=moving), mode)
+    sc = _in_mode(sliding_scenario(5.0, h=h, capture_radius=eps, target=moving), mode)
     checks.append(
         Check(
             f"{mode}: t_f moving target r0=5", theory.convergence_time(5.0, 1.0, eps=eps), lambda: _conv_time(sc), tol
@@ -86,7 +86,7 @@ def theory_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
     )
     # A target crossing the robot's bearing gives both S1(0) and S2(0) weight.
     crossing = LineTarget((0.0, 0.0), (1.2, -0.9))
-    off = sliding_scenario(4.0, 1.0, h=h, capture_radius=eps, target=crossing, on_surface=False, bearing=0.6)
+    off = sliding_scenario(4.0, h=h, capture_radius=eps, target=crossing, on_surface=False, bearing=0.6)
     off = _in_mode(off, mode)
     start, target = off.robots[0], crossing(0.0)
     s1, s2 = sliding_state(start.position, start.velocity, target.position, target.velocity, beta_r=1.0)
