@@ -8,7 +8,7 @@ from scipy.optimize import brentq
 from tsm_analysis.core.baselines import KhatibGains, PDGains, khatib_controller, khatib_repulsion, pd_controller
 from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.plant import halting_step
-from tsm_analysis.core.tsm import DIVERGED, TSMGains
+from tsm_analysis.core.tsm import DIVERGED, ControlInput, TSMGains
 
 NONE = np.zeros((0, 2))
 H = 1e-3
@@ -19,8 +19,8 @@ def _run(law, p0, target, obstacles, steps, **gains):
     loop = TSMGains(sample_time=H)
     path = []
     for _ in range(steps):
-        out = law(p, v, np.array(target, dtype=float), np.zeros(2), np.zeros(2), NONE, NONE, obstacles,
-                  gains=loop, **gains)  # fmt: skip
+        seen = ControlInput(p, v, np.array(target, dtype=float), np.zeros(2), np.zeros(2), NONE, NONE)
+        out = law(seen, obstacles, gains=loop, **gains)
         path.append(p.copy())
         p, v, halts = halting_step(p, v, out.acceleration, H, out.halt_at)
     return np.array(path), out
@@ -38,11 +38,19 @@ def test_pd_tracks_a_critically_damped_error_in_closed_form():
 
 def test_pd_feeds_the_targets_acceleration_forward_and_stops_like_the_tsm_law():
     loop = TSMGains(sample_time=H, divergence_limit=10.0)
-    out = pd_controller([1.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.3, -0.2], NONE, NONE, Obstacles(),
-                        PDGains(kp=2.0, kd=1.0), loop)  # fmt: skip
+    out = pd_controller(
+        ControlInput([1.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.3, -0.2], NONE, NONE),
+        Obstacles(),
+        PDGains(kp=2.0, kd=1.0),
+        loop,
+    )
     np.testing.assert_allclose(out.acceleration, [0.3 - 2.0, -0.2])
-    far = pd_controller([50.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], NONE, NONE, Obstacles(),
-                        PDGains(), loop)  # fmt: skip
+    far = pd_controller(
+        ControlInput([50.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], NONE, NONE),
+        Obstacles(),
+        PDGains(),
+        loop,
+    )
     assert float(far.halt_at) == DIVERGED and np.all(far.acceleration == 0.0)
 
 

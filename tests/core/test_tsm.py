@@ -12,6 +12,7 @@ from tsm_analysis.core.plant import halting_step, zoh_step
 from tsm_analysis.core.tsm import (
     CAPTURED,
     DIVERGED,
+    ControlInput,
     ControlOutput,
     TSMGains,
     hold_acceleration,
@@ -29,7 +30,7 @@ Q = 5.0**0.6  # r^(m/n) at r = 5
 def control(p=P, v=(0.0, 0.0), tp=(0.0, 0.0), tv=(0.0, 0.0), ta=(0.0, 0.0), gains=None, field=None, obs=FREE, **kw):
     gains = TSMGains() if gains is None else gains
     field = Directionless(1.0) if field is None else field
-    return tsm_controller(p, v, tp, tv, ta, NONE, NONE, field, obs, gains, **kw)
+    return tsm_controller(ControlInput(p, v, tp, tv, ta, NONE, NONE), field, obs, gains, **kw)
 
 
 def test_at_rest_the_command_points_at_the_target():
@@ -231,8 +232,12 @@ def test_a_stack_of_robots_is_one_call():
     p = np.array([[3.0, 4.0], [-0.5, 0.0], [3.0, 4.1]])
     v = np.array([[0.0, 0.0], [0.0, 0.0], [1.0, 0.0]])
     gains = TSMGains(divergence_limit=5.0)
-    both = tsm_controller(p, v, np.zeros(2), np.zeros(2), np.zeros(2), np.zeros((3, 0, 2)), np.zeros((3, 0, 2)),
-                          Directionless(1.0), DISC, gains)  # fmt: skip
+    both = tsm_controller(
+        ControlInput(p, v, np.zeros(2), np.zeros(2), np.zeros(2), np.zeros((3, 0, 2)), np.zeros((3, 0, 2))),
+        Directionless(1.0),
+        DISC,
+        gains,
+    )
     for k in range(3):
         one = control(p=p[k], v=v[k], obs=DISC, gains=gains)
         np.testing.assert_allclose(both.acceleration[k], one.acceleration)

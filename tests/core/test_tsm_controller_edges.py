@@ -10,7 +10,7 @@ import pytest
 from tsm_analysis.core.contact import NO_CONTACT
 from tsm_analysis.core.direction import Direction, DirectionField, Directionless
 from tsm_analysis.core.obstacles import CLEARANCE_FAR, Obstacles
-from tsm_analysis.core.tsm import CAPTURED, DIVERGED, TSMGains, hold_acceleration, tsm_controller
+from tsm_analysis.core.tsm import CAPTURED, DIVERGED, ControlInput, TSMGains, hold_acceleration, tsm_controller
 
 E_R, E_TH = np.array([0.6, 0.8]), np.array([-0.8, 0.6])
 MOBILE = Obstacles(mobile_radii=[1.0], mobile_lambda=1.0)
@@ -22,7 +22,7 @@ def control(p, v=(0.0, 0.0), tp=(0.0, 0.0), tv=(0.0, 0.0), ta=(0.0, 0.0), mc=Non
     mc = np.zeros((0, 2)) if mc is None else np.asarray(mc, float)
     mv = np.zeros_like(mc) if mv is None else np.asarray(mv, float)
     field, obs, gains = field or Directionless(1.0), obs or Obstacles(), gains or TSMGains()
-    return tsm_controller(p, v, tp, tv, ta, mc, mv, field, obs, gains, **kw)
+    return tsm_controller(ControlInput(p, v, tp, tv, ta, mc, mv), field, obs, gains, **kw)
 
 
 def test_the_clearance_counts_the_other_robots():
@@ -119,8 +119,12 @@ def test_overflow_in_one_robot_of_a_stack_leaves_the_other_and_warns_nothing():
     gains = TSMGains(divergence_limit=np.inf)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        out = tsm_controller(p, v, np.zeros(2), np.zeros(2), np.zeros(2), np.zeros((2, 0, 2)), np.zeros((2, 0, 2)),
-                             Directionless(1.0), DISC, gains)  # fmt: skip
+        out = tsm_controller(
+            ControlInput(p, v, np.zeros(2), np.zeros(2), np.zeros(2), np.zeros((2, 0, 2)), np.zeros((2, 0, 2))),
+            Directionless(1.0),
+            DISC,
+            gains,
+        )
     np.testing.assert_array_equal(out.halt_at, [DIVERGED, NO_CONTACT])
     assert float(out.r[0]) == 0.0 and float(out.r[1]) == pytest.approx(5.0)
     assert float(out.clearance[0]) == CLEARANCE_FAR and float(out.clearance[1]) == pytest.approx(4.0)

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from tsm_analysis.core.contact import NO_CONTACT
 from tsm_analysis.core.direction import Directionless
 from tsm_analysis.core.obstacles import Obstacles
-from tsm_analysis.core.tsm import ControlOutput, TSMGains, tsm_controller, with_others_steps
+from tsm_analysis.core.tsm import ControlInput, ControlOutput, TSMGains, tsm_controller, with_others_steps
 
 
 def test_a_contact_within_the_step_is_redone_with_the_others_true_steps():
@@ -55,7 +55,9 @@ def test_a_deferred_contact_test_gives_the_same_halt_at(rows, h):
     zero = np.zeros_like(p)
 
     def halts(defer):
-        out = tsm_controller(p, v, tp, zero, zero, c, cv, field, DEFERRED_SCENE, gains, defer_contact=defer)
+        out = tsm_controller(
+            ControlInput(p, v, tp, zero, zero, c, cv), field, DEFERRED_SCENE, gains, defer_contact=defer
+        )
         return with_others_steps(out, p, v, c, cv, ca, DEFERRED_SCENE, gains).halt_at
 
     np.testing.assert_array_equal(halts(True), halts(False))

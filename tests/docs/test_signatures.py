@@ -24,15 +24,6 @@ LIMIT = 10
 OPTIONAL = {"numba", "dask", "distributed"}
 #: How a class is called: counted as public methods although their names start with an underscore.
 CALLS = ("__init__", "__new__", "__call__")
-#: Functions over the limit that are being converted; the second test fails once one is not, to be struck here.
-PENDING = {
-    "tsm_analysis.core.tsm.tsm_controller",
-    "tsm_analysis.core.tsm.halt_outcome",
-    "tsm_analysis.core.baselines.command_output",
-    "tsm_analysis.core.baselines.pd_controller",
-    "tsm_analysis.core.baselines.khatib_controller",
-    "tsm_analysis.kernels.law.compiled_controller",
-}
 
 
 def _is_record(cls: type) -> bool:
@@ -93,10 +84,5 @@ def test_the_walk_sees_the_public_api():
 
 
 def test_no_public_function_takes_more_than_ten_parameters():
-    over = sorted(f"{name} ({n})" for name, n in COUNTS.items() if n > LIMIT and name not in PENDING)
+    over = sorted(f"{name} ({n})" for name, n in COUNTS.items() if n > LIMIT)
     assert not over, f"more than {LIMIT} parameters; group those that travel together into one object: {over}"
-
-
-def test_every_pending_function_is_still_over_the_limit():
-    done = sorted(name for name in PENDING if COUNTS.get(name, 0) <= LIMIT)
-    assert not done, f"no longer over {LIMIT} parameters (or gone): strike them from PENDING: {done}"

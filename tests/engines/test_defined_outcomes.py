@@ -144,7 +144,7 @@ def test_a_robot_that_stops_at_capture_stays_where_it_stopped_and_is_converged()
 
 
 def test_contact_takes_precedence_over_a_stop_at_capture():
-    from tsm_analysis.core.tsm import CAPTURED, TSMGains, tsm_controller
+    from tsm_analysis.core.tsm import CAPTURED, ControlInput, TSMGains, tsm_controller
     from tsm_analysis.scenario.plan import build_plan
 
     sc = _one((1.0, 0.0), (0.0, 0.0), StationaryTarget((0.0, 0.0)), discs=[DiscSpec((1.0, 0.3), 0.2)])
@@ -153,8 +153,12 @@ def test_contact_takes_precedence_over_a_stop_at_capture():
     gains = TSMGains(stop_radius=0.5, sample_time=1e-3)
     none = np.zeros((0, 2))
     # Inside the stop radius and clear of the disc: CAPTURED; touching the disc: contact (0).
-    clear = tsm_controller((0.3, 0.0), (0.0, 0.0), (0.0, 0.0), (0, 0), (0, 0), none, none, field, obstacles, gains)
-    touching = tsm_controller((0.9, 0.2), (0.0, 0.0), (1.2, 0.0), (0, 0), (0, 0), none, none, field, obstacles, gains)
+    clear = tsm_controller(
+        ControlInput((0.3, 0.0), (0.0, 0.0), (0.0, 0.0), (0, 0), (0, 0), none, none), field, obstacles, gains
+    )
+    touching = tsm_controller(
+        ControlInput((0.9, 0.2), (0.0, 0.0), (1.2, 0.0), (0, 0), (0, 0), none, none), field, obstacles, gains
+    )
     assert clear.halt_at == CAPTURED and np.all(clear.acceleration == 0.0)
     assert touching.halt_at == 0.0
 

@@ -17,9 +17,8 @@ import numpy as np
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from tsm_analysis.theory.family import SURFACES
 from tsm_analysis.core.targets import CircleTarget, LineTarget, StationaryTarget
-from tsm_analysis.core.tsm import tsm_controller, with_others_steps
+from tsm_analysis.core.tsm import ControlInput, tsm_controller, with_others_steps
 from tsm_analysis.engines.batch import advance, group_by_shape, prepare
 from tsm_analysis.engines.reference import reference_advance
 from tsm_analysis.kernels import compiled_controller, pack_law
@@ -35,6 +34,7 @@ from tsm_analysis.scenario import (
     SimulationSpec,
     WallSpec,
 )
+from tsm_analysis.theory.family import SURFACES
 
 #: One evaluation: the same arithmetic in the same order, up to the last bit of x ** q, tanh and hypot.
 EVALUATION = 1e-12
@@ -191,19 +191,36 @@ def test_one_evaluation_equals_the_numpy_law(data):
         twisting = tuple(np.array([[data.draw(st.floats(-2.0, 2.0)) for _ in range(R)]]) for _ in range(2))
     elif data.draw(st.booleans()):
         switch = tuple(np.array([[data.draw(st.floats(-1.5, 1.5)) for _ in range(R)]]) for _ in range(2))
-    ref = tsm_controller(p, v, tp, tv, ta, centres, cvel, loop.field, loop.obstacles, gains, halted, switch, twisting)
+    ref = tsm_controller(
+        ControlInput(p, v, tp, tv, ta, centres, cvel),
+        loop.field,
+        loop.obstacles,
+        gains,
+        halted=halted,
+        switch=switch,
+        twisting=twisting,
+    )
     if switch is None and gains.switching in ("sign", "super-twisting"):
         # A sign law's value at S within rounding of 0 is either side's.
         assume(np.all(np.abs(ref.S1) > 1e-9) and np.all(np.abs(ref.S2) > 1e-9))
     law = pack_law(loop.field, loop.obstacles, gains, switch_given=switch is not None)
-    got = compiled_controller(law, p, v, tp, tv, ta, centres, cvel, halted, switch, twisting)
+    got = compiled_controller(
+        law, ControlInput(p, v, tp, tv, ta, centres, cvel), halted=halted, switch=switch, twisting=twisting
+    )
     _assert_close(ref, got, EVALUATION)
     # The contact test redone along the others' true steps (the batch's and the block's second pass).
     if R > 1 and gains.sample_time:
         others_a = np.take(ref.acceleration, loop.others, axis=1)
         ref2 = with_others_steps(ref, p, v, centres, cvel, others_a, loop.obstacles, gains)
         deferred = pack_law(loop.field, loop.obstacles, gains, defer_contact=True, switch_given=switch is not None)
-        got2 = compiled_controller(deferred, p, v, tp, tv, ta, centres, cvel, halted, switch, twisting, others_a)
+        got2 = compiled_controller(
+            deferred,
+            ControlInput(p, v, tp, tv, ta, centres, cvel),
+            halted=halted,
+            switch=switch,
+            twisting=twisting,
+            mobile_accelerations=others_a,
+        )
         np.testing.assert_allclose(got2.halt_at, ref2.halt_at, rtol=EVALUATION, atol=EVALUATION)
 
 
@@ -226,10 +243,17 @@ def test_a_planted_change_in_the_kernel_is_seen(monkeypatch):
         simulation=SimulationSpec(h=H, horizon=0.1),
     )
     loop = prepare([sc])
-    args = (loop.position, loop.velocity, *(x[0] for x in (loop.target_position, loop.target_velocity)))
-    args += (loop.target_acceleration[0], np.zeros((1, 1, 0, 2)), np.zeros((1, 1, 0, 2)))
-    ref = tsm_controller(*args, loop.field, loop.obstacles, loop.gains)
-    got = compiled_controller(loop.law, *args)
+    seen = ControlInput(
+        loop.position,
+        loop.velocity,
+        loop.target_position[0],
+        loop.target_velocity[0],
+        loop.target_acceleration[0],
+        np.zeros((1, 1, 0, 2)),
+        np.zeros((1, 1, 0, 2)),
+    )
+    ref = tsm_controller(seen, loop.field, loop.obstacles, loop.gains)
+    got = compiled_controller(loop.law, seen)
     _assert_close(ref, got, EVALUATION)
     planted = got._replace(u_r=got.u_r * (1 + 1e-11))
     try:

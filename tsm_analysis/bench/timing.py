@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from tsm_analysis.core.plant import zoh_step
-from tsm_analysis.core.tsm import tsm_controller
+from tsm_analysis.core.tsm import ControlInput, tsm_controller
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.plan import build_plan
 
@@ -134,7 +134,7 @@ def numpy_loop(scenes: list[Scenario], steps: int) -> np.ndarray:
         for k in range(steps):
             acc = np.empty_like(p)
             for j in range(R):
-                out = tsm_controller(
+                seen = ControlInput(
                     p[j],
                     v[j],
                     motion[j].position[k],
@@ -142,6 +142,9 @@ def numpy_loop(scenes: list[Scenario], steps: int) -> np.ndarray:
                     motion[j].acceleration[k],
                     p[others[j]],
                     v[others[j]],
+                )
+                out = tsm_controller(
+                    seen,
                     fields[j],
                     obstacles[j],
                     gains,

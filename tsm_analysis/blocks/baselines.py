@@ -28,7 +28,7 @@ from tsm_analysis.core.cbf import CBFGains, FilterSettings, clarabel_safe_comman
 from tsm_analysis.core.mpc import MPCPlanner, MPCSettings
 from tsm_analysis.core.obstacles import Obstacles, nearest_clearance
 from tsm_analysis.core.signals import CONTROLLER, FILTER, expand
-from tsm_analysis.core.tsm import ControlOutput, TSMGains, with_others_steps
+from tsm_analysis.core.tsm import ControlInput, ControlOutput, TSMGains, with_others_steps
 
 #: Outputs of the safety filter: the safe command and its step's contact test, then the signal
 #: table's filter group (the nominal command passed through, the slack, the infeasible flag).
@@ -96,7 +96,7 @@ def pd_controller_block(
     """
 
     def law(p, v, tp, tv, ta, c, cv, halted):
-        return pd_controller(p, v, tp, tv, ta, c, cv, obstacles, pd, gains, halted)
+        return pd_controller(ControlInput(p, v, tp, tv, ta, c, cv), obstacles, pd, gains, halted)
 
     return _law_block(law, obstacles, gains, name, dt)
 
@@ -126,7 +126,7 @@ def khatib_controller_block(
     """
 
     def law(p, v, tp, tv, ta, c, cv, halted):
-        return khatib_controller(p, v, tp, tv, ta, c, cv, obstacles, khatib, gains, halted)
+        return khatib_controller(ControlInput(p, v, tp, tv, ta, c, cv), obstacles, khatib, gains, halted)
 
     return _law_block(law, obstacles, gains, name, dt)
 
@@ -206,7 +206,7 @@ def mpc_controller_block(
         ff = ta if gains.feedforward else np.zeros_like(ta)
         gap = nearest_clearance(p, c, obstacles)
         out = command_output(
-            a[None, :], np.zeros(1), np.zeros(1), gap, p, v, tp, tv, ff, c, cv, obstacles, gains, halted
+            a[None, :], np.zeros(1), np.zeros(1), gap, ControlInput(p, v, tp, tv, ff, c, cv), obstacles, gains, halted
         )
         if n_others:
             out = with_others_steps(out, p, v, c, cv, ca, obstacles, gains)

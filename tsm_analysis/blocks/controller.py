@@ -14,7 +14,7 @@ from tsm_analysis.core.direction import DirectionField
 from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.signals import CONTROLLER, expand
 from tsm_analysis.core.sliding import has_integrator
-from tsm_analysis.core.tsm import ControlOutput, TSMGains, tsm_controller, with_others_steps
+from tsm_analysis.core.tsm import ControlInput, ControlOutput, TSMGains, tsm_controller, with_others_steps
 from tsm_analysis.kernels import pack_law
 from tsm_analysis.kernels.compiled import MOBILE_STATE, WIDTH, block_law
 
@@ -142,13 +142,9 @@ def _reference_block(
             u1 = u[None, :]
             obs = u1[:, 11:].reshape(1, n_others, 2, 2)
             hit = tsm_controller(
-                u1[:, 0:2],
-                u1[:, 2:4],
-                u1[:, 5:7],
-                u1[:, 7:9],
-                u1[:, 9:11],
-                obs[:, :, 0, :],
-                obs[:, :, 1, :],
+                ControlInput(
+                    u1[:, 0:2], u1[:, 2:4], u1[:, 5:7], u1[:, 7:9], u1[:, 9:11], obs[:, :, 0, :], obs[:, :, 1, :]
+                ),
                 field,
                 obstacles,
                 gains,

@@ -41,7 +41,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from tsm_analysis.core.obstacles import V_FLOOR, Obstacles, nearest_clearance, obstacle_terms
 from tsm_analysis.core.polar import polar_acceleration, polar_state
-from tsm_analysis.core.tsm import ControlOutput, TSMGains, halt_outcome
+from tsm_analysis.core.tsm import ControlInput, ControlOutput, TSMGains, halt_outcome
 
 
 @dataclass(frozen=True)
@@ -96,13 +96,7 @@ def command_output(
     potential: NDArray,
     gradient_size: NDArray,
     gap: NDArray,
-    p: NDArray,
-    v: NDArray,
-    tp: NDArray,
-    tv: NDArray,
-    ta: NDArray,
-    centres: NDArray,
-    cvel: NDArray,
+    inputs: ControlInput,
     obstacles: Obstacles,
     gains: TSMGains,
     halted: ArrayLike,
@@ -122,10 +116,8 @@ def command_output(
         ``L`` and ``grad_L`` to report, ``(...)``.
     gap : ndarray
         The smallest clearance, ``(...)``.
-    p, v, tp, tv, ta : ndarray
-        Robot and target (its acceleration as the controller sees it), ``(..., 2)``.
-    centres, cvel : ndarray
-        The other robots, ``(..., nm, 2)``.
+    inputs : ControlInput
+        What the law read, as arrays (the target's acceleration as the controller sees it).
     obstacles : Obstacles
         What the robot sees.
     gains : TSMGains
@@ -140,25 +132,19 @@ def command_output(
     ControlOutput
         Without super-twisting rates.
     """
+    p, v, tp, tv, ta = inputs[:5]
     polar = polar_state(p, v, tp, tv)
     u_r, u_theta = polar_acceleration(command, polar, ta)
     zero = np.zeros_like(polar.r)
     diagnostics = (polar.r, zero, zero, u_r, u_theta, zero, zero, potential, gradient_size)
     accel, diagnostics, gap, halt_at, _ = halt_outcome(
-        command[..., 0], command[..., 1], diagnostics, gap, p, v, v - tv, centres, cvel, obstacles, halted, gains,
-        defer_contact,
-    )  # fmt: skip
+        command[..., 0], command[..., 1], diagnostics, gap, inputs, obstacles, halted, gains, defer_contact
+    )
     return ControlOutput(accel, *diagnostics, gap, halt_at, None)
 
 
 def pd_controller(
-    position: ArrayLike,
-    velocity: ArrayLike,
-    target_position: ArrayLike,
-    target_velocity: ArrayLike,
-    target_acceleration: ArrayLike,
-    mobile_centres: ArrayLike,
-    mobile_velocities: ArrayLike,
+    inputs: ControlInput,
     obstacles: Obstacles,
     pd: PDGains,
     gains: TSMGains,
@@ -169,12 +155,8 @@ def pd_controller(
 
     Parameters
     ----------
-    position, velocity : array_like
-        Robot state, ``(..., 2)``.
-    target_position, target_velocity, target_acceleration : array_like
-        The target's motion, ``(..., 2)``.
-    mobile_centres, mobile_velocities : array_like
-        The other robots, ``(..., nm, 2)`` (for the clearance and the contact test).
+    inputs : ControlInput
+        The robot's state, its target's motion and the other robots (for the clearance and the contact test).
     obstacles : Obstacles
         What the robot sees.
     pd : PDGains
@@ -192,16 +174,16 @@ def pd_controller(
     ControlOutput
         The command and the diagnostics.
     """
-    p, v, tp, tv, ta, ff = _states(position, velocity, target_position, target_velocity, target_acceleration, gains)
-    centres, cvel = np.asarray(mobile_centres, dtype=float), np.asarray(mobile_velocities, dtype=float)
+    p, v, tp, tv, ta, ff = _states(*inputs[:5], gains)
+    centres, cvel = np.asarray(inputs.mobile_centres, dtype=float), np.asarray(inputs.mobile_velocities, dtype=float)
+    seen = ControlInput(p, v, tp, tv, ta, centres, cvel)
     d, w = p - tp, v - tv
     command = ff - pd.kp * d - pd.kd * w
     size2 = np.sum(d * d, axis=-1)
     gap = nearest_clearance(p, centres, obstacles)
     return command_output(
-        command, 0.5 * pd.kp * size2, pd.kp * np.sqrt(size2), gap, p, v, tp, tv, ta, centres, cvel, obstacles,
-        gains, halted, defer_contact,
-    )  # fmt: skip
+        command, 0.5 * pd.kp * size2, pd.kp * np.sqrt(size2), gap, seen, obstacles, gains, halted, defer_contact
+    )
 
 
 def khatib_repulsion(
@@ -248,13 +230,7 @@ def khatib_repulsion(
 
 
 def khatib_controller(
-    position: ArrayLike,
-    velocity: ArrayLike,
-    target_position: ArrayLike,
-    target_velocity: ArrayLike,
-    target_acceleration: ArrayLike,
-    mobile_centres: ArrayLike,
-    mobile_velocities: ArrayLike,
+    inputs: ControlInput,
     obstacles: Obstacles,
     khatib: KhatibGains,
     gains: TSMGains,
@@ -265,12 +241,8 @@ def khatib_controller(
 
     Parameters
     ----------
-    position, velocity : array_like
-        Robot state, ``(..., 2)``.
-    target_position, target_velocity, target_acceleration : array_like
-        The target's motion, ``(..., 2)``.
-    mobile_centres, mobile_velocities : array_like
-        The other robots, ``(..., nm, 2)``: discs of the repulsion.
+    inputs : ControlInput
+        The robot's state, its target's motion and the other robots (discs of the repulsion).
     obstacles : Obstacles
         What the robot sees.
     khatib : KhatibGains
@@ -287,17 +259,17 @@ def khatib_controller(
     ControlOutput
         The command and the diagnostics (``L = U``, ``grad_L = |grad U|``).
     """
-    p, v, tp, tv, ta, ff = _states(position, velocity, target_position, target_velocity, target_acceleration, gains)
-    centres, cvel = np.asarray(mobile_centres, dtype=float), np.asarray(mobile_velocities, dtype=float)
+    p, v, tp, tv, ta, ff = _states(*inputs[:5], gains)
+    centres, cvel = np.asarray(inputs.mobile_centres, dtype=float), np.asarray(inputs.mobile_velocities, dtype=float)
+    seen = ControlInput(p, v, tp, tv, ta, centres, cvel)
     d, w = p - tp, v - tv
     rep, rep_grad, gap = khatib_repulsion(p, centres, obstacles, khatib)
     grad = khatib.kp * d + rep_grad
     command = ff - grad - khatib.kd * w
     potential = 0.5 * khatib.kp * np.sum(d * d, axis=-1) + rep
     return command_output(
-        command, potential, np.hypot(grad[..., 0], grad[..., 1]), gap, p, v, tp, tv, ta, centres, cvel, obstacles,
-        gains, halted, defer_contact,
-    )  # fmt: skip
+        command, potential, np.hypot(grad[..., 0], grad[..., 1]), gap, seen, obstacles, gains, halted, defer_contact
+    )
 
 
 __all__ = ["KhatibGains", "PDGains", "command_output", "khatib_controller", "khatib_repulsion", "pd_controller"]

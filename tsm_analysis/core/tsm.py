@@ -95,6 +95,31 @@ DIVERGED = -1.0
 CAPTURED = -2.0
 
 
+class ControlInput(NamedTuple):
+    """What a robot's controller reads at a sample: its own state, its target's motion and the other robots.
+
+    Every law of the toolkit takes one (:func:`tsm_controller`,
+    ``core.baselines.pd_controller``, ``core.baselines.khatib_controller``).
+
+    Attributes
+    ----------
+    position, velocity : array_like
+        The robot's state, ``(..., 2)``.
+    target_position, target_velocity, target_acceleration : array_like
+        The target's motion (true or estimated), ``(..., 2)``.
+    mobile_centres, mobile_velocities : array_like
+        The other robots, ``(..., nm, 2)``.
+    """
+
+    position: ArrayLike
+    velocity: ArrayLike
+    target_position: ArrayLike
+    target_velocity: ArrayLike
+    target_acceleration: ArrayLike
+    mobile_centres: ArrayLike
+    mobile_velocities: ArrayLike
+
+
 class ControlOutput(NamedTuple):
     """What the controller computes in one evaluation (all ``(...)`` unless noted).
 
@@ -188,16 +213,11 @@ def hold_acceleration(
 
 
 def tsm_controller(
-    position: ArrayLike,
-    velocity: ArrayLike,
-    target_position: ArrayLike,
-    target_velocity: ArrayLike,
-    target_acceleration: ArrayLike,
-    mobile_centres: ArrayLike,
-    mobile_velocities: ArrayLike,
+    inputs: ControlInput,
     field: DirectionField,
     obstacles: Obstacles,
     gains: TSMGains,
+    *,
     halted: ArrayLike = False,
     switch: tuple[ArrayLike, ArrayLike] | None = None,
     twisting: tuple[ArrayLike, ArrayLike] | None = None,
@@ -207,12 +227,8 @@ def tsm_controller(
 
     Parameters
     ----------
-    position, velocity : array_like
-        Robot state, ``(..., 2)``.
-    target_position, target_velocity, target_acceleration : array_like
-        The target's motion (true or estimated), ``(..., 2)``.
-    mobile_centres, mobile_velocities : array_like
-        The other robots, ``(..., nm, 2)``.
+    inputs : ControlInput
+        The robot's state, its target's motion (true or estimated) and the other robots.
     field : DirectionField
         Source of ``beta_r, beta_theta`` and their rates.
     obstacles : Obstacles
@@ -258,40 +274,13 @@ def tsm_controller(
     """
     # Absurd inputs overflow; the outcome is handled below (diverged), not warned about.
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        return _tsm_controller(
-            position,
-            velocity,
-            target_position,
-            target_velocity,
-            target_acceleration,
-            mobile_centres,
-            mobile_velocities,
-            field,
-            obstacles,
-            gains,
-            halted,
-            switch,
-            twisting,
-            defer_contact,
-        )
+        return _tsm_controller(inputs, field, obstacles, gains, halted, switch, twisting, defer_contact)
 
 
-def _tsm_controller(
-    position,
-    velocity,
-    target_position,
-    target_velocity,
-    target_acceleration,
-    mobile_centres,
-    mobile_velocities,
-    field,
-    obstacles,
-    gains,
-    halted,
-    switch,
-    twisting,
-    defer_contact=False,
-) -> ControlOutput:
+def _tsm_controller(inputs, field, obstacles, gains, halted, switch, twisting, defer_contact) -> ControlOutput:
+    position, velocity, target_position, target_velocity, target_acceleration, mobile_centres, mobile_velocities = (
+        inputs
+    )
     p = np.asarray(position, dtype=float)
     v = np.asarray(velocity, dtype=float)
     tp = np.asarray(target_position, dtype=float)
@@ -326,8 +315,9 @@ def _tsm_controller(
     lx = np.where(held, hx + (ff[..., 0] if gains.feedforward else 0.0), polar_accel[..., 0])
     ly = np.where(held, hy + (ff[..., 1] if gains.feedforward else 0.0), polar_accel[..., 1])
     diagnostics = (polar.r, s1, s2, u_r, u_theta, direction.beta_r, direction.beta_theta, direction.L, direction.grad_L)
+    seen = ControlInput(p, v, tp, tv, target_acceleration, centres, cvel)
     accel, diagnostics, gap, halt_at, stopped = halt_outcome(
-        lx, ly, diagnostics, gap, p, v, w, centres, cvel, obstacles, halted, gains, defer_contact
+        lx, ly, diagnostics, gap, seen, obstacles, halted, gains, defer_contact
     )
     rate = None
     if has_integrator(gains.switching):
@@ -345,11 +335,7 @@ def halt_outcome(
     ay: NDArray,
     diagnostics: tuple[NDArray, ...],
     gap: NDArray,
-    position: NDArray,
-    velocity: NDArray,
-    relative_velocity: NDArray,
-    mobile_centres: NDArray,
-    mobile_velocities: NDArray,
+    inputs: ControlInput,
     obstacles: Obstacles,
     halted: ArrayLike,
     gains: TSMGains,
@@ -369,10 +355,8 @@ def halt_outcome(
         :class:`ControlOutput` fields between the command and the clearance).
     gap : ndarray
         The smallest clearance.
-    position, velocity, relative_velocity : ndarray
-        The robot's ``p``, ``v`` and ``w = v - t'``, ``(..., 2)``.
-    mobile_centres, mobile_velocities : ndarray
-        The other robots, ``(..., nm, 2)``.
+    inputs : ControlInput
+        What the law read, as arrays (the target's acceleration is not used).
     obstacles : Obstacles
         What the robot sees.
     halted : array_like of bool
@@ -395,7 +379,9 @@ def halt_outcome(
     stopped : ndarray of bool
         Where the command is zero.
     """
-    p, v, w = position, velocity, relative_velocity
+    p, v, tv = inputs.position, inputs.velocity, inputs.target_velocity
+    mobile_centres, mobile_velocities = inputs.mobile_centres, inputs.mobile_velocities
+    w = v - tv
     r = diagnostics[0]
     h = gains.sample_time
     limit = gains.divergence_limit

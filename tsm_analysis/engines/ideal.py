@@ -51,7 +51,7 @@ from tsm_analysis.core.polar import polar_acceleration, polar_state
 from tsm_analysis.core.signals import robot_signal_labels
 from tsm_analysis.core.sliding import SWITCHING
 from tsm_analysis.core.targets import WaypointTarget
-from tsm_analysis.core.tsm import CAPTURED, ControlOutput, tsm_controller
+from tsm_analysis.core.tsm import CAPTURED, ControlInput, ControlOutput, tsm_controller
 from tsm_analysis.engines.stacking import stack_obstacles, stacked_field, stacked_gains
 from tsm_analysis.kernels import output_of, pack_law
 from tsm_analysis.kernels.compiled import MOBILE_STATE, PARAMETERS, WIDTH, ideal_rows
@@ -299,7 +299,8 @@ class IdealLoop:
         if self.descent is not None:
             # A trapped robot's critical-point test always holds: beta = 0, held still.
             self.descent.grad_tolerance = np.where(modes.trapped, np.inf, self.base_tolerance)
-        out = tsm_controller(p, v, tp, tv, ta, centres, cvel, self.field, self.obstacles, self.gains, halted, switch)
+        seen = ControlInput(p, v, tp, tv, ta, centres, cvel)
+        out = tsm_controller(seen, self.field, self.obstacles, self.gains, halted=halted, switch=switch)
         accel = out.acceleration
         sigma = np.zeros(p.shape)
         if self.sign_law and np.any(modes.surface == SLIDING):

@@ -20,7 +20,7 @@ from tsm_analysis.core.cbf import FilterOutcome, FilterSettings, filter_commands
 from tsm_analysis.core.plant import halting_step
 from tsm_analysis.core.signals import RECORDED
 from tsm_analysis.core.sliding import has_integrator
-from tsm_analysis.core.tsm import ControlOutput, tsm_controller, with_others_steps
+from tsm_analysis.core.tsm import ControlInput, ControlOutput, tsm_controller, with_others_steps
 from tsm_analysis.engines.batch_filters import filter_sample, initial_filter_state, measurement
 from tsm_analysis.engines.batch_loop import FILTER_SIGNALS, RECORDED_PER_ROBOT, ActuatorBank, BatchLoop, record_width
 
@@ -65,18 +65,13 @@ def _recorded(p: np.ndarray, v: np.ndarray, halted: np.ndarray, out) -> list[np.
 def _law(loop: BatchLoop, p, v, tp, tv, ta, centres, centre_velocities, halted, twist, defer: bool) -> ControlOutput:
     # The scene's method on the stack, as its controller block calls it.
     method, obstacles, gains = loop.method, loop.obstacles, loop.gains
+    seen = ControlInput(p, v, tp, tv, ta, centres, centre_velocities)
     if method.name == "pd":
-        return pd_controller(p, v, tp, tv, ta, centres, centre_velocities, obstacles, method.pd, gains, halted)
+        return pd_controller(seen, obstacles, method.pd, gains, halted)
     if method.name == "khatib":
-        return khatib_controller(p, v, tp, tv, ta, centres, centre_velocities, obstacles, method.khatib, gains, halted)
+        return khatib_controller(seen, obstacles, method.khatib, gains, halted)
     return tsm_controller(
-        p,
-        v,
-        tp,
-        tv,
-        ta,
-        centres,
-        centre_velocities,
+        seen,
         loop.field,
         obstacles,
         gains,

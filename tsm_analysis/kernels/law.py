@@ -24,7 +24,7 @@ from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.potential import CorrectedPotential, PaperPotential
 from tsm_analysis.core.scaling import ClearanceScaling
 from tsm_analysis.core.sliding import SWITCHING, has_integrator
-from tsm_analysis.core.tsm import ControlOutput, TSMGains
+from tsm_analysis.core.tsm import ControlInput, ControlOutput, TSMGains
 from tsm_analysis.kernels.compiled import (
     FIELD_CODES,
     MOBILE_STATE,
@@ -236,13 +236,8 @@ _EMPTY2 = np.zeros((0, 2))
 
 def compiled_controller(
     law: LawArrays,
-    position: ArrayLike,
-    velocity: ArrayLike,
-    target_position: ArrayLike,
-    target_velocity: ArrayLike,
-    target_acceleration: ArrayLike,
-    mobile_centres: ArrayLike,
-    mobile_velocities: ArrayLike,
+    inputs: ControlInput,
+    *,
     halted: ArrayLike = False,
     switch: tuple[ArrayLike, ArrayLike] | None = None,
     twisting: tuple[ArrayLike, ArrayLike] | None = None,
@@ -254,11 +249,9 @@ def compiled_controller(
     ----------
     law : LawArrays
         From :func:`pack_law`.
-    position, velocity, target_position, target_velocity, target_acceleration : array_like
-        ``(..., 2)``; the leading shape must end with the law's rows
-        (``law.lead``, or a shape of the same size).
-    mobile_centres, mobile_velocities : array_like
-        The other robots, ``(..., nm, 2)``.
+    inputs : ControlInput
+        As for ``tsm_controller``; the leading shape of its ``(..., 2)`` arrays
+        must end with the law's rows (``law.lead``, or a shape of the same size).
     halted : array_like of bool
         ``(...)``.
     switch : tuple of array_like, optional
@@ -275,6 +268,9 @@ def compiled_controller(
     ControlOutput
         As the numpy reference returns it.
     """
+    position, velocity, target_position, target_velocity, target_acceleration, mobile_centres, mobile_velocities = (
+        inputs
+    )
     p = np.asarray(position, dtype=float)
     lead = np.broadcast_shapes(
         p.shape[:-1],
