@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from tsm_analysis.core.potential import POTENTIALS
 from tsm_analysis.core.signals import CONTROLLER, OLD_NAMES, PLANT, TARGET, Signal
 from tsm_analysis.core.tsm import CAPTURED
 from tsm_analysis.results.metrics import (
@@ -271,7 +272,7 @@ class SimulationResult:
             capture_radius=sim.capture_radius,
             band=sliding_band(c.K, sim.h, c.switching, c.phi),
             # Without a potential there is no critical point to be trapped at.
-            trap_tolerance=-1.0 if self.scenario.field.kind == "directionless" else sim.trap_tolerance,
+            trap_tolerance=-1.0 if self.scenario.field.kind not in POTENTIALS else sim.trap_tolerance,
             sampled=sampled,
             dwell=self.scenario.dwell,
         )
@@ -293,7 +294,7 @@ class SimulationResult:
                 metrics["status"] = "trapped"
             elif metrics["status"] == "converged":
                 # Captured by the samples' account but not held the dwell by the located entry's.
-                trap = -1.0 if self.scenario.field.kind == "directionless" else sim.trap_tolerance
+                trap = -1.0 if self.scenario.field.kind not in POTENTIALS else sim.trap_tolerance
                 metrics["status"] = "trapped" if is_trapped(tr.time, tr.r, tr.grad_L, trap) else "timeout"
         if c.method != "tsm":
             metrics["reaching_time"] = None  # no sliding surface to reach

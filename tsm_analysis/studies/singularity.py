@@ -88,7 +88,7 @@ class SingularityCase:
     h : float
         Sample time of the simulated kinds.
     surface : str
-        The sliding surface (``core.surfaces.SURFACES``).
+        The sliding surface (``theory.family.SURFACES``).
     """
 
     kind: str
@@ -162,7 +162,7 @@ def range_term_ideal(
     K : float
         Reaching gain (removed again: only ``q`` is returned).
     surface : str
-        The sliding surface (``core.surfaces.SURFACES``).
+        The sliding surface (``theory.family.SURFACES``).
     alpha : float
         Linear gain of ``fast-tsm``.
 

@@ -136,7 +136,7 @@ class SurfaceCase:
     Parameters
     ----------
     surface : str
-        A name of ``core.surfaces.SURFACES``.
+        A name of ``theory.family.SURFACES``.
     kind : {'slide', 'paper', 'random'}
         See the module docstring.
     index : int
@@ -198,7 +198,7 @@ def slide_time(surface: str, r0: float) -> float:
     Parameters
     ----------
     surface : str
-        A name of ``core.surfaces.SURFACES``.
+        A name of ``theory.family.SURFACES``.
     r0 : float
         Initial range.
 
