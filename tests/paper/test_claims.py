@@ -15,11 +15,11 @@ from tsm_analysis.paper.claims import (
     sentences,
     with_ideal,
 )
-from tsm_analysis.paper.examples import FULL, Mode, example_scenario
+from tsm_analysis.paper.examples import FULL, RunSize, example_scenario
 from tsm_analysis.paper.reproduce import claim_rows, compute_claims
 
 README = Path(__file__).resolve().parents[2] / "paper" / "README.md"
-TINY = Mode("tiny", 4e-3, 6.0, (1.0,), (1.0,), 1.0, (4e-3,))
+TINY = RunSize("tiny", 4e-3, 6.0, (1.0,), (1.0,), 1.0, (4e-3,))
 
 
 @pytest.fixture(scope="module")

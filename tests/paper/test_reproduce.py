@@ -4,12 +4,12 @@ from pathlib import Path
 import pytest
 
 from tsm_analysis.cli import build_parser, main
-from tsm_analysis.paper.examples import FULL, QUICK, Mode, example_scenario, flaw_scenarios, gain_scenarios
+from tsm_analysis.paper.examples import FULL, QUICK, RunSize, example_scenario, flaw_scenarios, gain_scenarios
 from tsm_analysis.paper.reproduce import reproduce, run_record, run_record_markdown, summary
 from tsm_analysis.scenario import load_scenario
 from tsm_analysis.scenario.edit import with_settings
 
-TINY = Mode("tiny", 4e-3, 1.5, (1.0, 2.0), (1.0, 2.0), 0.5, (4e-3, 8e-3))
+TINY = RunSize("tiny", 4e-3, 1.5, (1.0, 2.0), (1.0, 2.0), 0.5, (4e-3, 8e-3))
 
 
 def test_paper_scenarios_carry_the_stated_values():

@@ -5,14 +5,14 @@ from matplotlib.colors import to_rgba
 from matplotlib.patches import Circle
 
 from tsm_analysis.engines import run_scenarios
-from tsm_analysis.paper.examples import Mode, example_scenario
+from tsm_analysis.paper.examples import RunSize, example_scenario
 from tsm_analysis.plotting import control_figure, save_figure, scene_figure, snapshot_times
 from tsm_analysis.plotting.animation import animate, frame_times
 from tsm_analysis.plotting.flaws import hessian_figure, offset_minimum_figure, polar_singularity_figure
 from tsm_analysis.plotting.style import ROBOT_COLOUR, TARGET_COLOUR
 from tsm_analysis.results.replay import direction_along, range_term
 
-TINY = Mode("tiny", 4e-3, 2.0, (1.0,), (1.0,), 0.5, (4e-3,))
+TINY = RunSize("tiny", 4e-3, 2.0, (1.0,), (1.0,), 0.5, (4e-3,))
 
 
 @pytest.fixture(scope="module")

@@ -2,7 +2,7 @@
 
 The three examples are the built-in scenarios ``paper-7.1``, ``paper-7.2``,
 ``paper-7.3`` (assumption set A, each unstated value commented in its TOML
-file); :func:`example_scenario` sets the potential and the mode's step size
+file); :func:`example_scenario` sets the potential and the run size's step size
 and horizon. :func:`gain_scenarios` and :func:`flaw_scenarios` are the
 extra runs behind the 7.1 gain remark and the flaw figures.
 """
@@ -18,8 +18,8 @@ from tsm_analysis.scenario.edit import scale_lengths, with_settings
 
 
 @dataclass(frozen=True)
-class Mode:
-    """Settings of one reproduction mode.
+class RunSize:
+    """The size of a reproduction (full or quick): its step, horizon, gains and speeds.
 
     Parameters
     ----------
@@ -62,8 +62,8 @@ class Mode:
         return "A" if self.h is None else f"A, h={self.h:g}, {self.horizon:g} s"
 
 
-FULL = Mode("full", None, None, (1.0, 2.0, 4.0), (1.0, 1.5, 2.0, 3.0), 4.0, (5e-4, 1e-3, 2e-3, 4e-3), robust=True)
-QUICK = Mode("quick", 2e-3, 8.0, (1.0, 4.0), (1.0, 2.0, 3.0), 3.0, (1e-3, 2e-3, 4e-3))
+FULL = RunSize("full", None, None, (1.0, 2.0, 4.0), (1.0, 1.5, 2.0, 3.0), 4.0, (5e-4, 1e-3, 2e-3, 4e-3), robust=True)
+QUICK = RunSize("quick", 2e-3, 8.0, (1.0, 4.0), (1.0, 2.0, 3.0), 3.0, (1e-3, 2e-3, 4e-3))
 
 
 #: Assumption sets: A, the hand-picked one, and B, the joint search's best setting.
@@ -96,9 +96,9 @@ def best_name(example: str, potential: str) -> str:
 
 
 def example_scenario(
-    example: str, potential: str, mode: Mode = FULL, simulation: str = "sampled", setting: str = "A"
+    example: str, potential: str, size: RunSize = FULL, simulation: str = "sampled", setting: str = "A"
 ) -> Scenario:
-    """The built-in scenario of a paper example with one potential, in a mode.
+    """The built-in scenario of a paper example with one potential, at a run size.
 
     Parameters
     ----------
@@ -106,7 +106,7 @@ def example_scenario(
         Paper section.
     potential : {'paper', 'corrected'}
         Which potential.
-    mode : Mode
+    size : RunSize
         Full or quick settings.
     simulation : {'sampled', 'ideal'}
         The scenario's sampled-data loop, or the continuous-time system the
@@ -128,11 +128,11 @@ def example_scenario(
     sc = load_scenario(f"paper-{example}" if setting == "A" else best_name(example, potential))
     changes: dict = {"kind": potential}
     if simulation != "sampled":
-        changes.update(mode=simulation, rtol=mode.ideal_tolerances[0], atol=mode.ideal_tolerances[1])
-    if mode.h is not None:
-        changes["h"] = mode.h
-    if mode.horizon is not None:
-        changes["horizon"] = mode.horizon
+        changes.update(mode=simulation, rtol=size.ideal_tolerances[0], atol=size.ideal_tolerances[1])
+    if size.h is not None:
+        changes["h"] = size.h
+    if size.horizon is not None:
+        changes["horizon"] = size.horizon
     return with_settings(sc, **changes)
 
 
@@ -141,12 +141,12 @@ def example_scenario(
 GAIN_RTOL, GAIN_ATOL = 1e-8, 1e-10
 
 
-def gain_scenarios(mode: Mode, simulation: str = "sampled") -> list[tuple[str, float, float, Scenario]]:
+def gain_scenarios(size: RunSize, simulation: str = "sampled") -> list[tuple[str, float, float, Scenario]]:
     """7.1 at each K and each multiple of the paper's initial velocities.
 
     Parameters
     ----------
-    mode : Mode
+    size : RunSize
         Gains, speeds and horizon.
     simulation : {'sampled', 'ideal'}
         As for :func:`example_scenario`; the ideal runs integrate to
@@ -159,13 +159,13 @@ def gain_scenarios(mode: Mode, simulation: str = "sampled") -> list[tuple[str, f
     """
     cases = []
     for pot in POTENTIAL_KINDS:
-        base = example_scenario("7.1", pot, mode, simulation)
-        for K in mode.gains:
-            for v in mode.speeds:
+        base = example_scenario("7.1", pot, size, simulation)
+        for K in size.gains:
+            for v in size.speeds:
                 robots = tuple(
                     dataclasses.replace(r, velocity=(v * r.velocity[0], v * r.velocity[1])) for r in base.robots
                 )
-                sc = with_settings(base.replace(robots=robots), K=K, horizon=mode.gain_horizon)
+                sc = with_settings(base.replace(robots=robots), K=K, horizon=size.gain_horizon)
                 if simulation == "ideal":
                     sc = with_settings(sc, rtol=GAIN_RTOL, atol=GAIN_ATOL)
                 cases.append((pot, K, v, sc))
@@ -180,12 +180,12 @@ FAST_TARGET_OMEGA = 0.6
 TINY_HOLD = 1e-6
 
 
-def flaw_scenarios(mode: Mode) -> dict[str, Scenario]:
+def flaw_scenarios(size: RunSize) -> dict[str, Scenario]:
     """The extra runs behind the flaw figures (the paper's unnamed flaws, docs/method.md section 6).
 
     Parameters
     ----------
-    mode : Mode
+    size : RunSize
         Full or quick settings.
 
     Returns
@@ -197,23 +197,23 @@ def flaw_scenarios(mode: Mode) -> dict[str, Scenario]:
         :data:`FAST_TARGET_OMEGA`, with and without the target's acceleration
         fed forward), ``unit-0.5``, ``unit-2``
         (7.2 paper in other length units) and ``h-<value>`` (7.1 paper at
-        each step size of the mode).
+        each step size of the run size).
     """
-    fast = example_scenario("7.1", "corrected", mode)
+    fast = example_scenario("7.1", "corrected", size)
     fast = fast.replace(
         robots=tuple(
             dataclasses.replace(r, target=dataclasses.replace(r.target, omega=FAST_TARGET_OMEGA)) for r in fast.robots
         )
     )
     out = {
-        "hold-tiny": with_settings(example_scenario("7.2", "corrected", mode), hold_radius=TINY_HOLD),
+        "hold-tiny": with_settings(example_scenario("7.2", "corrected", size), hold_radius=TINY_HOLD),
         "feedforward-fast": fast,
         "no-feedforward-fast": with_settings(fast, feedforward=False),
     }
     for s in (0.5, 2.0):
-        out[f"unit-{s:g}"] = scale_lengths(example_scenario("7.2", "paper", mode), s)
-    for h in mode.steps:
-        out[f"h-{h:g}"] = with_settings(example_scenario("7.1", "paper", mode), h=h)
+        out[f"unit-{s:g}"] = scale_lengths(example_scenario("7.2", "paper", size), s)
+    for h in size.steps:
+        out[f"h-{h:g}"] = with_settings(example_scenario("7.1", "paper", size), h=h)
     return out
 
 
@@ -225,7 +225,7 @@ __all__ = [
     "FULL",
     "QUICK",
     "SETTINGS",
-    "Mode",
+    "RunSize",
     "best_name",
     "example_scenario",
     "flaw_scenarios",

@@ -11,9 +11,9 @@ behind the 7.1 gain remark and the flaw figures, and writes to DIR:
 * ``claims.md``, ``claims.json``: the claims table (:mod:`tsm_analysis.paper.claims`);
 * ``runs/<example>-<potential>-metrics.csv`` and ``-timeseries.csv.gz``;
 * ``animation-paper-7.3.gif`` with ``--animate``;
-* ``reproduce.json``: the run's own record (mode, engine, files written, seconds in all and per stage).
+* ``reproduce.json``: the run's own record (its size as ``mode``, engine, files written, seconds in all and per stage).
 
-Quick mode (:data:`~tsm_analysis.paper.examples.QUICK`) steps at ``h = 2e-3`` over an 8 s horizon and runs the
+The quick size (:data:`~tsm_analysis.paper.examples.QUICK`) steps at ``h = 2e-3`` over an 8 s horizon and runs the
 flaw studies at fewer settings; the full run uses the scenarios' own
 ``h = 1e-3`` and 10 s.
 """
@@ -49,7 +49,7 @@ from tsm_analysis.paper.claims import (
     with_best,
     with_ideal,
 )
-from tsm_analysis.paper.examples import FULL, Mode, example_scenario, flaw_scenarios, gain_scenarios
+from tsm_analysis.paper.examples import FULL, RunSize, example_scenario, flaw_scenarios, gain_scenarios
 from tsm_analysis.paper.search.analysis import committed_table, found_text, share_text
 from tsm_analysis.paper.search.space import load_space
 from tsm_analysis.results import SimulationResult
@@ -62,13 +62,13 @@ def _run(scenarios: list[Scenario], engine: str) -> list[SimulationResult]:
 
 
 def run_examples(
-    mode: Mode = FULL, engine: str = "batch", simulation: str = "sampled", setting: str = "A", surface: str = "tsm"
+    size: RunSize = FULL, engine: str = "batch", simulation: str = "sampled", setting: str = "A", surface: str = "tsm"
 ) -> dict[tuple[str, str], SimulationResult]:
     """Simulate every example with both potentials.
 
     Parameters
     ----------
-    mode : Mode
+    size : RunSize
         Full or quick settings.
     engine : {'batch', 'control'}
         Simulation engine of the sampled runs.
@@ -86,7 +86,7 @@ def run_examples(
         ``(example, potential)`` -> result.
     """
     keys = [(ex, pot) for ex in EXAMPLES for pot in POTENTIAL_KINDS]
-    scenes = [example_scenario(ex, pot, mode, simulation, setting) for ex, pot in keys]
+    scenes = [example_scenario(ex, pot, size, simulation, setting) for ex, pot in keys]
 
     # The examples are the paper's surface; another replaces it.
     def on_surface(sc: Scenario) -> Scenario:
@@ -98,13 +98,13 @@ def run_examples(
 
 
 def run_at_steps(
-    mode: Mode = FULL, engine: str = "batch", setting: str = "A"
+    size: RunSize = FULL, engine: str = "batch", setting: str = "A"
 ) -> dict[tuple[str, str], list[SimulationResult]]:
     """Every example with both potentials at every step of the plausible space (sampled loop).
 
     Parameters
     ----------
-    mode : Mode
+    size : RunSize
         Full or quick settings (its horizon).
     engine : {'batch', 'control'}
         Simulation engine.
@@ -119,7 +119,7 @@ def run_at_steps(
     steps = load_space().h_values
     keys = [(ex, pot) for ex in EXAMPLES for pot in POTENTIAL_KINDS]
     scenes = [
-        with_settings(example_scenario(ex, pot, mode, "sampled", setting), h=h) for ex, pot in keys for h in steps
+        with_settings(example_scenario(ex, pot, size, "sampled", setting), h=h) for ex, pot in keys for h in steps
     ]
     results = _run(scenes, engine)
     return {key: results[i * len(steps) : (i + 1) * len(steps)] for i, key in enumerate(keys)}
@@ -137,13 +137,13 @@ def _measured(example: str, run, potential: str, label: str) -> list[ClaimRow]:
 
 
 def run_gain_study(
-    mode: Mode = FULL, engine: str = "batch", simulation: str = "sampled"
+    size: RunSize = FULL, engine: str = "batch", simulation: str = "sampled"
 ) -> dict[str, dict[float, list[bool]]]:
     """Run the 7.1 gain remark: which initial speeds stay collision-free at each K.
 
     Parameters
     ----------
-    mode : Mode
+    size : RunSize
         Full or quick settings.
     engine : {'batch', 'control'}
         Simulation engine of the sampled runs.
@@ -155,9 +155,9 @@ def run_gain_study(
     dict
         Potential -> K -> one flag per speed multiple (True: no collision).
     """
-    cases = gain_scenarios(mode, simulation)
+    cases = gain_scenarios(size, simulation)
     results = _run([c[3] for c in cases], engine)
-    out: dict[str, dict[float, list[bool]]] = {pot: {K: [] for K in mode.gains} for pot in POTENTIAL_KINDS}
+    out: dict[str, dict[float, list[bool]]] = {pot: {K: [] for K in size.gains} for pot in POTENTIAL_KINDS}
     for (pot, K, _v, _sc), res in zip(cases, results, strict=True):
         out[pot][K].append(all(m["status"] != "collision" for m in res.metrics.values()))
     return out
@@ -166,7 +166,7 @@ def run_gain_study(
 def claim_rows(
     results: dict[tuple[str, str], SimulationResult | list[SimulationResult]],
     gain_outcomes: dict[str, dict[float, list[bool]]],
-    mode: Mode = FULL,
+    size: RunSize = FULL,
     ideal: dict[tuple[str, str], SimulationResult] | None = None,
     ideal_gains: dict[str, dict[float, list[bool]]] | None = None,
     best: dict[tuple[str, str], SimulationResult | list[SimulationResult]] | None = None,
@@ -184,8 +184,8 @@ def claim_rows(
         smallest margin over the steps, the reference step's values shown).
     gain_outcomes : dict
         From :func:`run_gain_study`.
-    mode : Mode
-        The mode the runs used (labels the assumption set).
+    size : RunSize
+        The size the runs used (labels the assumption set).
     ideal, ideal_gains : dict, optional
         The same runs in the ideal engine; their verdicts fill each row's
         ``ideal_*`` fields.
@@ -211,14 +211,14 @@ def claim_rows(
         rows: list[ClaimRow] = []
         for ex in EXAMPLES:
             for pot in POTENTIAL_KINDS:
-                rows += _measured(ex, runs[(ex, pot)], pot, mode.assumptions)
+                rows += _measured(ex, runs[(ex, pot)], pot, size.assumptions)
                 if ex == "7.1":
-                    rows.append(gain_claim(gains[pot], mode.speeds, pot, mode.assumptions))
+                    rows.append(gain_claim(gains[pot], size.speeds, pot, size.assumptions))
         for pot in POTENTIAL_KINDS:
             tsm = {ex: _reference(runs[(ex, pot)]) for ex in EXAMPLES}
             cart = None if cartesian is None else {ex: cartesian[(ex, pot)] for ex in EXAMPLES}
-            rows.append(earlier_method_claim(tsm, cart, pot, mode.assumptions, why))
-        return rows + untestable_rows(mode.assumptions)
+            rows.append(earlier_method_claim(tsm, cart, pot, size.assumptions, why))
+        return rows + untestable_rows(size.assumptions)
 
     rows = table(results, gain_outcomes, earlier, "not run")
     if ideal is not None:
@@ -247,12 +247,12 @@ def _reference(run) -> SimulationResult:
     return next((r for r in run if r.scenario.simulation.h == ref), run[0])
 
 
-def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
+def compute_claims(size: RunSize = FULL, engine: str = "batch") -> list[ClaimRow]:
     """Run what the claims table needs and return its rows.
 
     Parameters
     ----------
-    mode : Mode
+    size : RunSize
         Full or quick settings.
     engine : {'batch', 'control'}
         Simulation engine.
@@ -261,22 +261,22 @@ def compute_claims(mode: Mode = FULL, engine: str = "batch") -> list[ClaimRow]:
     -------
     list of ClaimRow
         The table :func:`reproduce` writes to ``claims.md``: sampled (at
-        every step of the space in full mode, judged robustly) and ideal
+        every step of the space at the full size, judged robustly) and ideal
         under A, sampled under B (likewise), the committed search's shares
         and best margins, and claim 7.4 against the Cartesian reconstruction
         (sampled, under A).
     """
-    sampled = run_at_steps(mode, engine) if mode.robust else run_examples(mode, engine)
-    best = run_at_steps(mode, engine, "B") if mode.robust else run_examples(mode, engine, setting="B")
+    sampled = run_at_steps(size, engine) if size.robust else run_examples(size, engine)
+    best = run_at_steps(size, engine, "B") if size.robust else run_examples(size, engine, setting="B")
     return claim_rows(
         sampled,
-        run_gain_study(mode, engine),
-        mode,
-        run_examples(mode, engine, "ideal"),
-        run_gain_study(mode, engine, "ideal"),
+        run_gain_study(size, engine),
+        size,
+        run_examples(size, engine, "ideal"),
+        run_gain_study(size, engine, "ideal"),
         best,
         committed_table("shares"),
-        run_examples(mode, engine, surface="cartesian-tsm"),
+        run_examples(size, engine, surface="cartesian-tsm"),
         committed_table("claims"),
     )
 
@@ -493,7 +493,7 @@ RUN_RECORD = "reproduce.json"
 
 def reproduce(
     out: Path = Path("out"),
-    mode: Mode = FULL,
+    size: RunSize = FULL,
     animate: bool = False,
     engine: str = "batch",
     progress: bool = True,
@@ -505,7 +505,7 @@ def reproduce(
     ----------
     out : Path
         Output folder (created).
-    mode : Mode
+    size : RunSize
         :data:`FULL` or :data:`QUICK`.
     animate : bool
         Also write the 7.3 animation (GIF).
@@ -532,42 +532,42 @@ def reproduce(
     paths: list[Path] = []
 
     def examples() -> None:
-        if mode.robust:
-            state["steps"] = run_at_steps(mode, engine)
+        if size.robust:
+            state["steps"] = run_at_steps(size, engine)
             state["results"] = {key: _reference(runs) for key, runs in state["steps"].items()}
         else:
-            state["results"] = run_examples(mode, engine)
+            state["results"] = run_examples(size, engine)
             state["steps"] = state["results"]
 
     def gains() -> None:
-        state["gains"] = run_gain_study(mode, engine)
+        state["gains"] = run_gain_study(size, engine)
 
     def ideal_examples() -> None:
-        state["ideal"] = run_examples(mode, engine, "ideal")
+        state["ideal"] = run_examples(size, engine, "ideal")
 
     def ideal_gains() -> None:
-        state["ideal_gains"] = run_gain_study(mode, engine, "ideal")
+        state["ideal_gains"] = run_gain_study(size, engine, "ideal")
 
     def best_examples() -> None:
-        if mode.robust:
-            state["best_steps"] = run_at_steps(mode, engine, "B")
+        if size.robust:
+            state["best_steps"] = run_at_steps(size, engine, "B")
             state["best"] = {key: _reference(runs) for key, runs in state["best_steps"].items()}
         else:
-            state["best"] = run_examples(mode, engine, setting="B")
+            state["best"] = run_examples(size, engine, setting="B")
             state["best_steps"] = state["best"]
 
     def earlier_examples() -> None:
-        state["earlier"] = run_examples(mode, engine, surface="cartesian-tsm")
+        state["earlier"] = run_examples(size, engine, surface="cartesian-tsm")
 
     def flaw_runs() -> None:
-        scs = flaw_scenarios(mode)
+        scs = flaw_scenarios(size)
         state["flaws"] = dict(zip(scs, _run(list(scs.values()), engine), strict=True))
 
     def tables() -> Iterator[list[Path]]:
         rows = claim_rows(
             state["steps"],
             state["gains"],
-            mode,
+            size,
             state["ideal"],
             state["ideal_gains"],
             state["best_steps"],
@@ -577,7 +577,7 @@ def reproduce(
         )
         md, js = out / "claims.md", out / "claims.json"
         md.write_text(claims_markdown(rows))
-        doc = {"mode": mode.name, "assumptions": mode.assumptions, "engine": engine, "rows": claims_records(rows)}
+        doc = {"mode": size.name, "assumptions": size.assumptions, "engine": engine, "rows": claims_records(rows)}
         js.write_text(json.dumps(doc, indent=2) + "\n")
         yield [md, js]
         for runs, suffix in ((state["results"], ""), (state["ideal"], "-ideal"), (state["best"], "-best")):
@@ -593,9 +593,9 @@ def reproduce(
     def draw_flaws() -> Iterator[list[Path]]:
         r, f = state["results"], state["flaws"]
         numbers = out / "flaws.json"
-        numbers.write_text(json.dumps(flaw_numbers(r, f, mode.steps), indent=2) + "\n")
+        numbers.write_text(json.dumps(flaw_numbers(r, f, size.steps), indent=2) + "\n")
         yield [numbers]
-        for name, fig in flaw_figures(r, f, mode.steps).items():
+        for name, fig in flaw_figures(r, f, size.steps).items():
             yield save_figure(fig, out / f"flaw-{name}")
 
     def animation() -> list[Path]:
@@ -619,7 +619,7 @@ def reproduce(
     ]
     if animate:
         stages.append(("animation", animation, 1))
-    bar = tqdm(stages, desc=f"reproduce ({mode.name})", disable=not progress, unit="stage")
+    bar = tqdm(stages, desc=f"reproduce ({size.name})", disable=not progress, unit="stage")
     took: dict[str, float] = {}
     for label, stage, items in bar:
         bar.set_postfix_str(label)
@@ -634,7 +634,7 @@ def reproduce(
     record = out / RUN_RECORD
     paths.append(record)
     run = {
-        "mode": mode.name,
+        "mode": size.name,
         "engine": engine,
         "animate": animate,
         "files": len(paths),
@@ -647,7 +647,7 @@ def reproduce(
 
 
 def run_record(out: Path) -> dict:
-    """What a reproduction recorded of its own run: mode, engine, files written, wall time.
+    """What a reproduction recorded of its own run: its size (``mode``), engine, files written, wall time.
 
     Parameters
     ----------

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from tsm_analysis.engines import run_scenarios
-from tsm_analysis.paper.examples import Mode, example_scenario
+from tsm_analysis.paper.examples import RunSize, example_scenario
 from tsm_analysis.paper.search.sensitivity import (
     DEFAULTS,
     RANGES,
@@ -45,7 +45,7 @@ def test_vary_unstated_changes_only_its_parameter():
 
 
 def test_remeasure_keeps_the_motion_and_moves_convergence():
-    sc = example_scenario("7.3", "paper", Mode("t", 4e-3, 2.0, (), (), 0.0, ()))
+    sc = example_scenario("7.3", "paper", RunSize("t", 4e-3, 2.0, (), (), 0.0, ()))
     (res,) = run_scenarios([sc], "batch")
     wide, narrow = remeasure(res, 0.3), remeasure(res, 1e-3)
     assert np.array_equal(wide.outputs, res.outputs)

@@ -5,7 +5,7 @@ about the assumption set of the built-in ``paper-7.x`` scenarios, for every
 example and both potentials, and every claim of :mod:`tsm_analysis.paper.claims`
 is measured again. ``tsm-analysis sweep paper-sensitivity`` runs it.
 
-Parameters varied (full range; quick mode takes the two ends):
+Parameters varied (full range; the quick size takes the two ends):
 
 ===================  =============================================  =======
 name                 what                                           default
@@ -33,13 +33,13 @@ import pandas as pd
 
 from tsm_analysis.engines import run_scenarios
 from tsm_analysis.paper.claims import EXAMPLES, POTENTIAL_KINDS, example_claims
-from tsm_analysis.paper.reproduce import Mode, example_scenario
+from tsm_analysis.paper.reproduce import RunSize, example_scenario
 from tsm_analysis.results import SimulationResult
 from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.edit import vary
 from tsm_analysis.studies.study import Study
 
-#: Parameter -> values tried (full mode). The defaults are the scenarios' own.
+#: Parameter -> values tried (full size). The defaults are the scenarios' own.
 RANGES: dict[str, tuple] = {
     "target_radius": (1.5, 2.0, 2.5, 3.0),
     "target_speed": (0.2, 0.4, 0.8, 1.2),
@@ -58,9 +58,10 @@ DEFAULTS: dict[str, Any] = {
     "capture_radius": 0.1,
     "wall_distance": "abs",
 }
-#: Quick mode: a coarser step, 8 s, only the paper potential.
-QUICK_MODE = Mode("quick", 4e-3, 8.0, (), (), 0.0, ())
-FULL_MODE = Mode("full", None, None, (), (), 0.0, ())
+#: The quick size: a coarser step, 8 s, only the paper potential.
+QUICK_SIZE = RunSize("quick", 4e-3, 8.0, (), (), 0.0, ())
+#: The full size: the scenarios' own step and horizon.
+FULL_SIZE = RunSize("full", None, None, (), (), 0.0, ())
 
 
 def vary_unstated(scenario: Scenario, parameter: str, value: Any) -> Scenario:
@@ -198,7 +199,7 @@ def evaluate_cases(chunk: list, engine: str) -> list[dict]:
     """
     sims, keys = [], []
     for ex, pot, par, value, quick in chunk:
-        base = example_scenario(ex, pot, QUICK_MODE if quick else FULL_MODE)
+        base = example_scenario(ex, pot, QUICK_SIZE if quick else FULL_SIZE)
         sims.append(base if par == "capture_radius" else vary_unstated(base, par, value))
         keys.append((ex, pot, par, value))
     results = run_scenarios(sims, engine)
