@@ -256,7 +256,7 @@ def add_verify(sub: argparse._SubParsersAction) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from tsm_analysis.studies import get_study, run_study, write_outputs
+    from tsm_analysis.studies import RunOptions, get_study, run_study, write_outputs
     from tsm_analysis.studies.executors import make_executor
     from tsm_analysis.studies.runner import study_chunk_size
 
@@ -269,30 +269,24 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     chunk_size = study_chunk_size(study, args.chunk_size)
     if study.run is not None:
         with make_executor(args.workers, args.dask) as executor:
-            outcome = study.run(
-                quick=args.quick,
+            options = RunOptions(
                 engine=args.engine,
                 chunk_size=chunk_size,
                 executor=executor,
                 out=Path(args.out),
                 resume=args.resume,
                 progress=True,
-                samples=args.samples,
             )
+            outcome = study.run(quick=args.quick, options=options, samples=args.samples)
         _print_frame(outcome.best)
         for path in outcome.write(Path(args.out)):
             print(f"wrote {path}")
         return 0
     with make_executor(args.workers, args.dask) as executor:
-        table = run_study(
-            study,
-            quick=args.quick,
-            engine=args.engine,
-            chunk_size=chunk_size,
-            executor=executor,
-            out=Path(args.out),
-            resume=args.resume,
+        options = RunOptions(
+            engine=args.engine, chunk_size=chunk_size, executor=executor, out=Path(args.out), resume=args.resume
         )
+        table = run_study(study, quick=args.quick, options=options)
     paths = write_outputs(study, table, Path(args.out))
     if args.table:
         _print_frame(table)
@@ -367,13 +361,14 @@ def _cmd_fuzz(args: argparse.Namespace) -> int:
     import dataclasses
     import functools
 
-    from tsm_analysis.studies import fuzz, run_study, write_outputs
+    from tsm_analysis.studies import RunOptions, fuzz, run_study, write_outputs
     from tsm_analysis.studies.executors import make_executor
 
     cases = functools.partial(fuzz.cases, scenes=args.scenes, seed=args.seed)
     study = dataclasses.replace(fuzz.STUDY, cases=lambda quick: cases(quick))
     with make_executor(args.workers, args.dask) as executor:
-        table = run_study(study, chunk_size=args.chunk_size, executor=executor, out=Path(args.out), resume=args.resume)
+        options = RunOptions(chunk_size=args.chunk_size, executor=executor, out=Path(args.out), resume=args.resume)
+        table = run_study(study, options=options)
     summary = fuzz.summary(table)
     _print_frame(summary)
     out = Path(args.out)

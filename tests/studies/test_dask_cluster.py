@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from tsm_analysis.studies import RunOptions, run_study
 from tsm_analysis.studies import demo as studies_demo
-from tsm_analysis.studies import run_study
 from tsm_analysis.studies.outputs import write_table
 from tsm_analysis.studies.runner import chunk_folder
 
@@ -87,7 +87,7 @@ def cluster(tmp_path):
 def test_a_sweep_on_a_real_cluster_survives_a_killed_worker(cluster, tmp_path):
     address, workers, logs = cluster
     reference = tmp_path / "reference.csv"
-    write_table(run_study(STUDY, quick=False, chunk_size=1, progress=False), reference)
+    write_table(run_study(STUDY, quick=False, options=RunOptions(chunk_size=1, progress=False)), reference)
 
     out = tmp_path / "sweep"
     folder = chunk_folder(out, STUDY, quick=False)

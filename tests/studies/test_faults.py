@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from tsm_analysis.cli import main
-from tsm_analysis.studies import chunked, chunks, run_study
+from tsm_analysis.studies import RunOptions, chunked, chunks, run_study
 from tsm_analysis.studies import demo as studies_demo
 from tsm_analysis.studies.chunks import ChunkWriteError, chunk_digest, chunk_path, load_chunk, save_chunk
 from tsm_analysis.studies.executors import WORKERS_PER_CORE, check_workers, max_workers, usable_cores
@@ -74,7 +74,7 @@ def test_a_full_disk_leaves_the_chunks_before_intact_and_names_the_file(tmp_path
     before = chunk_path(folder, 3).read_bytes()
     _full_from(2, monkeypatch, tmp_path)
     with pytest.raises(ChunkWriteError) as caught:
-        run_chunks(_square, work, "batch", folder=folder)
+        run_chunks(_square, work, folder=folder)
     message = str(caught.value)
     assert caught.value.errno == errno.ENOSPC
     assert message == (
@@ -88,7 +88,8 @@ def test_a_full_disk_leaves_the_chunks_before_intact_and_names_the_file(tmp_path
     assert sorted(p.name for p in folder.iterdir()) == ["chunk-00000.pkl", "chunk-00001.pkl", "chunk-00003.pkl"]
     monkeypatch.undo()  # the disk has room again: resume from the two chunks kept
     calls = []
-    got = run_chunks(lambda c, e: calls.append(c[0]) or _square(c, e), work, "batch", folder=folder, resume=True)
+    resume = RunOptions(resume=True, progress=False)
+    got = run_chunks(lambda c, e: calls.append(c[0]) or _square(c, e), work, resume, folder=folder)
     assert got == [_square(c, "batch") for c in work] and calls == [4, 6, 8]
 
 
@@ -174,7 +175,8 @@ def test_twenty_sigkills_at_random_points_resume_to_a_byte_identical_table(tmp_p
     import matplotlib
 
     matplotlib.use("Agg")
-    run_study(STUDY, quick=True, chunk_size=24, progress=False)  # the kernels loaded here, inherited by each fork
+    # The kernels loaded here, inherited by each fork.
+    run_study(STUDY, quick=True, options=RunOptions(chunk_size=24, progress=False))
     whole = tmp_path / "whole"
     started = time.monotonic()
     proc = _sweep_process(whole)

@@ -13,18 +13,18 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from tsm_analysis.studies import chunked, get_study, run_study
+from tsm_analysis.studies import RunOptions, chunked, get_study, run_study, runner
 from tsm_analysis.studies import demo as studies_demo
 from tsm_analysis.studies.chunks import chunk_digest, chunk_path, load_chunk, save_chunk
 from tsm_analysis.studies.executors import make_executor
-from tsm_analysis.studies.runner import chunk_folder, run_chunks, run_study_chunked
+from tsm_analysis.studies.runner import chunk_folder, run_chunks
 
 STUDY = studies_demo.STUDY
 
 
 @pytest.fixture(scope="module")
 def reference() -> pd.DataFrame:
-    return run_study(STUDY, quick=True, chunk_size=24, progress=False)
+    return run_study(STUDY, quick=True, options=RunOptions(chunk_size=24, progress=False))
 
 
 def _square(chunk: list, engine: str) -> list[dict]:
@@ -35,7 +35,7 @@ def test_registered_and_in_order_on_a_process_pool(reference):
     assert get_study("runner-demo") is STUDY
     assert len(reference) == 24 and list(reference["case"]) == list(range(24))
     with ProcessPoolExecutor(max_workers=2) as pool:
-        table = run_study(STUDY, quick=True, chunk_size=5, executor=pool, progress=False)
+        table = run_study(STUDY, quick=True, options=RunOptions(chunk_size=5, executor=pool, progress=False))
     pd.testing.assert_frame_equal(table, reference)
 
 
@@ -46,7 +46,7 @@ def test_dask_local_cluster_gives_the_single_process_table(reference):
     with make_executor(dask="local") as executor:
         assert isinstance(executor, distributed.cfexecutor.ClientExecutor)
         assert len(executor._client.scheduler_info()["workers"]) == 2
-        table = run_study(STUDY, quick=True, chunk_size=4, executor=executor, progress=False)
+        table = run_study(STUDY, quick=True, options=RunOptions(chunk_size=4, executor=executor, progress=False))
     pd.testing.assert_frame_equal(table, reference)
 
 
@@ -59,7 +59,7 @@ def test_chunks_gathered_in_input_order_whatever_finishes_first():
         return _square(chunk, engine)
 
     with ThreadPoolExecutor(max_workers=4) as pool:
-        got = run_chunks(slow_first, chunks, "control", executor=pool)
+        got = run_chunks(slow_first, chunks, RunOptions(engine="control", executor=pool, progress=False))
     assert [row["x"] for rows in got for row in rows] == list(range(17))
     assert got[0][0]["engine"] == "control"
 
@@ -72,25 +72,27 @@ def test_chunk_files_atomic_and_resume_skips_finished(tmp_path):
         calls.append(chunk[0])
         return _square(chunk, engine)
 
-    first = run_chunks(counted, chunks, "batch", folder=tmp_path)
+    first = run_chunks(counted, chunks, folder=tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["chunk-00000.pkl", "chunk-00001.pkl", "chunk-00002.pkl"]
     # A stale file (other cases) and a torn temporary file are not taken as done.
     save_chunk(tmp_path, 1, chunk_digest([99], "batch"), [{"x": 99}])
     (tmp_path / ".chunk-00002.pkl.123.tmp").write_bytes(b"torn")
     chunk_path(tmp_path, 2).write_bytes(b"not a pickle")
     calls.clear()
-    second = run_chunks(counted, chunks, "batch", folder=tmp_path, resume=True)
+    second = run_chunks(counted, chunks, RunOptions(resume=True, progress=False), folder=tmp_path)
     assert calls == [4, 8]
     assert second == first
     assert load_chunk(tmp_path, 0, chunk_digest(chunks[0], "control")) is None
     assert load_chunk(tmp_path, 0, chunk_digest(chunks[0], "batch")) == first[0]
     calls.clear()
-    run_chunks(counted, chunks, "batch", folder=tmp_path, resume=True)
+    run_chunks(counted, chunks, RunOptions(resume=True, progress=False), folder=tmp_path)
     assert calls == []
     with pytest.raises(ValueError, match="resume"):
-        run_chunks(counted, chunks, "batch", resume=True)
+        run_chunks(counted, chunks, RunOptions(resume=True))
+    with pytest.raises(ValueError, match="resume"):
+        run_study(STUDY, quick=True, options=RunOptions(resume=True, progress=False))
     with pytest.raises(ValueError, match="engine"):
-        run_chunks(counted, chunks, "fast")
+        RunOptions(engine="fast")
 
 
 def test_make_executor_options():
@@ -151,14 +153,16 @@ def test_killed_sweep_resumes_to_the_uninterrupted_table(tmp_path, reference):
 
 def test_resume_removes_the_temporary_files_of_cut_short_writes(tmp_path):
     chunks = chunked(list(range(6)), 3)
-    run_chunks(_square, chunks, "batch", folder=tmp_path)
+    run_chunks(_square, chunks, folder=tmp_path)
     # What a kill during write_atomic leaves: one per writer, whatever its process id.
     stale = [tmp_path / ".chunk-00001.pkl.4242.tmp", tmp_path / f".chunk-00002.pkl.{os.getpid()}.tmp"]
     for path in stale:
         path.write_bytes(b"torn")
     other = tmp_path / "notes.tmp"
     other.write_text("not a chunk")
-    assert run_chunks(_square, chunks, "batch", folder=tmp_path, resume=True) == [_square(c, "batch") for c in chunks]
+    assert run_chunks(_square, chunks, RunOptions(resume=True, progress=False), folder=tmp_path) == [
+        _square(c, "batch") for c in chunks
+    ]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["chunk-00000.pkl", "chunk-00001.pkl", "notes.tmp"]
 
 
@@ -283,10 +287,30 @@ def test_without_prctl_a_worker_polls_its_parent_and_ends_with_it():
     assert left == []
 
 
-def test_the_old_name_warns_and_gives_the_same_table(reference):
-    with pytest.warns(DeprecationWarning, match="run_study"):
-        table = run_study_chunked(STUDY, quick=True, chunk_size=5, progress=False)
+def test_the_old_name_is_gone_and_run_study_gives_the_same_table(reference):
+    assert not hasattr(runner, "run_study_chunked") and "run_study_chunked" not in runner.__all__
+    table = run_study(STUDY, quick=True, options=RunOptions(chunk_size=5, progress=False))
     pd.testing.assert_frame_equal(table, reference)
+
+
+def test_run_options_keep_each_functions_old_defaults(monkeypatch):
+    import dataclasses
+
+    import tqdm.auto
+
+    assert RunOptions() == RunOptions("batch", None, None, None, False, True)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        RunOptions().engine = "control"  # type: ignore[misc]
+    given, real_run_chunks = [], runner.run_chunks
+    monkeypatch.setattr(runner, "run_chunks", lambda *a, **k: given.append(a[2]) or real_run_chunks(*a, **k))
+    run_study(STUDY, quick=True)
+    assert given == [RunOptions()]  # run_study without options: progress bars, as before
+    monkeypatch.undo()
+    disabled, real_tqdm = [], tqdm.auto.tqdm
+    monkeypatch.setattr(tqdm.auto, "tqdm", lambda *a, **k: disabled.append(k["disable"]) or real_tqdm(*a, **k))
+    run_chunks(_square, chunked(list(range(4)), 2))
+    run_chunks(_square, chunked(list(range(4)), 2), RunOptions())
+    assert disabled == [True, False]  # run_chunks without options: no bar, as before
 
 
 def test_a_chunk_run_here_shows_its_own_scenes(monkeypatch, capsys):
@@ -297,8 +321,8 @@ def test_a_chunk_run_here_shows_its_own_scenes(monkeypatch, capsys):
     made, real = [], progress.scenes_bar
     monkeypatch.setattr(progress, "scenes_bar", lambda count: made.append(real(count)) or made[-1])
     study = get_study("runner-demo")
-    table = run_study(study, quick=True, engine="control", chunk_size=24, progress=True)
+    table = run_study(study, quick=True, options=RunOptions(engine="control", chunk_size=24, progress=True))
     assert "runner-demo (scenes)" in capsys.readouterr().err
     assert [bar.n for bar in made] == [24] and len(table) == 24
-    run_study(study, quick=True, engine="control", chunk_size=24, progress=False)
+    run_study(study, quick=True, options=RunOptions(engine="control", chunk_size=24, progress=False))
     assert made[-1] is None and capsys.readouterr().err == ""  # no bar without progress

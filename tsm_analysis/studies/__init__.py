@@ -15,11 +15,12 @@
 
 from tsm_analysis.studies.outputs import write_outputs
 from tsm_analysis.studies.registry import get_study, register, studies, study_names
-from tsm_analysis.studies.runner import DEFAULT_CHUNK_SIZE, chunked, run_study
+from tsm_analysis.studies.runner import DEFAULT_CHUNK_SIZE, RunOptions, chunked, run_study
 from tsm_analysis.studies.study import Study
 
 __all__ = [
     "DEFAULT_CHUNK_SIZE",
+    "RunOptions",
     "Study",
     "chunked",
     "get_study",

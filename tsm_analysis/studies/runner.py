@@ -22,7 +22,10 @@ that cannot be saved (a full disk) stops the run with a
 the reason; the chunks not yet started are cancelled and the files saved
 before are left as they were, so ``--resume`` goes on from them.
 This is the one way studies run: the CLI's ``sweep``, the notebooks and each
-study module's ``run`` all call :func:`run_study`.
+study module's ``run`` all call :func:`run_study`. How a run goes (engine,
+chunk size, executor, output folder, resume, progress bars) is one object,
+:class:`RunOptions`, that :func:`run_study`, :func:`run_chunks` and a
+multi-stage study's ``run`` take alike.
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor, Future, as_completed
 from contextlib import nullcontext
+from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
@@ -52,6 +56,53 @@ from tsm_analysis.studies.study import Study
 #: shape; the largest chunks' results (every case's signals, until
 #: ``evaluate`` reduces them to rows) stay under about 1 GB.
 DEFAULT_CHUNK_SIZE = 256
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """How a study runs: engine, chunks, where, what is kept, what is shown.
+
+    The options that travel together from the command line to
+    :func:`run_study`, :func:`run_chunks` and a multi-stage study's ``run``
+    (:class:`~tsm_analysis.studies.study.Study`). The defaults are a run of
+    the batch engine in this process, nothing kept on disk, with progress
+    bars; :func:`run_chunks` given no options shows no bars.
+
+    Parameters
+    ----------
+    engine : {'batch', 'control'}
+        Simulation engine (any name of :func:`~tsm_analysis.engines.engine_names`).
+    chunk_size : int, optional
+        Cases per chunk, >= 1; None: the study's own ``chunk_size``, else
+        :data:`DEFAULT_CHUNK_SIZE` (:func:`study_chunk_size`). Not read by
+        :func:`run_chunks`, whose chunks are already cut.
+    executor : concurrent.futures.Executor, optional
+        Where chunks run; None: this process, chunk after chunk.
+    out : Path, optional
+        Output folder; chunk files go under ``out / 'chunks'``
+        (:func:`chunk_folder`). None keeps nothing on disk. Not read by
+        :func:`run_chunks`, which is given the chunk folder itself.
+    resume : bool
+        Read back the chunks already written (same cases and engine) instead
+        of evaluating them; needs a chunk folder.
+    progress : bool
+        Show progress bars (:func:`run_chunks`).
+
+    Raises
+    ------
+    ValueError
+        If `engine` is not an engine's name (the message names ``engine``).
+    """
+
+    engine: str = "batch"
+    chunk_size: int | None = None
+    executor: Executor | None = None
+    out: Path | None = None
+    resume: bool = False
+    progress: bool = True
+
+    def __post_init__(self) -> None:
+        check_engine(self.engine)
 
 
 def chunked(items: Sequence, size: int) -> list[list]:
@@ -77,11 +128,8 @@ def chunked(items: Sequence, size: int) -> list[list]:
 def run_chunks(
     evaluate: Callable[[list, str], Rows],
     chunks: Sequence[list],
-    engine: str = "batch",
-    executor: Executor | None = None,
+    options: RunOptions | None = None,
     folder: Path | None = None,
-    resume: bool = False,
-    progress: bool = False,
     desc: str = "chunks",
 ) -> list[Rows]:
     """Evaluate chunks, in this process or on an executor, saving each as it ends.
@@ -93,21 +141,19 @@ def run_chunks(
         executor in other processes runs it (it is pickled by reference).
     chunks : sequence of list
         The chunks, in order.
-    engine : {'batch', 'control'}
-        Engine passed to `evaluate`.
-    executor : concurrent.futures.Executor, optional
-        Where to run; None runs in this process, chunk after chunk.
+    options : RunOptions, optional
+        Its ``engine`` (passed to `evaluate`), ``executor`` (None: this
+        process, chunk after chunk), ``resume`` (read back the chunks already
+        in `folder`, same cases and engine, instead of evaluating them) and
+        ``progress`` (a tqdm bar of the chunks; in this process also, inside
+        each chunk, a bar of its scenes that lasts while the chunk runs,
+        :func:`~tsm_analysis.engines.progress.scene_progress`, so a long chunk
+        is not silent). Its ``chunk_size`` and ``out`` are not read. None:
+        ``RunOptions(progress=False)``, the batch engine in this process
+        without bars.
     folder : Path, optional
         Chunk folder; None keeps nothing on disk. Temporary files left in it
         by an interrupted run are removed first.
-    resume : bool
-        Read back the chunks already in `folder` (same cases and engine)
-        instead of evaluating them.
-    progress : bool
-        Show a tqdm bar of the chunks; in this process (no `executor`) also,
-        inside each chunk, a bar of its scenes that lasts while the chunk runs
-        (:func:`~tsm_analysis.engines.progress.scene_progress`), so a long
-        chunk is not silent.
     desc : str
         Label of the bars.
 
@@ -118,13 +164,18 @@ def run_chunks(
 
     Raises
     ------
+    ValueError
+        If ``options.resume`` is set without a `folder` (the message names
+        ``resume``).
     ChunkWriteError
         If a finished chunk cannot be written to `folder`; the chunks not yet
         started are cancelled, and every chunk file written before is intact.
     """
     from tqdm.auto import tqdm
 
-    check_engine(engine)
+    if options is None:
+        options = RunOptions(progress=False)
+    engine, executor, resume, progress = options.engine, options.executor, options.resume, options.progress
     if resume and folder is None:
         raise ValueError("resume: needs a chunk folder")
     if folder is not None:
@@ -214,16 +265,7 @@ def study_chunk_size(study: Study, chunk_size: int | None = None) -> int:
     return study.chunk_size if study.chunk_size is not None else DEFAULT_CHUNK_SIZE
 
 
-def run_study(
-    study: Study,
-    quick: bool = False,
-    engine: str = "batch",
-    chunk_size: int | None = None,
-    executor: Executor | None = None,
-    out: Path | None = None,
-    resume: bool = False,
-    progress: bool = True,
-) -> pd.DataFrame:
+def run_study(study: Study, quick: bool = False, options: RunOptions | None = None) -> pd.DataFrame:
     """Run a study chunk by chunk (see :func:`run_chunks`) and tabulate.
 
     Parameters
@@ -232,48 +274,24 @@ def run_study(
         The study.
     quick : bool
         Use the study's quick size.
-    engine : {'batch', 'control'}
-        Simulation engine.
-    chunk_size : int, optional
-        Cases per chunk, >= 1; None: the study's own ``chunk_size``, else
-        :data:`DEFAULT_CHUNK_SIZE`.
-    executor : concurrent.futures.Executor, optional
-        Where chunks run; None: this process.
-    out : Path, optional
-        Output folder; chunk files go to :func:`chunk_folder`. None keeps none.
-    resume : bool
-        Skip chunks already written under `out`.
-    progress : bool
-        Show a progress bar.
+    options : RunOptions, optional
+        Engine, cases per chunk (None: :func:`study_chunk_size`), executor,
+        output folder (chunk files go to :func:`chunk_folder`; None keeps
+        none), resume (skip chunks already written under ``out``) and
+        progress bars. None: ``RunOptions()``, the batch engine in this
+        process with progress bars.
 
     Returns
     -------
     pandas.DataFrame
         ``study.tabulate`` of all rows in case order, whatever the executor.
     """
-    chunks = chunked(study.cases(quick), study_chunk_size(study, chunk_size))
-    folder = None if out is None else chunk_folder(out, study, quick)
-    per_chunk = run_chunks(study.evaluate, chunks, engine, executor, folder, resume, progress, desc=study.name)
+    if options is None:
+        options = RunOptions()
+    chunks = chunked(study.cases(quick), study_chunk_size(study, options.chunk_size))
+    folder = None if options.out is None else chunk_folder(options.out, study, quick)
+    per_chunk = run_chunks(study.evaluate, chunks, options, folder, desc=study.name)
     return study.tabulate([row for rows in per_chunk for row in rows])
-
-
-def run_study_chunked(*args, **kwargs) -> pd.DataFrame:
-    """Deprecated name of :func:`run_study` (removed in 0.3).
-
-    Parameters
-    ----------
-    *args, **kwargs
-        As for :func:`run_study`.
-
-    Returns
-    -------
-    pandas.DataFrame
-        The study's table.
-    """
-    import warnings
-
-    warnings.warn("run_study_chunked is now run_study", DeprecationWarning, stacklevel=2)
-    return run_study(*args, **kwargs)
 
 
 def quick_runner(study: Study) -> Callable[..., pd.DataFrame]:
@@ -292,7 +310,7 @@ def quick_runner(study: Study) -> Callable[..., pd.DataFrame]:
     """
 
     def run(quick: bool = True, engine: str = "batch") -> pd.DataFrame:
-        return run_study(study, quick=quick, engine=engine, progress=False)
+        return run_study(study, quick, RunOptions(engine=engine, progress=False))
 
     described = study.description.replace("|", "\\|")  # a literal bar, not a reST substitution
     run.__doc__ = f"""Run the ``{study.name}`` study in this process: {described}.
@@ -314,11 +332,11 @@ def quick_runner(study: Study) -> Callable[..., pd.DataFrame]:
 
 __all__ = [
     "DEFAULT_CHUNK_SIZE",
+    "RunOptions",
     "chunk_folder",
     "chunked",
     "quick_runner",
     "run_chunks",
     "run_study",
-    "run_study_chunked",
     "study_chunk_size",
 ]

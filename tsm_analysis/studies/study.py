@@ -37,11 +37,13 @@ class Study:
         ``figure(table) -> matplotlib.figure.Figure``.
     run : callable, optional
         For a study of several stages, each of which depends on the one
-        before (a search): ``run(quick, engine, chunk_size, executor, out,
-        resume, progress, samples) -> outcome``, the outcome having a
-        ``best`` DataFrame (printed) and ``write(out) -> list[Path]``. Its
-        stages go through the runner's chunks like any study's cases;
-        `cases` and `evaluate` are then its first stage.
+        before (a search): ``run(quick, options, samples) -> outcome``, with
+        `options` a :class:`~tsm_analysis.studies.runner.RunOptions` (engine,
+        chunk size, executor, output folder, resume, progress) and `samples`
+        its own size or None, the outcome having a ``best`` DataFrame
+        (printed) and ``write(out) -> list[Path]``. Its stages go through the
+        runner's chunks like any study's cases; `cases` and `evaluate` are
+        then its first stage.
     chunk_size : int, optional
         Its own cases per chunk, where the runner's default does not suit it
         (``--chunk-size`` overrides it); None: the runner's default.

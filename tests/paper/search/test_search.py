@@ -17,6 +17,7 @@ from tsm_analysis.paper.search.analysis import (
 )
 from tsm_analysis.paper.search.run import FULL, QUICK, check_samples, design_matrices, design_points, run_stages
 from tsm_analysis.paper.search.space import load_space, setting_scenario, violations
+from tsm_analysis.studies import RunOptions
 
 SPACE = load_space()
 
@@ -319,7 +320,7 @@ def test_share_is_the_fraction_of_base_points_where_a_claim_holds():
 
 @pytest.mark.slow
 def test_quick_search_end_to_end(tmp_path):
-    outcome = run_stages(quick=True, out=tmp_path, progress=False)
+    outcome = run_stages(quick=True, options=RunOptions(out=tmp_path, progress=False))
     table = outcome.table
     assert set(table["stage"]) == {"A", "design", "evolve", "alternative"}
     assert set(outcome.best["example"].astype(str)) == {"7.1", "7.2", "7.3"}

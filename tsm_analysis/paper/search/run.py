@@ -42,7 +42,6 @@ restart. ``tsm-analysis sweep paper-search [--quick] [--samples N]`` runs it all
 from __future__ import annotations
 
 from collections.abc import Sequence
-from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -76,7 +75,7 @@ from tsm_analysis.paper.search.cases import (
 )
 from tsm_analysis.paper.search.optimise import EvolveJob, evolve, evolve_chunks, evolve_jobs
 from tsm_analysis.paper.search.report import write_outcome
-from tsm_analysis.studies.runner import run_chunks
+from tsm_analysis.studies.runner import RunOptions, run_chunks
 from tsm_analysis.studies.study import Study
 
 
@@ -137,12 +136,7 @@ class SearchOutcome:
 
 def run_search(
     config: SearchConfig = FULL,
-    engine: str = "batch",
-    chunk_size: int = SEARCH_CHUNK_SIZE,
-    executor: Executor | None = None,
-    out: Path | None = None,
-    resume: bool = False,
-    progress: bool = True,
+    options: RunOptions | None = None,
     quick: bool = False,
 ) -> SearchOutcome:
     """Run the three stages and the analysis.
@@ -151,20 +145,14 @@ def run_search(
     ----------
     config : SearchConfig
         Size (:data:`FULL`, :data:`QUICK` or your own).
-    engine : {'batch', 'control'}
-        Simulation engine.
-    chunk_size : int
-        Most cases per chunk of the design and the alternatives (default
-        :data:`SEARCH_CHUNK_SIZE`); chunks follow the batch shapes
-        (:func:`~tsm_analysis.paper.search.cases.shape_chunks`).
-    executor : concurrent.futures.Executor, optional
-        Where chunks run.
-    out : Path, optional
-        Output folder: chunk files go under ``out/chunks/paper-search[-quick]/STAGE``.
-    resume : bool
-        Read back finished chunks.
-    progress : bool
-        Progress bars.
+    options : RunOptions, optional
+        Engine; ``chunk_size``, the most cases per chunk of the design and
+        the alternatives (None: :data:`SEARCH_CHUNK_SIZE`), chunks following
+        the batch shapes (:func:`~tsm_analysis.paper.search.cases.shape_chunks`);
+        executor; ``out``, the output folder, chunk files going under
+        ``out/chunks/paper-search[-quick]/STAGE``; resume (read back finished
+        chunks); progress bars. None: ``RunOptions()``, the batch engine in
+        this process with progress bars, nothing kept.
     quick : bool
         Name the chunk folder for the quick size.
 
@@ -176,6 +164,10 @@ def run_search(
     import time
 
     start = time.perf_counter()
+    if options is None:
+        options = RunOptions()
+    chunk_size = SEARCH_CHUNK_SIZE if options.chunk_size is None else options.chunk_size
+    out = options.out
     root = None if out is None else Path(out) / "chunks" / ("paper-search-quick" if quick else "paper-search")
 
     took: dict[str, float] = {}
@@ -183,7 +175,7 @@ def run_search(
     def stage(name: str, fn, chunks: Sequence[list]) -> pd.DataFrame:
         folder = None if root is None else root / name
         begun = time.perf_counter()
-        got = run_chunks(fn, chunks, engine, executor, folder, resume, progress, desc=f"paper-search {name}")
+        got = run_chunks(fn, chunks, options, folder, desc=f"paper-search {name}")
         took[name] = time.perf_counter() - begun
         return pd.DataFrame([r for rows in got for r in rows])
 
@@ -231,12 +223,7 @@ def cases(quick: bool) -> list[SearchCase]:
 
 def run_stages(
     quick: bool = False,
-    engine: str = "batch",
-    chunk_size: int = SEARCH_CHUNK_SIZE,
-    executor: Executor | None = None,
-    out: Path | None = None,
-    resume: bool = False,
-    progress: bool = True,
+    options: RunOptions | None = None,
     samples: int | None = None,
 ) -> SearchOutcome:
     """The study's ``run``: :func:`run_search` at the quick or full size.
@@ -245,7 +232,7 @@ def run_stages(
     ----------
     quick : bool
         :data:`QUICK` instead of :data:`FULL`.
-    engine, chunk_size, executor, out, resume, progress
+    options : RunOptions, optional
         As :func:`run_search`.
     samples : int, optional
         Base Sobol' samples per example (a power of two).
@@ -260,7 +247,7 @@ def run_stages(
     config = QUICK if quick else FULL
     if samples is not None:
         config = dataclasses.replace(config, samples=check_samples(samples))
-    return run_search(config, engine, chunk_size, executor, out, resume, progress, quick)
+    return run_search(config, options, quick)
 
 
 STUDY = Study(
