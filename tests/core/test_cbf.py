@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from tsm_analysis.core.baselines import PDGains, pd_controller
 from tsm_analysis.core.cbf import (
     CBFGains,
     FilterSettings,
+    _merge_parallel,
     barrier_constraints,
     clarabel_safe_command,
     filter_output,
@@ -18,7 +19,7 @@ from tsm_analysis.core.cbf import (
 )
 from tsm_analysis.core.obstacles import Obstacles
 from tsm_analysis.core.plant import halting_step
-from tsm_analysis.core.tsm import TSMGains
+from tsm_analysis.core.tsm import ControlInput, TSMGains
 
 GAINS = CBFGains()
 NONE = np.zeros((0, 2))
@@ -36,8 +37,46 @@ def programmes(draw):
     return u0, A, b, u_max, draw(st.sampled_from(["norm", "axis"]))
 
 
+# Degenerate programmes hypothesis found, with parallel rows (a condition repeated, one scaled by 2):
+# Clarabel ended NumericalError on the first (infeasible by 1e-9) and was 4e-6 off on the second; on
+# the third, four lines pass within 1e-9 of the optimum and the polish had looked at three.
+DUPLICATED_ROWS = (
+    np.zeros(2),
+    np.array([[-0.41614684, 0.90929743], [-0.65364362, -0.7568025], [1.0, 0.0], [1.0, 0.0]]),
+    np.array([0.0, 0.0, 0.0, 1e-9]),
+    None,
+    "norm",
+)
+SCALED_ROWS = (
+    np.zeros(2),
+    np.array([[1.0, 0.0], [1.0, 0.0], [1.0, 0.0], [2.0, 0.0]]),
+    np.array([0.0, 0.0, 0.0, 1e-9]),
+    None,
+    "norm",
+)
+FOUR_LINES_NEAR_A_VERTEX = (
+    np.zeros(2),
+    np.array(
+        [
+            [1.0, 0.0],
+            [0.0353686, 0.49874749],
+            [0.27015115, 0.42073549],
+            [1.0, 0.0],
+            [-0.41614684, 0.90929743],
+            [1.0, 0.0],
+        ]
+    ),
+    np.array([0.0, 0.0, 0.0, 0.0, 0.0, 1e-9]),
+    None,
+    "norm",
+)
+
+
 @settings(max_examples=400, deadline=None)
 @given(programmes())
+@example(DUPLICATED_ROWS)
+@example(SCALED_ROWS)
+@example(FOUR_LINES_NEAR_A_VERTEX)
 def test_the_exact_programme_equals_clarabels_answer(programme):
     """Enumeration (the batch's path) and Clarabel (the python-control block's) agree to 1e-8."""
     u0, A, b, u_max, bound = programme
@@ -57,6 +96,32 @@ def test_the_exact_programme_equals_clarabels_answer(programme):
         size = np.hypot(*exact.command) if bound == "norm" else np.max(np.abs(exact.command))
         bounded = u_max is not None and size > u_max
         assert (exact.slack > 0 or bounded) and np.all(np.isfinite(exact.command))
+
+
+def test_parallel_rows_merge_into_the_most_restrictive_one():
+    """One row per direction (to 1e-12), the largest ``b / |a|`` of each; opposite and zero rows are kept."""
+    A = np.array(
+        [
+            [1.0, 0.0],  # u_x >= 0
+            [0.0, 1.0],  # u_y >= -1
+            [2.0, 0.0],  # u_x >= 5e-10: the binding one of the u_x rows
+            [-1.0, 0.0],  # u_x <= 3: the opposite direction, its own
+            [0.0, 3.0],  # u_y >= -2: looser than u_y >= -1
+            [0.0, 0.0],  # 0 >= -1: a zero row, as it is
+            [1.0, 1e-13],  # u_x's direction to 1e-13: merged
+            [1.0, 1e-9],  # 1e-9 off it: a direction of its own
+        ]
+    )
+    b = np.array([0.0, -1.0, 1e-9, -3.0, -6.0, -1.0, -1.0, 0.0])
+    kept_A, kept_b = _merge_parallel(A, b)
+    np.testing.assert_array_equal(kept_A, A[[1, 2, 3, 5, 7]])
+    np.testing.assert_array_equal(kept_b, b[[1, 2, 3, 5, 7]])
+    # Equally restrictive rows: the first is kept. No two rows parallel: the arrays themselves.
+    same_A, same_b = _merge_parallel(np.array([[2.0, 0.0], [1.0, 0.0]]), np.array([2.0, 1.0]))
+    assert same_A.tolist() == [[2.0, 0.0]] and same_b.tolist() == [2.0]
+    lone_A, lone_b = A[[0, 1, 3]], b[[0, 1, 3]]
+    out_A, out_b = _merge_parallel(lone_A, lone_b)
+    assert out_A is lone_A and out_b is lone_b
 
 
 def test_a_safe_command_is_returned_untouched_bit_for_bit():
@@ -106,7 +171,9 @@ def _run(cbf: CBFGains, steps: int = 6000) -> np.ndarray:
     p, v = np.array([-3.0, 1e-3]), np.array([0.0, 0.0])
     gaps = []
     for _ in range(steps):
-        out = pd_controller(p, v, [3.0, 0.0], [0.0, 0.0], [0.0, 0.0], NONE, NONE, ob, PDGains(kp=1.0, kd=1.5), gains)
+        out = pd_controller(
+            ControlInput(p, v, [3.0, 0.0], [0.0, 0.0], [0.0, 0.0], NONE, NONE), ob, PDGains(kp=1.0, kd=1.5), gains
+        )
         filt = filter_output(out, p, v, NONE, NONE, NONE, ob, FilterSettings(cbf), 1e-3)
         gaps.append(float(out.clearance))
         p, v, _ = halting_step(p, v, filt.out.acceleration, 1e-3, filt.out.halt_at)

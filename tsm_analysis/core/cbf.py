@@ -36,8 +36,9 @@ minimising ``|u - u_nom|^2 + W sum_i s_i^2`` over ``a_i . u + s_i >= b_i``,
 ``s_i >= 0`` (``W`` the stated slack weight; the actuator bound is then left to
 the actuator's saturation), and says so: the outcome is recorded, never a
 silent NaN. :func:`clarabel_safe_command` solves the same programmes with the
-Clarabel interior-point solver (the python-control block's path); the two
-agree to 1e-8 (a test holds them).
+Clarabel interior-point solver (the python-control block's path), parallel
+rows merged into the most restrictive first (the same feasible set, without
+the degeneracy); the two agree to 1e-8 (a test holds them).
 """
 
 from __future__ import annotations
@@ -331,10 +332,11 @@ def safe_command(
 def _polish(u: NDArray, u0: NDArray, A: NDArray, b: NDArray, radius: float | None) -> NDArray:
     # An interior-point answer is accurate in cost, less so in place: by the square root of its
     # tolerance off an active constraint, more where the cost is flat along the boundary (a circle's
-    # tangent). The exact optimum on the constraints it left nearly active (those of smallest residual),
-    # where that is feasible and no worse (as OSQP polishes its answers).
+    # tangent). The exact optimum on the constraints it left nearly active (every one within 1e-4: more
+    # than three lines can pass near a degenerate vertex), where that is feasible and no worse (as OSQP
+    # polishes its answers).
     residual = np.abs(A @ u - b) / (1.0 + np.abs(b))
-    near = [j for j in np.argsort(residual)[:3] if residual[j] <= 1e-4]
+    near = [j for j in np.argsort(residual) if residual[j] <= 1e-4]
     on_circle = radius is not None and np.hypot(*u) >= radius * (1.0 - 1e-4)
     candidates = []
     for j in near:
@@ -363,6 +365,46 @@ def _polish(u: NDArray, u0: NDArray, A: NDArray, b: NDArray, radius: float | Non
     if costs and min(costs) <= window:
         return feasible[int(np.argmin(costs))]
     return u
+
+
+def _merge_parallel(A: NDArray, b: NDArray, tol: float = 1e-12) -> tuple[NDArray, NDArray]:
+    """The rows ``a_i . u >= b_i`` with one row per direction: parallel rows merged into the most restrictive.
+
+    Two rows whose unit normals ``a_i / |a_i|`` coincide (to `tol` in each
+    component) bound the same half-plane family, and only the one of largest
+    ``b_i / |a_i|`` binds; the others are dropped, so the feasible set is the
+    same while the rows left are free of the duplicates (a wall seen twice, a
+    wall and a disc along the same normal) that cost an interior-point solver
+    its constraint qualification. A zero row is kept as it is.
+
+    Parameters
+    ----------
+    A, b : ndarray
+        ``(J, 2)`` and ``(J,)``.
+    tol : float
+        How near two unit normals are to count as one direction.
+
+    Returns
+    -------
+    A, b : ndarray
+        The rows kept, in their order (the first of equally restrictive
+        rows); `A` and `b` themselves when no two rows are parallel.
+    """
+    norms = np.hypot(A[:, 0], A[:, 1])
+    has = norms > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        unit = A / np.where(has, norms, 1.0)[:, None]
+        reach = np.where(has, b / np.where(has, norms, 1.0), -np.inf)
+    keep = np.ones(len(b), dtype=bool)
+    for i in np.flatnonzero(has):
+        if not keep[i]:
+            continue
+        group = np.flatnonzero(keep & has & np.all(np.abs(unit - unit[i]) <= tol, axis=-1))
+        keep[group] = False
+        keep[group[np.argmax(reach[group])]] = True
+    if keep.all():
+        return A, b
+    return A[keep], b[keep]
 
 
 def clarabel_safe_command(
@@ -415,8 +457,11 @@ def clarabel_safe_command(
         solver = clarabel.DefaultSolver(sparse.csc_matrix(P), q, sparse.csc_matrix(G), h, cones, settings)
         return solver.solve()
 
-    # Hard: min |u - u0|^2 s.t. -A u <= -b (nonnegative slack cone) and the bound.
-    G, h = -full_A, -full_b
+    # Hard: min |u - u0|^2 s.t. -A u <= -b (nonnegative slack cone) and the bound, on one row per
+    # direction: parallel rows (the same feasible set) leave the interior-point iterates' linear systems
+    # singular at a degenerate point (NumericalError) and crowd the polish's nearly active rows.
+    hard_A, hard_b = _merge_parallel(full_A, full_b)
+    G, h = -hard_A, -hard_b
     cones = [clarabel.NonnegativeConeT(G.shape[0])] if G.shape[0] else []
     if u_max is not None and bound == "norm":
         # (t, u) in the second-order cone with t = u_max: rows [0; -I] u + s = [u_max; 0].
@@ -427,12 +472,13 @@ def clarabel_safe_command(
     if sol.status not in solved + infeasible:
         raise RuntimeError(f"Clarabel: the safety filter's programme ended {sol.status}")
     if sol.status in solved:
-        u = _polish(np.array(sol.x), u0, full_A, full_b, u_max if bound == "norm" else None)
+        u = _polish(np.array(sol.x), u0, hard_A, hard_b, u_max if bound == "norm" else None)
         active = int(np.sum(np.abs(full_A @ u - full_b) <= 1e-9 * (1.0 + np.abs(full_b))))
         if u_max is not None and bound == "norm" and abs(np.hypot(*u) - u_max) <= 1e-9 * (1.0 + u_max):
             active += 1
         return FilterOutcome(u, np.float64(0.0), np.bool_(False), np.int64(active))
-    # Soft: variables (u, z) with the slack s = z / sqrt(W) (so the programme is well scaled):
+    # Soft, on every row (each has its own slack, so a duplicate row weighs twice and is not merged):
+    # variables (u, z) with the slack s = z / sqrt(W) (so the programme is well scaled):
     # min |u - u0|^2 + |z|^2 s.t. A u + z / sqrt(W) >= b, z >= 0.
     J = A.shape[0]
     P = 2.0 * np.eye(2 + J)
@@ -444,13 +490,19 @@ def clarabel_safe_command(
     if sol.status not in solved:
         raise RuntimeError(f"Clarabel: the safety filter's softened programme ended {sol.status}")
     u = np.array(sol.x)[:2]
-    # Polish: the exact minimiser for the rows it found violated (one Newton step of the piecewise
-    # quadratic), kept where those are still the violated rows there.
+    # Polish: the exact minimiser for the rows it found violated (a Newton step of the piecewise
+    # quadratic), kept where those are still the violated rows there (then it is the optimum). Where the
+    # answer is too coarse for its violated rows (slacks near its tolerance: a nearly feasible programme)
+    # the step is repeated from the rows violated at the last minimiser, a few times at most.
     violated = b - A @ u > 0
-    Av, bv = A[violated], b[violated]
-    exact = np.linalg.solve(np.eye(2) + gains.slack_weight * Av.T @ Av, u0 + gains.slack_weight * Av.T @ bv)
-    if np.array_equal(b - A @ exact > 0, violated):
-        u = exact
+    for _ in range(8):
+        Av, bv = A[violated], b[violated]
+        exact = np.linalg.solve(np.eye(2) + gains.slack_weight * Av.T @ Av, u0 + gains.slack_weight * Av.T @ bv)
+        there = b - A @ exact > 0
+        if np.array_equal(there, violated):
+            u = exact
+            break
+        violated = there
     return FilterOutcome(
         u,
         np.float64(np.max(np.maximum(b - A @ u, 0.0), initial=0.0)),
