@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import example, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tsm_analysis.core.baselines import PDGains, pd_controller
@@ -72,19 +72,39 @@ FOUR_LINES_NEAR_A_VERTEX = (
 )
 
 
-@settings(max_examples=400, deadline=None)
-@given(programmes())
-@example(DUPLICATED_ROWS)
-@example(SCALED_ROWS)
-@example(FOUR_LINES_NEAR_A_VERTEX)
-def test_the_exact_programme_equals_clarabels_answer(programme):
-    """Enumeration (the batch's path) and Clarabel (the python-control block's) agree to 1e-8."""
+def _agree(programme):
+    # Enumeration (the batch's path) and Clarabel (the python-control block's) give one answer to 1e-8.
     u0, A, b, u_max, bound = programme
     exact = safe_command(u0, A, b, GAINS, u_max, bound)
     solver = clarabel_safe_command(u0, A, b, GAINS, u_max, bound)
     assert bool(exact.infeasible) == bool(solver.infeasible)
     scale = 1.0 + np.max(np.abs(solver.command))
     np.testing.assert_allclose(exact.command, solver.command, rtol=0, atol=1e-8 * scale)
+
+
+def _well_posed(programme, nudge=1e-7):
+    """The exact programme's verdict and optimum barely move when ``b`` is nudged by `nudge` (relative).
+
+    Where they jump (a feasible set empty or without interior at that scale: lines through or near one point),
+    an interior-point solver at its tolerance of 1e-10 cannot be asked for the enumeration's verdict, which
+    is decided at 1e-12; such a programme is no test of the solver.
+    """
+    u0, A, b, u_max, bound = programme
+    base = safe_command(u0, A, b, GAINS, u_max, bound)
+    for sign in (-1.0, 1.0):
+        moved = safe_command(u0, A, b + sign * nudge * (1.0 + np.abs(b)), GAINS, u_max, bound)
+        jump = np.max(np.abs(moved.command - base.command))
+        if bool(moved.infeasible) != bool(base.infeasible) or jump > 1e-4 * (1.0 + np.max(np.abs(base.command))):
+            return False
+    return True
+
+
+@settings(max_examples=400, deadline=None)
+@given(programmes())
+def test_the_exact_programme_equals_clarabels_answer(programme):
+    """Enumeration and Clarabel agree to 1e-8 on every well-posed programme; the enumeration's answer is the optimum."""
+    u0, A, b, u_max, bound = programme
+    exact = safe_command(u0, A, b, GAINS, u_max, bound)
     if not exact.infeasible:
         # Feasible, and no feasible point nearer: the programme's optimum.
         assert np.all(A @ exact.command >= b - 1e-9 * (1 + np.abs(b)))
@@ -96,6 +116,22 @@ def test_the_exact_programme_equals_clarabels_answer(programme):
         size = np.hypot(*exact.command) if bound == "norm" else np.max(np.abs(exact.command))
         bounded = u_max is not None and size > u_max
         assert (exact.slack > 0 or bounded) and np.all(np.isfinite(exact.command))
+    if _well_posed(programme):
+        _agree(programme)
+
+
+@pytest.mark.parametrize("programme", [DUPLICATED_ROWS, SCALED_ROWS, FOUR_LINES_NEAR_A_VERTEX])
+def test_the_degenerate_programmes_hypothesis_found_agree(programme):
+    """Parallel rows and lines meeting near one vertex: Clarabel after the merge and the polish, to 1e-8."""
+    _agree(programme)
+
+
+def test_an_ill_posed_programme_is_told_apart():
+    """Lines through the origin whose feasible set is empty by 1e-9: the nudge flips the verdict."""
+    A = np.array([[1.0, 0.0], [-0.95, -0.31], [-0.13, 0.99], [0.5, 0.0]])
+    b = np.array([0.0, 0.0, 0.0, 1e-9])
+    assert not _well_posed((np.zeros(2), A, b, None, "norm"))
+    assert _well_posed((np.zeros(2), A, np.array([-1.0, -1.0, -1.0, -1.0]), None, "norm"))
 
 
 def test_parallel_rows_merge_into_the_most_restrictive_one():
