@@ -2,7 +2,7 @@
 
 Each builder returns one named block; wire them with ``ct.interconnect`` by
 signal name (``notebooks/01_block_diagram`` does it by hand,
-:func:`tsm_analysis.closed_loop` for a whole scenario).
+:func:`tsm_analysis.closed_loop <tsm_analysis.engines.interconnect.closed_loop>` for a whole scenario).
 """
 
 from tsm_analysis.blocks.actuator import (

@@ -182,7 +182,7 @@ def actuator_blocks(robot: str, actuator, dt: float) -> list[ct.NonlinearIOSyste
     Returns
     -------
     list of control.NonlinearIOSystem
-        Named as :func:`actuator_stage_names` says.
+        Named as :func:`~tsm_analysis.blocks.actuator.actuator_stage_names` says.
     """
     blocks = []
     for stage, name in actuator_stage_names(robot, actuator):

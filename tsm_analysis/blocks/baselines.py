@@ -268,7 +268,7 @@ def cbf_filter_block(
         Static. Inputs ``u[0], u[1]`` (the nominal command), ``p[0], p[1],
         v[0], v[1]``, ``halt_at`` (the controller's), then per other robot
         ``obs{k}_p, obs{k}_v, obs{k}_a`` (its position, velocity and safe
-        command); outputs :data:`FILTER_OUTPUTS`: the safe command, its
+        command); outputs :data:`~tsm_analysis.blocks.baselines.FILTER_OUTPUTS`: the safe command, its
         step's ``halt_at``, the nominal command, the slack and 1 where the
         programme was infeasible.
     """

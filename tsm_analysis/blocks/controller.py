@@ -71,8 +71,8 @@ def tsm_controller_block(
     Returns
     -------
     control.NonlinearIOSystem
-        Inputs from :func:`controller_inputs`; outputs :data:`CONTROLLER_OUTPUTS`;
-        with ``gains.switching = 'super-twisting'`` the states :data:`TWISTING_STATES`.
+        Inputs from :func:`controller_inputs`; outputs :data:`~tsm_analysis.blocks.controller.CONTROLLER_OUTPUTS`;
+        with ``gains.switching = 'super-twisting'`` the states :data:`~tsm_analysis.blocks.controller.TWISTING_STATES`.
 
     Notes
     -----

@@ -108,7 +108,7 @@ def kalman_estimator(
     Returns
     -------
     control.NonlinearIOSystem
-        Inputs ``z[0], z[1], valid``; states :func:`estimator_states`;
+        Inputs ``z[0], z[1], valid``; states :func:`~tsm_analysis.blocks.estimator.estimator_states`;
         outputs ``p, v, a`` (estimated target position, velocity and
         acceleration, ``a = 0`` for cv) and ``var_p, var_v, var_a`` (the
         covariance diagonal, ``var_a = 0`` for cv), each ``[0], [1]``.

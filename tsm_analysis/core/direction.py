@@ -183,7 +183,7 @@ class SteepestDescent(DirectionField):
         The terrain's Liapunov function ``L``.
     grad_tolerance : float or array_like
         ``|grad L| / r`` at or below which the robot counts as at a critical
-        point and is held; see :func:`steepest_descent_direction` (an array
+        point and is held; see :func:`~tsm_analysis.core.direction.steepest_descent_direction` (an array
         broadcasts over the batch axes).
     """
 

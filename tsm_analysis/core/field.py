@@ -48,8 +48,9 @@ def direction_field(
     Returns
     -------
     DirectionField
-        :class:`Directionless` or :class:`SteepestDescent` on the named
-        potential, wrapped in :class:`ClearanceScaling` for ``clearance``.
+        :class:`~tsm_analysis.core.direction.Directionless` or
+        :class:`~tsm_analysis.core.direction.SteepestDescent` on the named
+        potential, wrapped in :class:`~tsm_analysis.core.scaling.ClearanceScaling` for ``clearance``.
     """
     if kind == "directionless":
         field: DirectionField = Directionless(beta_r)

@@ -95,7 +95,7 @@ def gradient_rate(
 
 
 class Potential(ABC):
-    """Interface of a potential: implement :meth:`evaluate`."""
+    """Interface of a potential: implement :meth:`~tsm_analysis.core.potential.Potential.evaluate`."""
 
     @abstractmethod
     def evaluate(self, position: ArrayLike, target: ArrayLike, mobile_centres: ArrayLike) -> PotentialEval:
@@ -186,7 +186,7 @@ class PaperPotential(Potential):
     def gradient_and_rate(self, position, velocity, target, target_velocity, mobile_centres, mobile_velocities):
         """``L``, ``g`` and ``g' = w + (grad R)'`` by Hessian-vector products.
 
-        The same as :meth:`evaluate` followed by :func:`gradient_rate`, to
+        The same as :meth:`evaluate` followed by :func:`~tsm_analysis.core.potential.gradient_rate`, to
         rounding, without forming the Hessian blocks.
 
         Parameters
@@ -267,7 +267,7 @@ class CorrectedPotential(Potential):
         """``L``, ``g`` and ``g'`` by Hessian-vector products.
 
         ``g' = (1 + R) w + R' d + (d . w) grad R + q (grad R)'``: the same as
-        :meth:`evaluate` followed by :func:`gradient_rate`, to rounding.
+        :meth:`evaluate` followed by :func:`~tsm_analysis.core.potential.gradient_rate`, to rounding.
 
         Parameters
         ----------
@@ -307,7 +307,7 @@ def make_potential(name: str, obstacles: Obstacles) -> Potential:
     Parameters
     ----------
     name : {'paper', 'corrected'}
-        A name of :data:`POTENTIALS`.
+        A name of :data:`~tsm_analysis.core.potential.POTENTIALS`.
     obstacles : Obstacles
         The obstacles the robot sees.
 

@@ -35,6 +35,8 @@ from numpy.typing import ArrayLike, NDArray
 from tsm_analysis.core.direction import Direction, DirectionField
 from tsm_analysis.core.obstacles import CLEARANCE_FAR, Obstacles, obstacle_terms
 
+#: The values of ``field.b_scaling``: ``none`` leaves the field as it is, ``clearance`` wraps it in
+#: :class:`~tsm_analysis.core.scaling.ClearanceScaling`.
 SCALING_RULES: tuple[str, ...] = ("none", "clearance")
 
 

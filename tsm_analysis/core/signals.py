@@ -221,7 +221,7 @@ def robot_signal_labels(name: str, estimator: bool = False, safety_filter: bool 
     Returns
     -------
     list of str
-        ``{name}_{label}`` for every component of :func:`robot_signals`.
+        ``{name}_{label}`` for every component of :func:`~tsm_analysis.core.signals.robot_signals`.
     """
     return [f"{name}_{label}" for label in expand(robot_signals(estimator, safety_filter))]
 

@@ -160,7 +160,7 @@ def switching_function(s: ArrayLike, law: SwitchingLaw = "sign", phi: ArrayLike 
     s : array_like
         Sliding variable.
     law : {'sign', 'sat', 'tanh'}
-        A name of :data:`SWITCHING_LAWS`. ``sign``: ``sgn(s)``; ``sat``:
+        A name of :data:`~tsm_analysis.core.sliding.SWITCHING_LAWS`. ``sign``: ``sgn(s)``; ``sat``:
         ``clip(s / phi, -1, 1)`` (boundary layer of half-width `phi`);
         ``tanh``: ``tanh(s / phi)``.
     phi : float or array_like

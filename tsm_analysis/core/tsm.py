@@ -44,7 +44,7 @@ class TSMGains:
         Add the target's acceleration to the command (docs/method.md section 1).
     hold_radius : float
         Range below which the polar law gives way to the hold law
-        (:func:`hold_acceleration`), because the polar frame is singular at
+        (:func:`~tsm_analysis.core.tsm.hold_acceleration`), because the polar frame is singular at
         ``r = 0``.
     sample_time : float
         The loop's sample time ``h`` (0 in continuous time). With ``h > 0``
@@ -59,7 +59,7 @@ class TSMGains:
     stop_radius : float
         Range below which a robot stops where it is for good (it has
         captured its target and does not go on tracking it; it stays an
-        obstacle to the others): ``halt_at`` is :data:`CAPTURED`. 0, the
+        obstacle to the others): ``halt_at`` is :data:`~tsm_analysis.core.tsm.CAPTURED`. 0, the
         default, never stops: a captured robot keeps tracking.
     surface : {'tsm', 'ntsm', 'fast-tsm', 'linear', 'cartesian-tsm'}
         The sliding surface (:mod:`tsm_analysis.core.surfaces`); ``tsm`` is the paper's.
@@ -136,8 +136,8 @@ class ControlOutput(NamedTuple):
     halt_at : ndarray
         Where the robot stops during the coming step: the fraction ``s`` in
         ``[0, 1]`` of the step at which its path touches an obstacle (0 in
-        contact now, or halted already), :data:`DIVERGED` when it diverged,
-        :data:`CAPTURED` when it stops at its target (``stop_radius``),
+        contact now, or halted already), :data:`~tsm_analysis.core.tsm.DIVERGED` when it diverged,
+        :data:`~tsm_analysis.core.tsm.CAPTURED` when it stops at its target (``stop_radius``),
         :data:`~tsm_analysis.core.contact.NO_CONTACT` when it goes on.
     twisting_rate : ndarray or None
         ``(..., 2)``: the rate ``z'`` of the super-twisting integrators
@@ -248,7 +248,7 @@ def tsm_controller(
         with ``gains.switching = 'super-twisting'``).
     defer_contact : bool, optional
         Leave the contact test along the coming step to
-        :func:`with_others_steps`, which the caller then applies: ``halt_at``
+        :func:`~tsm_analysis.core.tsm.with_others_steps`, which the caller then applies: ``halt_at``
         is :data:`~tsm_analysis.core.contact.NO_CONTACT` wherever the robot
         moves on. The final ``halt_at`` is the same (a step touches at
         ``s = 0`` only where the robot is in contact now, whatever the
@@ -263,7 +263,7 @@ def tsm_controller(
     -----
     Defined outcomes of the singular cases (docs/method.md section 10):
     below ``gains.hold_radius``, or where the coming step passes within it of
-    the target, the hold law of :func:`hold_acceleration` replaces the polar
+    the target, the hold law of :func:`~tsm_analysis.core.tsm.hold_acceleration` replaces the polar
     law, so a captured robot keeps tracking its moving target with finite
     commands (there ``u_r`` reports the radial part of the hold command and
     ``u_theta`` is 0); at a critical point of ``L`` the direction is zero

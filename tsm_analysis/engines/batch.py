@@ -32,7 +32,7 @@ targets, geometry, radii, ``lambda``, wall distance, ``K``, ``phi``, hold
 radius, ``beta_r``, gradient tolerance, scaling distance, filter noise,
 seeds, drop-outs, line of sight) varies freely inside a group. Results come back as
 :class:`~tsm_analysis.results.SimulationResult`, whose metrics are computed by
-the same code as for :func:`tsm_analysis.simulate`. A scene of another mode
+the same code as for :func:`tsm_analysis.simulate <tsm_analysis.engines.control.simulate>`. A scene of another mode
 (``continuous``) is simulated by its own engine, python-control's.
 """
 
@@ -419,7 +419,7 @@ def advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
 
 
 def iter_results(loop: BatchLoop, rec: np.ndarray) -> Iterator[SimulationResult]:
-    """Wrap recorded signals as :class:`SimulationResult` objects, one scenario at a time.
+    """Wrap recorded signals as :class:`~tsm_analysis.results.result.SimulationResult` objects, one scenario at a time.
 
     Each result's signals are copied out of `rec` when it is made, so a
     caller that keeps only what it measures holds one scenario's signals at
@@ -483,7 +483,7 @@ def iter_results(loop: BatchLoop, rec: np.ndarray) -> Iterator[SimulationResult]
 
 
 def results_from_record(loop: BatchLoop, rec: np.ndarray) -> list[SimulationResult]:
-    """Wrap recorded signals as one :class:`SimulationResult` per scenario.
+    """Wrap recorded signals as one :class:`~tsm_analysis.results.result.SimulationResult` per scenario.
 
     Parameters
     ----------
@@ -539,7 +539,7 @@ def simulate_batch(
         Any scenes (built-in names and TOML paths are loaded). Those :func:`batchable` are grouped by :func:`shape_key`
         and each group is advanced as one batch (in blocks of
         :func:`block_size`); a scene of another mode runs on that mode's
-        engine (``continuous``: :func:`tsm_analysis.simulate`; ``ideal``:
+        engine (``continuous``: :func:`tsm_analysis.simulate <tsm_analysis.engines.control.simulate>`; ``ideal``:
         :func:`tsm_analysis.engines.ideal.simulate_ideal`).
     record_budget : int, optional
         Bytes one block's record may take (default :data:`RECORD_BUDGET`);
@@ -556,7 +556,7 @@ def simulate_batch(
     list
         One :class:`~tsm_analysis.results.SimulationResult` (or ``reduce``'s
         value) per scenario, in input order; signals and metrics equal those
-        of :func:`tsm_analysis.simulate`.
+        of :func:`tsm_analysis.simulate <tsm_analysis.engines.control.simulate>`.
 
     Raises
     ------

@@ -22,7 +22,7 @@ from tsm_analysis.scenario.plan import MethodPlan
 
 #: Columns :func:`~tsm_analysis.engines.batch.advance` records per robot: the signal table's plant and
 #: controller groups (the target's motion, known before stepping, is joined
-#: in by :func:`results_from_record`).
+#: in by :func:`~tsm_analysis.engines.batch.results_from_record`).
 RECORDED_PER_ROBOT = width(RECORDED)
 
 #: Columns recorded per robot of a scene with a safety filter: the signal table's filter group.
@@ -109,7 +109,7 @@ class BatchLoop:
         Every robot's disturbance on the grid, ``(T, N, R, 2)`` (None: none).
     law : LawArrays or None
         The law as the compiled kernel takes it (:func:`~tsm_analysis.kernels.pack_law`
-        of `field`, `obstacles` and `gains`); :func:`prepare` packs it.
+        of `field`, `obstacles` and `gains`); :func:`~tsm_analysis.engines.batch.prepare` packs it.
     method : MethodPlan
         The control method and the safety filter; a scene of another method
         than ``tsm``, or with a filter, is stepped by the numpy reference
@@ -143,7 +143,10 @@ class BatchLoop:
 
     @property
     def stepped_in_numpy(self) -> bool:
-        """Whether :func:`advance` steps this batch with the numpy reference (another method, or a filter)."""
+        """Whether :func:`~tsm_analysis.engines.batch.advance` steps this batch with the numpy reference.
+
+        It does for another method than ``tsm``, or with a safety filter.
+        """
         return self.method.name != "tsm" or self.method.cbf is not None
 
     @property

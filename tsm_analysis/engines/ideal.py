@@ -35,6 +35,10 @@ stacked as in the batch engine; the only code here is the mode logic and
 the event functions. The dense output is resampled on the time grid, so
 results, plots and claims read as for the other engines; the reaching,
 convergence and collision times are the located event times themselves.
+
+:func:`run_ideal` returns the times the events located, per robot, in a log:
+
+.. autoclass:: tsm_analysis.engines.ideal.Log
 """
 
 from __future__ import annotations
@@ -85,7 +89,7 @@ class Modes:
     Attributes
     ----------
     surface : ndarray
-        ``(R, 2)``: :data:`REACHING` or :data:`SLIDING` per component.
+        ``(R, 2)``: ``REACHING`` (0) or ``SLIDING`` (1) per component.
     sign : ndarray
         ``(R, 2)``: the sign used while reaching.
     riding, halted : ndarray of bool

@@ -197,7 +197,7 @@ def closed_loop(
 
     The system carries its scene: start it from :func:`initial_state` and
     drive it with :func:`scenario_inputs` on :func:`time_grid`, and
-    ``ct.input_output_response`` gives what :func:`tsm_analysis.simulate`
+    ``ct.input_output_response`` gives what :func:`tsm_analysis.simulate <tsm_analysis.engines.control.simulate>`
     gives, bit for bit (in continuous mode with :func:`solver_options`)::
 
         import control as ct
@@ -242,7 +242,7 @@ def closed_loop(
     ValueError
         For an ``ideal``-mode scene, which python-control cannot integrate
         (its sliding needs located events): run it with
-        :func:`tsm_analysis.simulate`, or set ``simulation.mode`` to
+        :func:`tsm_analysis.simulate <tsm_analysis.engines.control.simulate>`, or set ``simulation.mode`` to
         ``sampled`` or ``continuous`` for its python-control system.
     """
     if scenario.simulation.mode == "ideal":
@@ -379,7 +379,7 @@ def scenario_inputs(
     Each robot's ``[robots.disturbance]`` on its inputs ``R_d[0], R_d[1]``
     (zero for a robot without one), so that
     ``ct.input_output_response(system, T, U, X0)`` with
-    ``X0 = initial_state(scenario, system)`` is :func:`tsm_analysis.simulate`'s
+    ``X0 = initial_state(scenario, system)`` is :func:`tsm_analysis.simulate <tsm_analysis.engines.control.simulate>`'s
     run, bit for bit (see :func:`closed_loop`).
 
     Parameters
@@ -482,7 +482,8 @@ def solver_options(scenario: Scenario) -> dict:
     dict
         Empty for a sampled scene; for a continuous one
         ``solve_ivp_method`` (``simulation.solver``) and ``solve_ivp_kwargs``
-        (``max_step = simulation.h``), as :func:`tsm_analysis.simulate` integrates it.
+        (``max_step = simulation.h``), as
+        :func:`tsm_analysis.simulate <tsm_analysis.engines.control.simulate>` integrates it.
     """
     sim = scenario.simulation
     if sim.mode != "continuous":

@@ -124,7 +124,7 @@ def reference_advance(loop: BatchLoop, steps: int | None = None) -> np.ndarray:
     Parameters
     ----------
     loop : BatchLoop
-        From :func:`prepare`.
+        From :func:`~tsm_analysis.engines.batch.prepare`.
     steps : int, optional
         Record only the first `steps` grid points (benchmarks); default all.
 

@@ -20,7 +20,7 @@ from tsm_analysis.scenario import Scenario
 from tsm_analysis.scenario.plan import Plan
 
 #: TSMGains fields that may differ inside a batch (passed as (N, R) arrays);
-#: all other fields of the plan's gains are part of :func:`shape_key`.
+#: all other fields of the plan's gains are part of :func:`~tsm_analysis.engines.batch.shape_key`.
 COLUMN_GAINS = ("K", "phi", "hold_radius", "stop_radius", "alpha")
 
 #: Field parameters that may differ inside a batch, stacked as (N, R) arrays.
@@ -97,7 +97,7 @@ def stacked_field(plans: Sequence[Plan], obstacles: Obstacles) -> DirectionField
     -------
     DirectionField
         The plans' own field parameters, the numeric ones as ``(N, R)``
-        arrays, built by the same :meth:`FieldParameters.build`.
+        arrays, built by the same :meth:`~tsm_analysis.scenario.plan.FieldParameters.build`.
     """
     scenes = [pl.scenario for pl in plans]
     columns = {name: per_robot(scenes, [getattr(pl.field, name) for pl in plans]) for name in COLUMN_FIELD}
@@ -115,7 +115,7 @@ def stacked_gains(plans: Sequence[Plan]) -> TSMGains:
     Returns
     -------
     TSMGains
-        The first plan's gains with :data:`COLUMN_GAINS` stacked.
+        The first plan's gains with :data:`~tsm_analysis.engines.stacking.COLUMN_GAINS` stacked.
     """
     scenes = [pl.scenario for pl in plans]
     columns = {name: per_robot(scenes, [getattr(pl.gains, name) for pl in plans]) for name in COLUMN_GAINS}

@@ -97,6 +97,8 @@ OUTPUT = (
     "twisting_rate0",
     "twisting_rate1",
 )
+#: Direction-field codes of the ``field`` option: the constant-``beta_r`` field, or steepest descent
+#: on the paper's or the corrected potential.
 FIELD_CODES = {"directionless": 0, "paper": 1, "corrected": 2}
 #: Actuator stage codes, in :data:`tsm_analysis.core.actuator.ACTUATOR_STAGES` order.
 STAGE_CODES = {"delay": 0, "lag": 1, "rate_max": 2, "u_max": 3}
@@ -618,7 +620,7 @@ def _contact_along_true_steps(px, py, vx, vy, mob, j, h, obs, o, opt, out, row):
 @_jit
 def robot_law(px, py, vx, vy, tpx, tpy, tvx, tvy, tax, tay, mob, j, obs, prm, o, opt, h, lim, halted, sw1, sw2, z1,
               z2, out, row):  # fmt: skip
-    """:func:`_robot_law` as a call of its own, compiled once for every entry point.
+    """``_robot_law`` as a call of its own, compiled once for every entry point.
 
     Inlining it into :func:`advance_steps` too would save the call (about a
     twentieth of a batch step) at the price of compiling the law twice.
@@ -629,7 +631,7 @@ def robot_law(px, py, vx, vy, tpx, tpy, tvx, tvy, tax, tay, mob, j, obs, prm, o,
 
 @_jit
 def contact_along_true_steps(px, py, vx, vy, mob, j, h, obs, o, opt, out, row):
-    """:func:`_contact_along_true_steps` as a call of its own."""
+    """``_contact_along_true_steps`` as a call of its own."""
     _contact_along_true_steps(px, py, vx, vy, mob, j, h, obs, o, opt, out, row)
 
 
@@ -726,7 +728,9 @@ ACTUATOR = ("lag_x", "lag_y", "lag_factor", "rate_x", "rate_y", "rate_step", "u_
 @_jit
 def advance_steps(k0, k1, n_t, p, v, halted, twist, TP, TV, TA, t0, others, obs, prm, opt, h, lim, disturbance,
                   stages, act, ring, delay_at, delay_len, mob, rows, rec):  # fmt: skip
-    """Steps ``k0 <= k < k1`` of ``N`` closed loops of ``R`` robots (the batch engine's :func:`advance`).
+    """Steps ``k0 <= k < k1`` of ``N`` closed loops of ``R`` robots.
+
+    The batch engine's :func:`~tsm_analysis.engines.batch.advance` calls it.
 
     At grid point ``k`` the controllers see the state and the targets
     ``TP[k - t0]`` (the true motion, or a filter's estimate of one step); the

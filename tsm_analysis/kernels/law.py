@@ -7,7 +7,7 @@ takes (a :class:`~tsm_analysis.core.direction.DirectionField`, an
 into a :class:`LawArrays`; :func:`compiled_controller` then evaluates the law
 with the same arguments and returns the same
 :class:`~tsm_analysis.core.tsm.ControlOutput`, to rounding. A field the
-kernel does not know (a user's own :class:`DirectionField` or
+kernel does not know (a user's own :class:`~tsm_analysis.core.direction.DirectionField` or
 :class:`~tsm_analysis.core.potential.Potential`) gives None: its callers then
 use the numpy reference.
 """

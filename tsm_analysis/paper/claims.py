@@ -18,7 +18,7 @@ Two kinds of sentence (:class:`Sentence`):
   then converges, and its spike is its avoidance of robot 1). A setting that
   fails its example's scenes is not that example.
 
-**Margins** (:func:`sentence_margins`), signed, in each sentence's own unit,
+**Margins** (each sentence's :class:`~tsm_analysis.paper.claims.Measure`), signed, in each sentence's own unit,
 positive where it holds; every rule is fixed here, never tuned per claim:
 
 * a bound on the controls ("< 6"): ``b - peak``, the largest peak over robots and signals;
@@ -1246,7 +1246,7 @@ def earlier_method_claim(
     ``cartesian-tsm`` (``core.surfaces``) is a reconstruction from the
     paper's description. Per robot of every example, the ratio
     ``t_f(tsm) / t_f(cartesian-tsm)`` on the same scene: the claim holds
-    (``yes``) when every ratio is below :data:`HALF`, ``partly`` when some
+    (``yes``) when every ratio is below ``HALF`` (0.5), ``partly`` when some
     are, ``no`` when none is or a run collided.
 
     Parameters

@@ -62,7 +62,11 @@ class RunSize:
         return "A" if self.h is None else f"A, h={self.h:g}, {self.horizon:g} s"
 
 
+#: The full reproduction: the scenarios' own step and horizon, three gains and four speeds for the
+#: 7.1 gain remark, four steps of the sampling flaw, and the sampled runs judged robustly.
 FULL = RunSize("full", None, None, (1.0, 2.0, 4.0), (1.0, 1.5, 2.0, 3.0), 4.0, (5e-4, 1e-3, 2e-3, 4e-3), robust=True)
+#: The quick reproduction: ``h = 2e-3`` over 8 s, two gains and three speeds for the 7.1 gain remark,
+#: three steps of the sampling flaw, and each example judged on its own run (not robustly).
 QUICK = RunSize("quick", 2e-3, 8.0, (1.0, 4.0), (1.0, 2.0, 3.0), 3.0, (1e-3, 2e-3, 4e-3))
 
 

@@ -506,7 +506,7 @@ def reproduce(
     out : Path
         Output folder (created).
     size : RunSize
-        :data:`FULL` or :data:`QUICK`.
+        :data:`~tsm_analysis.paper.examples.FULL` or :data:`~tsm_analysis.paper.examples.QUICK`.
     animate : bool
         Also write the 7.3 animation (GIF).
     engine : {'batch', 'control'}

@@ -40,7 +40,7 @@ def time_response_plot(
     result : SimulationResult
         The run.
     signals : sequence of str
-        Panels, from :data:`PANELS`: ``position``, ``r`` (log scale), ``S``
+        Panels, from :data:`~tsm_analysis.plotting.response.PANELS`: ``position``, ``r`` (log scale), ``S``
         (``S1`` and ``S2``), ``controls`` (``u_r``, ``u_theta``),
         ``acceleration``, ``clearance``. Default: position, range, S, controls.
     robots : sequence of str, optional

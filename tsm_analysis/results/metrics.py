@@ -65,6 +65,7 @@ from tsm_analysis.core.tsm import CAPTURED
 
 #: How a robot's run ends: every status a metric can report.
 STATUSES = ("converged", "collision", "diverged", "trapped", "timeout")
+#: The metrics :func:`~tsm_analysis.results.metrics.robot_metrics` gives each robot of a run, in order.
 METRIC_KEYS = (
     "status",
     "convergence_time",
@@ -80,7 +81,8 @@ METRIC_KEYS = (
     "tracking_error",
 )
 
-#: Metrics of a scene with a safety filter (``[controller.filter]``), after :data:`METRIC_KEYS`.
+#: Metrics of a scene with a safety filter (``[controller.filter]``), after
+#: :data:`~tsm_analysis.results.metrics.METRIC_KEYS`.
 FILTER_METRIC_KEYS = ("cbf_peak_slack", "cbf_infeasible_share")
 
 
@@ -251,13 +253,13 @@ def robot_metrics(
         zero-order-hold integral ``sum h |a_k|^2``) or continuous (trapezoid).
     dwell : float
         How long the last capture must have lasted at the end for
-        ``converged`` (:func:`held`), >= 0 (the scene's
+        ``converged`` (:func:`~tsm_analysis.results.metrics.held`), >= 0 (the scene's
         :attr:`~tsm_analysis.scenario.Scenario.dwell`); 0: the old rule.
 
     Returns
     -------
     dict
-        Keys of :data:`METRIC_KEYS`; times are None when the event never occurs.
+        Keys of :data:`~tsm_analysis.results.metrics.METRIC_KEYS`; times are None when the event never occurs.
     """
     time, r, S1, S2 = signals.time, signals.r, signals.S1, signals.S2
     u_r, u_theta, acceleration = signals.u_r, signals.u_theta, signals.acceleration

@@ -109,7 +109,7 @@ def _disturbance(where: str, table: Any) -> DisturbanceSpec:
 
 
 def scenario_from_dict(data: dict, name: str | None = None) -> Scenario:
-    """Build a :class:`Scenario` from a parsed TOML document.
+    """Build a :class:`~tsm_analysis.scenario.spec.Scenario` from a parsed TOML document.
 
     Parameters
     ----------

@@ -457,7 +457,7 @@ class SimulationSpec:
         have lasted at the end of the run for the robot to count as
         ``converged`` (``results.metrics``), >= 0 and at most the horizon:
         a capture in the run's last instants says nothing about holding it.
-        None (default): :data:`DWELL_FRACTION` of the horizon (see
+        None (default): :data:`~tsm_analysis.scenario.spec.DWELL_FRACTION` of the horizon (see
         :attr:`Scenario.dwell`); 0: held at the last sample is enough.
     trap_tolerance : float
         A robot not converged whose median ``|grad L| / r`` over the last 10 %
@@ -589,7 +589,10 @@ class Scenario:
 
     @property
     def dwell(self) -> float:
-        """The dwell in force: ``simulation.dwell`` or :data:`DWELL_FRACTION` of the horizon, in seconds."""
+        """The dwell in force, in seconds.
+
+        ``simulation.dwell``, or :data:`~tsm_analysis.scenario.spec.DWELL_FRACTION` of the horizon.
+        """
         sim = self.simulation
         return float(sim.dwell) if sim.dwell is not None else DWELL_FRACTION * sim.horizon
 

@@ -1,6 +1,6 @@
 """The baselines study: the paper's method against what a researcher would pick instead (``sweep baselines``).
 
-Each scene is run under every :data:`VARIANTS` entry, the same scene for
+Each scene is run under every :data:`~tsm_analysis.studies.baselines.VARIANTS` entry, the same scene for
 each, so the comparison is paired:
 
 ``tsm``
@@ -18,7 +18,7 @@ each, so the comparison is paired:
     Khatib's artificial potential field with PD on its gradient.
 ``mpc``
     Receding-horizon nonlinear MPC (CasADi and IPOPT), on the paper's
-    examples and the first :data:`MPC_SCENES` random scenes only: it runs
+    examples and the first :data:`~tsm_analysis.studies.baselines.MPC_SCENES` random scenes only: it runs
     on python-control's engine, one programme per planning step.
 
 The scenes (the case's ``kind``):
@@ -97,6 +97,7 @@ class Variant:
     field: str | None = None
 
 
+#: The methods compared, in the tables' order: label, ``controller.method``, filter and field of each.
 VARIANTS = (
     Variant("tsm", "tsm"),
     Variant("tsm+cbf", "tsm", "cbf"),
@@ -106,11 +107,13 @@ VARIANTS = (
     Variant("khatib", "khatib"),
     Variant("mpc", "mpc"),
 )
+#: The variants' labels, in :data:`~tsm_analysis.studies.baselines.VARIANTS` order.
 NAMES = tuple(v.name for v in VARIANTS)
 PAPER_EXAMPLES = ("paper-7.1", "paper-7.2", "paper-7.3")
 TRAPS = ("behind-disc", "goal-near-disc")
-#: Random scenes per variant, quick and full; MPC's share of them.
+#: Random scenes per variant, quick and full.
 QUICK_SCENES, FULL_SCENES = 4, 128
+#: MPC's share of them, quick and full: it runs the first this many only.
 QUICK_MPC_SCENES, MPC_SCENES = 1, 8
 #: Every robot's actuator bound, the same for every method (norm): the filter and MPC plan within it, the
 #: other laws are clipped by it.
@@ -143,7 +146,7 @@ class BaselineCase:
     Parameters
     ----------
     variant : str
-        A name of :data:`NAMES`.
+        A name of :data:`~tsm_analysis.studies.baselines.NAMES`.
     kind : {'paper', 'random', 'trap'}
         See the module docstring.
     index : int
@@ -302,9 +305,9 @@ def cases(quick: bool, scenes: int | None = None) -> list[BaselineCase]:
     Parameters
     ----------
     quick : bool
-        :data:`QUICK_SCENES` random scenes (MPC: :data:`QUICK_MPC_SCENES`),
+        :data:`QUICK_SCENES` random scenes (MPC: :data:`~tsm_analysis.studies.baselines.QUICK_MPC_SCENES`),
         the traps and no example, cut to :data:`QUICK_HORIZON`; instead of
-        :data:`FULL_SCENES` (MPC: :data:`MPC_SCENES`), the traps and the
+        :data:`FULL_SCENES` (MPC: :data:`~tsm_analysis.studies.baselines.MPC_SCENES`), the traps and the
         paper's three examples.
     scenes : int, optional
         An explicit number of random scenes (MPC's at most that many).
@@ -337,7 +340,7 @@ def tabulate(rows: list[dict]) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Sorted by variant (in :data:`NAMES` order), kind, index and robot.
+        Sorted by variant (in :data:`~tsm_analysis.studies.baselines.NAMES` order), kind, index and robot.
     """
     table = pd.DataFrame(rows)
     table["variant"] = pd.Categorical(table["variant"], NAMES, ordered=True)

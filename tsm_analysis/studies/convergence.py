@@ -41,6 +41,7 @@ from tsm_analysis.studies.study import Study
 EXPONENTS = tuple((m, n) for n in range(2, 8) for m in range(1, n) if 2 * m > n)
 TARGETS = ("stationary", "line", "circle")
 CAPTURE_RADIUS = 1e-3
+#: Bearing of the robot's start from the target, radians.
 BEARING = 0.6
 
 
@@ -110,7 +111,7 @@ def initial_sliding(case: ConvergenceCase) -> tuple[float, float]:
     -------
     s1, s2 : float
         :func:`~tsm_analysis.core.sliding.sliding_state` of the robot at
-        rest at range ``r0`` and bearing :data:`BEARING` from the target:
+        rest at range ``r0`` and bearing :data:`~tsm_analysis.studies.convergence.BEARING` from the target:
         ``S1 = w.e_r + beta_r r0^(m/n)``, ``S2 = w.e_theta / r0`` with ``w = -t'(0)``.
     """
     state = make_target(case.target)(0.0)

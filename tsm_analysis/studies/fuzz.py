@@ -21,7 +21,7 @@ Each robot of each scene gets one row: its status and metrics, and the checks
 ``tunnelled``
     an independent swept check of the recorded positions finds a step whose
     straight path passes through an obstacle or another robot by more than
-    :data:`TUNNEL_TOLERANCE` while the robot was not stopping there;
+    ``TUNNEL_TOLERANCE`` while the robot was not stopping there;
 ``moved_after_halt``
     a stopped robot was commanded or moved again;
 ``lost_after_capture``
@@ -242,7 +242,7 @@ def cases(quick: bool, scenes: int | None = None, seed: int = DEFAULT_SEED) -> l
     Parameters
     ----------
     quick : bool
-        :data:`QUICK_SCENES` scenes instead of :data:`FULL_SCENES`.
+        ``QUICK_SCENES`` scenes instead of ``FULL_SCENES``.
     scenes : int, optional
         An explicit number of scenes (overrides `quick`).
     seed : int

@@ -11,7 +11,7 @@ time is at most ``sqrt(2 S(0)) / K``. The study measures the largest excess of
          relative   target motion           mobile obstacles
 
 with ``g = grad_p L``, ``w = v - t'`` (``dL/dt_pos`` and ``dL/dc_j`` are
-central differences of :meth:`Potential.evaluate`). Paper eq. 17 shows the relative
+central differences of :meth:`~tsm_analysis.core.potential.Potential.evaluate`). Paper eq. 17 shows the relative
 term is ``-|g| (l_r^2 r^(m/n) + l_theta^2 r) < 0`` in the tracking mode; the
 other two are not controlled. Every sample where ``L`` rises by more than
 the sliding band allows (``L' > |g| band (1 + r)``: ``w`` is off the surface by
@@ -48,6 +48,7 @@ from tsm_analysis.studies.runner import quick_runner
 from tsm_analysis.studies.study import Study
 
 SCENES = ("paper-7.1", "paper-7.2", "paper-7.3")
+#: The causes a rise in ``L`` is put down to (the module docstring gives the rule for each).
 CAUSES = (
     "captured",
     "reaching",
@@ -208,7 +209,7 @@ def classify_increase(
     Returns
     -------
     ndarray of str
-        One of :data:`CAUSES` or ``''`` per sample.
+        One of :data:`~tsm_analysis.studies.lyapunov.CAUSES` or ``''`` per sample.
     """
     total = terms["relative"] + terms["target"] + terms["mobile"]
     rising = total > terms["grad_L"] * band * (1.0 + r)

@@ -59,6 +59,7 @@ from tsm_analysis.theory.family import SURFACE_FAMILY, SURFACES, surface_entry
 
 #: Every ``1 <= m < n <= 9``.
 EXPONENTS = tuple((m, n) for n in range(2, 10) for m in range(1, n))
+#: The four kinds of case per ``(m, n)``: the pure law or a simulation, on the sliding surface or off it.
 KINDS = ("ideal_sliding", "simulated_sliding", "ideal_off_surface", "simulated_off_surface")
 #: Radii at which the study tabulates ``max |q|`` over ``[rho/2, rho]``.
 RADII = (0.3, 0.1, 0.03, 0.01, 0.003)
@@ -82,7 +83,7 @@ class SingularityCase:
     Parameters
     ----------
     kind : str
-        One of :data:`KINDS`.
+        One of :data:`~tsm_analysis.studies.singularity.KINDS`.
     m, n : int
         Terminal exponent.
     h : float
@@ -128,7 +129,7 @@ def theory_exponent(kind: str, m: int, n: int, surface: str = "tsm") -> float:
     Parameters
     ----------
     kind : str
-        One of :data:`KINDS`.
+        One of :data:`~tsm_analysis.studies.singularity.KINDS`.
     m, n : int
         Terminal exponent.
     surface : str

@@ -66,7 +66,7 @@ QUICK_SCENES, FULL_SCENES = 16, 1024
 SEED = 2004
 PAPER_EXAMPLES = ("paper-7.1", "paper-7.2", "paper-7.3")
 #: The statuses in this study's row and bar order: those of
-#: :data:`tsm_analysis.results.STATUSES`, a divergence last.
+#: :data:`tsm_analysis.results.metrics.STATUSES`, a divergence last.
 STATUS_ORDER = (*(s for s in STATUSES if s != "diverged"), "diverged")
 #: Metrics averaged per surface (over the robots that converged, for the times).
 METRICS = ("convergence_time", "reaching_time", "peak_u_r", "peak_u_theta", "peak_accel", "control_effort", "band")
@@ -340,7 +340,7 @@ def tabulate(rows: list[dict]) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Sorted by surface (in :data:`SURFACES` order), kind and index.
+        Sorted by surface (in :data:`~tsm_analysis.theory.family.SURFACES` order), kind and index.
     """
     table = pd.DataFrame(rows)
     table["surface"] = pd.Categorical(table["surface"], SURFACES, ordered=True)

@@ -283,7 +283,7 @@ def surface_entry(surface: object) -> SlidingSurface:
     Parameters
     ----------
     surface : object
-        A name of :data:`SURFACES`.
+        A name of :data:`~tsm_analysis.theory.family.SURFACES`.
 
     Returns
     -------
@@ -302,7 +302,7 @@ def surface_entry(surface: object) -> SlidingSurface:
 
 
 def check_surface(surface: object) -> str:
-    """Return `surface` if it names a surface of :data:`SURFACES`.
+    """Return `surface` if it names a surface of :data:`~tsm_analysis.theory.family.SURFACES`.
 
     Parameters
     ----------
@@ -328,7 +328,7 @@ def surface_exponent(surface: str, m: int, n: int) -> float:
     Parameters
     ----------
     surface : str
-        A name of :data:`SURFACES`.
+        A name of :data:`~tsm_analysis.theory.family.SURFACES`.
     m, n : int
         Terminal exponent of the terminal surfaces.
 
@@ -396,7 +396,7 @@ def surface_control(
     gains : SurfaceGains
         The law's gains (``core.tsm.TSMGains``).
     surface : str
-        A name of :data:`SURFACES`.
+        A name of :data:`~tsm_analysis.theory.family.SURFACES`.
     polar : PolarState
         The relative polar state.
     beta : SlidingParameters
@@ -434,7 +434,7 @@ def surface_state(
     Parameters
     ----------
     surface : str
-        A name of :data:`SURFACES`.
+        A name of :data:`~tsm_analysis.theory.family.SURFACES`.
     position, velocity, target_position, target_velocity : array_like
         Robot and target, ``(..., 2)``.
     beta_r, beta_theta : array_like
@@ -477,7 +477,7 @@ def surface_on_curve_velocity(
     Parameters
     ----------
     surface : str
-        A name of :data:`SURFACES`.
+        A name of :data:`~tsm_analysis.theory.family.SURFACES`.
     offset : array_like
         ``d = p - t``, ``(2,)``.
     r0 : float
@@ -569,7 +569,7 @@ def surface_slide_time(
     Parameters
     ----------
     surface : str
-        A name of :data:`SURFACES`.
+        A name of :data:`~tsm_analysis.theory.family.SURFACES`.
     r0 : float
         Initial range, > 0.
     bearing : float
@@ -594,13 +594,13 @@ def surface_slide_time(
 def surface_reaching_time(surface: str, s1_0: ArrayLike, s2_0: ArrayLike, K: ArrayLike) -> float | np.ndarray:
     """Exact reaching time ``max(|S1(0)|, |S2(0)|) / K`` of the surfaces whose law gives ``S_j' = -K sgn(S_j)``.
 
-    That is every surface with :attr:`SlidingSurface.exact_reaching`, with
+    That is every surface with :attr:`~tsm_analysis.theory.family.SlidingSurface.exact_reaching`, with
     ``beta`` constant and the target's acceleration fed forward.
 
     Parameters
     ----------
     surface : str
-        A name of :data:`SURFACES` whose reaching is exact (not ``ntsm``).
+        A name of :data:`~tsm_analysis.theory.family.SURFACES` whose reaching is exact (not ``ntsm``).
     s1_0, s2_0 : array_like
         The surface's components at ``t = 0``.
     K : array_like
@@ -627,7 +627,7 @@ def surface_singularity_exponent(surface: str, m: int = 3, n: int = 5, on_surfac
     Parameters
     ----------
     surface : str
-        A name of :data:`SURFACES`.
+        A name of :data:`~tsm_analysis.theory.family.SURFACES`.
     m, n : int
         Terminal exponent.
     on_surface : bool

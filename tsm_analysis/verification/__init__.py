@@ -6,7 +6,7 @@
   sliding times, the convergence order, the singularity and the Lyapunov
   function, and :func:`~tsm_analysis.verification.theorems.run_checks`);
 * :mod:`~tsm_analysis.verification.surface_checks` (the same checks for each
-  sliding surface of :data:`tsm_analysis.core.surfaces.SURFACES`).
+  sliding surface of :data:`tsm_analysis.theory.family.SURFACES`).
 
 The checks use the engines, the closed forms of :mod:`tsm_analysis.theory`
 and the theory studies of :mod:`tsm_analysis.studies`; nothing here depends on

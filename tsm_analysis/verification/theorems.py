@@ -54,7 +54,7 @@ def theory_checks(h: float = 1e-3, mode: str = "sampled") -> list[Check]:
     h : float
         Sample time (sampled) or output spacing (ideal) of every simulation.
     mode : {'sampled', 'ideal'}
-        The sampled-data loop, held to :data:`TOLERANCES` ``['sampled']``, or
+        The sampled-data loop, held to :data:`~tsm_analysis.verification.checks.TOLERANCES` ``['sampled']``, or
         the ideal continuous-time engine, held to ``['ideal']``.
 
     Returns

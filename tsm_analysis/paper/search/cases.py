@@ -103,6 +103,9 @@ class SearchConfig:
         return self.population * (self.generations + 1)
 
 
+#: The full search: both potentials, a design of at least
+#: :data:`~tsm_analysis.paper.search.cases.MIN_DESIGN` settings, the scenarios' horizons, and three
+#: evolutions of 12 for 8 generations per target.
 FULL = SearchConfig()
 #: For tests and a first look: the paper potential, 4 base samples, 5 s runs, small evolutions.
 QUICK = SearchConfig(samples=4, potentials=("paper",), horizon=5.0, population=5, generations=2, restarts=1)
@@ -286,7 +289,7 @@ def evaluate(chunk: list[SearchCase], engine: str = "batch") -> list[dict]:
     Returns
     -------
     list of dict
-        One row per case, in order (:func:`measure`); infeasible cases have
+        One row per case, in order (:func:`~tsm_analysis.paper.search.cases.measure`); infeasible cases have
         ``feasible = False`` and the constraints they break.
     """
     space = load_space()

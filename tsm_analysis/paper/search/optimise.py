@@ -45,7 +45,7 @@ class EvolveJob:
     example, potential : str
         Which search.
     target : str
-        A claim's key, or :data:`B_TARGET`.
+        A claim's key, or :data:`~tsm_analysis.paper.search.optimise.B_TARGET`.
     restart : int
         Which of the target's runs.
     init : tuple of tuple of float

@@ -731,7 +731,7 @@ def circle_centre(
     offset : float
         Fraction in ``[0, 1]`` of the largest distance of the centre from the
         origin at which the circle still goes round the grown disc (by
-        :data:`WALL_MARGIN`) and lies inside the window.
+        ``WALL_MARGIN``) and lies inside the window.
     angle_deg : float
         Direction of the centre from the origin, degrees.
     grown : float

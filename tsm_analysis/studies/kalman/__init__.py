@@ -11,7 +11,7 @@ Three studies, each registered for ``tsm-analysis sweep NAME``:
     the paper potential's offset minimum (docs/method.md section 8, flaw 1); ``h = 0.01`` (a 100 Hz
     sensor and filter), capture radius 0.05. Two hold radii: the toolkit's
     default ``HOLD_FACTOR K h^2``, enough for true target signals, and
-    :data:`ROBUST_HOLD`, a few noise levels wide (see there why it matters).
+    :data:`~tsm_analysis.studies.kalman.common.ROBUST_HOLD`, a few noise levels wide (see there why it matters).
 ``kf-feedforward``
     One robot, no obstacles (directionless field, so the target's
     acceleration is the only disturbance), a target circling fast enough

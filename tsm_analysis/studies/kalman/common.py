@@ -68,7 +68,7 @@ def tracking_summary(result: SimulationResult, name: str) -> dict:
         time the true range is at most the capture radius, None if never),
         ``peak_control`` (max ``|a|``), ``steady_error`` and
         ``steady_error_max`` (mean and max true range over the last
-        :data:`STEADY_FRACTION` of the horizon) and ``tracking_holds``
+        :data:`~tsm_analysis.studies.kalman.common.STEADY_FRACTION` of the horizon) and ``tracking_holds``
         (converged and the steady maximum within the capture radius).
     """
     rng = true_range(result, name)

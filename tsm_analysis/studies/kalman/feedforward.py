@@ -39,14 +39,14 @@ class FeedforwardCase:
     Parameters
     ----------
     mode : str
-        One of :data:`FF_MODES`: ``oracle-*`` use the true target signals,
+        One of :data:`~tsm_analysis.studies.kalman.feedforward.FF_MODES`: ``oracle-*`` use the true target signals,
         ``kf-ca-*`` the constant-acceleration filter's estimate, ``*-ff``
         feed the (true or estimated) acceleration forward, ``*-none`` do not;
         ``kf-cv`` estimates no acceleration, so feeds nothing forward.
     K : float
         Reaching gain.
     hold : {'default', 'robust'}
-        Key of :data:`HOLDS`.
+        Key of :data:`~tsm_analysis.studies.kalman.common.HOLDS`.
     sigma : float
         Measurement noise of the filter modes.
     h, horizon : float
@@ -62,7 +62,7 @@ class FeedforwardCase:
 
 
 def feedforward_scenario(case: FeedforwardCase) -> Scenario:
-    """One robot chasing :data:`FF_TARGET` with no obstacles (directionless field).
+    """One robot chasing :data:`~tsm_analysis.studies.kalman.feedforward.FF_TARGET` (no obstacles, directionless field).
 
     Parameters
     ----------
@@ -109,7 +109,7 @@ def acceleration_disturbance(result: SimulationResult, name: str) -> dict:
         ``peak_d_r`` (max ``|delta . e_r|``), ``peak_d_theta`` (max
         ``|delta . e_theta| / r`` while ``r`` is at least the capture radius)
         and ``median_d_theta`` (its median there), all after
-        :data:`SETTLE_TIME` (the filter's start-up, when its acceleration
+        :data:`~tsm_analysis.studies.kalman.common.SETTLE_TIME` (the filter's start-up, when its acceleration
         estimate is still 0, is left out).
     """
     sc = result.scenario
@@ -169,7 +169,7 @@ def evaluate_feedforward(chunk: list[FeedforwardCase], engine: str) -> list[dict
     Returns
     -------
     list of dict
-        Case fields, :func:`tracking_summary`, :func:`acceleration_disturbance`
+        Case fields, :func:`~tsm_analysis.studies.kalman.common.tracking_summary`, :func:`acceleration_disturbance`
         and the target's ``|a_t|``.
     """
     rows = []

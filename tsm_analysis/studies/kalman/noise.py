@@ -42,8 +42,8 @@ class NoiseCase:
     sigma : float
         Measurement noise standard deviation (0 for the oracle).
     hold : {'default', 'robust'}
-        Key of :data:`HOLDS`: ``controller.hold_radius`` None (the toolkit's
-        ``HOLD_FACTOR K h^2``) or :data:`ROBUST_HOLD`.
+        Key of :data:`~tsm_analysis.studies.kalman.common.HOLDS`: ``controller.hold_radius`` None (the toolkit's
+        ``HOLD_FACTOR K h^2``) or :data:`~tsm_analysis.studies.kalman.common.ROBUST_HOLD`.
     seed : int
         Noise seed of the first robot.
     h, horizon : float
@@ -86,12 +86,12 @@ def noise_scenario(case: NoiseCase) -> Scenario:
 def noise_cases(quick: bool) -> list[NoiseCase]:
     """Cases of ``kf-noise``: the oracle and each filter at every noise level.
 
-    Both hold radii of :data:`HOLDS`.
+    Both hold radii of :data:`~tsm_analysis.studies.kalman.common.HOLDS`.
 
     Parameters
     ----------
     quick : bool
-        Quick size: ``kf-ca`` with :data:`ROBUST_HOLD` only.
+        Quick size: ``kf-ca`` with :data:`~tsm_analysis.studies.kalman.common.ROBUST_HOLD` only.
 
     Returns
     -------
@@ -117,7 +117,7 @@ def evaluate_noise(chunk: list[NoiseCase], engine: str) -> list[dict]:
     Returns
     -------
     list of dict
-        Case fields, robot, :func:`tracking_summary` and RMS estimation errors.
+        Case fields, robot, :func:`~tsm_analysis.studies.kalman.common.tracking_summary` and RMS estimation errors.
     """
     rows = []
     for case, res in zip(chunk, run_scenarios([noise_scenario(c) for c in chunk], engine), strict=True):

@@ -51,7 +51,7 @@ def occlusion_scenario(case: OcclusionCase) -> Scenario:
     1.6, clockwise at 0.4 rad/s from the bearing 2 rad; the robot starts at
     rest at ``(-4, -1.5)``, sees the target at ``t = 0`` and loses it behind
     the disc at about 1.6 s for about 1.6 s. Line of sight is on; the field
-    is the corrected potential, hold radius :data:`ROBUST_HOLD`.
+    is the corrected potential, hold radius :data:`~tsm_analysis.studies.kalman.common.ROBUST_HOLD`.
 
     Parameters
     ----------
