@@ -10,7 +10,7 @@ extensions = [
     "myst_nb",
 ]
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
-exclude_patterns = ["_build", "jupyter_execute"]
+exclude_patterns = ["_build", "_templates", "jupyter_execute"]
 # The notebooks' pages render the executed copies under docs/notebooks (docs/execute_notebooks.py
 # writes them), so a build needs no kernel and takes seconds.
 nb_execution_mode = "off"
@@ -20,8 +20,49 @@ html_title = "tsm-analysis"
 myst_enable_extensions = ["dollarmath", "amsmath"]
 myst_heading_anchors = 3
 autosummary_generate = True
+templates_path = ["_templates"]
+
+
+def _module_all() -> dict[str, list[str]]:
+    # Each module's ``__all__``: autodoc documents only those names of a module that has one, so
+    # the module template (docs/_templates/autosummary/module.rst) lists only those in its tables.
+    import importlib
+    import pkgutil
+
+    import tsm_analysis
+
+    out = {}
+    for info in pkgutil.walk_packages(tsm_analysis.__path__, "tsm_analysis."):
+        if info.name.endswith("__main__"):
+            continue
+        try:
+            module = importlib.import_module(info.name)
+        except ImportError:  # a module of an optional extra that is not installed
+            continue
+        if hasattr(module, "__all__"):
+            out[info.name] = list(module.__all__)
+    return out
+
+
+autosummary_context = {"module_all": _module_all()}
 autodoc_default_options = {"members": True, "undoc-members": False}
 numpydoc_show_class_members = False
 numpydoc_validation_checks: set[str] = set()
 nitpicky = False
+
+
+def _factory_defaults(app, what, name, obj, options, signature, return_annotation):
+    # A dataclass field with a default_factory shows as ``= <factory>``, which is not Python: Sphinx
+    # then cannot parse the signature, splits it at every comma (``dict[str, float]`` into a
+    # reference to ``dict[str``) and prints the annotations raw. ``...`` parses.
+    if signature and "<factory>" in signature:
+        signature = signature.replace("<factory>", "...")
+    return signature, return_annotation
+
+
+def setup(app):
+    """Hook the signature fix into autodoc."""
+    app.connect("autodoc-process-signature", _factory_defaults)
+
+
 suppress_warnings = ["myst.header", "myst.xref_missing", "ref.python", "autosummary.import_cycle"]
