@@ -48,7 +48,27 @@ autosummary_context = {"module_all": _module_all()}
 autodoc_default_options = {"members": True, "undoc-members": False}
 numpydoc_show_class_members = False
 numpydoc_validation_checks: set[str] = set()
-nitpicky = False
+nitpicky = True
+# The build is offline, so no intersphinx inventory can be fetched: a reference into another package
+# cannot resolve. These patterns match other packages' names only, never tsm_analysis's.
+nitpick_ignore_regex = [
+    # numpy, and the aliases of numpy.typing that type hints print bare (NDArray, ArrayLike).
+    (r"py:.*", r"(numpy|np)\..*"),
+    (r"py:.*", r"NDArray|ArrayLike"),
+    # pandas.
+    (r"py:.*", r"(pandas|pd)\..*"),
+    # python-control (the interconnected systems the blocks build).
+    (r"py:.*", r"control\..*"),
+    # matplotlib (figures and axes the plots return); a bare Figure is matplotlib.figure.Figure
+    # imported for type checking only, so a signature names it unqualified.
+    (r"py:.*", r"matplotlib\..*|Figure"),
+    # scipy.
+    (r"py:.*", r"scipy\..*"),
+    # SALib (the Sobol analysis of the sensitivity study).
+    (r"py:.*", r"SALib\..*"),
+    # Python's standard library.
+    (r"py:.*", r"(collections|concurrent|dataclasses|os|pathlib|warnings|typing)(\..*)?"),
+]
 
 
 def _factory_defaults(app, what, name, obj, options, signature, return_annotation):
