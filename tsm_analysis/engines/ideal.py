@@ -36,9 +36,7 @@ the event functions. The dense output is resampled on the time grid, so
 results, plots and claims read as for the other engines; the reaching,
 convergence and collision times are the located event times themselves.
 
-:func:`run_ideal` returns the times the events located, per robot, in a log:
-
-.. autoclass:: tsm_analysis.engines.ideal.Log
+:func:`run_ideal` returns the times the events located, per robot, in a :class:`Log`.
 """
 
 from __future__ import annotations
@@ -716,6 +714,7 @@ __all__ = [
     "SLIDING_TIME",
     "SLIDING_TOLERANCE",
     "IdealLoop",
+    "Log",
     "Modes",
     "run_ideal",
     "simulate_ideal",

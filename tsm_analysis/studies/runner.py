@@ -22,10 +22,10 @@ that cannot be saved (a full disk) stops the run with a
 the reason; the chunks not yet started are cancelled and the files saved
 before are left as they were, so ``--resume`` goes on from them.
 This is the one way studies run: the CLI's ``sweep``, the notebooks and each
-study module's ``run`` all call :func:`run_study`. How a run goes (engine,
+study module's ``run`` all call :func:`~tsm_analysis.studies.runner.run_study`. How a run goes (engine,
 chunk size, executor, output folder, resume, progress bars) is one object,
-:class:`RunOptions`, that :func:`run_study`, :func:`run_chunks` and a
-multi-stage study's ``run`` take alike.
+:class:`~tsm_analysis.studies.runner.RunOptions`, that :func:`~tsm_analysis.studies.runner.run_study`,
+:func:`~tsm_analysis.studies.runner.run_chunks` and a multi-stage study's ``run`` take alike.
 """
 
 from __future__ import annotations
@@ -63,10 +63,10 @@ class RunOptions:
     """How a study runs: engine, chunks, where, what is kept, what is shown.
 
     The options that travel together from the command line to
-    :func:`run_study`, :func:`run_chunks` and a multi-stage study's ``run``
-    (:class:`~tsm_analysis.studies.study.Study`). The defaults are a run of
+    :func:`~tsm_analysis.studies.runner.run_study`, :func:`~tsm_analysis.studies.runner.run_chunks`
+    and a multi-stage study's ``run`` (:class:`~tsm_analysis.studies.study.Study`). The defaults are a run of
     the batch engine in this process, nothing kept on disk, with progress
-    bars; :func:`run_chunks` given no options shows no bars.
+    bars; :func:`~tsm_analysis.studies.runner.run_chunks` given no options shows no bars.
 
     Parameters
     ----------
@@ -74,19 +74,20 @@ class RunOptions:
         Simulation engine (any name of :func:`~tsm_analysis.engines.engine_names`).
     chunk_size : int, optional
         Cases per chunk, >= 1; None: the study's own ``chunk_size``, else
-        :data:`DEFAULT_CHUNK_SIZE` (:func:`study_chunk_size`). Not read by
-        :func:`run_chunks`, whose chunks are already cut.
+        :data:`~tsm_analysis.studies.runner.DEFAULT_CHUNK_SIZE`
+        (:func:`~tsm_analysis.studies.runner.study_chunk_size`). Not read by
+        :func:`~tsm_analysis.studies.runner.run_chunks`, whose chunks are already cut.
     executor : concurrent.futures.Executor, optional
         Where chunks run; None: this process, chunk after chunk.
     out : Path, optional
         Output folder; chunk files go under ``out / 'chunks'``
-        (:func:`chunk_folder`). None keeps nothing on disk. Not read by
-        :func:`run_chunks`, which is given the chunk folder itself.
+        (:func:`~tsm_analysis.studies.runner.chunk_folder`). None keeps nothing on disk. Not read by
+        :func:`~tsm_analysis.studies.runner.run_chunks`, which is given the chunk folder itself.
     resume : bool
         Read back the chunks already written (same cases and engine) instead
         of evaluating them; needs a chunk folder.
     progress : bool
-        Show progress bars (:func:`run_chunks`).
+        Show progress bars (:func:`~tsm_analysis.studies.runner.run_chunks`).
 
     Raises
     ------
@@ -258,7 +259,7 @@ def study_chunk_size(study: Study, chunk_size: int | None = None) -> int:
     Returns
     -------
     int
-        ``chunk_size``, or ``study.chunk_size``, or :data:`DEFAULT_CHUNK_SIZE`.
+        ``chunk_size``, or ``study.chunk_size``, or :data:`~tsm_analysis.studies.runner.DEFAULT_CHUNK_SIZE`.
     """
     if chunk_size is not None:
         return chunk_size
@@ -266,7 +267,7 @@ def study_chunk_size(study: Study, chunk_size: int | None = None) -> int:
 
 
 def run_study(study: Study, quick: bool = False, options: RunOptions | None = None) -> pd.DataFrame:
-    """Run a study chunk by chunk (see :func:`run_chunks`) and tabulate.
+    """Run a study chunk by chunk (see :func:`~tsm_analysis.studies.runner.run_chunks`) and tabulate.
 
     Parameters
     ----------
@@ -275,8 +276,8 @@ def run_study(study: Study, quick: bool = False, options: RunOptions | None = No
     quick : bool
         Use the study's quick size.
     options : RunOptions, optional
-        Engine, cases per chunk (None: :func:`study_chunk_size`), executor,
-        output folder (chunk files go to :func:`chunk_folder`; None keeps
+        Engine, cases per chunk (None: :func:`~tsm_analysis.studies.runner.study_chunk_size`), executor,
+        output folder (chunk files go to :func:`~tsm_analysis.studies.runner.chunk_folder`; None keeps
         none), resume (skip chunks already written under ``out``) and
         progress bars. None: ``RunOptions()``, the batch engine in this
         process with progress bars.

@@ -10,7 +10,7 @@ steps, :mod:`tsm_analysis.paper.claims`).
    cube: two scrambled Sobol' matrices ``A`` and ``B`` of ``n`` points each
    (one Sobol' sequence of twice the dimension, split), and ``d`` matrices
    ``AB_i`` (``A`` with column ``i`` from ``B``): ``n (d + 2)`` settings.
-   ``n`` is the smallest power of two giving at least :data:`MIN_DESIGN`
+   ``n`` is the smallest power of two giving at least :data:`~tsm_analysis.paper.search.cases.MIN_DESIGN`
    settings (``--samples`` sets it). Assumption set A is evaluated beside it.
 2. **Optimisations** (:mod:`tsm_analysis.paper.search.optimise`): for each
    claim, differential evolution of its relative margin over the whole
@@ -96,11 +96,11 @@ class SearchOutcome:
     conflicts : pandas.DataFrame
         Pairs of claims and whether any setting holds both.
     shares : pandas.DataFrame
-        :func:`share_table`.
+        :func:`~tsm_analysis.paper.search.analysis.share_table`.
     sobol : pandas.DataFrame
-        :func:`sobol_table`.
+        :func:`~tsm_analysis.paper.search.analysis.sobol_table`.
     alternatives : pandas.DataFrame
-        :func:`alternative_table`.
+        :func:`~tsm_analysis.paper.search.analysis.alternative_table`.
     seconds : float
         Wall time.
     stage_seconds : dict
@@ -144,10 +144,11 @@ def run_search(
     Parameters
     ----------
     config : SearchConfig
-        Size (:data:`FULL`, :data:`QUICK` or your own).
+        Size (:data:`~tsm_analysis.paper.search.cases.FULL`,
+        :data:`~tsm_analysis.paper.search.cases.QUICK` or your own).
     options : RunOptions, optional
         Engine; ``chunk_size``, the most cases per chunk of the design and
-        the alternatives (None: :data:`SEARCH_CHUNK_SIZE`), chunks following
+        the alternatives (None: :data:`~tsm_analysis.paper.search.cases.SEARCH_CHUNK_SIZE`), chunks following
         the batch shapes (:func:`~tsm_analysis.paper.search.cases.shape_chunks`);
         executor; ``out``, the output folder, chunk files going under
         ``out/chunks/paper-search[-quick]/STAGE``; resume (read back finished
@@ -211,7 +212,7 @@ def cases(quick: bool) -> list[SearchCase]:
     Parameters
     ----------
     quick : bool
-        :data:`QUICK` instead of :data:`FULL`.
+        :data:`~tsm_analysis.paper.search.cases.QUICK` instead of :data:`~tsm_analysis.paper.search.cases.FULL`.
 
     Returns
     -------
@@ -231,7 +232,7 @@ def run_stages(
     Parameters
     ----------
     quick : bool
-        :data:`QUICK` instead of :data:`FULL`.
+        :data:`~tsm_analysis.paper.search.cases.QUICK` instead of :data:`~tsm_analysis.paper.search.cases.FULL`.
     options : RunOptions, optional
         As :func:`run_search`.
     samples : int, optional
