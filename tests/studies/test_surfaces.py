@@ -6,10 +6,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tsm_analysis.theory.family import SURFACES
 from tsm_analysis.studies import surfaces
 from tsm_analysis.studies.registry import get_study
 from tsm_analysis.studies.surfaces import SurfaceCase
+from tsm_analysis.theory.family import SURFACES
 
 
 def test_random_scenes_are_seeded_and_paired():
