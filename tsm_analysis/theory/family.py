@@ -168,6 +168,8 @@ def _cartesian_slide(r0, bearing, beta_r, m, n, eps, alpha):
 
 
 _NON_SINGULAR_U_R = "a non-singular u_r"
+# The TSM and the NTSM slide on one curve, r' = -beta_r r^(m/n) (paper eqs. 8-9).
+_TERMINAL_SLIDE = _polar_slide(lambda r0, beta_r, m, n, eps, alpha: convergence_time(r0, beta_r, m, n, eps))
 
 #: The sliding surfaces by name, the paper's first.
 SURFACE_FAMILY: dict[str, SlidingSurface] = {
@@ -187,7 +189,7 @@ SURFACE_FAMILY: dict[str, SlidingSurface] = {
             law_needs_2m_gt_n=False,
             no_super_twisting=None,
             no_ideal=None,
-            sliding_time=_polar_slide(lambda r0, beta_r, m, n, eps, alpha: convergence_time(r0, beta_r, m, n, eps)),
+            sliding_time=_TERMINAL_SLIDE,
             singularity=terminal_singularity_exponent,
             ideal_range=ideal_sliding_range,
         ),
@@ -208,7 +210,7 @@ SURFACE_FAMILY: dict[str, SlidingSurface] = {
                 "use it with tsm, fast-tsm, linear or cartesian-tsm"
             ),
             no_ideal=None,
-            sliding_time=_polar_slide(lambda r0, beta_r, m, n, eps, alpha: convergence_time(r0, beta_r, m, n, eps)),
+            sliding_time=_TERMINAL_SLIDE,
             singularity=ntsm_singularity_exponent,
             ideal_range=ideal_sliding_range,
         ),
